@@ -206,3 +206,36 @@ def test_circular_path_is_rejected() -> None:
                    for k in range(24))
     with pytest.raises(ValueError, match="circular"):
         GraphWorld(places, tuple(corridor(places, k, (k + 1) % 24) for k in range(24)))
+
+
+# ------------------------------------------------------------ grid offices
+from bridge.gridoffice import frontier_route, office  # noqa: E402
+
+
+@pytest.mark.parametrize("n, seed, visits", [(5, 2, 55), (8, 1, 150)])
+def test_office_sizes_and_full_coverage(n: int, seed: int, visits: int) -> None:
+    world, route = office(n, seed)
+    assert len(route) == visits
+    assert world.observed_truth([route]) == world.truth()  # every corridor travelled
+    assert len(world.places) == n * n + n - 1  # grid plus n - 1 spurs
+    ends = [law for c in world.corridors for law in (c.law_a, c.law_b)]
+    walls = sum(law != "midline" for law in ends)
+    assert walls == round(len(ends) / 3)
+
+
+def test_office_is_deterministic_and_facts_obey_spec() -> None:
+    world, route = office(5, 2)
+    again, route2 = office(5, 2)
+    assert world == again and route == route2
+    obs = simulate(world, [route], seed=7).obs
+    assert spec_violations(obs) == []
+    assert obs.to_text() == simulate(again, [route2], seed=7).obs.to_text()
+    laws = {d.law for d in obs.dstates}
+    assert laws == {"midline", "leftwall", "rightwall", "deadend"}
+
+
+def test_frontier_route_only_moves_along_corridors() -> None:
+    world = aces_grid()
+    route = frontier_route(world, 0)
+    assert all(world.corridor_between(a, b) >= 0 for a, b in zip(route, route[1:]))
+    assert world.observed_truth([route]) == (9, 6, 6, 12)
