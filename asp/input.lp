@@ -1,0 +1,36 @@
+% =============================================================================
+% input.lp -- the observations of visit T, normalised (SPEC section 1).
+% No choices here: everything is a function of the facts.
+% =============================================================================
+
+visit(T)     :- step(T), dstate(T,_,_).
+k(T,K)       :- step(T), K = #count{ I : dstate(T,I,_) }.
+law(T,I,L)   :- step(T), dstate(T,I,L).
+rev(T,I,J)   :- step(T), reverse(T,I,J).
+hd(T,I,A)    :- step(T), heading(T,I,A).
+
+% arr(T,V,I,J): the travel arriving at visit T left visit V along I and
+% arrived on T's dstate J.  travel/3 arrives at the next visit, travel/4 at W.
+% The external cut(T) (false unless an online driver sets it) ignores the
+% travel arriving at T: the visit then starts a new trace (a kidnapping).
+#external cut(T) : step(T).
+arr(T,V,I,J) :- step(T), travel(V,I,J), T = V+1, not cut(T).
+arr(T,V,I,J) :- step(T), travel(V,I,T,J), not cut(T).
+arrived(T)   :- step(T), arr(T,_,_,_).
+
+% Traces: a visit no travel arrives at starts one.  start_of(T,S) names the
+% trace by its first visit; pos(T,N) is the number of travels since then.
+start_of(T,T)  :- step(T), not arrived(T).
+start_of(T,S)  :- step(T), arr(T,V,_,_), start_of(V,S).
+pos(T,0)       :- step(T), not arrived(T).
+pos(T,N+1)     :- step(T), arr(T,V,_,_), pos(V,N).
+
+% same_trace(T,U,N): earlier visit U is in T's trace, N travels before T.
+same_trace(T,U,N) :- step(T), start_of(T,S), start_of(U,S), U < T,
+                     pos(T,A), pos(U,B), N = A-B.
+
+% gap(T,I,G): clockwise angle from dstate I to the next one, degrees 0..359.
+gap(T,I,G)   :- step(T), hd(T,I,A), k(T,K), hd(T,(I+1)\K,B), G = (A-B+360)\360.
+
+% tlen(T,L): length of the travel arriving at T, in cm.
+tlen(T,L)    :- step(T), arr(T,V,_,_), travel_length(V,L).

@@ -1,0 +1,25 @@
+% =============================================================================
+% local.lp -- A1 local topology (SPEC section 2).
+%
+% A1: visit T can be at the place named by an earlier visit P under rotation
+% R (T's dstate I is P's dstate (I+R) mod K) only if the stars are equal
+% under R: the same number K of dstates, the same control law at every index,
+% reverse pairs onto reverse pairs, and, where both have headings, the same
+% radial angles (clockwise angle from each dstate to the next) within
+% head_tol.  Radial angles need no shared frame, so A1 holds across traces.
+% A symmetric star admits several rotations; each is a different candidate.
+% =============================================================================
+
+rotation_candidate(T,P,R) :- step(T), k(T,K), k(P,K), P < T, R = 0..K-1.
+
+a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
+                     law(T,I,L), not law(P,(I+R)\K,L).
+a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
+                     rev(T,I,J), not rev(P,(I+R)\K,(J+R)\K).
+a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
+                     gap(T,I,G), gap(P,(I+R)\K,H),
+                     180 - |(|G-H|) - 180| > head_tol.
+
+% may_be(T,P,R): A1 (and A7 against P itself, see metrical.lp) allow it.
+may_be(T,P,R) :- step(T), rotation_candidate(T,P,R),
+                 not a1_differs(T,P,R), not a7_differs(T,P,R).

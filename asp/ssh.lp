@@ -1,0 +1,36 @@
+% =============================================================================
+% ssh.lp -- entry of the SSH map abducer (SPEC.md sections 1-5).
+%
+%   python -m clingo asp/ssh.lp FACTS.lp                        preferred map
+%   python -m clingo asp/ssh.lp FACTS.lp -n 0 --opt-mode=ignore  all candidates
+%
+% LPM mode (dstate/3 facts).  Every rule that belongs to one visit carries the
+% body literal step(T): T is the visit it is about, and every atom it defines
+% has T in it.  From the command line step(T) holds for every visit and all is
+% ground at once.  The online abducer (bridge/abducer.py) loads the same rules
+% into a `#program step(t)` part, with step(T) replaced by T = t, and grounds
+% one visit at a time on a single clingo.Control; no rule of a later step ever
+% defines an atom of an earlier one.  Rules without step(T) are display only
+% (display.lp) and are not used online.  Classic view mode (view/2 facts) is
+% views.lp.
+%
+% Axiom switches: every axiom block is guarded by a constant a1..a7 (default 1)
+% so that the conformance tests can show each one bites: -c a5=0 turns A5 off.
+% =============================================================================
+
+#const head_tol = 30.    % degrees: A1 radial angles, A7 base tolerance
+#const head_drift = 10.  % degrees per sqrt(travel): A7 tolerance growth
+#const len_abs = 100.    % cm: A6 absolute length tolerance
+#const len_rel = 25.     % percent of the longer travel: A6 relative tolerance
+#const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.
+#const a5 = 1.  #const a6 = 1.  #const a7 = 1.
+
+step(T) :- dstate(T,_,_).
+
+#include "input.lp".      % visits, stars, travels, traces (no choices)
+#include "local.lp".      % A1 local topology: which earlier places a visit may be
+#include "causal.lp".     % the map choice, A2 determinism, A3 reversibility
+#include "topology.lp".   % A4 paths (counting), A5 order
+#include "metrical.lp".   % A6 lengths, A7 headings
+#include "preference.lp". % the circumscription policy
+#include "display.lp".    % shown atoms, path classes for display
