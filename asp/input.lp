@@ -3,6 +3,10 @@
 % No choices here: everything is a function of the facts.
 % =============================================================================
 
+% Optional predicates of the schema (a file may lack any of them).
+#defined dstate/3.  #defined reverse/3.  #defined travel/3.  #defined travel/4.
+#defined travel_length/2.  #defined heading/3.
+
 visit(T)     :- step(T), dstate(T,_,_).
 k(T,K)       :- step(T), K = #count{ I : dstate(T,I,_) }.
 law(T,I,L)   :- step(T), dstate(T,I,L).

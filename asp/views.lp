@@ -215,6 +215,7 @@ v_on_path(P,D,(P0,D0),pos) :- v_dnode(D,P,R,X), v_path_first(R,P0,D0,X).
 v_on_path(P,D,(P0,D0),neg) :- v_dnode(D,P,R,X), v_path_first(R,P0,D0,1-X).
 v_segment(P,D,Q,E) :- v_travel(T), v_place(T,P), v_ds(T,D), v_place(T+1,Q), v_ds(T+1,E).
 
+#show.                      % only the atoms below (harmless next to ssh.lp's #show p/n)
 #show place(T,P)            : v_place(T,P).
 #show dstate_of(T,S)        : v_ds(T,S).
 #show on_path(P,D,Pa,Dir)   : v_on_path(P,D,Pa,Dir).

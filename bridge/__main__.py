@@ -1,0 +1,6 @@
+"""``python -m bridge``: see :mod:`bridge.cli`."""
+import sys
+
+from bridge.cli import main
+
+sys.exit(main())
