@@ -1,0 +1,294 @@
+"""Gateways: constrictions along the medial axis of free space.
+
+Beeson et al., section 4.2 and Figure 2: the maximum of the medial-axis graph
+is found and each edge is traversed looking for constrictions, where the
+distance to obstacles is a local minimum near a larger maximum; a gateway is
+drawn as the line from the constriction to the closest obstacles on both
+sides.
+
+Two uses:
+
+* ``place_gateways(graph, core)``: the gateways bounding one place
+  neighbourhood.  From the place's core node every edge is walked outward
+  and the first constriction is taken (clearance has fallen below the
+  core's and stops falling).  Each gateway is then tested: it opens a path
+  fragment only when the free space beyond it goes on as a corridor of
+  about the gateway's width for at least ``min_corridor_m``; doors into
+  rooms (clearance widens), alcoves and cubicle openings (too short) do not.
+* ``plan_gateways(graph)``: every constriction of a whole floor plan, with a
+  larger maximum on *both* sides (doorways), for the floor-plan benchmark.
+
+Grid convention (as perception.lpm): row grows with y, col with x; headings
+are radians counter-clockwise from +x.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from perception.skeleton import SkeletonGraph
+
+
+class GatewayConfig(NamedTuple):
+    """Parameters of gateway finding (metres unless said otherwise).
+
+    drop_ratio: a constriction's clearance is at most drop_ratio * the larger maximum before it
+        (1.0: no drop needed, the gateway is where the core's maximal disc ends and the clearance
+        stops falling; this also bounds L turns and dead ends, whose arms are as wide as the core).
+    plateau_tol_m, plateau_window_m: the constriction is where clearance stops falling: within
+        plateau_tol_m of the minimum over the next plateau_window_m of the edge.
+    min_corridor_m: a gateway opens a path fragment only if a corridor continues this far beyond it.
+    min_open_corridor_m: ... or this far and then runs into unexplored space or the LPM border.
+    corridor_widen_ratio: beyond the gateway the corridor's clearance stays below this multiple of
+        the gateway's (plus 0.15 m); wider means a room, not a corridor.
+    tangent_m: half-length of skeleton used to estimate the direction at a gateway.
+    max_gateway_dist_m: gateways are looked for no further than this from the core.
+    plan_ratio, plan_window_m: floor-plan doorways need a maximum of at least plan_ratio times
+        the constriction on both sides within plan_window_m.
+    """
+
+    drop_ratio: float = 1.0
+    plateau_tol_m: float = 0.06
+    plateau_window_m: float = 1.0
+    min_corridor_m: float = 3.0
+    min_open_corridor_m: float = 1.5
+    corridor_widen_ratio: float = 1.6
+    tangent_m: float = 0.6
+    max_gateway_dist_m: float = 5.0
+    plan_ratio: float = 1.3
+    plan_window_m: float = 1.5
+
+
+class Gateway(NamedTuple):
+    """A gateway: constriction point, the wall-to-wall line through it and its outward direction.
+
+    point: (x, y) metres of the constriction on the medial axis.
+    ends: ((x, y), (x, y)) the line from the constriction to the nearest obstacles on both sides.
+    outward_rad: heading leaving the place through the gateway (place mode; plan mode: along the edge).
+    clearance_m: distance from the point to the nearest obstacle (half the opening).
+    opens_fragment: the free space beyond continues as a corridor (see module docstring).
+    edge: id of the skeleton edge it lies on; index: cell index along that edge, from the core.
+    """
+
+    point: tuple[float, float]
+    ends: tuple[tuple[float, float], tuple[float, float]]
+    outward_rad: float
+    clearance_m: float
+    opens_fragment: bool
+    edge: int
+    index: int
+
+
+class GridFrame(NamedTuple):
+    """Where grid cell (0, 0)'s lower-left corner lies (metres) and the cell size."""
+
+    origin: tuple[float, float]
+    resolution: float
+
+    def to_world(self, rc) -> tuple[float, float]:
+        return (self.origin[0] + (float(rc[1]) + 0.5) * self.resolution,
+                self.origin[1] + (float(rc[0]) + 0.5) * self.resolution)
+
+    def to_cell(self, xy) -> np.ndarray:
+        return np.array([(xy[1] - self.origin[1]) / self.resolution - 0.5,
+                         (xy[0] - self.origin[0]) / self.resolution - 0.5])
+
+
+def _profile(graph: SkeletonGraph, path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(clearance in metres, arc length in metres) at each cell of a path."""
+    clear = graph.clearance_m[path[:, 0], path[:, 1]]
+    steps = np.hypot(*np.diff(path, axis=0).T) if len(path) > 1 else np.zeros(0)
+    arc = np.concatenate([[0.0], np.cumsum(steps)]) * graph.resolution
+    return clear, arc
+
+
+def _smooth(values: np.ndarray, cells: int) -> np.ndarray:
+    if cells <= 1 or len(values) < 3:
+        return values
+    k = np.ones(cells) / cells
+    padded = np.pad(values, (cells // 2, cells - 1 - cells // 2), mode="edge")
+    return np.convolve(padded, k, mode="valid")
+
+
+def _direction(path: np.ndarray, i: int, half_cells: int) -> float:
+    """Heading (radians) of the path at cell i, pointing towards increasing index."""
+    lo = max(0, i - half_cells)
+    hi = min(len(path) - 1, i + half_cells)
+    if hi == lo:
+        return 0.0
+    d = path[hi] - path[lo]
+    return math.atan2(float(d[0]), float(d[1]))
+
+
+def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: float) -> tuple[np.ndarray, bool]:
+    """March from a cell along a heading; (last cell reached, True if it is an obstacle)."""
+    t = np.arange(0.0, max_cells, 0.5)
+    rr = start_rc[0] + t * math.sin(heading)
+    cc = start_rc[1] + t * math.cos(heading)
+    ri = np.round(rr).astype(int)
+    ci = np.round(cc).astype(int)
+    inside = (ri >= 0) & (ri < occupied.shape[0]) & (ci >= 0) & (ci < occupied.shape[1])
+    if not inside.all():
+        stop = int(np.argmin(inside))
+        ri, ci = ri[:stop], ci[:stop]
+    hits = occupied[ri, ci] if len(ri) else np.zeros(0, bool)
+    if hits.any():
+        k = int(np.argmax(hits))
+        return np.array([ri[k], ci[k]]), True
+    if len(ri):
+        return np.array([ri[-1], ci[-1]]), False
+    return np.asarray(start_rc, dtype=int), False
+
+
+def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, heading: float, clearance: float):
+    """The line across the opening: perpendicular rays from the constriction to the walls."""
+    reach = 3.0 * clearance / graph.resolution + 4
+    left, _ = ray_to_obstacle(graph.occupied, rc, heading + math.pi / 2, reach)
+    right, _ = ray_to_obstacle(graph.occupied, rc, heading - math.pi / 2, reach)
+    return (frame.to_world(left), frame.to_world(right))
+
+
+def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, config: GatewayConfig,
+                       resolution: float) -> int | None:
+    """Index of the first point, walking outward, where clearance has dropped and stops falling."""
+    running_max = np.maximum.accumulate(np.maximum(clear, 0.0))
+    running_max = np.maximum(running_max, start_max)
+    window = max(1, int(config.plateau_window_m / resolution))
+    n = len(clear)
+    for i in range(n):
+        if arc[i] > config.max_gateway_dist_m:
+            return None
+        if arc[i] < running_max[i] or clear[i] > config.drop_ratio * running_max[i]:
+            continue  # still inside the maximal disc of the core, or no real drop yet
+        ahead = clear[i:min(n, i + window)]
+        if clear[i] <= ahead.min() + config.plateau_tol_m:
+            return i
+    return None
+
+
+def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: int, gw_clear: float,
+                  config: GatewayConfig) -> tuple[float, bool]:
+    """How far a corridor of about the gateway's width goes on beyond it, and whether it ran off
+    the known map (True) rather than ending at a wall or widening into a room (False)."""
+    limit = gw_clear * config.corridor_widen_ratio + 0.15
+    total = 0.0
+    node = from_node
+    path = graph.path_from(eid, node)[start_index:]
+    heading = None
+    visited = {eid}
+    while True:
+        clear, arc = _profile(graph, path)
+        too_wide = np.nonzero(clear > limit)[0]
+        if len(too_wide):
+            return total + float(arc[too_wide[0]]), False
+        total += float(arc[-1]) if len(arc) else 0.0
+        if total >= config.min_corridor_m:
+            return total, False
+        end_node = graph.other_end(eid, node)
+        if _touches_unknown(graph, path[-1], gw_clear):
+            return total, True
+        nxt = [e for e in graph.incident(end_node) if e not in visited]
+        if not nxt:
+            return total, False
+        heading = _direction(path, len(path) - 1, max(1, int(config.tangent_m / graph.resolution)))
+        best = None
+        for cand in nxt:
+            p = graph.path_from(cand, end_node)
+            h = _direction(p, 0, max(1, int(config.tangent_m / graph.resolution)))
+            turn = abs(math.remainder(h - heading, 2 * math.pi))
+            if best is None or turn < best[0]:
+                best = (turn, cand, p)
+        if best[0] > math.radians(60):
+            return total, False
+        _, eid, path = best
+        visited.add(eid)
+        node = end_node
+
+
+def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
+    """Does a frontier (free space next to unexplored space, or the grid border) run within about
+    the corridor's width of a cell?  Unknown space behind walls does not count."""
+    r, c = int(rc[0]), int(rc[1])
+    k = int(math.ceil(1.5 * max(clearance, 0.3) / graph.resolution))
+    window = (slice(max(0, r - k), r + k + 1), slice(max(0, c - k), c + k + 1))
+    return int(graph.frontier[window].sum()) >= max(3, int(0.3 / graph.resolution))
+
+
+def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
+                   config: GatewayConfig = GatewayConfig()) -> list[Gateway]:
+    """Gateways around the place whose core is skeleton node `core`, one per edge leaving it
+    (two for a self-loop edge, one from each end), in no particular order."""
+    half = max(1, int(config.tangent_m / graph.resolution))
+    core_clear = graph.node_clearance(core)
+    out: list[Gateway] = []
+    seen_loops: set[int] = set()
+    for eid in graph.incident(core):
+        e = graph.edges[eid]
+        if e.a == e.b == core:
+            paths = [e.path] if eid not in seen_loops else [e.path[::-1]]
+            seen_loops.add(eid)
+        else:
+            paths = [graph.path_from(eid, core)]
+        for path in paths:
+            clear, arc = _profile(graph, path)
+            i = first_constriction(clear, arc, core_clear, config, graph.resolution)
+            if i is None:
+                continue
+            heading = _direction(path, i, half)
+            gw_clear = float(clear[i])
+            length, open_end = _continuation_path(graph, eid, core, path, i, gw_clear, config)
+            opens = length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)
+            out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
+                               heading, gw_clear, bool(opens), eid, int(i)))
+    return out
+
+
+def _continuation_path(graph, eid, core, path, i, gw_clear, config):
+    e = graph.edges[eid]
+    if e.a == e.b:
+        # a loop back to the core: the corridor beyond is this loop's own length
+        clear, arc = _profile(graph, path[i:])
+        limit = gw_clear * config.corridor_widen_ratio + 0.15
+        wide = np.nonzero(clear > limit)[0]
+        return (float(arc[wide[0]]) if len(wide) else float(arc[-1])), False
+    return _continuation(graph, eid, core, i, gw_clear, config)
+
+
+def plan_gateways(graph: SkeletonGraph, frame: GridFrame, config: GatewayConfig = GatewayConfig()) -> list[Gateway]:
+    """Every doorway-like constriction of a whole plan: a local minimum of clearance along an edge
+    with a maximum at least plan_ratio times larger on both sides within plan_window_m."""
+    half = max(1, int(config.tangent_m / graph.resolution))
+    window = max(2, int(config.plan_window_m / graph.resolution))
+    out: list[Gateway] = []
+    for eid, e in graph.edges.items():
+        path = e.path
+        if len(path) < 3:
+            continue
+        clear, _ = _profile(graph, path)
+        clear = _smooth(clear, 3)
+        # clearance at the nodes counts as the maximum beyond each end of the edge
+        start_max = graph.node_clearance(e.a)
+        end_max = graph.node_clearance(e.b)
+        candidates = []
+        for i in range(1, len(path) - 1):
+            lo, hi = max(0, i - window), min(len(path), i + window + 1)
+            if clear[i] > clear[lo:hi].min() + 1e-9:
+                continue
+            left = max(clear[lo:i].max(), start_max if i - window <= 0 else 0.0)
+            right = max(clear[i + 1:hi].max(), end_max if i + window >= len(path) - 1 else 0.0)
+            if min(left, right) >= config.plan_ratio * clear[i]:
+                candidates.append(i)
+        # one gateway per minimum plateau: keep the first of each run of neighbouring candidates
+        kept = []
+        for i in candidates:
+            if kept and i - kept[-1] <= window:
+                continue
+            kept.append(i)
+        for i in kept:
+            heading = _direction(path, i, half)
+            c = float(clear[i])
+            out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, c),
+                               heading, c, True, eid, int(i)))
+    return out

@@ -1,0 +1,299 @@
+"""Medial-axis graph of the free space of an occupancy grid.
+
+The medial axis (scikit-image ``medial_axis``) of the known-free cells is
+turned into a graph: nodes are skeleton end points and junction clusters,
+edges are the pixel chains between them.  Short spurs (branches into wall
+corners and noise bumps) are pruned, nodes left with two edges are dissolved,
+and junction nodes closer together than their clearance are merged into one
+(junction clustering).  This is the "medial axis graph" of Beeson et al.,
+section 4.2 and Figure 2(a).
+
+Coordinates are grid cells (row, col); clearance is in metres, measured as
+the distance to the nearest *occupied* cell (unknown cells are not walls:
+an LPM's unexplored border must not look like a constriction).
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from scipy import ndimage
+from skimage.morphology import medial_axis, remove_small_holes
+
+from perception.lpm import FREE, OCCUPIED
+
+
+class SkeletonConfig(NamedTuple):
+    """Parameters of the skeleton graph (metres).
+
+    min_clearance_m: skeleton cells closer than this to an obstacle are dropped (too narrow to pass).
+    obstacle_fill_m2: occupied blobs smaller than this inside free space are ignored (clutter, noise).
+    spur_factor, spur_min_m: a leaf edge is a spur when shorter than spur_factor * junction clearance + spur_min_m.
+    cluster_factor: two junctions closer than cluster_factor * their larger clearance are one junction.
+    """
+
+    min_clearance_m: float = 0.25
+    obstacle_fill_m2: float = 0.06
+    spur_factor: float = 1.5
+    spur_min_m: float = 0.4
+    cluster_factor: float = 1.2
+
+
+class Edge(NamedTuple):
+    """A skeleton chain from node a to node b; path is (N, 2) int cells, from a's end to b's end."""
+
+    a: int
+    b: int
+    path: np.ndarray
+
+
+class SkeletonGraph:
+    """Nodes (id -> (row, col) float position) and edges (id -> Edge) of the pruned medial axis."""
+
+    def __init__(self, free: np.ndarray, occupied: np.ndarray, clearance_m: np.ndarray, resolution: float):
+        self.free = free
+        self.occupied = occupied
+        self.clearance_m = clearance_m
+        self.resolution = resolution
+        unknown = ~free & ~occupied
+        border = np.zeros_like(free)
+        border[[0, -1], :] = True
+        border[:, [0, -1]] = True
+        self.frontier = free & (ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool)) | border)
+        self.nodes: dict[int, np.ndarray] = {}
+        self.edges: dict[int, Edge] = {}
+        self._next_edge = 0
+
+    # ---- basic graph operations --------------------------------------
+    def add_edge(self, a: int, b: int, path: np.ndarray) -> int:
+        eid = self._next_edge
+        self._next_edge += 1
+        self.edges[eid] = Edge(a, b, np.asarray(path, dtype=np.int64))
+        return eid
+
+    def incident(self, node: int) -> list[int]:
+        """Edge ids touching node (a self-loop appears twice)."""
+        out = []
+        for eid, e in self.edges.items():
+            if e.a == node:
+                out.append(eid)
+            if e.b == node:
+                out.append(eid)
+        return out
+
+    def degree(self, node: int) -> int:
+        return len(self.incident(node))
+
+    def edge_length_m(self, eid: int) -> float:
+        p = self.edges[eid].path
+        if len(p) < 2:
+            return 0.0
+        return float(np.hypot(*np.diff(p, axis=0).T).sum() * self.resolution)
+
+    def node_clearance(self, node: int) -> float:
+        r, c = np.round(self.nodes[node]).astype(int)
+        return float(self.clearance_m[r, c])
+
+    def path_from(self, eid: int, node: int) -> np.ndarray:
+        """The edge's cells ordered starting at `node`'s end."""
+        e = self.edges[eid]
+        return e.path if e.a == node else e.path[::-1]
+
+    def other_end(self, eid: int, node: int) -> int:
+        e = self.edges[eid]
+        return e.b if e.a == node else e.a
+
+    def junctions(self) -> list[int]:
+        return [n for n in self.nodes if self.degree(n) >= 3]
+
+    def skeleton_mask(self) -> np.ndarray:
+        mask = np.zeros(self.free.shape, dtype=bool)
+        for e in self.edges.values():
+            mask[e.path[:, 0], e.path[:, 1]] = True
+        return mask
+
+
+_NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig = SkeletonConfig()):
+    """(free mask with small obstacles filled, occupied mask, clearance in metres to occupied cells)."""
+    if occupancy.ndim != 2:
+        raise ValueError(f"occupancy grid must be 2-D, got shape {occupancy.shape}")
+    occupied = occupancy == OCCUPIED
+    # close the gaps that diverging beams leave between free cells, never across an obstacle
+    free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((5, 5), bool)) & ~occupied
+    hole_cells = max(1, int(config.obstacle_fill_m2 / resolution ** 2))
+    filled = _fill_small_holes(free, hole_cells)
+    occupied = occupied & ~(filled & ~free)
+    free = filled
+    clearance = ndimage.distance_transform_edt(~occupied) * resolution
+    return free, occupied, clearance
+
+
+def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
+    """mask with enclosed non-mask blobs of at most max_cells cells filled in."""
+    import inspect
+    if "max_size" in inspect.signature(remove_small_holes).parameters:
+        return remove_small_holes(mask, max_size=max_cells)
+    return remove_small_holes(mask, area_threshold=max_cells + 1)
+
+
+def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
+                         config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
+    """Medial axis of the free space, as a pruned and clustered graph (see module docstring)."""
+    free, occupied, clearance = free_space(occupancy, resolution, config)
+    graph = SkeletonGraph(free, occupied, clearance, resolution)
+    skel = medial_axis(free) & (clearance >= config.min_clearance_m)
+    _trace(graph, skel)
+    prune_spurs(graph, config)
+    cluster_junctions(graph, config)
+    prune_spurs(graph, config)
+    return graph
+
+
+def _trace(graph: SkeletonGraph, skel: np.ndarray) -> None:
+    """Split the skeleton into node clusters (degree != 2 cells) and chains between them."""
+    h, w = skel.shape
+    padded = np.pad(skel, 1)
+    deg = ndimage.convolve(padded.astype(np.int32), np.ones((3, 3), np.int32), mode="constant")[1:-1, 1:-1] - 1
+    deg = np.where(skel, deg, 0)
+    node_mask = skel & (deg != 2)
+    labels, n_labels = ndimage.label(node_mask, structure=np.ones((3, 3)))
+    if n_labels:
+        idx = np.arange(1, n_labels + 1)
+        centres = ndimage.center_of_mass(node_mask, labels, idx)
+        for i, c in zip(idx, centres):
+            graph.nodes[int(i)] = np.array(c, dtype=float)
+    used = np.zeros_like(skel)
+    rows, cols = np.nonzero(node_mask)
+    for r0, c0 in zip(rows.tolist(), cols.tolist()):
+        start_label = int(labels[r0, c0])
+        for dr, dc in _NEIGHBOURS:
+            r, c = r0 + dr, c0 + dc
+            if not (0 <= r < h and 0 <= c < w) or not skel[r, c] or node_mask[r, c] or used[r, c]:
+                continue
+            path = [(r0, c0), (r, c)]
+            used[r, c] = True
+            prev = (r0, c0)
+            end_label = None
+            while end_label is None:
+                cr, cc = path[-1]
+                nxt = None
+                for er, ec in _NEIGHBOURS:
+                    qr, qc = cr + er, cc + ec
+                    if not (0 <= qr < h and 0 <= qc < w) or not skel[qr, qc] or (qr, qc) == prev:
+                        continue
+                    if node_mask[qr, qc]:
+                        if len(path) > 2 or labels[qr, qc] != start_label or (qr, qc) != (r0, c0):
+                            end_label = int(labels[qr, qc])
+                            path.append((qr, qc))
+                            break
+                        continue
+                    if not used[qr, qc]:
+                        nxt = (qr, qc)
+                if end_label is not None:
+                    break
+                if nxt is None:
+                    break  # chain ran into cells already traced (a cycle without nodes)
+                used[nxt] = True
+                prev = (cr, cc)
+                path.append(nxt)
+            if end_label is not None:
+                graph.add_edge(start_label, end_label, np.array(path))
+
+
+def _remove_node_if_isolated(graph: SkeletonGraph, node: int) -> None:
+    if node in graph.nodes and graph.degree(node) == 0:
+        del graph.nodes[node]
+
+
+def dissolve_degree_two(graph: SkeletonGraph) -> None:
+    """Join the two edges of every node of degree two into one edge."""
+    changed = True
+    while changed:
+        changed = False
+        for node in list(graph.nodes):
+            inc = graph.incident(node)
+            if len(inc) != 2 or inc[0] == inc[1]:
+                continue
+            e1, e2 = inc
+            a = graph.other_end(e1, node)
+            b = graph.other_end(e2, node)
+            p1 = graph.path_from(e1, a)  # a ... node
+            p2 = graph.path_from(e2, node)  # node ... b
+            del graph.edges[e1], graph.edges[e2]
+            del graph.nodes[node]
+            graph.add_edge(a, b, np.concatenate([p1, p2[1:]]))
+            changed = True
+
+
+def prune_spurs(graph: SkeletonGraph, config: SkeletonConfig) -> None:
+    """Remove leaf edges shorter than spur_factor * the clearance at their junction + spur_min_m.
+
+    All spurs of one junction go at once, so the two short branches into the corners of a dead
+    end both vanish and leave the junction as the corridor's end point."""
+    changed = True
+    while changed:
+        changed = False
+        spurs_at: dict[int, list[int]] = {}
+        for eid in sorted(graph.edges):
+            e = graph.edges[eid]
+            if e.a == e.b:
+                continue
+            da, db = graph.degree(e.a), graph.degree(e.b)
+            length = graph.edge_length_m(eid)
+            if da == 1 and db == 1:
+                if length < 2 * config.spur_min_m:  # an isolated stub, no more than a bump
+                    del graph.edges[eid]
+                    _remove_node_if_isolated(graph, e.a)
+                    _remove_node_if_isolated(graph, e.b)
+                    changed = True
+                continue
+            if da == 1 or db == 1:
+                hub = e.b if da == 1 else e.a
+                if graph.degree(hub) >= 3 and length < config.spur_factor * graph.node_clearance(hub) + config.spur_min_m:
+                    spurs_at.setdefault(hub, []).append(eid)
+        for hub, spurs in sorted(spurs_at.items()):
+            if len(spurs) >= graph.degree(hub):
+                spurs = sorted(spurs, key=graph.edge_length_m)[:-1]  # keep the longest: never empty a hub
+            for eid in spurs:
+                if eid in graph.edges:
+                    e = graph.edges.pop(eid)
+                    _remove_node_if_isolated(graph, e.a if e.b == hub else e.b)
+                    changed = True
+        if changed:
+            dissolve_degree_two(graph)
+
+
+def cluster_junctions(graph: SkeletonGraph, config: SkeletonConfig) -> None:
+    """Merge junction pairs joined by an edge shorter than cluster_factor * their larger clearance."""
+    changed = True
+    while changed:
+        changed = False
+        for eid in sorted(graph.edges, key=graph.edge_length_m):
+            e = graph.edges[eid]
+            if e.a == e.b or graph.degree(e.a) < 3 or graph.degree(e.b) < 3:
+                continue
+            reach = config.cluster_factor * max(graph.node_clearance(e.a), graph.node_clearance(e.b))
+            if graph.edge_length_m(eid) >= reach:
+                continue
+            keep, gone = (e.a, e.b) if graph.node_clearance(e.a) >= graph.node_clearance(e.b) else (e.b, e.a)
+            inner = graph.path_from(eid, keep)  # keep ... gone
+            del graph.edges[eid]
+            for other in graph.incident(gone):
+                if other not in graph.edges:
+                    continue
+                oe = graph.edges[other]
+                a = keep if oe.a == gone else oe.a
+                b = keep if oe.b == gone else oe.b
+                path = oe.path
+                if oe.a == gone:
+                    path = np.concatenate([inner, path[1:]])
+                if oe.b == gone:
+                    path = np.concatenate([path, inner[::-1][1:]])
+                graph.edges[other] = Edge(a, b, path)
+            del graph.nodes[gone]
+            changed = True
+            break
+    dissolve_degree_two(graph)

@@ -1,0 +1,258 @@
+"""Path fragments and the small-scale star of a place neighbourhood.
+
+Beeson et al., sections 4.2-4.3.  Each gateway that opens a path fragment
+belongs to exactly one fragment.  Whether two gateways share a fragment (the
+path continues through the place) is decided as the paper's footnote 4 says:
+the inward-facing gateway is projected across the LPM until it meets a
+gateway on the other side (continues), an obstacle (terminates: ``deadend``)
+or runs too far from any obstacle to support a control law (terminates:
+``none``).
+
+The star is the clockwise circular order of directed path fragments
+(dstates).  A fragment through the place gives two dstates (leaving through
+either gateway); a fragment ending here gives its outward dstate and its
+inward one, whose heading is the projection direction, so it takes its place
+in the clockwise order by that projection.  Clockwise means headings
+decrease; the star is numbered from the dstate nearest the robot's arrival
+heading.
+
+Control law for leaving along a dstate (the rule shared with the simulator):
+``midline`` when walls lie within ``law_wall_m`` of the fragment's axis on
+both sides, ``leftwall`` / ``rightwall`` when only on that side, ``none``
+when on neither; ``deadend`` for an inward dstate whose projection is
+blocked.
+
+Headings are radians, counter-clockwise, in the LPM's (odometry) frame.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.lpm import LocalPerceptualModel
+from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
+
+MIDLINE, LEFTWALL, RIGHTWALL, DEADEND, NONE = "midline", "leftwall", "rightwall", "deadend", "none"
+TRAVELABLE = (MIDLINE, LEFTWALL, RIGHTWALL)
+
+
+class StarConfig(NamedTuple):
+    """law_wall_m: a wall this close to the fragment axis supports a wall-following law (metres).
+    law_sample_m: the stretch beyond a gateway whose walls decide its law (metres).
+    pair_angle_deg: two gateways can share a fragment when their outward headings are at least
+        180 - pair_angle_deg apart.
+    pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
+
+    law_wall_m: float = 1.5
+    law_sample_m: tuple[float, float] = (0.3, 1.5)
+    pair_angle_deg: float = 45.0
+    pair_margin_m: float = 0.3
+
+
+class StarDstate(NamedTuple):
+    """One directed path fragment.
+
+    heading_rad: direction of leaving (or, for an inward dstate, of the projection), odometry frame.
+    law: midline | leftwall | rightwall | deadend | none.
+    reverse_index: index of the other direction of the same fragment.
+    gateway: the gateway this dstate leaves through (outward), or enters through (inward).
+    outward: True when leaving through the gateway, False for the inward dstate of a terminating fragment.
+    fragment: index of the path fragment (0..).
+    """
+
+    heading_rad: float
+    law: str
+    reverse_index: int
+    gateway: Gateway
+    outward: bool
+    fragment: int
+
+
+class Star(NamedTuple):
+    """The small-scale star: dstates in clockwise order, numbered from the arrival heading."""
+
+    dstates: tuple[StarDstate, ...]
+    center: tuple[float, float]
+    gateways: tuple[Gateway, ...]  # all gateways found, including those that open no fragment
+
+    @property
+    def laws(self) -> tuple[str, ...]:
+        return tuple(d.law for d in self.dstates)
+
+    @property
+    def num_fragments(self) -> int:
+        return len({d.fragment for d in self.dstates})
+
+    def is_plain_corridor(self) -> bool:
+        """One fragment running straight through: a stretch of path, not a place."""
+        return len(self.dstates) == 2 and all(d.outward for d in self.dstates)
+
+
+def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, reach_m: float) -> bool:
+    rc = frame.to_cell(xy)
+    _, hit = ray_to_obstacle(occupied, rc, heading, reach_m / frame.resolution)
+    return hit
+
+
+def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, heading: float,
+                config: StarConfig = StarConfig()) -> str:
+    """The law for leaving through `gateway` along `heading`: walls beside the axis beyond it."""
+    lo, hi = config.law_sample_m
+    samples = np.linspace(lo, hi, 5)
+    left = right = 0
+    for t in samples:
+        p = (gateway.point[0] + t * math.cos(heading), gateway.point[1] + t * math.sin(heading))
+        left += _wall_within(occupied, frame, p, heading + math.pi / 2, config.law_wall_m)
+        right += _wall_within(occupied, frame, p, heading - math.pi / 2, config.law_wall_m)
+    has_left = left * 2 > len(samples)
+    has_right = right * 2 > len(samples)
+    if has_left and has_right:
+        return MIDLINE
+    if has_left:
+        return LEFTWALL
+    if has_right:
+        return RIGHTWALL
+    return NONE
+
+
+def _segments_cross(p, d, a, b) -> float | None:
+    """Distance along ray p + t*d (t > 0) to segment a-b, or None."""
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    den = d[0] * ey - d[1] * ex
+    if abs(den) < 1e-12:
+        return None
+    wx, wy = a[0] - p[0], a[1] - p[1]
+    t = (wx * ey - wy * ex) / den
+    u = (wx * d[1] - wy * d[0]) / den
+    return t if t > 0 and 0.0 <= u <= 1.0 else None
+
+
+def _extended(gw: Gateway, margin: float):
+    (ax, ay), (bx, by) = gw.ends
+    length = math.hypot(bx - ax, by - ay) or 1.0
+    ux, uy = (bx - ax) / length, (by - ay) / length
+    return (ax - ux * margin, ay - uy * margin), (bx + ux * margin, by + uy * margin)
+
+
+def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: list[Gateway],
+                   config: StarConfig = StarConfig()) -> tuple[Gateway | None, str]:
+    """Project gateway `gw` inward across the LPM (paper footnote 4).
+
+    Returns (the facing gateway it meets, "") when the fragment continues, else
+    (None, law of the inward dstate): ``deadend`` when it meets an obstacle first, ``none``
+    when it runs further than law_wall_m from every obstacle or off the known map."""
+    inward = gw.outward_rad + math.pi
+    d = (math.cos(inward), math.sin(inward))
+    rc = frame.to_cell(gw.point)
+    end_rc, blocked = ray_to_obstacle(graph.occupied, rc, inward, 2 * max(graph.free.shape))
+    end_xy = frame.to_world(end_rc)
+    wall_dist = math.hypot(end_xy[0] - gw.point[0], end_xy[1] - gw.point[1])
+    best = None
+    cos_limit = math.cos(math.radians(config.pair_angle_deg))
+    for other in others:
+        if other is gw:
+            continue
+        facing = math.cos(other.outward_rad - inward)
+        if facing < cos_limit:
+            continue
+        a, b = _extended(other, config.pair_margin_m)
+        t = _segments_cross(gw.point, d, a, b)
+        if t is not None and t <= wall_dist + config.pair_margin_m and (best is None or t < best[0]):
+            best = (t, other)
+    if best is not None:
+        return best[1], ""
+    # terminating: blocked, or is the line too far from any obstacle to support a control law?
+    n_steps = max(2, int(wall_dist / frame.resolution))
+    for s in np.linspace(0, wall_dist, n_steps):
+        cell = np.round(frame.to_cell((gw.point[0] + s * d[0], gw.point[1] + s * d[1]))).astype(int)
+        if not (0 <= cell[0] < graph.free.shape[0] and 0 <= cell[1] < graph.free.shape[1]):
+            return None, NONE
+        if graph.clearance_m[cell[0], cell[1]] > config.law_wall_m:
+            return None, NONE
+    return None, DEADEND if blocked else NONE
+
+
+def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Gateway], center,
+                       arrival_heading: float | None = None, config: StarConfig = StarConfig()) -> Star:
+    """Pair gateways into fragments, give each direction its law and order them clockwise."""
+    openers = [g for g in gateways if g.opens_fragment]
+    partner: dict[int, int] = {}
+    inward_law: dict[int, str] = {}
+    proposals = {}
+    for i, g in enumerate(openers):
+        other, law = project_inward(graph, frame, g, openers, config)
+        if other is None:
+            inward_law[i] = law
+        else:
+            proposals[i] = openers.index(other)
+    # a fragment continues when the projections agree, or one projection meets a gateway whose
+    # own projection meets nothing else
+    for i, j in sorted(proposals.items()):
+        if i in partner or j in partner:
+            continue
+        if proposals.get(j, i) == i:
+            partner[i], partner[j] = j, i
+    for i in range(len(openers)):
+        if i not in partner and i not in inward_law:
+            _, law = project_inward(graph, frame, openers[i], [], config)
+            inward_law[i] = law
+
+    raw: list[tuple[float, str, Gateway, bool, int, int]] = []  # heading, law, gw, outward, fragment, key
+    fragment_of: dict[int, int] = {}
+    for i in range(len(openers)):
+        if i in fragment_of:
+            continue
+        f = len(set(fragment_of.values()))
+        fragment_of[i] = f
+        if i in partner:
+            fragment_of[partner[i]] = f
+    for i, g in enumerate(openers):
+        raw.append((g.outward_rad, control_law(graph.occupied, frame, g, g.outward_rad, config), g, True,
+                    fragment_of[i], i))
+        if i not in partner:
+            raw.append((g.outward_rad + math.pi, inward_law[i], g, False, fragment_of[i], i))
+
+    start = arrival_heading if arrival_heading is not None else (raw[0][0] if raw else 0.0)
+
+    if raw:
+        nearest = min(raw, key=lambda it: abs(math.remainder(it[0] - start, 2 * math.pi)))
+        start = nearest[0]
+    order = sorted(raw, key=lambda it: ((start - it[0]) % (2 * math.pi), it[5], it[3]))
+    index_of = {(it[5], it[3]): k for k, it in enumerate(order)}
+    dstates = []
+    for it in order:
+        heading, law, g, outward, frag, key = it
+        if outward and key in partner:
+            rev = index_of[(partner[key], True)]
+        else:
+            rev = index_of[(key, not outward)]
+        dstates.append(StarDstate(float(math.remainder(heading, 2 * math.pi)), law, rev, g, outward, frag))
+    return Star(tuple(dstates), (float(center[0]), float(center[1])), tuple(gateways))
+
+
+def star_at(graph: SkeletonGraph, frame: GridFrame, core: int, arrival_heading: float | None = None,
+            gateway_config: GatewayConfig = GatewayConfig(), star_config: StarConfig = StarConfig(),
+            ) -> Star:
+    """The star of the place whose core is skeleton node `core`."""
+    gws = place_gateways(graph, core, frame, gateway_config)
+    return star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[core]), arrival_heading, star_config)
+
+
+def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float | None = None,
+                 skeleton_config: SkeletonConfig = SkeletonConfig(),
+                 gateway_config: GatewayConfig = GatewayConfig(),
+                 star_config: StarConfig = StarConfig()) -> Star | None:
+    """The star of the place nearest `near_xy` (default: the LPM centre), or None if the LPM shows
+    no place there (see perception.places.find_place_cores)."""
+    from perception.places import find_place_cores
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton_config)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    xy = near_xy if near_xy is not None else lpm.center
+    cores = find_place_cores(graph, frame)
+    if not cores:
+        return None
+    core = min(cores, key=lambda c: math.hypot(c.xy[0] - xy[0], c.xy[1] - xy[1]))
+    return star_at(graph, frame, core.node, arrival_heading, gateway_config, star_config)
