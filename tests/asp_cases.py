@@ -1,0 +1,91 @@
+"""Small helpers for the axiom conformance tests: write a visit's facts in one
+line, and ask the encoding whether a given candidate map exists.
+
+A candidate map is written as ``{visit: (place, rotation)}``; visits not
+named are left free.
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+from typing import Iterable, Sequence
+
+import clingo
+
+from bridge.abducer import ASP_DIR, DEFAULT_CONSTS, load_program
+
+Assignment = dict[int, tuple[int, int]]
+
+
+def visit(v: int, laws: Sequence[str], pairs: Iterable[tuple[int, int]],
+          headings: Sequence[int] | None = None) -> str:
+    """Facts of visit ``v``: its dstates (laws by index), its reverse pairs
+    (each pair once) and, optionally, one heading per dstate (degrees)."""
+    out = [f"dstate({v},{i},{law})." for i, law in enumerate(laws)]
+    for i, j in pairs:
+        out += [f"reverse({v},{i},{j}).", f"reverse({v},{j},{i})."]
+    if headings is not None:
+        out += [f"heading({v},{i},{a})." for i, a in enumerate(headings)]
+    return " ".join(out) + "\n"
+
+
+def dead_end(v: int, out_heading: int | None = None) -> str:
+    """A dead end: dstate 0 leads out (midline), dstate 1 points in (deadend)."""
+    heads = None if out_heading is None else [out_heading, (out_heading + 180) % 360]
+    return visit(v, ["midline", "deadend"], [(0, 1)], heads)
+
+
+def corridor_place(v: int, heading: int | None = None) -> str:
+    """A place on a through corridor: two midline dstates, reverses of each other."""
+    heads = None if heading is None else [heading, (heading + 180) % 360]
+    return visit(v, ["midline", "midline"], [(0, 1)], heads)
+
+
+def crossing(v: int, first_heading: int | None = None) -> str:
+    """A four-way crossing, all midline, dstates 90 degrees apart clockwise."""
+    heads = None if first_heading is None else [(first_heading - 90 * i) % 360 for i in range(4)]
+    return visit(v, ["midline"] * 4, [(0, 2), (1, 3)], heads)
+
+
+def _control(consts: dict[str, int]) -> clingo.Control:
+    args = ["--warn=none"]
+    for name, value in {**DEFAULT_CONSTS, **consts}.items():
+        args += ["-c", f"{name}={value}"]
+    return clingo.Control(args)
+
+
+def candidate_maps(facts: str, **consts: int) -> list[Assignment]:
+    """Every candidate map of the facts, as {visit: (place, rotation)}."""
+    ctl = _control(consts)
+    load_program(ctl, online=False, extra="#show at_place/3.")
+    ctl.add("base", [], facts)
+    ctl.ground([("base", [])])
+    ctl.configuration.solve.models = 0
+    ctl.configuration.solve.opt_mode = "ignore"
+    maps: list[Assignment] = []
+    with ctl.solve(yield_=True) as handle:
+        for model in handle:
+            maps.append({s.arguments[0].number: (s.arguments[1].number, s.arguments[2].number)
+                         for s in model.symbols(shown=True)})
+    return maps
+
+
+def has_map(facts: str, assignment: Assignment, **consts: int) -> bool:
+    """Whether a candidate map with (at least) this assignment exists."""
+    forced = "".join(f":- not at_place({v},{p},{r})." for v, (p, r) in assignment.items())
+    return bool(candidate_maps(facts + forced, **consts))
+
+
+def preferred_places(facts: str, **consts: int) -> int | None:
+    """Number of places of the preferred map (None when no map exists)."""
+    from bridge.abducer import solve
+    from bridge.schema import parse_text
+    result = solve(parse_text(facts), consts=consts)
+    return None if result.map is None else result.map.num_places
+
+
+def run_clingo(*args: str) -> str:
+    """Run ``python -m clingo asp/ssh.lp ARGS`` as a user would; its stdout."""
+    proc = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), *args],
+                          capture_output=True, text=True, timeout=120)
+    return proc.stdout
