@@ -1,0 +1,135 @@
+"""A differential-drive disc robot with a laser range finder and odometry.
+
+The robot is a pymunk dynamic disc (radius 0.25 m) driven by linear and
+angular velocity commands ``(v, omega)``; static walls stop it. Each call of
+:meth:`Robot.step` advances one sensor period (``1 / lidar.rate`` s, in
+``substeps`` physics steps), integrates odometry from the true motion and
+takes a scan. Everything random draws from generators seeded by ``seed``:
+the same seed and commands give the same run exactly.
+
+What a controller may use: :attr:`Robot.scan` and :attr:`Robot.odom`. The
+true pose (:attr:`Robot.pose`) is for pictures, tests and scoring only.
+
+``python -m sim.robot [WORLD]`` drives forward for 5 s and prints both poses.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import pymunk
+
+from .geometry import Pose, wrap
+from .lidar import Lidar, LidarConfig, Scan
+from .odometry import Odometry, OdometryConfig
+from .world import WALL_CATEGORY, World
+
+ROBOT_CATEGORY = 0b10
+
+
+class Robot:
+    def __init__(self, world: World, pose: Pose | None = None, *, seed: int = 0, radius: float = 0.25,
+                 lidar: LidarConfig = LidarConfig(), odometry: OdometryConfig = OdometryConfig(),
+                 substeps: int = 4, max_speed: float = 1.0, max_turn: float = 2.0,
+                 space: pymunk.Space | None = None):
+        self.world = world
+        self.radius = radius
+        self.max_speed, self.max_turn = max_speed, max_turn
+        lidar_rng, odo_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+        self.lidar = Lidar(lidar, lidar_rng)
+        self.dt = 1.0 / lidar.rate
+        self.substeps = substeps
+        self.space = space if space is not None else world.make_space()
+        pose = Pose(*map(float, pose if pose is not None else world.start))
+        self.body = pymunk.Body(20.0, pymunk.moment_for_circle(20.0, 0.0, radius))
+        self.body.position = (pose.x, pose.y)
+        self.body.angle = pose.theta
+        self.shape = pymunk.Circle(self.body, radius)
+        self.shape.friction = 0.0
+        self.shape.elasticity = 0.0
+        self.shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY, mask=WALL_CATEGORY | ROBOT_CATEGORY)
+        # Velocity control through a kinematic control body and two velocity-only
+        # constraints (pymunk's "tank" pattern): setting the robot's velocity
+        # directly every step would let it tunnel through walls.
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control.position = self.body.position
+        pivot = pymunk.PivotJoint(self.control, self.body, (0, 0), (0, 0))
+        gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
+        for joint in (pivot, gear):
+            joint.max_bias = 0.0
+            joint.max_force = 20000.0
+        self.joints = (pivot, gear)
+        self.space.add(self.body, self.shape, self.control, *self.joints)
+        self.odometry = Odometry(pose, odometry, odo_rng)
+        self.time = 0.0
+        self.trajectory: list[Pose] = [pose]          # true poses, one per step
+        self.odom_trajectory: list[Pose] = [self.odometry.pose]
+        self.kidnaps: list[int] = []                  # trajectory indices where the robot was moved
+        self.scan: Scan = self.lidar.scan(world, pose, 0.0)
+
+    # ---- state --------------------------------------------------------------------
+    @property
+    def pose(self) -> Pose:
+        """Ground-truth pose: not for control."""
+        x, y = self.body.position
+        return Pose(float(x), float(y), float(wrap(self.body.angle)))
+
+    @property
+    def odom(self) -> Pose:
+        """Odometry pose: the robot's own dead-reckoned belief."""
+        return self.odometry.pose
+
+    # ---- motion -------------------------------------------------------------------
+    def step(self, v: float, omega: float) -> Scan:
+        """Drive with (v m/s, omega rad/s) for one sensor period; return the new scan."""
+        v = float(np.clip(v, -self.max_speed, self.max_speed))
+        omega = float(np.clip(omega, -self.max_turn, self.max_turn))
+        before = self.pose
+        h = self.dt / self.substeps
+        for _ in range(self.substeps):
+            th = self.body.angle
+            self.control.velocity = (v * math.cos(th), v * math.sin(th))
+            self.control.angular_velocity = omega
+            self.space.step(h)
+        after = self.pose
+        dtheta = float(wrap(after.theta - before.theta))
+        mid = before.theta + dtheta / 2
+        ds = (after.x - before.x) * math.cos(mid) + (after.y - before.y) * math.sin(mid)
+        self.odometry.update(ds, dtheta)
+        self.time += self.dt
+        self.trajectory.append(after)
+        self.odom_trajectory.append(self.odometry.pose)
+        self.scan = self.lidar.scan(self.world, after, self.time)
+        return self.scan
+
+    def kidnap(self, pose: Pose) -> Scan:
+        """Move the robot to ``pose`` without telling its odometry."""
+        self.body.position = (float(pose[0]), float(pose[1]))
+        self.body.angle = float(pose[2])
+        self.body.velocity = (0.0, 0.0)
+        self.body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.body)
+        self.kidnaps.append(len(self.trajectory))
+        self.trajectory.append(self.pose)
+        self.odom_trajectory.append(self.odometry.pose)
+        self.scan = self.lidar.scan(self.world, self.pose, self.time)
+        return self.scan
+
+    def remove(self) -> None:
+        """Take the robot out of its (possibly shared) space."""
+        self.space.remove(self.body, self.shape, self.control, *self.joints)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .worlds import load
+    args = sys.argv[1:] if argv is None else argv
+    robot = Robot(load(args[0] if args else "aces"), seed=0)
+    for _ in range(50):
+        robot.step(0.5, 0.0)
+    print(f"true {tuple(round(v, 3) for v in robot.pose)}  odometry {tuple(round(v, 3) for v in robot.odom)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,310 @@
+"""Built-in worlds with ground truth, and the world loader.
+
+Every built-in world is a network of straight corridors between places: the
+free space is a union of corridor rectangles (each extended by half its width
+past its end places, so corners and dead ends close 1 m or so behind the place),
+plus rooms, halls, an atrium and the small openings real hallways have
+(doors, alcoves, cubicles), which are not places. Walls are the boundary of
+that union; the ground truth follows from the place graph and the walls
+(:func:`sim.truth.truth_from_graph`).
+
+- ``aces``: the seed paper's floor (Beeson et al. 2005, section 4.4, paper
+  000): a square ring of 2 m hallways 40 m on a side, a cross of hallways
+  through the middle meeting in a round atrium (radius 4 m). 3x3 grid
+  topology: 9 places, 6 paths, 12 segments, 36 dstates.
+- ``tmaze``: a stem and two arms ending in dead ends: 4 places.
+- ``around-the-block``: one square loop of four identical corners.
+- ``aliased-office``: a 3x3 grid of identical crossings, each border stub
+  ending in an identical dead end.
+- ``random_office(size, seed)`` (name ``random-office:SIZE:SEED``): a random
+  corridor network on a size x size lattice with varied spacing and corridor
+  widths, dead ends, loops and open halls.
+
+The first four are also stored as JSON world files in ``sim/worlds/``
+(regenerate with ``python -m sim.worlds --write``). ``load(name)`` takes a
+built-in name, a JSON world file or a ROS map YAML.
+
+``python -m sim.worlds`` lists the built-in worlds with their ground truth.
+"""
+from __future__ import annotations
+
+import math
+import os
+import random
+import sys
+from typing import Sequence
+
+import numpy as np
+
+from .geometry import Pose, rectangle, regular_polygon, union_boundary
+from .truth import truth_from_graph
+from .world import World
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "worlds")
+
+
+def corridor(a: Sequence[float], b: Sequence[float], width: float, extend: float | None = None) -> np.ndarray:
+    """The free rectangle of a straight corridor from a to b, extended past both ends."""
+    ax, ay = a
+    bx, by = b
+    L = math.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / L, (by - ay) / L
+    nx, ny = -uy, ux
+    e = width / 2 if extend is None else extend
+    h = width / 2
+    p0 = (ax - e * ux, ay - e * uy)
+    p1 = (bx + e * ux, by + e * uy)
+    return np.array([[p0[0] - h * nx, p0[1] - h * ny], [p1[0] - h * nx, p1[1] - h * ny],
+                     [p1[0] + h * nx, p1[1] + h * ny], [p0[0] + h * nx, p0[1] + h * ny]])
+
+
+def side_room(x: float, y: float, axis: str, side: int, half_width: float, opening: float, depth: float,
+              room: tuple[float, float] | None = None, overlap: float = 0.05) -> list[np.ndarray]:
+    """A recess in the wall of a corridor: an opening ``opening`` m wide and
+    ``depth`` m deep on ``side`` (+1/-1 along the normal axis) of a corridor
+    along ``axis`` ("x" or "y") whose centre line passes (x, y) and whose
+    half-width is ``half_width``; optionally a room (width along, depth across)
+    behind it."""
+    polys = []
+    w0 = half_width - overlap
+    w1 = half_width + depth
+    if axis == "x":
+        polys.append(rectangle(x - opening / 2, y + side * w0, x + opening / 2, y + side * w1))
+        if room:
+            rw, rd = room
+            polys.append(rectangle(x - rw / 2, y + side * (w1 - overlap), x + rw / 2, y + side * (w1 + rd)))
+    else:
+        polys.append(rectangle(x + side * w0, y - opening / 2, x + side * w1, y + opening / 2))
+        if room:
+            rw, rd = room
+            polys.append(rectangle(x + side * (w1 - overlap), y - rw / 2, x + side * (w1 + rd), y + rw / 2))
+    return polys
+
+
+def network_world(name: str, nodes: Sequence[tuple[float, float]], edges: Sequence[tuple[int, int]],
+                  widths: float | Sequence[float] = 2.0, extras: Sequence[np.ndarray] = (),
+                  start: Pose | None = None) -> World:
+    """A world of straight corridors between places, with extra free polygons."""
+    if isinstance(widths, (int, float)):
+        widths = [float(widths)] * len(edges)
+    polys = [corridor(nodes[a], nodes[b], w) for (a, b), w in zip(edges, widths)]
+    polys.extend(extras)
+    walls = union_boundary(polys)
+    truth = truth_from_graph(walls, nodes, edges)
+    if start is None:
+        (ax, ay), (bx, by) = nodes[edges[0][0]], nodes[edges[0][1]]
+        start = Pose(ax, ay, math.atan2(by - ay, bx - ax))
+    return World(name, walls, start, truth)
+
+
+def grid_edges(rows: int, cols: int) -> list[tuple[int, int]]:
+    edges = []
+    for r in range(rows):
+        for c in range(cols):
+            i = r * cols + c
+            if c + 1 < cols:
+                edges.append((i, i + 1))
+            if r + 1 < rows:
+                edges.append((i, i + cols))
+    return edges
+
+
+def aces() -> World:
+    """The ACES floor: places numbered row by row from the north-west corner."""
+    coords = (-20.0, 0.0, 20.0)
+    nodes = [(x, y) for y in coords[::-1] for x in coords]
+    edges = grid_edges(3, 3)
+    extras = [regular_polygon(0.0, 0.0, 4.0, 48)]
+    # north hallway: two alcoves and a closed-door recess on its north side
+    extras += side_room(-12.0, 20.0, "x", +1, 1.0, 1.0, 0.6)
+    extras += side_room(8.0, 20.0, "x", +1, 1.0, 1.2, 0.5)
+    extras += side_room(13.0, 20.0, "x", -1, 1.0, 0.9, 0.15)
+    # south hallway: cubicle openings into small rooms on its south side
+    for x in (-14.0, -10.0, 10.0):
+        extras += side_room(x, -20.0, "x", -1, 1.0, 1.0, 0.5, room=(2.4, 1.8))
+    # west hallway: an open office door on its outer side, a closed door inside
+    extras += side_room(-20.0, 10.0, "y", -1, 1.0, 0.9, 0.6, room=(3.0, 3.0))
+    extras += side_room(-20.0, -8.0, "y", +1, 1.0, 0.9, 0.15)
+    # east hallway and the cross: doors and an alcove
+    extras += side_room(20.0, -11.0, "y", +1, 1.0, 0.9, 0.6, room=(2.5, 2.5))
+    extras += side_room(0.0, 12.0, "y", +1, 1.0, 1.0, 0.6)
+    extras += side_room(-11.0, 0.0, "x", -1, 1.0, 0.9, 0.15)
+    extras += side_room(11.0, 0.0, "x", +1, 1.0, 1.0, 0.5, room=(2.4, 1.8))
+    return network_world("aces", nodes, edges, 2.0, extras, Pose(-20.0, 20.0, 0.0))
+
+
+def tmaze() -> World:
+    nodes = [(0.0, 0.0), (0.0, 10.0), (-8.0, 10.0), (8.0, 10.0)]
+    edges = [(0, 1), (1, 2), (1, 3)]
+    return network_world("tmaze", nodes, edges, 2.0, (), Pose(0.0, 0.0, math.pi / 2))
+
+
+def around_the_block() -> World:
+    nodes = [(0.0, 0.0), (14.0, 0.0), (14.0, 14.0), (0.0, 14.0)]
+    edges = [(0, 1), (1, 2), (2, 3), (3, 0)]
+    return network_world("around-the-block", nodes, edges, 2.0, (), Pose(0.0, 0.0, 0.0))
+
+
+def aliased_office() -> World:
+    """A 3x3 grid of identical crossings 10 m apart; every border crossing has
+    stubs out to identical dead ends 5 m away."""
+    spacing, stub = 10.0, 5.0
+    nodes = [(c * spacing, -r * spacing) for r in range(3) for c in range(3)]
+    edges = grid_edges(3, 3)
+    for r in range(3):
+        for c in range(3):
+            i = r * 3 + c
+            x, y = nodes[i]
+            for dx, dy, edge in ((-1, 0, c == 0), (1, 0, c == 2), (0, 1, r == 0), (0, -1, r == 2)):
+                if edge:
+                    nodes.append((x + dx * stub, y + dy * stub))
+                    edges.append((i, len(nodes) - 1))
+    return network_world("aliased-office", nodes, edges, 2.0, (), Pose(0.0, 0.0, 0.0))
+
+
+def random_office(size: int = 3, seed: int = 0) -> World:
+    """A random office: corridors on a size x size lattice with random spacing
+    (8..14 m) and widths (1.6..2.6 m), a random spanning tree plus a few loops,
+    some nodes made open halls (7 m square), short doors and alcoves along
+    corridors. Places: lattice nodes that are junctions, corners, dead ends or
+    halls (a corridor running straight through a plain node is not a place)."""
+    rng = random.Random(seed)
+    size = max(2, int(size))
+    xs = np.concatenate([[0.0], np.cumsum([rng.uniform(9.0, 14.0) for _ in range(size - 1)])])
+    ys = np.concatenate([[0.0], np.cumsum([rng.uniform(9.0, 14.0) for _ in range(size - 1)])])
+    lattice = [(float(xs[c]), float(ys[r])) for r in range(size) for c in range(size)]
+    cand = grid_edges(size, size)
+    rng.shuffle(cand)
+    parent = list(range(len(lattice)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    chosen = []
+    rest = []
+    for a, b in cand:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[ra] = rb
+            chosen.append((a, b))
+        else:
+            rest.append((a, b))
+    chosen += rest[: max(1, len(rest) // 3)]
+    halls = set(rng.sample(range(len(lattice)), k=max(1, len(lattice) // 6)))
+    degree = {i: [] for i in range(len(lattice))}
+    for a, b in chosen:
+        degree[a].append(b)
+        degree[b].append(a)
+    halls = {h for h in halls if degree[h]}
+
+    def straight(i):
+        nb = degree[i]
+        if len(nb) != 2 or i in halls:
+            return False
+        (x, y), (ax, ay), (bx, by) = lattice[i], lattice[nb[0]], lattice[nb[1]]
+        return abs((ax - x) * (by - y) - (ay - y) * (bx - x)) < 1e-9
+
+    keep = [i for i in range(len(lattice)) if degree[i] and not straight(i)]
+    index = {old: new for new, old in enumerate(keep)}
+    widths_of = {}
+    for a, b in chosen:
+        widths_of[(a, b)] = widths_of[(b, a)] = round(rng.uniform(1.6, 2.6), 2)
+    # contract straight-through nodes into longer corridors, one width per corridor
+    edges, widths, seen = [], [], set()
+    for a in keep:
+        for nb in degree[a]:
+            prev, cur, w = a, nb, widths_of[(a, nb)]
+            while cur not in index:
+                nxt = [n for n in degree[cur] if n != prev][0]
+                prev, cur = cur, nxt
+            key = tuple(sorted((a, cur)))
+            if key in seen:
+                continue
+            seen.add(key)
+            edges.append((index[a], index[cur]))
+            widths.append(w)
+    nodes = [lattice[i] for i in keep]
+    corridors = [corridor(nodes[a], nodes[b], w) for (a, b), w in zip(edges, widths)]
+    extras = [rectangle(nodes[index[h]][0] - 3.5, nodes[index[h]][1] - 3.5,
+                        nodes[index[h]][0] + 3.5, nodes[index[h]][1] + 3.5) for h in halls]
+    # small openings along corridors, away from places and other free space
+    for (a, b), w in zip(edges, widths):
+        (ax, ay), (bx, by) = nodes[a], nodes[b]
+        L = math.hypot(bx - ax, by - ay)
+        if L < 8.0 or rng.random() < 0.4:
+            continue
+        t = rng.uniform(4.5, L - 4.5) / L
+        x, y = ax + t * (bx - ax), ay + t * (by - ay)
+        kind = rng.choice(["door", "alcove"])
+        opening, depth = (0.9, 0.15) if kind == "door" else (1.0, 0.6)
+        side = rng.choice([1, -1])
+        recess = side_room(x, y, "x" if abs(by - ay) < 1e-9 else "y", side, w / 2, opening, depth)
+        if not any(_overlaps(recess[0], p, 0.4) for p in corridors + extras
+                   if not _overlaps(p, rectangle(x - 0.01, y - 0.01, x + 0.01, y + 0.01), 0.0)):
+            extras += recess
+    name = f"random-office:{size}:{seed}"
+    walls = union_boundary(corridors + extras)
+    truth = truth_from_graph(walls, nodes, edges)
+    (ax, ay), (bx, by) = nodes[edges[0][0]], nodes[edges[0][1]]
+    return World(name, walls, Pose(ax, ay, math.atan2(by - ay, bx - ax)), truth,
+                 {"halls": sorted(index[h] for h in halls)})
+
+
+def _overlaps(p: np.ndarray, q: np.ndarray, margin: float) -> bool:
+    """Whether the bounding boxes of two polygons come within ``margin``."""
+    return not (p[:, 0].max() + margin < q[:, 0].min() or q[:, 0].max() + margin < p[:, 0].min()
+                or p[:, 1].max() + margin < q[:, 1].min() or q[:, 1].max() + margin < p[:, 1].min())
+
+
+BUILTIN = {"aces": aces, "tmaze": tmaze, "around-the-block": around_the_block,
+           "aliased-office": aliased_office}
+
+
+def build(name: str) -> World:
+    """Build a built-in world from code (``load`` reads the stored JSON instead)."""
+    if name.startswith("random-office"):
+        parts = name.split(":")
+        size = int(parts[1]) if len(parts) > 1 else 3
+        seed = int(parts[2]) if len(parts) > 2 else 0
+        return random_office(size, seed)
+    return BUILTIN[name]()
+
+
+def load(name: str) -> World:
+    """A world by built-in name, JSON world file path or ROS map YAML path."""
+    if name in BUILTIN:
+        path = os.path.join(HERE, f"{name}.json")
+        return World.load(path) if os.path.exists(path) else build(name)
+    if name.startswith("random-office"):
+        return build(name)
+    if os.path.exists(name):
+        return World.load(name)
+    raise KeyError(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, random-office:SIZE:SEED, "
+                   "or a .json / .yaml file)")
+
+
+def names() -> list[str]:
+    return list(BUILTIN) + ["random-office:SIZE:SEED"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if args and args[0] == "--write":
+        os.makedirs(HERE, exist_ok=True)
+        for name in BUILTIN:
+            build(name).save(os.path.join(HERE, f"{name}.json"))
+            print(f"wrote {os.path.join(HERE, name + '.json')}")
+        return 0
+    for name in (args or list(BUILTIN) + ["random-office:3:0"]):
+        w = load(name)
+        t = w.truth
+        print(f"{w.name}: {len(w.walls)} walls, {len(t.places)} places, {t.num_paths()} paths, "
+              f"{t.num_segments()} segments, {sum(len(p.star) for p in t.places)} dstates")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
