@@ -41,8 +41,8 @@ class GatewayConfig(NamedTuple):
         plateau_tol_m of the minimum over the next plateau_window_m of the edge.
     min_corridor_m: a gateway opens a path fragment only if a corridor continues this far beyond it.
     min_open_corridor_m: ... or this far and then runs into unexplored space or the LPM border.
-    corridor_widen_ratio: beyond the gateway the corridor's clearance stays below this multiple of
-        the gateway's (plus 0.15 m); wider means a room, not a corridor.
+    corridor_widen_ratio, corridor_widen_m: beyond the gateway the corridor's clearance stays below
+        corridor_widen_ratio * the gateway's + corridor_widen_m; wider means a room, not a corridor.
     tangent_m: half-length of skeleton used to estimate the direction at a gateway.
     max_gateway_dist_m: gateways are looked for no further than this from the core.
     plan_ratio, plan_window_m: floor-plan doorways need a maximum of at least plan_ratio times
@@ -54,7 +54,8 @@ class GatewayConfig(NamedTuple):
     plateau_window_m: float = 1.0
     min_corridor_m: float = 3.0
     min_open_corridor_m: float = 1.5
-    corridor_widen_ratio: float = 1.6
+    corridor_widen_ratio: float = 1.8
+    corridor_widen_m: float = 0.25
     tangent_m: float = 0.6
     max_gateway_dist_m: float = 5.0
     plan_ratio: float = 1.3
@@ -145,8 +146,8 @@ def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: f
 def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, heading: float, clearance: float):
     """The line across the opening: perpendicular rays from the constriction to the walls."""
     reach = 3.0 * clearance / graph.resolution + 4
-    left, _ = ray_to_obstacle(graph.occupied, rc, heading + math.pi / 2, reach)
-    right, _ = ray_to_obstacle(graph.occupied, rc, heading - math.pi / 2, reach)
+    left, _ = ray_to_obstacle(graph.blocked, rc, heading + math.pi / 2, reach)
+    right, _ = ray_to_obstacle(graph.blocked, rc, heading - math.pi / 2, reach)
     return (frame.to_world(left), frame.to_world(right))
 
 
@@ -170,41 +171,34 @@ def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, con
 
 def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: int, gw_clear: float,
                   config: GatewayConfig) -> tuple[float, bool]:
-    """How far a corridor of about the gateway's width goes on beyond it, and whether it ran off
-    the known map (True) rather than ending at a wall or widening into a room (False)."""
-    limit = gw_clear * config.corridor_widen_ratio + 0.15
-    total = 0.0
-    node = from_node
-    path = graph.path_from(eid, node)[start_index:]
-    heading = None
-    visited = {eid}
-    while True:
+    """How far a corridor of about the gateway's width goes on beyond it (the longest such walk
+    along the skeleton, stopping where it widens into a room), and whether that walk ran into
+    unexplored space or the grid border (True) rather than ending at a wall (False)."""
+    limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
+
+    def walk(eid: int, node: int, path: np.ndarray, visited: frozenset, so_far: float) -> tuple[float, bool]:
         clear, arc = _profile(graph, path)
         too_wide = np.nonzero(clear > limit)[0]
         if len(too_wide):
-            return total + float(arc[too_wide[0]]), False
-        total += float(arc[-1]) if len(arc) else 0.0
+            return so_far + float(arc[too_wide[0]]), False
+        total = so_far + (float(arc[-1]) if len(arc) else 0.0)
         if total >= config.min_corridor_m:
             return total, False
-        end_node = graph.other_end(eid, node)
         if _touches_unknown(graph, path[-1], gw_clear):
             return total, True
-        nxt = [e for e in graph.incident(end_node) if e not in visited]
-        if not nxt:
-            return total, False
-        heading = _direction(path, len(path) - 1, max(1, int(config.tangent_m / graph.resolution)))
-        best = None
-        for cand in nxt:
-            p = graph.path_from(cand, end_node)
-            h = _direction(p, 0, max(1, int(config.tangent_m / graph.resolution)))
-            turn = abs(math.remainder(h - heading, 2 * math.pi))
-            if best is None or turn < best[0]:
-                best = (turn, cand, p)
-        if best[0] > math.radians(60):
-            return total, False
-        _, eid, path = best
-        visited.add(eid)
-        node = end_node
+        end_node = graph.other_end(eid, node)
+        best = (total, False)
+        for nxt in graph.incident(end_node):
+            if nxt in visited:
+                continue
+            got = walk(nxt, end_node, graph.path_from(nxt, end_node), visited | {nxt}, total)
+            if got[0] > best[0] or (got[0] == best[0] and got[1]):
+                best = got
+            if best[0] >= config.min_corridor_m:
+                break
+        return best
+
+    return walk(eid, from_node, graph.path_from(eid, from_node)[start_index:], frozenset({eid}), 0.0)
 
 
 def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
@@ -250,7 +244,7 @@ def _continuation_path(graph, eid, core, path, i, gw_clear, config):
     if e.a == e.b:
         # a loop back to the core: the corridor beyond is this loop's own length
         clear, arc = _profile(graph, path[i:])
-        limit = gw_clear * config.corridor_widen_ratio + 0.15
+        limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
         wide = np.nonzero(clear > limit)[0]
         return (float(arc[wide[0]]) if len(wide) else float(arc[-1])), False
     return _continuation(graph, eid, core, i, gw_clear, config)

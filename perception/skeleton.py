@@ -8,9 +8,12 @@ and junction nodes closer together than their clearance are merged into one
 (junction clustering).  This is the "medial axis graph" of Beeson et al.,
 section 4.2 and Figure 2(a).
 
-Coordinates are grid cells (row, col); clearance is in metres, measured as
-the distance to the nearest *occupied* cell (unknown cells are not walls:
-an LPM's unexplored border must not look like a constriction).
+Coordinates are grid cells (row, col); clearance is in metres, the distance
+to the nearest blocked cell.  By default every cell that is not known free
+is blocked: recorded logs see walls sparsely (a 180-degree laser, a scan
+every half metre), so the unknown band between free space and an unseen wall
+is where the wall is.  Frontiers (free next to unknown, or the grid border)
+are kept apart so that a corridor running off the LPM is not a dead end.
 """
 from __future__ import annotations
 
@@ -30,6 +33,7 @@ class SkeletonConfig(NamedTuple):
     obstacle_fill_m2: occupied blobs smaller than this inside free space are ignored (clutter, noise).
     spur_factor, spur_min_m: a leaf edge is a spur when shorter than spur_factor * junction clearance + spur_min_m.
     cluster_factor: two junctions closer than cluster_factor * their larger clearance are one junction.
+    unknown_is_wall: unknown cells count as obstacles for clearance, gateway lines and laws.
     """
 
     min_clearance_m: float = 0.25
@@ -37,6 +41,7 @@ class SkeletonConfig(NamedTuple):
     spur_factor: float = 1.5
     spur_min_m: float = 0.4
     cluster_factor: float = 1.2
+    unknown_is_wall: bool = True
 
 
 class Edge(NamedTuple):
@@ -50,9 +55,11 @@ class Edge(NamedTuple):
 class SkeletonGraph:
     """Nodes (id -> (row, col) float position) and edges (id -> Edge) of the pruned medial axis."""
 
-    def __init__(self, free: np.ndarray, occupied: np.ndarray, clearance_m: np.ndarray, resolution: float):
+    def __init__(self, free: np.ndarray, occupied: np.ndarray, blocked: np.ndarray, clearance_m: np.ndarray,
+                 resolution: float):
         self.free = free
         self.occupied = occupied
+        self.blocked = blocked
         self.clearance_m = clearance_m
         self.resolution = resolution
         unknown = ~free & ~occupied
@@ -117,7 +124,7 @@ _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1,
 
 
 def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig = SkeletonConfig()):
-    """(free mask with small obstacles filled, occupied mask, clearance in metres to occupied cells)."""
+    """(free mask with small obstacles filled, occupied mask, blocked mask, clearance in metres)."""
     if occupancy.ndim != 2:
         raise ValueError(f"occupancy grid must be 2-D, got shape {occupancy.shape}")
     occupied = occupancy == OCCUPIED
@@ -127,8 +134,9 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     filled = _fill_small_holes(free, hole_cells)
     occupied = occupied & ~(filled & ~free)
     free = filled
-    clearance = ndimage.distance_transform_edt(~occupied) * resolution
-    return free, occupied, clearance
+    blocked = ~free if config.unknown_is_wall else occupied
+    clearance = ndimage.distance_transform_edt(~blocked) * resolution
+    return free, occupied, blocked, clearance
 
 
 def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
@@ -142,9 +150,9 @@ def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
                          config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
     """Medial axis of the free space, as a pruned and clustered graph (see module docstring)."""
-    free, occupied, clearance = free_space(occupancy, resolution, config)
-    graph = SkeletonGraph(free, occupied, clearance, resolution)
-    skel = medial_axis(free) & (clearance >= config.min_clearance_m)
+    free, occupied, blocked, clearance = free_space(occupancy, resolution, config)
+    graph = SkeletonGraph(free, occupied, blocked, clearance, resolution)
+    skel = medial_axis(free, rng=0) & (clearance >= config.min_clearance_m)  # seeded: deterministic
     _trace(graph, skel)
     prune_spurs(graph, config)
     cluster_junctions(graph, config)

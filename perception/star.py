@@ -147,7 +147,7 @@ def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: 
     inward = gw.outward_rad + math.pi
     d = (math.cos(inward), math.sin(inward))
     rc = frame.to_cell(gw.point)
-    end_rc, blocked = ray_to_obstacle(graph.occupied, rc, inward, 2 * max(graph.free.shape))
+    end_rc, blocked = ray_to_obstacle(graph.blocked, rc, inward, 2 * max(graph.free.shape))
     end_xy = frame.to_world(end_rc)
     wall_dist = math.hypot(end_xy[0] - gw.point[0], end_xy[1] - gw.point[1])
     best = None
@@ -210,7 +210,7 @@ def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Ga
         if i in partner:
             fragment_of[partner[i]] = f
     for i, g in enumerate(openers):
-        raw.append((g.outward_rad, control_law(graph.occupied, frame, g, g.outward_rad, config), g, True,
+        raw.append((g.outward_rad, control_law(graph.blocked, frame, g, g.outward_rad, config), g, True,
                     fragment_of[i], i))
         if i not in partner:
             raw.append((g.outward_rad + math.pi, inward_law[i], g, False, fragment_of[i], i))

@@ -1,0 +1,136 @@
+"""Online place detection: is the robot in a place neighbourhood, from the LPM alone?
+
+The detector keeps a robot-centred LPM (re-centred as the robot moves, so
+what was seen behind stays in it) and, every ``analyse_every_m`` of travel,
+looks for a place core near the robot (a junction, dead end or sharp turn of
+the medial axis, perception.places) and reads the star there.  The robot is
+*in* the place neighbourhood when the star is more than a plain corridor and
+the robot stands in the free region that the place's gateways bound
+(Beeson et al., section 4.1: gateways are the boundary of the place
+neighbourhood).
+
+``star_from_scans`` builds the LPM of a neighbourhood from all the scans
+gathered there and returns its star: what a driver calls on leaving a place.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import cv2
+import numpy as np
+
+from perception.gateways import GatewayConfig, GridFrame
+from perception.lpm import LocalPerceptualModel, LpmConfig, Pose, Scan, build_lpm
+from perception.places import PlaceCoreConfig, find_place_cores
+from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
+from perception.star import Star, StarConfig, extract_star, star_at
+
+
+class DetectorConfig(NamedTuple):
+    """analyse_every_m: travel between two analyses of the LPM (metres).
+    recenter_m: the LPM follows the robot once it is this far from the grid centre.
+    core_reach_m: a place core further than this from the robot is not considered.
+    keep_core_m: while in a place, a core this close to the place's core is the same place."""
+
+    lpm: LpmConfig = LpmConfig()
+    skeleton: SkeletonConfig = SkeletonConfig()
+    gateway: GatewayConfig = GatewayConfig()
+    star: StarConfig = StarConfig()
+    cores: PlaceCoreConfig = PlaceCoreConfig()
+    analyse_every_m: float = 0.3
+    recenter_m: float = 1.0
+    core_reach_m: float = 3.0
+    keep_core_m: float = 1.2
+
+
+class DetectorState(NamedTuple):
+    """in_place: the robot is in a place neighbourhood; entered / left: that changed at this update.
+    core_xy: centre of the place (odometry frame) while in it; star: its star as last read."""
+
+    in_place: bool
+    entered: bool
+    left: bool
+    core_xy: tuple[float, float] | None
+    star: Star | None
+
+
+def inside_place_region(graph: SkeletonGraph, frame: GridFrame, star: Star, xy) -> bool:
+    """Is `xy` in the free region around the star's centre that its gateway lines bound?"""
+    free = graph.free.astype(np.uint8)
+    for g in star.gateways:
+        a = np.round(frame.to_cell(g.ends[0])).astype(int)
+        b = np.round(frame.to_cell(g.ends[1])).astype(int)
+        cv2.line(free, (int(a[1]), int(a[0])), (int(b[1]), int(b[0])), 0, thickness=2)
+    n, labels = cv2.connectedComponents(free, connectivity=4)
+    c = np.round(frame.to_cell(star.center)).astype(int)
+    r = np.round(frame.to_cell(xy)).astype(int)
+    h, w = free.shape
+    if not (0 <= r[0] < h and 0 <= r[1] < w and 0 <= c[0] < h and 0 <= c[1] < w):
+        return False
+    core_label = labels[c[0], c[1]]
+    if core_label == 0:
+        return math.dist(xy, star.center) < 0.5
+    if labels[r[0], r[1]] == core_label:
+        return True
+    # the robot's cell may be unknown or just outside the free mask: look a little around it
+    k = 3
+    window = labels[max(0, r[0] - k):r[0] + k + 1, max(0, r[1] - k):r[1] + k + 1]
+    return bool((window == core_label).any())
+
+
+class PlaceDetector:
+    """Feed it scans and poses; it says when the robot is in a place neighbourhood."""
+
+    def __init__(self, config: DetectorConfig = DetectorConfig()):
+        self.config = config
+        self.lpm: LocalPerceptualModel | None = None
+        self._since_analysis = math.inf
+        self._last_xy: tuple[float, float] | None = None
+        self._state = DetectorState(False, False, False, None, None)
+
+    def update(self, scan: Scan, pose: Pose) -> DetectorState:
+        cfg = self.config
+        if self.lpm is None:
+            self.lpm = LocalPerceptualModel((pose.x, pose.y), cfg.lpm)
+        elif math.dist(self.lpm.center, (pose.x, pose.y)) > cfg.recenter_m:
+            self.lpm.recenter((pose.x, pose.y))
+        self.lpm.update(scan, pose)
+        if self._last_xy is not None:
+            self._since_analysis += math.dist(self._last_xy, (pose.x, pose.y))
+        self._last_xy = (pose.x, pose.y)
+        prev = self._state
+        if self._since_analysis < cfg.analyse_every_m:
+            self._state = prev._replace(entered=False, left=False)
+            return self._state
+        self._since_analysis = 0.0
+        in_place, core_xy, star = self._analyse((pose.x, pose.y), prev)
+        self._state = DetectorState(in_place, in_place and not prev.in_place, prev.in_place and not in_place,
+                                    core_xy, star)
+        return self._state
+
+    def _analyse(self, robot_xy, prev: DetectorState):
+        cfg = self.config
+        graph = build_skeleton_graph(self.lpm.occupancy(), self.lpm.resolution, cfg.skeleton)
+        frame = GridFrame(self.lpm.origin, self.lpm.resolution)
+        cores = find_place_cores(graph, frame, cfg.cores)
+        anchor = prev.core_xy if prev.in_place else robot_xy
+        reach = cfg.keep_core_m if prev.in_place else cfg.core_reach_m
+        near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach)
+        for _, _, core in near:
+            star = star_at(graph, frame, core.node, None, cfg.gateway, cfg.star)
+            if not star.dstates or star.is_plain_corridor():
+                continue
+            if inside_place_region(graph, frame, star, robot_xy):
+                return True, core.xy, star
+            if prev.in_place:
+                break
+        return False, None, None
+
+
+def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,
+                    config: DetectorConfig = DetectorConfig()) -> Star | None:
+    """The star of the place at `center_xy` from all the scans gathered in its neighbourhood
+    (an LPM centred there); None when the LPM shows no place near that point."""
+    lpm = build_lpm(scans_and_poses, center_xy, config.lpm)
+    return extract_star(lpm, center_xy, arrival_heading, config.skeleton, config.gateway, config.star)
