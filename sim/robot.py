@@ -58,7 +58,7 @@ class Robot:
         gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
         for joint in (pivot, gear):
             joint.max_bias = 0.0
-            joint.max_force = 20000.0
+            joint.max_force = 3000.0
         self.joints = (pivot, gear)
         self.space.add(self.body, self.shape, self.control, *self.joints)
         self.odometry = Odometry(pose, odometry, odo_rng)
