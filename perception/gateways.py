@@ -144,11 +144,17 @@ def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: f
 
 
 def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, heading: float, clearance: float):
-    """The line across the opening: perpendicular rays from the constriction to the walls."""
+    """The line across the opening (paper Figure 2c): from the constriction to its nearest obstacle,
+    and on through the constriction to the nearest obstacle on the other side."""
+    r, c = int(rc[0]), int(rc[1])
+    near = np.array([graph.nearest_obstacle[0][r, c], graph.nearest_obstacle[1][r, c]])
+    d = near - np.asarray(rc)
+    if not d.any():
+        d = np.array([math.cos(heading), -math.sin(heading)])  # degenerate: across the edge
+    towards = math.atan2(float(d[0]), float(d[1]))
     reach = 3.0 * clearance / graph.resolution + 4
-    left, _ = ray_to_obstacle(graph.blocked, rc, heading + math.pi / 2, reach)
-    right, _ = ray_to_obstacle(graph.blocked, rc, heading - math.pi / 2, reach)
-    return (frame.to_world(left), frame.to_world(right))
+    other, _ = ray_to_obstacle(graph.blocked, rc, towards + math.pi, reach)
+    return (frame.to_world(near), frame.to_world(other))
 
 
 def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, config: GatewayConfig,
@@ -274,12 +280,19 @@ def plan_gateways(graph: SkeletonGraph, frame: GridFrame, config: GatewayConfig 
             right = max(clear[i + 1:hi].max(), end_max if i + window >= len(path) - 1 else 0.0)
             if min(left, right) >= config.plan_ratio * clear[i]:
                 candidates.append(i)
-        # one gateway per minimum plateau: keep the first of each run of neighbouring candidates
-        kept = []
+        # one gateway per run of neighbouring candidates: the middle of its lowest plateau
+        # (a doorway through a thick wall is a stretch of equal clearance)
+        runs: list[list[int]] = []
         for i in candidates:
-            if kept and i - kept[-1] <= window:
-                continue
-            kept.append(i)
+            if runs and i - runs[-1][-1] <= window:
+                runs[-1].append(i)
+            else:
+                runs.append([i])
+        kept = []
+        for run in runs:
+            low = min(clear[i] for i in run)
+            flat = [i for i in range(run[0], run[-1] + 1) if clear[i] <= low + 0.01]
+            kept.append(flat[len(flat) // 2])
         for i in kept:
             heading = _direction(path, i, half)
             c = float(clear[i])

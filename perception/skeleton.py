@@ -1,6 +1,7 @@
 """Medial-axis graph of the free space of an occupancy grid.
 
-The medial axis (scikit-image ``medial_axis``) of the known-free cells is
+The medial axis of the known-free cells (scikit-image ``skeletonize``, with
+clearance from the Euclidean distance transform) is
 turned into a graph: nodes are skeleton end points and junction clusters,
 edges are the pixel chains between them.  Short spurs (branches into wall
 corners and noise bumps) are pruned, nodes left with two edges are dissolved,
@@ -21,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 from scipy import ndimage
-from skimage.morphology import medial_axis, remove_small_holes
+from skimage.morphology import remove_small_holes, skeletonize
 
 from perception.lpm import FREE, OCCUPIED
 
@@ -135,8 +136,8 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     occupied = occupied & ~(filled & ~free)
     free = filled
     blocked = ~free if config.unknown_is_wall else occupied
-    clearance = ndimage.distance_transform_edt(~blocked) * resolution
-    return free, occupied, blocked, clearance
+    dist, nearest = ndimage.distance_transform_edt(~blocked, return_indices=True)
+    return free, occupied, blocked, (dist * resolution, nearest)
 
 
 def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
@@ -150,9 +151,11 @@ def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
                          config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
     """Medial axis of the free space, as a pruned and clustered graph (see module docstring)."""
-    free, occupied, blocked, clearance = free_space(occupancy, resolution, config)
+    free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
     graph = SkeletonGraph(free, occupied, blocked, clearance, resolution)
-    skel = medial_axis(free, rng=0) & (clearance >= config.min_clearance_m)  # seeded: deterministic
+    graph.nearest_obstacle = nearest  # (2, H, W): row and col of each cell's nearest blocked cell
+    # the medial axis: the thinned free space (scikit-image skeletonize), with its clearance from the EDT
+    skel = skeletonize(free) & (clearance >= config.min_clearance_m)
     _trace(graph, skel)
     prune_spurs(graph, config)
     cluster_junctions(graph, config)

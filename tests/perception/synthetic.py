@@ -92,3 +92,22 @@ def corridor_with_door():
 def corridor_with_alcove():
     """A straight corridor with a 1.2 m wide, 1 m deep alcove to +y at x = 0 (no fragment)."""
     return World([(-10, -1, 10, 1), (-0.6, 0.9, 0.6, 2.0)])
+
+
+def two_tees():
+    """A corridor along x (|x| < 12) with stems to -y at x = -4 and x = 4: two T junctions."""
+    return World([(-12, -1, 12, 1), (-5, -12, -3, 1), (3, -12, 5, 1)], extent=(-14, -14, 14, 4))
+
+
+def drive(world: World, waypoints, step: float = 0.25, **scan_kw):
+    """LaserRecord-like records along straight legs between waypoints (heading along each leg)."""
+    from perception.carmen import LaserRecord
+
+    records = []
+    for (x0, y0), (x1, y1) in zip(waypoints, waypoints[1:]):
+        n = max(1, int(round(math.dist((x0, y0), (x1, y1)) / step)))
+        th = math.atan2(y1 - y0, x1 - x0)
+        for k in range(n):
+            p = Pose(x0 + (x1 - x0) * k / n, y0 + (y1 - y0) * k / n, th)
+            records.append(LaserRecord(world.scan(p, **scan_kw), p, p, float(len(records))))
+    return records

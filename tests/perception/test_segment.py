@@ -1,0 +1,46 @@
+import math
+
+from perception.detector import PlaceDetector
+from perception.segment import segment_run
+from perception.star import TRAVELABLE
+from tests.perception import synthetic as syn
+
+
+def test_detector_enters_and_leaves_a_junction():
+    world = syn.corridor_t()
+    det = PlaceDetector()
+    entered_at = left_at = None
+    for r in syn.drive(world, [(-6.0, 0.0), (6.0, 0.0)]):
+        st = det.update(r.scan, r.pose)
+        if st.entered and entered_at is None:
+            entered_at = r.pose.x
+        if st.left and left_at is None:
+            left_at = r.pose.x
+    assert entered_at is not None and -3.0 < entered_at < 0.0
+    assert left_at is not None and 0.0 < left_at < 3.0
+
+
+def test_run_through_two_junctions_gives_two_visits_and_a_travel():
+    world = syn.two_tees()
+    records = syn.drive(world, [(-4.0, -8.0), (-4.0, 0.0), (4.0, 0.0), (4.0, -8.0)])
+    seg = segment_run(records)
+    assert len(seg.visits) == 2
+    assert [round(v.core_xy[0]) for v in seg.visits] == [-4, 4]
+    for v in seg.visits:
+        assert len(v.star.dstates) == 4 and v.star.num_fragments == 2
+    (travel,) = seg.travels
+    a, b = seg.visits
+    leave = a.star.dstates[travel.leave_dstate]
+    arrive = b.star.dstates[travel.arrive_dstate]
+    assert leave.law in TRAVELABLE and abs(math.remainder(leave.heading_rad, 2 * math.pi)) < 0.3
+    assert abs(math.remainder(arrive.heading_rad, 2 * math.pi)) < 0.3
+    assert b.star.dstates[arrive.reverse_index].law in TRAVELABLE
+    assert 3.0 < travel.length_m < 8.0
+
+
+def test_turn_back_in_a_corridor_is_no_travel():
+    world = syn.two_tees()
+    records = syn.drive(world, [(-4.0, -8.0), (-4.0, 0.0), (-1.0, 0.0), (-4.0, 0.0), (-8.0, 0.0)])
+    seg = segment_run(records)
+    assert len(seg.visits) == 1
+    assert seg.travels == ()
