@@ -36,7 +36,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from .geometry import Pose, wrap
-from .laws import SWEEP_HALF_WIDTH, TRAVEL_LAWS, WALL_RANGE, axis_samples, law_from_support
+from .laws import SWEEP_HALF_WIDTH, TRAVEL_LAWS, WALL_RANGE, geometric_law
 from .lidar import Scan
 
 #: Odometric distance a travel covers before its stop test may end it.
@@ -139,23 +139,10 @@ def free_ahead(scan: Scan, direction: float = 0.0, half_width: float = SWEEP_HAL
 
 def scan_law(scan: Scan, direction: float = 0.0) -> str:
     """The control law of the fragment leaving along ``direction`` (robot frame,
-    radians), from the scan alone, by the rule of :mod:`sim.laws`."""
-    pts = scan.points()
-    c, s = math.cos(direction), math.sin(direction)
-    u = pts[:, 0] * c + pts[:, 1] * s
-    v = -pts[:, 0] * s + pts[:, 1] * c
-    axis = axis_samples()
-    half = (axis[1] - axis[0]) / 2
-    left = np.full(len(axis), np.inf)
-    right = np.full(len(axis), np.inf)
-    k = np.round((u - axis[0]) / (2 * half)).astype(int)
-    ok = (k >= 0) & (k < len(axis))
-    for kk, vv in zip(k[ok], v[ok]):
-        if vv > 0:
-            left[kk] = min(left[kk], vv)
-        else:
-            right[kk] = min(right[kk], -vv)
-    return law_from_support(free_ahead(scan, direction), axis, left, right)
+    radians), from the scan alone: the same rule and the same measurement as
+    the ground truth (:func:`sim.laws.geometric_law`), made on the walls the
+    scan shows (:meth:`Scan.walls`) instead of the world's."""
+    return geometric_law(scan.walls(), 0.0, 0.0, direction)
 
 
 @dataclass
@@ -265,6 +252,28 @@ class PlaceCue:
                 if math.isfinite(f) and math.isfinite(b):
                     diffs.append(f - b)
         return bool(diffs) and float(np.median(diffs)) <= 0.0
+
+
+def scan_star(scan: Scan, odom: Pose, axis: float, directions: int = 4) -> tuple[tuple[float, str, int], ...]:
+    """The small-scale star a scan shows at a place, for worlds whose paths
+    meet at right angles (all built-in ones): for each of ``directions``
+    evenly spaced directions from the corridor ``axis`` (odometry frame), its
+    law by :func:`scan_law`; a fragment (a direction and its opposite) is in
+    the star when either direction is travelable. Returns ``(heading, law,
+    reverse)`` triples, heading in the odometry frame in [0, 2 pi), listed
+    clockwise like the ground truth (Beeson et al. 2005, section 4.3: a
+    fragment through the place gives two travelable dstates, one ending there
+    its outward dstate and an inward deadend/none). Not an LPM: perception's
+    detector is the real thing; this is the simulator's own stand-in."""
+    step = 2 * math.pi / directions
+    heads = [float((axis + k * step) % (2 * math.pi)) for k in range(directions)]
+    laws = [scan_law(scan, float(wrap(h - odom.theta))) for h in heads]
+    half = directions // 2
+    keep = [k for k in range(directions)
+            if laws[k] in TRAVEL_LAWS or laws[(k + half) % directions] in TRAVEL_LAWS]
+    order = sorted(keep, key=lambda k: -heads[k])
+    pos = {k: i for i, k in enumerate(order)}
+    return tuple((heads[k], laws[k], pos[(k + half) % directions]) for k in order)
 
 
 class TravelResult(NamedTuple):

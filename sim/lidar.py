@@ -53,6 +53,23 @@ class Scan:
             self._points = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
         return self._points
 
+    def walls(self, join: float = 0.3, join_per_metre: float = 0.2) -> np.ndarray:
+        """The scan as wall segments (robot frame): consecutive returns joined
+        when closer than ``join + join_per_metre * range`` (returns thin out
+        along walls seen at a grazing angle; an opening leaves a jump)."""
+        ok = self.valid
+        r, a = np.where(ok, self.ranges, 0.0), self.angles
+        x, y = r * np.cos(a), r * np.sin(a)
+        nxt = np.roll(np.arange(len(r)), -1)
+        full = abs((a[-1] - a[0]) + (a[1] - a[0]) - 2 * np.pi) < 1e-6 if len(a) > 1 else False
+        pair = ok & ok[nxt]
+        if not full:
+            pair[-1] = False
+        gap = np.hypot(x[nxt] - x, y[nxt] - y)
+        limit = join + join_per_metre * np.maximum(r, r[nxt])
+        sel = pair & (gap < limit)
+        return np.stack([x[sel], y[sel], x[nxt][sel], y[nxt][sel]], axis=1)
+
 
 @dataclass(frozen=True)
 class LidarConfig:

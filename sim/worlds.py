@@ -164,10 +164,11 @@ def aliased_office() -> World:
 
 def random_office(size: int = 3, seed: int = 0) -> World:
     """A random office: corridors on a size x size lattice with random spacing
-    (8..14 m) and widths (1.6..2.6 m), a random spanning tree plus a few loops,
-    some nodes made open halls (7 m square), short doors and alcoves along
-    corridors. Places: lattice nodes that are junctions, corners, dead ends or
-    halls (a corridor running straight through a plain node is not a place)."""
+    (9..14 m) and widths (1.6..2.4 m, so walls are within 1.5 m of the axis
+    with room to spare), a random spanning tree plus a few loops, some nodes
+    made open halls (7 m square), doors and alcoves along corridors. Places:
+    lattice nodes that are junctions, corners, dead ends or halls (a corridor
+    running straight through a plain node is not a place)."""
     rng = random.Random(seed)
     size = max(2, int(size))
     xs = np.concatenate([[0.0], np.cumsum([rng.uniform(9.0, 14.0) for _ in range(size - 1)])])
@@ -211,7 +212,7 @@ def random_office(size: int = 3, seed: int = 0) -> World:
     index = {old: new for new, old in enumerate(keep)}
     widths_of = {}
     for a, b in chosen:
-        widths_of[(a, b)] = widths_of[(b, a)] = round(rng.uniform(1.6, 2.6), 2)
+        widths_of[(a, b)] = widths_of[(b, a)] = round(rng.uniform(1.6, 2.4), 2)
     # contract straight-through nodes into longer corridors, one width per corridor
     edges, widths, seen = [], [], set()
     for a in keep:

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.control import (LEAVE_DISTANCE, PlaceCue, fit_walls, scan_law, travel, turn_to)
+from sim.control import (LEAVE_DISTANCE, PlaceCue, fit_walls, scan_law, scan_star, travel, turn_to)
 from sim.geometry import Pose, point_segment_distance, rectangle
 from sim.laws import TRAVEL_LAWS, law_rule
 from sim.robot import Robot
@@ -67,6 +67,18 @@ def test_scan_law_at_each_true_place_is_the_true_law(name):
         robot = Robot(world, Pose(place.x, place.y, 0.3), seed=0)
         for d in place.star:
             assert scan_law(robot.scan, d.heading - 0.3) == d.law, (name, place.id, d)
+
+
+@pytest.mark.parametrize("name", ["aces", "aliased-office", "random-office:4:1"])
+def test_scan_star_at_each_true_place_is_the_true_star(name):
+    world = load(name)
+    for place in world.truth.places:
+        robot = Robot(world, Pose(place.x + 0.1, place.y - 0.1, 0.4), seed=0)
+        # in a world frame odometry (the robot starts here), axis 0 = world x
+        star = scan_star(robot.scan, robot.odom, 0.02)
+        assert [law for _, law, _ in star] == [d.law for d in place.star], (name, place.id)
+        assert [rev for _, _, rev in star] == [d.reverse for d in place.star]
+        assert all(abs(math.remainder(h - d.heading, 2 * math.pi)) < 0.05 for (h, _, _), d in zip(star, place.star))
 
 
 def _nearest(world, pose):
