@@ -105,7 +105,7 @@ v_sameplace(T1,T2) :- v_visit(T1,U), v_visit(T2,V), T1 < T2, v_vreach(U,V).
 
 v_place_later(U)  :- v_vreach(U,V), V < U.
 v_place_rep(U)    :- v_visit_start(U), not v_place_later(U).
-v_place(T,P)      :- v_visit(T,U), v_vreach(U,P), v_place_rep(P).
+v_place(T,P)      :- v_visit(T,U), v_vreach(U,P), P <= U, v_place_rep(P).
 
 % -----------------------------------------------------------------------------
 % V4: a travel changes the place.
@@ -140,7 +140,7 @@ v_samedir(T1,T2)  :- v_chain(T1,C1,Q1), v_chain(T2,C2,Q2), T1 < T2,
 
 v_path_later(C)   :- v_creach(C,D,_), D < C.
 v_path_rep(C)     :- v_chain_start(C), not v_path_later(C).
-v_spath(T,R,(Q+O)\2) :- v_chain(T,C,Q), v_creach(R,C,O), v_path_rep(R).
+v_spath(T,R,(Q+O)\2) :- v_chain(T,C,Q), v_creach(R,C,O), R <= C, v_path_rep(R).
 
 % -----------------------------------------------------------------------------
 % V6: no dstate faces both ways along its path.
@@ -201,19 +201,40 @@ v_tafter(T1,X1,T3,X3) :- v_tafter(T1,X1,T2,X2), v_tnext(T2,X2,T3,X3).
 % first step, places by the first step of their first visit.
 %   place(T,P), dstate_of(T,S):  for every step T.
 %   on_path(P,D,Pa,Dir): dstate D (a first step) at place P lies on path
-%       Pa = (P0,D0), the smallest (place, dstate) pair on the path; Dir is
-%       pos when D faces the way D0 faces, neg otherwise.
+%       Pa = (P0,D0), the smallest (place, dstate) pair on the path in the
+%       lexicographic order; Dir is pos when D faces the way D0 faces, neg
+%       otherwise.
 %   segment(P,D,Q,E): an observed travel left dstate D of place P and arrived
 %       at dstate E of place Q (A3 is not imposed in this mode, so no implied
 %       reverse segments are shown).
+% on_path/4 and segment/4 are for reading a map; their ground size grows
+% with (steps x places)^2, far more than the axioms above, so counting
+% interfaces switch them off with `-c v_display=0` (place/2 and dstate_of/2
+% stay: they ARE the map).
 % -----------------------------------------------------------------------------
-v_dnode(S,P,R,X) :- v_ds(S,S), v_place(S,P), v_spath(S,R,X).
-v_path_place(R,P0)  :- v_path_rep(R), P0 = #min { P : v_dnode(_,P,R,_) }.
-v_path_first(R,P0,D0,X0) :- v_path_place(R,P0), D0 = #min { S : v_dnode(S,P0,R,_) },
-                            v_dnode(D0,P0,R,X0).
-v_on_path(P,D,(P0,D0),pos) :- v_dnode(D,P,R,X), v_path_first(R,P0,D0,X).
-v_on_path(P,D,(P0,D0),neg) :- v_dnode(D,P,R,X), v_path_first(R,P0,D0,1-X).
-v_segment(P,D,Q,E) :- v_travel(T), v_place(T,P), v_ds(T,D), v_place(T+1,Q), v_ds(T+1,E).
+#const v_display = 1.
+
+% v_node_less(D,E): dstates D and E are on one path and node (place(D), D)
+% is smaller than (place(E), E).  Places are compared visit by visit.
+v_vplace(U,P)      :- v_display = 1, v_visit_start(U), v_vreach(U,P), P <= U, v_place_rep(P).
+v_vplace_lt(U,V)   :- v_display = 1, v_vplace(U,P), v_vplace(V,Q), P < Q.
+v_on_one_path(D,E) :- v_display = 1, v_samepath(D,E), v_ds(D,D), v_ds(E,E).
+v_on_one_path(E,D) :- v_on_one_path(D,E).
+v_node_less(D,E)   :- v_on_one_path(D,E), v_visit(D,U), v_visit(E,V), v_vplace_lt(U,V).
+v_node_less(D,E)   :- v_on_one_path(D,E), D < E, v_sameplace(D,E).
+v_not_head(E)      :- v_node_less(_,E).
+v_path_head(D)     :- v_display = 1, v_ds(D,D), not v_not_head(D).
+% v_path_of(D,D0,Dir): dstate D lies on the path whose smallest node is D0.
+v_path_of(D,D,pos)   :- v_path_head(D).
+v_path_of(D,D0,pos)  :- v_path_head(D0), v_on_one_path(D0,D), D0 < D, v_samedir(D0,D).
+v_path_of(D,D0,pos)  :- v_path_head(D0), v_on_one_path(D0,D), D < D0, v_samedir(D,D0).
+v_path_of(D,D0,neg)  :- v_path_head(D0), v_on_one_path(D0,D), D0 < D, not v_samedir(D0,D).
+v_path_of(D,D0,neg)  :- v_path_head(D0), v_on_one_path(D0,D), D < D0, not v_samedir(D,D0).
+v_on_path(P,D,(P0,D0),Dir) :- v_path_of(D,D0,Dir), v_place(D,P), v_place(D0,P0), P0 <= P, P <= D, P0 <= D0.
+
+% Observed segments: the source (place, dstate) of each travel, then the pair.
+v_seg_end(T,P,D)   :- v_display = 1, v_step(T), v_place(T,P), v_ds(T,D), P <= D.
+v_segment(P,D,Q,E) :- v_travel(T), v_seg_end(T,P,D), v_seg_end(T+1,Q,E).
 
 #show.                      % only the atoms below (harmless next to ssh.lp's #show p/n)
 #show place(T,P)            : v_place(T,P).
