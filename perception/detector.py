@@ -119,7 +119,7 @@ class PlaceDetector:
         near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach)
         for _, _, core in near:
             star = star_at(graph, frame, core.node, None, cfg.gateway, cfg.star)
-            if not star.dstates or star.is_plain_corridor():
+            if not star.is_place():
                 continue
             if inside_place_region(graph, frame, star, robot_xy):
                 return True, core.xy, star

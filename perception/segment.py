@@ -138,7 +138,7 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
                                config.detector)
-        if star is None or not star.dstates or star.is_plain_corridor():
+        if star is None or not star.is_place():
             continue
         if visits and math.dist(visits[-1][2], star.center) < config.same_place_m:
             f0, _, c0, s0 = visits[-1]

@@ -90,6 +90,15 @@ class Star(NamedTuple):
         """One fragment running straight through: a stretch of path, not a place."""
         return len(self.dstates) == 2 and all(d.outward for d in self.dstates)
 
+    def is_place(self) -> bool:
+        """Not a plain corridor, and not a lone fragment that merely runs into unexplored space
+        (a dead end needs a wall that was seen)."""
+        if not self.dstates or self.is_plain_corridor():
+            return False
+        if len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates):
+            return False
+        return True
+
 
 def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, reach_m: float) -> bool:
     rc = frame.to_cell(xy)
@@ -172,7 +181,13 @@ def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: 
             return None, NONE
         if graph.clearance_m[cell[0], cell[1]] > config.law_wall_m:
             return None, NONE
-    return None, DEADEND if blocked else NONE
+    if not blocked:
+        return None, NONE
+    # blocked by a wall actually seen, or only by unexplored space (which supports no law)?
+    r, c = int(end_rc[0]), int(end_rc[1])
+    k = 2
+    seen_wall = graph.occupied[max(0, r - k):r + k + 1, max(0, c - k):c + k + 1].any()
+    return None, DEADEND if seen_wall else NONE
 
 
 def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Gateway], center,
