@@ -3,9 +3,10 @@
 Follows Beeson et al., "Exploiting Local Perceptual Models for Topological
 Map-Building", section 4.1: the LPM is a bounded occupancy grid describing the
 small-scale space of one place neighbourhood, in which the robot can localise
-anywhere.  Each scan marks the cells along every beam as free and the cell at
-a returned beam's end as occupied (log-odds update, vectorised over all beams
-at once).  The grid can be re-centred on a new point, keeping what it knows
+anywhere.  Each scan marks the cells inside the polygon of its beam ends as
+free (every cell along every beam, and the thin wedges between neighbouring
+beams) and the cell at a returned beam's end as occupied: one log-odds update
+per cell and scan, vectorised (numpy, opencv polygon filling).  The grid can be re-centred on a new point, keeping what it knows
 about the cells still inside, so one model can follow the robot or gather
 many scans of one neighbourhood.
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import cv2
 import numpy as np
 
 UNKNOWN = 0
@@ -167,17 +169,20 @@ class LocalPerceptualModel:
         angles = pose.theta + np.asarray(scan.angles, dtype=float)
         dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (B, 2)
 
-        step = res * 0.5
-        n_steps = int(np.ceil(free_len.max() / step)) if free_len.size else 0
-        free_mask = np.zeros((self.n, self.n), dtype=bool)
-        if n_steps > 0:
-            t = np.arange(n_steps) * step  # (S,)
-            valid = t[None, :] < (free_len[:, None] - res * 0.5)  # stop short of the hit cell
-            pts = np.array([pose.x, pose.y])[None, None, :] + t[None, :, None] * dirs[:, None, :]
-            rc = self.world_to_cell(pts[valid])
-            inside = (rc[:, 0] >= 0) & (rc[:, 0] < self.n) & (rc[:, 1] >= 0) & (rc[:, 1] < self.n)
-            rc = rc[inside]
-            free_mask[rc[:, 0], rc[:, 1]] = True
+        # free space: the polygon fanned out by the beam ends (robot, end 0, end 1, ...), filled by
+        # opencv; it leaves no gaps between diverging beams, which sparse 180-degree logs need
+        # stop half a cell short of each return, so the fan never spills past the wall it hit
+        fan_len = np.where(hit, np.maximum(free_len - 0.5 * res, 0.0), free_len)
+        ends_free = np.array([pose.x, pose.y])[None, :] + fan_len[:, None] * dirs
+        free_mask = np.zeros((self.n, self.n), dtype=np.uint8)
+        if len(ends_free):
+            poly = np.vstack([[pose.x, pose.y], ends_free])
+            cols = (poly[:, 0] - self.origin[0]) / res
+            rows = (poly[:, 1] - self.origin[1]) / res
+            shift = 4  # sub-cell precision for opencv's fixed-point polygon filling
+            pts = np.round(np.stack([cols, rows], axis=1) * (1 << shift)).astype(np.int32)
+            cv2.fillPoly(free_mask, [pts.reshape(-1, 1, 2)], 1, lineType=cv2.LINE_8, shift=shift)
+        free_mask = free_mask.astype(bool)
         occ_mask = np.zeros((self.n, self.n), dtype=bool)
         if np.any(hit):
             ends = np.array([pose.x, pose.y])[None, :] + ranges[hit, None] * dirs[hit]

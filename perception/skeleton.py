@@ -63,7 +63,9 @@ class SkeletonGraph:
         self.blocked = blocked
         self.clearance_m = clearance_m
         self.resolution = resolution
-        unknown = ~free & ~occupied
+        # unexplored space, apart from the sliver right behind or beside a seen wall
+        near_wall = ndimage.binary_dilation(occupied, structure=np.ones((5, 5), bool))
+        unknown = ~free & ~occupied & ~near_wall
         border = np.zeros_like(free)
         border[[0, -1], :] = True
         border[:, [0, -1]] = True
