@@ -38,7 +38,7 @@ class SkeletonConfig(NamedTuple):
     """
 
     min_clearance_m: float = 0.25
-    obstacle_fill_m2: float = 0.06
+    obstacle_fill_m2: float = 0.02
     spur_factor: float = 1.5
     spur_min_m: float = 0.4
     cluster_factor: float = 1.2
@@ -130,11 +130,12 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     """(free mask with small obstacles filled, occupied mask, blocked mask, clearance in metres)."""
     if occupancy.ndim != 2:
         raise ValueError(f"occupancy grid must be 2-D, got shape {occupancy.shape}")
-    occupied = occupancy == OCCUPIED
-    # close the gaps that diverging beams leave between free cells, never across an obstacle
-    free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((5, 5), bool)) & ~occupied
+    # walls seen as dashes of hits: thicken by one cell so the dashes join into a line
+    occupied = ndimage.binary_dilation(occupancy == OCCUPIED, structure=np.ones((3, 3), bool))
+    # the fan of each scan already fills between beams; closing mends what is left
+    free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((3, 3), bool)) & ~occupied
     hole_cells = max(1, int(config.obstacle_fill_m2 / resolution ** 2))
-    filled = _fill_small_holes(free, hole_cells)
+    filled = _fill_small_holes(free, hole_cells)  # isolated clutter (chair legs, people, noise)
     occupied = occupied & ~(filled & ~free)
     free = filled
     blocked = ~free if config.unknown_is_wall else occupied
