@@ -239,3 +239,28 @@ def test_frontier_route_only_moves_along_corridors() -> None:
     route = frontier_route(world, 0)
     assert all(world.corridor_between(a, b) >= 0 for a, b in zip(route, route[1:]))
     assert world.observed_truth([route]) == (9, 6, 6, 12)
+
+
+def test_generated_facts_pass_the_project_validator() -> None:
+    from bridge.validate import validate
+    world, route = office(5, 2)
+    assert validate(simulate(world, [route], seed=0).obs) == []
+    two = simulate(aces_grid(), [[0, 1, 2, 5], [8, 7, 6]], schedule="round_robin", seed=2)
+    assert validate(two.obs) == []
+
+
+def test_aces_route_true_map_is_unique_preferred_with_headings_only() -> None:
+    """SPEC A7 on generated facts: with headings the true 9-place map is the
+    unique preferred map of this 14-travel route; without them the floor folds
+    onto its 180-degree image (5 places)."""
+    from bridge.abducer import solve
+    route = (1, 0, 3, 4, 1, 2, 5, 4, 7, 4, 5, 8, 7, 6, 3)
+    run = simulate(aces_grid(), [route], seed=0)
+    with_headings = solve(run.obs, count=True)
+    assert with_headings.unique and with_headings.candidates == 16
+    assert with_headings.map.place_of == run.true_place_names()
+    assert (with_headings.map.num_places, with_headings.map.num_paths,
+            with_headings.map.num_segments) == (9, 6, 12)
+    blind = simulate(aces_grid(), [route], seed=0).obs
+    blind.headings = []
+    assert solve(blind).map.num_places == 5
