@@ -15,11 +15,10 @@ hd(T,I,A)    :- step(T), heading(T,I,A).
 
 % arr(T,V,I,J): the travel arriving at visit T left visit V along I and
 % arrived on T's dstate J.  travel/3 arrives at the next visit, travel/4 at W.
-% The external cut(T) (false unless an online driver sets it) ignores the
-% travel arriving at T: the visit then starts a new trace (a kidnapping).
-#external cut(T) : step(T).
-arr(T,V,I,J) :- step(T), travel(V,I,J), T = V+1, not cut(T).
-arr(T,V,I,J) :- step(T), travel(V,I,T,J), not cut(T).
+% (Trace structure is a function of the facts alone: an online driver that
+% finds a kidnapping drops the travel and replays, see bridge/abducer.py.)
+arr(T,V,I,J) :- step(T), travel(V,I,J), T = V+1.
+arr(T,V,I,J) :- step(T), travel(V,I,T,J).
 arrived(T)   :- step(T), arr(T,_,_,_).
 
 % Traces: a visit no travel arrives at starts one.  start_of(T,S) names the

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
-from typing import Callable, Iterable, NamedTuple, Sequence
+from typing import Iterable, NamedTuple, Sequence
 
 import clingo
 from clingo import ast
@@ -325,11 +325,13 @@ class IncrementalAbducer:
     grounds only the new visit's ``step(t)`` part.
 
     ``ground_log`` records every ground call (part names and arguments), so a
-    test can check that no part is ever ground twice.
+    test can check that no part is ever ground twice. The one exception is
+    :meth:`cut` (a kidnapping), which rebuilds the Control once.
     """
 
-    def __init__(self, consts: dict[str, int] | None = None,
-                 on_ground: Callable[[list[tuple[str, list[clingo.Symbol]]]], None] | None = None) -> None:
+    def __init__(self, consts: dict[str, int] | None = None) -> None:
+        self._consts = consts
+        self._history: list[Observations] = []
         self._ctl = _control(consts)
         load_program(self._ctl, online=True, extra=_SHOW)
         self._decoder = _Decoder()
@@ -351,6 +353,8 @@ class IncrementalAbducer:
         v = visits[0]
         if self.visits and v <= self.visits[-1]:
             raise ValueError(f"visit {v} added after visit {self.visits[-1]}: visits come in order")
+        obs = self._without_cut_travels(obs) if self.cuts else obs
+        self._history.append(obs)
         self._decoder.add(obs)
         part = f"obs_{v}"
         self._ctl.add(part, [], obs.to_text())
@@ -362,11 +366,29 @@ class IncrementalAbducer:
         return self.last
 
     def cut(self, visit: int) -> Result:
-        """Ignore the travel arriving at ``visit``: it starts a new trace."""
-        self._ctl.assign_external(clingo.Function("cut", [clingo.Number(visit)]), True)
+        """Drop the travel arriving at ``visit``: the visit starts a new trace
+        (the robot was kidnapped). The trace structure is part of every
+        ground step after it, so this is the one operation that rebuilds the
+        Control: it replays the visits so far, once, without that travel."""
+        if visit not in self.visits:
+            raise ValueError(f"visit {visit} has not been added")
         self.cuts.add(visit)
+        history = [self._without_cut_travels(o) for o in self._history]
+        fresh = IncrementalAbducer(self._consts)
+        fresh.cuts = set(self.cuts)
+        for obs in history:
+            fresh.add_visit(obs, solve=False)
+        self.__dict__.update(fresh.__dict__)
+        self.ground_log.append([("rebuilt after cut", (visit,))])
         self.last = _solve_preferred(self._ctl, self._decoder)
         return self.last
+
+    def _without_cut_travels(self, obs: Observations) -> Observations:
+        keep = [t for t in obs.travels if t.to_visit not in self.cuts]
+        sources = {t.visit for t in keep}
+        return Observations(dstates=obs.dstates, reverses=obs.reverses, travels=keep,
+                            lengths=[x for x in obs.lengths if x.visit in sources],
+                            headings=obs.headings)
 
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder)
