@@ -6,18 +6,21 @@ Prints the real-time factor (simulated seconds per wall-clock second) of
    (``sim.geometry.cast_fan``) against pymunk's own segment queries;
 2. the robot stepping (physics + odometry + a 360-beam scan every 0.1 s);
 3. a whole tour of ``aces`` under the control laws on the robot's own
-   sensing (control law, stop test and all), with the places reached.
+   sensing (control law, stop test and all), with the places reached;
+4. with ``--walks``: random walks (15 travels, three seeds) in many worlds,
+   counting travels that did not end at the neighbouring true place.
 
 Factors are simulated time over CPU time of this process (``time.process_time``),
 so that other work on a shared machine does not count; the wall-clock factor
 is printed beside it.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py [--quick]``.
+Run: ``.venv/bin/python benchmarks/bench_sim.py [--quick] [--walks]``.
 """
 from __future__ import annotations
 
 import math
 import os
+import random
 import sys
 import time
 from contextlib import contextmanager
@@ -27,8 +30,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import numpy as np  # noqa: E402
 import pymunk  # noqa: E402
 
-from sim.control import travel, turn_to  # noqa: E402
+from sim.control import scan_law, travel, turn_to  # noqa: E402
 from sim.geometry import Pose  # noqa: E402
+from sim.laws import TRAVEL_LAWS  # noqa: E402
 from sim.lidar import Lidar  # noqa: E402
 from sim.robot import Robot  # noqa: E402
 from sim.worlds import load  # noqa: E402
@@ -111,6 +115,42 @@ def bench_tour(world, tour=ACES_TOUR) -> tuple[str, list[int], float]:
     return clock.factor(robot.time), places, worst
 
 
+WALK_WORLDS = ("random-office:3:1", "random-office:4:2", "random-office:4:3", "random-office:5:4",
+               "random-office:5:5", "random-office:4:6", "random-office:4:7", "aliased-office",
+               "around-the-block", "aces")
+
+
+def bench_walks(names=WALK_WORLDS, seeds=3, travels=15) -> tuple[int, list[str]]:
+    """Random walks: at each stop a random travelable direction (by the scan);
+    a travel fails unless it stops within 1 m of a true place joined to the
+    last one by a true segment. A walk ends at its first failure."""
+    count, failures = 0, []
+    for name in names:
+        world = load(name)
+        adjacent = {(a, b) for a, _, b, _ in world.truth.segments}
+        adjacent |= {(b, a) for a, b in adjacent}
+        for seed in range(seeds):
+            rng = random.Random(seed)
+            robot = Robot(world, seed=seed)
+            axis = robot.odom.theta
+            prev = _nearest(world, robot.pose)[1]
+            for i in range(travels):
+                options = [(k, scan_law(robot.scan, axis + k * math.pi / 2 - robot.odom.theta))
+                           for k in (0, -1, 1, 2)]
+                options = [o for o in options if o[1] in TRAVEL_LAWS]
+                k, law = rng.choice(options)
+                turn_to(robot, axis + k * math.pi / 2)
+                res = travel(robot, law, axis=axis + k * math.pi / 2)
+                axis = res.axis
+                d, pid = _nearest(world, robot.pose)
+                count += 1
+                if not (res.reason == "stop" and d < 1.0 and (prev, pid) in adjacent):
+                    failures.append(f"{name} seed {seed} travel {i}: {prev} -> {pid} ({res.reason}, {d:.2f} m)")
+                    break
+                prev = pid
+    return count, failures
+
+
 def _nearest(world, pose):
     return min((math.hypot(p.x - pose.x, p.y - pose.y), p.id) for p in world.truth.places)
 
@@ -128,6 +168,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"aces tour under control laws ({len(places) - 1} travels): {factor};\n  "
           f"places {'-'.join(map(str, places))} ({'as planned' if tuple(places) == expected else 'NOT as planned'}), "
           f"farthest stop {worst:.2f} m from its true place")
+    if "--walks" in args:
+        count, failures = bench_walks()
+        print(f"random walks: {count} travels in {len(WALK_WORLDS)} worlds, {len(failures)} failed")
+        for f in failures:
+            print("  " + f)
     return 0
 
 

@@ -17,8 +17,8 @@ and to holding the axis in open space.
 
 ``travel(robot, law, stop)`` follows a law until the robot enters the next
 place neighbourhood: until ``stop(scan, odom)`` says so, counted only after the
-robot has left the start neighbourhood (``stop`` has answered False at least
-once after ``LEAVE_DISTANCE`` m of travel). The default stop test is
+robot has left the start neighbourhood (``LEAVE_DISTANCE`` m of travel, and
+``stop`` has answered False over a run of ``CLEAR_RUN`` m). The default stop test is
 :class:`PlaceCue`, a scan-only detector of junctions, dead ends and open halls.
 The law of a fragment seen in a scan is :func:`scan_law`, by the same rule
 (:func:`sim.laws.law_rule`) the ground truth uses.
@@ -39,8 +39,10 @@ from .geometry import Pose, wrap
 from .laws import SWEEP_HALF_WIDTH, TRAVEL_LAWS, WALL_RANGE, geometric_law
 from .lidar import Scan
 
-#: Odometric distance a travel covers before its stop test may end it.
+#: Odometric distance a travel covers before its stop test may end it ...
 LEAVE_DISTANCE = 1.0
+#: ... and a run of this many metres on which the stop test said "no place".
+CLEAR_RUN = 0.5
 #: A dead end: free distance ahead (robot-wide sweep) below this stops travel.
 STOP_FRONT = 1.0
 #: Side openings narrower than this (along the axis) are doors, alcoves, cubicles.
@@ -49,6 +51,10 @@ MIN_OPENING = 1.4
 MIN_DEPTH = 1.5
 #: An opening wider than this on both sides is open space: settle at its centre.
 OPEN_WIDTH = 3.0
+#: A side opening stops the robot abreast of its middle, or this far past its start ...
+CENTRE_CAP = 1.5
+#: ... within this distance past that point (an opening left behind is no cue).
+CENTRE_WINDOW = 0.4
 
 StopTest = Callable[[Scan, Pose], bool]
 
@@ -202,9 +208,10 @@ class PlaceCue:
 
     Stops (returns True) when the robot
 
-    - is abreast of the middle of a side opening at least ``MIN_OPENING`` wide
+    - is abreast of the middle (up to ``CENTRE_WINDOW`` past it) of a side
+      opening at least ``MIN_OPENING`` wide
       and ``MIN_DEPTH`` deep (a junction; doors, alcoves and cubicle openings
-      are narrower or shallower), or 1 m past the start of a wider one;
+      are narrower or shallower), or ``CENTRE_CAP`` past the start of a wider one;
     - faces a wall closer than ``STOP_FRONT`` (a dead end or a corner);
     - has entered open space (openings wider than ``OPEN_WIDTH`` on both
       sides, as at a hall or atrium) and reached its centre along the axis,
@@ -212,7 +219,8 @@ class PlaceCue:
       sense, to a symmetric point).
 
     The corridor axis and wall distances come from :func:`fit_walls`; the last
-    wall distance seen on each side stands in while that wall is missing.
+    wall distance seen on each side stands in while that wall is missing
+    (1 m before any is seen).
     """
 
     def __init__(self):
@@ -221,7 +229,7 @@ class PlaceCue:
     def __call__(self, scan: Scan, odom: Pose, axis: float = 0.0) -> bool:
         walls = fit_walls(scan)
         for i, w in enumerate(walls):
-            if w is not None and w.distance < WALL_RANGE:
+            if w is not None and w.distance < WALL_RANGE + 0.3:
                 self.half[i] = w.distance
         if free_ahead(scan, axis) < STOP_FRONT:
             return True
@@ -232,7 +240,7 @@ class PlaceCue:
             gaps = [g for g in _gaps(view, self.half[i], side)
                     if g.width >= MIN_OPENING and g.depth >= MIN_DEPTH and g.start <= 0.0 <= g.end]
             for g in gaps:
-                if min((g.start + g.end) / 2, g.start + 1.0) <= 0.0:
+                if -CENTRE_WINDOW <= min((g.start + g.end) / 2, g.start + CENTRE_CAP) <= 0.0:
                     hit = True
                 wide.append(g.width >= OPEN_WIDTH)
         if len(wide) >= 2 and all(wide):
@@ -367,7 +375,8 @@ def travel(robot, law: str, stop: StopTest | None = None, *, speed: float = 0.6,
 
     ``stop(scan, odom)`` is asked every step; it ends the travel only once the
     robot has left the start neighbourhood: after ``LEAVE_DISTANCE`` m of
-    odometric travel and after it has answered False at least once since then.
+    odometric travel, and once it has answered False over ``CLEAR_RUN`` m of
+    travel in a row.
     Default: a fresh :class:`PlaceCue`. ``axis`` (odometry frame) seeds the
     corridor direction; default the current heading. Ends "blocked" when the
     robot has not moved for 3 s, "timeout" past ``max_distance``/``max_time``.
@@ -378,6 +387,7 @@ def travel(robot, law: str, stop: StopTest | None = None, *, speed: float = 0.6,
     start_dist = robot.odometry.distance
     t0 = robot.time
     armed = False
+    clear = 0.0                      # metres travelled since the stop test last said True
     still = 0
     steps = 0
     reason = "timeout"
@@ -389,12 +399,13 @@ def travel(robot, law: str, stop: StopTest | None = None, *, speed: float = 0.6,
         if armed and here:
             reason = "stop"
             break
-        if gone >= LEAVE_DISTANCE and not here:
+        if gone >= LEAVE_DISTANCE and clear >= CLEAR_RUN:
             armed = True
         v, omega = follower.command(scan, odom)
         before = robot.odometry.distance
         robot.step(v, omega)
         steps += 1
+        clear = 0.0 if here else clear + robot.odometry.distance - before
         still = still + 1 if robot.odometry.distance - before < 0.002 and abs(omega) < 0.05 else 0
         if still >= int(3.0 / robot.dt):
             reason = "blocked"
