@@ -2,6 +2,8 @@
 
     .venv/bin/python benchmarks/bench_perception.py
 
+    .venv/bin/python benchmarks/bench_perception.py --pictures out/perception/synthetic
+
 Prints the median time of (1) an LPM update from one 360-beam scan and (2) star extraction
 (skeleton, gateways, fragments, star) from a 240 x 240 grid (12 m at 5 cm), on a synthetic
 T junction rasterised from rectangles."""
@@ -32,7 +34,35 @@ def _median_ms(fn, repeat: int) -> float:
     return statistics.median(times)
 
 
+def draw_synthetic(out_dir: Path) -> None:
+    """One PNG per synthetic world: LPM, skeleton, gateways and star labels."""
+    from perception.draw import draw_lpm
+    from perception.gateways import GridFrame
+    from perception.places import find_place_cores
+    from perception.skeleton import build_skeleton_graph
+    from perception.star import star_at
+    from tests.perception import synthetic as syn
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for name in ("corridor_t", "corridor_plus", "corridor_l", "corridor_dead_end", "corridor_with_door",
+                 "corridor_with_alcove", "corridor_straight"):
+        world = getattr(syn, name)()
+        lpm = syn.lpm_at(world, [(0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (-0.3, 0.2, 1.0)])
+        graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution)
+        frame = GridFrame(lpm.origin, lpm.resolution)
+        cores = find_place_cores(graph, frame)
+        star = None
+        if cores:
+            core = min(cores, key=lambda c: math.dist(c.xy, (0.0, 0.0)))
+            star = star_at(graph, frame, core.node, 0.0)
+        laws = " ".join(star.laws) if star is not None and star.is_place() else "no place"
+        draw_lpm(lpm, graph, star, out_dir / f"{name}.png", title=f"{name}: {laws}", robot_xy=(0.0, 0.0))
+    print(f"pictures in {out_dir}")
+
+
 def main() -> int:
+    if "--pictures" in sys.argv:
+        draw_synthetic(Path(sys.argv[sys.argv.index("--pictures") + 1]))
     world = corridor_t()
     rng = np.random.default_rng(0)
     poses = [Pose(float(x), float(y), float(th)) for x, y, th in

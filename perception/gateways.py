@@ -43,8 +43,8 @@ class GatewayConfig(NamedTuple):
     min_open_corridor_m: ... or this far and then runs into unexplored space or the LPM border.
     corridor_widen_ratio, corridor_widen_m: beyond the gateway the corridor's clearance stays below
         corridor_widen_ratio * the gateway's + corridor_widen_m; wider means a room, not a corridor.
-    min_fragment_halfwidth_m: a gateway narrower than twice this (a door, about 0.9 m) opens no
-        path fragment: corridors are wider than doors.
+    min_fragment_halfwidth_m: a gateway whose corridor beyond (median clearance along the edge)
+        is narrower than twice this opens no path fragment: corridors are wider than doors.
     tangent_m: half-length of skeleton used to estimate the direction at a gateway.
     max_gateway_dist_m: gateways are looked for no further than this from the core.
     plan_ratio, plan_window_m: floor-plan doorways need a maximum of at least plan_ratio times
@@ -57,7 +57,7 @@ class GatewayConfig(NamedTuple):
     min_corridor_m: float = 3.0
     min_open_corridor_m: float = 1.5
     corridor_widen_ratio: float = 1.8
-    min_fragment_halfwidth_m: float = 0.5
+    min_fragment_halfwidth_m: float = 0.4
     corridor_widen_m: float = 0.25
     tangent_m: float = 0.6
     max_gateway_dist_m: float = 5.0
@@ -242,7 +242,8 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             heading = _direction(path, i, half)
             gw_clear = float(clear[i])
             length, open_end = _continuation_path(graph, eid, core, path, i, gw_clear, config)
-            opens = (gw_clear >= config.min_fragment_halfwidth_m
+            beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
+            opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
                      and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
             out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
                                heading, gw_clear, bool(opens), eid, int(i)))
