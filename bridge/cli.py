@@ -82,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
                    help="set an encoding constant, e.g. -c head_tol=20")
     p.set_defaults(run=cmd_solve)
+    d = sub.add_parser("demo", help="the built-in job: online abduction on ACES, with pictures")
+    d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    d.set_defaults(run=lambda a: __import__("bridge.online", fromlist=["demo"]).demo(a.out))
     for register in _EXTRA_COMMANDS:
         register(sub)
     return parser

@@ -1,0 +1,114 @@
+"""Online abduction over a stream of visits, with progress and outputs.
+
+:func:`abduce_online` feeds visits one at a time to the incremental abducer,
+prints a live progress line after each (step, places, paths, candidate maps),
+splits the trace when no map explains the latest visit (a kidnapping), and
+:func:`write_outputs` writes what SPEC section 5 promises in the output
+folder: facts.lp, map.json and pictures. ``python -m bridge demo`` runs it on
+the built-in ACES route (see :mod:`bridge.examples`).
+"""
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass, field
+from typing import Callable, TextIO
+
+from bridge.abducer import DEFAULT_CAP, IncrementalAbducer, Result
+from bridge.layout import relax
+from bridge.pictures import draw_counts, draw_map
+from bridge.report import TruthCounts, map_json, write_map_json
+from bridge.schema import Observations
+
+
+@dataclass
+class OnlineRun:
+    """Everything an online run learnt: the facts fed, the last result, and
+    the candidate count and preferred-map size after every visit."""
+
+    obs: Observations = field(default_factory=Observations)
+    result: Result | None = None
+    counts: list[int | None] = field(default_factory=list)
+    capped: list[bool] = field(default_factory=list)
+    cuts: list[int] = field(default_factory=list)
+
+
+def _merge_into(target: Observations, part: Observations) -> None:
+    for name in ("dstates", "reverses", "travels", "lengths", "headings"):
+        getattr(target, name).extend(getattr(part, name))
+
+
+def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
+                  consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
+                  on_step: Callable[[int, Result], None] | None = None) -> OnlineRun:
+    """Add each visit's facts in turn; after each, the preferred map and (when
+    ``count``) the candidate count. A visit no map explains starts a new trace."""
+    abducer = IncrementalAbducer(consts)
+    run = OnlineRun()
+    for part in visits:
+        v = part.visits()[0]
+        result = abducer.add_visit(part)
+        if result.map is None and part.travels:
+            if out:
+                print(f"visit {v}: no map explains it; splitting the trace here "
+                      f"(the robot was moved without notice)", file=out)
+            result = abducer.cut(v)
+            run.cuts.append(v)
+            part = Observations(dstates=part.dstates, reverses=part.reverses,
+                                headings=part.headings)
+        _merge_into(run.obs, part)
+        n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
+        run.counts.append(n)
+        run.capped.append(capped)
+        result.candidates, result.capped = n, capped
+        run.result = result
+        if out:
+            topo = result.map
+            if topo is None:
+                print(f"step {v:3d}: no map explains the observations", file=out)
+            else:
+                more = "+" if capped else ""
+                print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
+                      f"{topo.num_segments} segments, candidates {n}{more}"
+                      + ("" if result.unique else " (preferred map not unique)"), file=out)
+        if on_step:
+            on_step(v, result)
+    return run
+
+
+def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = None,
+                  title: str = "") -> dict:
+    """facts.lp, map.json, map.png and counts.png in ``folder``; returns map.json."""
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
+        handle.write(run.obs.to_text())
+    result = run.result
+    if result is None or result.map is None:
+        raise ValueError("no map to write: no visit was explained")
+    data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
+                    truth=truth)
+    write_map_json(os.path.join(folder, "map.json"), data)
+    layout = relax(result.map, run.obs)
+    draw_map(result.map, layout, os.path.join(folder, "map.png"), title=title)
+    counts_after_travel = run.counts[1:] if len(run.counts) > 1 else run.counts
+    draw_counts({"local topology (LPM)": counts_after_travel},
+                os.path.join(folder, "counts.png"),
+                capped={"local topology (LPM)": run.capped[1:]})
+    return data
+
+
+def demo(folder: str) -> int:
+    """The built-in job until the simulator drives it: ACES, online."""
+    from bridge.examples import examples
+    ex = {e.name: e for e in examples()}["aces_route"]
+    obs = ex.run.obs
+    print("ACES (symmetric 3x3 hallway grid), the 14-travel route, online:")
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()])
+    truth = TruthCounts(9, 6, 12)
+    data = write_outputs(run, folder, truth=truth, title="ACES: preferred map, relaxed layout")
+    verdict = "the true map" if data["truth"]["correct"] else "NOT the true map"
+    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
+          f"{data['num_segments']} segments ({verdict}; unique: {data['unique']}; "
+          f"{data['candidates']} candidate maps)")
+    print(f"wrote {folder}/facts.lp, map.json, map.png, counts.png")
+    return 0
