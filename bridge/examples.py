@@ -16,7 +16,7 @@ from bridge.graphworld import GraphWorld, Place, Run, aces_grid, corridor, simul
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"
 
-#: The ACES route used throughout: 14 travels from the top-middle place 1
+#: The ACES route used throughout: 14 travels from the bottom-middle place 1
 #: that cover all 12 segments (places 3*row+col, row 0 at the bottom). The
 #: seed paper's figure 4(a) shows its route but its text does not list it;
 #: this is the first route in lexicographic order, from place 1, whose
