@@ -18,7 +18,6 @@ moves it without telling the odometry.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np

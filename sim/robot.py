@@ -4,7 +4,8 @@ The robot is a pymunk dynamic disc (radius 0.25 m) driven by linear and
 angular velocity commands ``(v, omega)``; static walls stop it. Each call of
 :meth:`Robot.step` advances one sensor period (``1 / lidar.rate`` s, in
 ``substeps`` physics steps), integrates odometry from the true motion and
-takes a scan. Everything random draws from generators seeded by ``seed``:
+takes a scan. Robots meant to meet share one pymunk space and move together
+by :func:`step_together`. Everything random draws from generators seeded by ``seed``:
 the same seed and commands give the same run exactly.
 
 What a controller may use: :attr:`Robot.scan` and :attr:`Robot.odom`. The
@@ -82,16 +83,20 @@ class Robot:
 
     # ---- motion -------------------------------------------------------------------
     def step(self, v: float, omega: float) -> Scan:
-        """Drive with (v m/s, omega rad/s) for one sensor period; return the new scan."""
-        v = float(np.clip(v, -self.max_speed, self.max_speed))
-        omega = float(np.clip(omega, -self.max_turn, self.max_turn))
-        before = self.pose
-        h = self.dt / self.substeps
-        for _ in range(self.substeps):
-            th = self.body.angle
-            self.control.velocity = (v * math.cos(th), v * math.sin(th))
-            self.control.angular_velocity = omega
-            self.space.step(h)
+        """Drive with (v m/s, omega rad/s) for one sensor period; return the new scan.
+        (Robots sharing a space move together: use :func:`step_together`.)"""
+        return step_together([self], [(v, omega)])[0]
+
+    def _command(self, v: float, omega: float) -> tuple[float, float]:
+        return (float(np.clip(v, -self.max_speed, self.max_speed)),
+                float(np.clip(omega, -self.max_turn, self.max_turn)))
+
+    def _drive(self, v: float, omega: float) -> None:
+        th = self.body.angle
+        self.control.velocity = (v * math.cos(th), v * math.sin(th))
+        self.control.angular_velocity = omega
+
+    def _sense(self, before: Pose) -> Scan:
         after = self.pose
         dtheta = float(wrap(after.theta - before.theta))
         mid = before.theta + dtheta / 2
@@ -119,6 +124,27 @@ class Robot:
     def remove(self) -> None:
         """Take the robot out of its (possibly shared) space."""
         self.space.remove(self.body, self.shape, self.control, *self.joints)
+
+
+def step_together(robots: list[Robot], commands: list[tuple[float, float]]) -> list[Scan]:
+    """One sensor period for robots that share a pymunk space (or not): each
+    drives with its (v, omega); every space involved is stepped once per
+    substep. Returns the robots' new scans."""
+    if not robots:
+        return []
+    dt, substeps = robots[0].dt, robots[0].substeps
+    if any(r.dt != dt or r.substeps != substeps for r in robots):
+        raise ValueError("robots stepped together need the same sensor period and substeps")
+    cmds = [r._command(v, w) for r, (v, w) in zip(robots, commands)]
+    before = [r.pose for r in robots]
+    spaces = list({id(r.space): r.space for r in robots}.values())
+    h = dt / substeps
+    for _ in range(substeps):
+        for r, (v, w) in zip(robots, cmds):
+            r._drive(v, w)
+        for space in spaces:
+            space.step(h)
+    return [r._sense(b) for r, b in zip(robots, before)]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -6,7 +6,7 @@ import pytest
 
 from sim.geometry import Pose, point_segment_distance, rectangle, union_boundary
 from sim.odometry import Odometry, OdometryConfig
-from sim.robot import Robot
+from sim.robot import Robot, step_together
 from sim.world import World
 
 
@@ -99,3 +99,19 @@ def test_noise_free_odometry_is_exact():
     r = 4.0 / (math.pi / 2)
     assert odo.pose == pytest.approx((r, r, math.pi / 2), abs=1e-3)
     assert odo.distance == pytest.approx(4.0)
+
+
+def test_robots_sharing_a_space_bump_into_each_other():
+    world = box()
+    space = world.make_space()
+    a = Robot(world, Pose(2.0, 2.0, 0.0), seed=0, space=space)
+    b = Robot(world, Pose(4.0, 2.0, math.pi), seed=1, space=space)
+    for _ in range(30):                                  # head on at 0.5 m/s each, for 3 s
+        step_together([a, b], [(0.5, 0.0), (0.5, 0.0)])
+    assert a.time == pytest.approx(3.0) and b.time == pytest.approx(3.0)
+    gap = math.hypot(a.pose.x - b.pose.x, a.pose.y - b.pose.y)
+    assert gap >= a.radius + b.radius - 0.03
+    alone = Robot(world, Pose(2.0, 2.0, 0.0), seed=0)    # its own space: nothing in the way
+    for _ in range(30):
+        alone.step(0.5, 0.0)
+    assert alone.pose.x > a.pose.x + 0.3
