@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, NamedTuple
 
 import numpy as np
@@ -165,16 +165,9 @@ class Gap:
         return self.end - self.start
 
 
-def side_gaps(scan: Scan, axis: float, distance: float, side: float, margin: float = 0.1) -> list[Gap]:
-    """Openings in the wall line ``distance`` m to one side (``side`` +1 left,
-    -1 right) of an axis at ``axis`` rad (robot frame): runs of beams that
-    pass the line by more than ``margin``, with their extent along the axis
-    where they cross the line and their depth beyond it."""
-    return _gaps(_AxisView(scan, axis), distance, side, margin)
-
-
 class _AxisView:
-    """A scan's beams seen from an axis: angle from it, its sine, lateral range."""
+    """A scan's beams seen from an axis (robot frame): angle from it, its sine,
+    lateral range."""
 
     __slots__ = ("phi", "sin", "lateral", "none")
 
@@ -189,6 +182,10 @@ _SIN20 = math.sin(math.radians(20))
 
 
 def _gaps(view: _AxisView, distance: float, side: float, margin: float = 0.1) -> list[Gap]:
+    """Openings in the wall line ``distance`` m to one side (``side`` +1 left,
+    -1 right) of the axis: runs of beams that pass the line by more than
+    ``margin``, with their extent along the axis where they cross the line
+    and their depth beyond it."""
     look = np.flatnonzero(side * view.sin > _SIN20)
     lateral = np.where(view.none[look], np.inf, side * view.lateral[look])
     pas = lateral > distance + margin
@@ -306,7 +303,6 @@ class LawFollower:
     gain_heading: float = 2.5
     smoothing: float = 0.2
     max_axis_change: float = 0.35
-    _last: Walls = field(default_factory=lambda: Walls(None, None))
 
     def __post_init__(self):
         if self.law not in TRAVEL_LAWS:
@@ -314,7 +310,6 @@ class LawFollower:
 
     def command(self, scan: Scan, odom: Pose) -> tuple[float, float]:
         walls = fit_walls(scan)
-        self._last = walls
         left, right = (w if w is not None and w.distance < WALL_RANGE + 0.3 else None for w in walls)
         if self.axis is None:
             self.axis = odom.theta

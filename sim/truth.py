@@ -122,6 +122,10 @@ def star_index(star: Sequence[TrueDstate], heading: float) -> int:
     return int(np.argmin([abs((heading - d.heading + math.pi) % TAU - math.pi) for d in star]))
 
 
+def _among(h: float, pool: Sequence[float]) -> bool:
+    return any(abs((h - g + math.pi) % TAU - math.pi) < 1e-3 for g in pool)
+
+
 def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
                      edges: Sequence[tuple[int, int]],
                      fragments: dict[int, Sequence[float]] | None = None) -> GroundTruth:
@@ -144,17 +148,13 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
         outs = [h % TAU for h in headings[i]]
         entries = []
         seen: list[float] = []
-
-        def has(h, pool):
-            return any(abs((h - g + math.pi) % TAU - math.pi) < 1e-3 for g in pool)
-
         for h in outs:
-            if has(h, seen):
+            if _among(h, seen):
                 continue
             seen.append(h)
             opp = (h + math.pi) % TAU
             entries.append((h, geometric_law(walls, x, y, h), opp))
-            if not has(opp, outs):
+            if not _among(opp, outs):          # the fragment ends here: its inward dstate
                 seen.append(opp)
                 entries.append((opp, geometric_law(walls, x, y, opp), h))
         places.append(TruePlace(i, float(x), float(y), clockwise_star(entries)))

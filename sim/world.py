@@ -71,11 +71,6 @@ class World:
         rays = cast_rays((x, y), np.arange(4) * math.pi / 2, self.walls)
         return bool(np.all(np.isfinite(rays)))
 
-    def ray(self, x: float, y: float, angle: float, max_range: float = math.inf) -> float:
-        """Range to the first wall from (x, y) along ``angle``."""
-        segs = self.near(x, y, max_range) if math.isfinite(max_range) else self.walls
-        return float(cast_rays((x, y), np.array([angle]), segs, max_range)[0])
-
     def make_space(self) -> pymunk.Space:
         """A new pymunk space holding the walls as static segments (no gravity).
         Each robot gets its own unless robots are meant to meet (pass one space)."""
