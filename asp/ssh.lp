@@ -34,3 +34,4 @@ step(T) :- dstate(T,_,_).
 #include "metrical.lp".   % A6 lengths, A7 headings
 #include "preference.lp". % the circumscription policy
 #include "display.lp".    % shown atoms, path classes for display
+#include "views.lp".      % classic view mode V1-V9 (inert without view/2 facts)

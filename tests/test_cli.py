@@ -54,3 +54,13 @@ def test_solve_constants_are_checked() -> None:
     assert proc.returncode == 2 and "head_tol" in proc.stderr
     ok = _solve(str(ASP_DIR / "examples" / "aces_route.lp"), "-c", "a7=0")
     assert "preferred map: 5 places" in ok.stdout
+
+
+def test_solve_runs_the_classic_view_mode_on_view_facts(tmp_path) -> None:
+    from bridge.viewgen import aces_exploration
+    facts = tmp_path / "views.lp"
+    facts.write_text(aces_exploration().prefix(3).to_text())
+    proc = _solve(str(facts), "--count", "--count-cap", "1000")
+    assert proc.returncode == 0, proc.stderr
+    assert "classic view mode" in proc.stdout
+    assert "candidate maps: 6" in proc.stdout
