@@ -50,6 +50,18 @@ class GroundTruth(NamedTuple):
     def num_paths(self, untravelled: bool = False) -> int:
         return num_paths(self, untravelled)
 
+    def place_at(self, x: float, y: float, radius: float = 1.5) -> int | None:
+        """The true place within ``radius`` m of (x, y) (the nearest), or None:
+        what the robot's true pose at a stop says it reached, for scoring."""
+        if not self.places:
+            return None
+        d, pid = min((math.hypot(p.x - x, p.y - y), p.id) for p in self.places)
+        return pid if d <= radius else None
+
+    def dstate_at(self, place: int, heading: float) -> int:
+        """The dstate of a place closest to a world-frame heading."""
+        return star_index(self.places[place].star, heading)
+
     def to_dict(self) -> dict:
         return {"places": [{"id": p.id, "x": p.x, "y": p.y,
                             "star": [{"heading": d.heading, "law": d.law, "reverse": d.reverse}

@@ -128,3 +128,12 @@ def test_truth_counts_and_round_trip():
     assert GroundTruth.from_dict(t.to_dict()) == t
     lone = GroundTruth(t.places + (TruePlace(2, 9.0, 9.0, star0),), t.segments)
     assert num_paths(lone) == 1 and num_paths(lone, untravelled=True) == 2
+
+
+def test_truth_place_and_dstate_lookup():
+    t = load("aces").truth
+    assert t.place_at(0.3, -0.2) == 4 and t.place_at(10.0, 10.0) is None
+    assert t.place_at(-19.5, 19.6) == 0
+    east = t.dstate_at(0, 0.05)
+    assert t.places[0].star[east].law == "midline" and t.places[0].star[east].heading == 0.0
+    assert t.places[0].star[t.dstate_at(0, math.pi)].law == "deadend"
