@@ -115,15 +115,19 @@ def raw_visits(records, config: DetectorConfig = DetectorConfig()) -> list[tuple
 
 
 def merge_turn_backs(raw, same_place_m: float):
-    """Join consecutive raw visits at the same place (a turn-back in a corridor is no travel)."""
-    merged = []
+    """Join consecutive raw visits at the same place (a turn-back in a corridor is no travel).
+    The merged visit keeps the core of its longest raw visit (the steadiest reading)."""
+    merged: list[list] = []  # [first, last, core, records of the core's raw visit]
     for first, last, core in raw:
+        n = last - first + 1
         if merged and math.dist(merged[-1][2], core) < same_place_m:
-            f0, _, c0 = merged[-1]
-            merged[-1] = (f0, last, c0)
+            m = merged[-1]
+            m[1] = last
+            if n > m[3]:
+                m[2], m[3] = core, n
         else:
-            merged.append((first, last, core))
-    return merged
+            merged.append([first, last, core, n])
+    return [(f, l, c) for f, l, c, _ in merged]
 
 
 def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentation:

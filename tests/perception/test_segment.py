@@ -44,3 +44,9 @@ def test_turn_back_in_a_corridor_is_no_travel():
     seg = segment_run(records)
     assert len(seg.visits) == 1
     assert seg.travels == ()
+
+
+def test_merged_visit_keeps_the_core_of_its_longest_part():
+    from perception.segment import merge_turn_backs
+    raw = [(0, 0, (0.0, 0.0)), (2, 9, (1.0, 0.0)), (20, 22, (9.0, 0.0))]
+    assert merge_turn_backs(raw, 1.5) == [(0, 9, (1.0, 0.0)), (20, 22, (9.0, 0.0))]
