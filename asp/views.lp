@@ -144,12 +144,14 @@ v_spath(T,R,(Q+O)\2) :- v_chain(T,C,Q), v_creach(R,C,O), R <= C, v_path_rep(R).
 
 % -----------------------------------------------------------------------------
 % V6: no dstate faces both ways along its path.
-% Two steps of one dstate must face the same direction: within one chain,
-% equal parity; across chains, the parity the path gives them.  (An odd
-% cycle of links makes some linked pair face both ways, so this pairwise
-% check also makes every chain's orientation on its path unique.)
+% Within one chain, two steps of one dstate have the same parity.  Across
+% chains, every link fixes the relative orientation of two chains, so a
+% dstate faces both ways exactly when some chain is reached from another
+% with both orientations (an odd cycle of links); this also makes the
+% direction each step faces (v_samedir, v_spath) unique.
 % -----------------------------------------------------------------------------
-:- v6 = 1, v_same(T1,T2), v_samepath(T1,T2), not v_samedir(T1,T2).
+:- v6 = 1, v_same(T1,T2), v_chain(T1,C,Q1), v_chain(T2,C,Q2), Q1 != Q2.
+:- v6 = 1, v_creach(C,E,0), v_creach(C,E,1).
 
 % -----------------------------------------------------------------------------
 % V7: turn_left / turn_right end on another path.

@@ -24,6 +24,7 @@ world dstate every step faced), so a caller can check a map.
 Command line (writes the facts of the ACES route, or its first N travels)::
 
     python -m bridge.viewgen [--travels N] [--out FILE]
+    python -m bridge.viewgen --measure [--cap 100000]   # candidate counts per travel
 """
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ import argparse
 import sys
 from collections import deque
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Iterable, Sequence
 
 from bridge.schema import Act, View
@@ -367,14 +369,107 @@ def aces_exploration() -> ViewTrace:
     return classic_exploration(aces_world(), ACES_ROUTE, ACES_START_FACING)
 
 
+VIEWS_LP = Path(__file__).resolve().parent.parent / "asp" / "views.lp"
+
+
+@dataclass
+class Measurement:
+    """Candidate maps of one prefix of a classic exploration (views.lp)."""
+
+    travels: int
+    steps: int
+    candidates: int
+    capped: bool
+    count_seconds: float
+    optimum: tuple[int, ...] | None      # (places, dstates, paths) of the preferred map
+    preferred_is_true: bool | None        # the (first) optimal map is the true one
+    optimal_maps: int | None              # optimal maps (None: not enumerated)
+    true_consistent: bool
+    true_cost: tuple[int, ...] | None
+    optimize_seconds: float
+
+
+def _control(trace: ViewTrace, args: Sequence[str]) -> "clingo.Control":
+    import clingo
+    ctl = clingo.Control(["--warn=none", "-c", "v_display=0", *args])
+    ctl.load(str(VIEWS_LP))
+    ctl.add("base", [], trace.to_text())
+    ctl.ground([("base", [])])
+    return ctl
+
+
+def _identification(model: "clingo.Model") -> dict[int, int]:
+    return {s.arguments[0].number: s.arguments[1].number
+            for s in model.symbols(shown=True) if s.name == "dstate_of"}
+
+
+def measure(trace: ViewTrace, cap: int = 100_000, optimize: bool = True) -> Measurement:
+    """Count the candidate maps of ``trace`` (stopping at ``cap``), find the
+    preferred map and compare it with the true one."""
+    import time
+
+    import clingo
+    start = time.perf_counter()
+    ctl = _control(trace, ["0", "--opt-mode=ignore"])
+    count = 0
+    with ctl.solve(yield_=True) as handle:
+        for _ in handle:
+            count += 1
+            if count >= cap:
+                break
+    count_seconds = time.perf_counter() - start
+
+    truth = trace.true_identification()
+    start = time.perf_counter()
+    optimum = preferred_is_true = optimal_maps = None
+    if optimize:
+        ctl = _control(trace, ["--opt-mode=optN", "0"])
+        best: list[tuple[tuple[int, ...], dict[int, int]]] = []
+        with ctl.solve(yield_=True) as handle:
+            for model in handle:
+                if model.optimality_proven:
+                    best.append((tuple(model.cost), _identification(model)))
+        if best:
+            optimum = best[0][0]
+            optimal_maps = len(best)
+            preferred_is_true = any(ident == truth for _, ident in best) and len(best) == 1
+    optimize_seconds = time.perf_counter() - start
+
+    ctl = _control(trace, ["0", "--opt-mode=opt"])
+    assumptions = [(clingo.Function("v_ds", [clingo.Number(t), clingo.Number(s)]), True)
+                   for t, s in truth.items()]
+    true_cost: list[tuple[int, ...]] = []
+    ctl.solve(assumptions=assumptions, on_model=lambda m: true_cost.append(tuple(m.cost)))
+    return Measurement(trace.travels, len(trace.views), count, count >= cap, count_seconds,
+                       optimum, preferred_is_true, optimal_maps, bool(true_cost),
+                       true_cost[0] if true_cost else None, optimize_seconds)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Write the ACES classic-exploration facts (optionally its first N travels)."""
     parser = argparse.ArgumentParser(prog="python -m bridge.viewgen", description=__doc__.split("\n")[0])
     parser.add_argument("--travels", type=int, default=None,
                         help="keep the first N travels (and the turns after the last)")
     parser.add_argument("--out", default="-", help="fact file to write (default: stdout)")
+    parser.add_argument("--measure", action="store_true",
+                        help="instead of writing facts, count the candidate maps (asp/views.lp) "
+                             "after each travel and compare the preferred map with the true one")
+    parser.add_argument("--cap", type=int, default=100_000, help="count cap for --measure")
     args = parser.parse_args(argv)
     trace = aces_exploration()
+    if args.measure:
+        last = trace.travels if args.travels is None else args.travels
+        print("| travels | steps | candidate maps | count s | preferred (places, dstates, paths) "
+              "| optimal maps | preferred is true | true map (places, dstates, paths) | optimize s |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for k in range(last + 1):
+            m = measure(trace.prefix(k), cap=args.cap)
+            count = f">= {m.candidates} (cap)" if m.capped else str(m.candidates)
+            print(f"| {m.travels} | {m.steps} | {count} | {m.count_seconds:.2f} | {m.optimum} "
+                  f"| {m.optimal_maps} | {'yes' if m.preferred_is_true else 'no'} "
+                  f"| {m.true_cost if m.true_consistent else 'inconsistent'} "
+                  f"| {m.optimize_seconds:.2f} |", flush=True)
+        return 0
     if args.travels is not None:
         try:
             trace = trace.prefix(args.travels)
