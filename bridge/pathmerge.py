@@ -102,8 +102,28 @@ def _initial_means(x: np.ndarray, n_components: int, prior: float,
     distinct = np.unique(x, axis=0)
     replace = len(distinct) < n_components
     rows = distinct[rng.choice(len(distinct), size=n_components, replace=replace)]
+    return _smoothed(rows.astype(float), prior)
+
+
+def _smoothed(rows: np.ndarray, prior: float) -> np.ndarray:
+    """Binary centres pulled off 0 and 1, as starting means."""
     smooth = max(prior, 0.05)
     return np.clip((rows + smooth) / (1.0 + 2.0 * smooth), EPS, 1.0 - EPS)
+
+
+def view_kinds(views: np.ndarray, radius: float, seed: int = 0) -> np.ndarray:
+    """Leader clustering of the distinct views: visit them in a seeded random
+    order and start a new kind at every view farther than ``radius`` bits
+    (Hamming) from all kinds so far. The leaders, one row per kind, serve as
+    the number of BMM components and their starting means, so that views a
+    few noisy bits apart start in one component."""
+    distinct = np.unique(_as_views(views), axis=0)
+    leaders: list[np.ndarray] = []
+    for i in np.random.default_rng(seed).permutation(len(distinct)):
+        row = distinct[i]
+        if all(np.count_nonzero(row ^ lead) > radius for lead in leaders):
+            leaders.append(row)
+    return np.array(leaders)
 
 
 def _run_em(x: np.ndarray, means: np.ndarray, prior: float, max_iter: int,
@@ -126,12 +146,13 @@ def _run_em(x: np.ndarray, means: np.ndarray, prior: float, max_iter: int,
 
 def fit_bernoulli_mixture(views: np.ndarray, n_components: int, *, seed: int = 0,
                           restarts: int = 3, prior: float = 0.01, max_iter: int = 200,
-                          tol: float = 1e-7) -> BernoulliMixture:
+                          tol: float = 1e-7, initial: np.ndarray | None = None) -> BernoulliMixture:
     """Fit a BMM to the Feature Incidence Matrix ``views`` by EM (section 2).
 
     ``restarts`` runs from different random starts (all drawn from
     ``numpy.random.default_rng(seed)``, so the result is deterministic) and
-    the one with the highest log-likelihood is kept.
+    the one with the highest log-likelihood is kept. ``initial`` (M x D
+    binary) replaces the first random start by these centres.
     """
     x = _as_views(views).astype(float)
     if len(x) == 0:
@@ -140,10 +161,16 @@ def fit_bernoulli_mixture(views: np.ndarray, n_components: int, *, seed: int = 0
         raise ValueError(f"n_components must be at least 1, got {n_components}")
     if prior < 0 or restarts < 1:
         raise ValueError(f"need prior >= 0 and restarts >= 1, got {prior} and {restarts}")
+    if initial is not None and _as_views(initial, x.shape[1]).shape[0] != n_components:
+        raise ValueError(f"initial has {len(initial)} centres, n_components is {n_components}")
     rng = np.random.default_rng(seed)
     best: BernoulliMixture | None = None
-    for _ in range(restarts):
-        model = _run_em(x, _initial_means(x, n_components, prior, rng), prior, max_iter, tol)
+    for attempt in range(restarts):
+        if attempt == 0 and initial is not None:
+            start = _smoothed(np.asarray(initial, dtype=float), prior)
+        else:
+            start = _initial_means(x, n_components, prior, rng)
+        model = _run_em(x, start, prior, max_iter, tol)
         if best is None or model.log_likelihood > best.log_likelihood:
             best = model
     assert best is not None
@@ -158,9 +185,10 @@ class HmmParams(NamedTuple):
     ``p_lost``: from a place, probability of leaving the reference into the
     next lost state. ``p_stay``: of staying at the same place (two views of
     one place in a row). ``p_stay_lost``: of remaining lost. ``skip_decay``:
-    moving forward by d places has weight ``skip_decay ** (d - 1)`` (from a
-    lost state, ``skip_decay ** d`` to the d-th place after it), so the next
-    place is the likeliest. ``p_start_lost``: probability that the query
+    from a place, moving forward by d places has weight
+    ``skip_decay ** (d - 1)``, so the next place is the likeliest. A lost
+    robot knows nothing of where it is: from a lost state every later place is
+    equally likely. ``p_start_lost``: probability that the query
     starts lost (in lost state 0); the rest is spread evenly over the places.
     """
 
@@ -204,7 +232,7 @@ def transition_log_matrix(n_places: int, params: HmmParams = HmmParams()) -> np.
 
     From place i: to a later place k > i, to lost i + 1, or (``p_stay``)
     stay. From lost i: stay lost, or to any place k >= i (the paper's "from
-    P_Lost_i to any node further down"). Never from one lost state to another
+    P_Lost_i to any node further down", evenly). Never from one lost state to another
     and never backwards. Our reading: a lost state may repeat (a lost stretch
     of several views); lost K, after the last place, is absorbing. Forbidden
     moves are -inf.
@@ -227,7 +255,7 @@ def transition_log_matrix(n_places: int, params: HmmParams = HmmParams()) -> np.
     for i in range(k):
         prob[lost_state(i, k), lost_state(i, k)] = params.p_stay_lost
         prob[lost_state(i, k), place_state(i):place_state(k)] = (
-            (1.0 - params.p_stay_lost) * _forward_weights(k - i, params.skip_decay, 0))
+            (1.0 - params.p_stay_lost) / (k - i))
     prob[lost_state(k, k), lost_state(k, k)] = 1.0
     with np.errstate(divide="ignore"):
         return np.log(prob)
@@ -505,12 +533,14 @@ class PairMerge(NamedTuple):
 
 class MergeParams(NamedTuple):
     """Everything a merge is configured by. ``components`` is the number of
-    BMM components; ``None`` means one per distinct view (capped at
-    ``max_components``), so views that differ anywhere start apart."""
+    BMM components; ``None`` means one per kind of view found by
+    :func:`view_kinds` with a radius of ``kind_radius`` times the mean number
+    of 1 bits per view (capped at ``max_components``)."""
 
     hmm: HmmParams = HmmParams()
     overlap: OverlapParams = OverlapParams()
     components: int | None = None
+    kind_radius: float = 0.2
     max_components: int = 64
     prior: float = 0.5
     seed: int = 0
@@ -522,10 +552,12 @@ def fit_views(sequences: Sequence[np.ndarray], params: MergeParams = MergeParams
     if not sequences:
         raise ValueError("need at least one view sequence")
     stacked = np.concatenate([_as_views(s) for s in sequences], axis=0)
-    components = params.components
-    if components is None:
-        components = min(len(np.unique(stacked, axis=0)), params.max_components)
-    return fit_bernoulli_mixture(stacked, components, seed=params.seed, prior=params.prior)
+    if params.components is not None:
+        return fit_bernoulli_mixture(stacked, params.components, seed=params.seed, prior=params.prior)
+    radius = params.kind_radius * float(stacked.sum(axis=1).mean())
+    leaders = view_kinds(stacked, radius, params.seed)[:params.max_components]
+    return fit_bernoulli_mixture(stacked, len(leaders), seed=params.seed, prior=params.prior,
+                                 initial=leaders)
 
 
 def _pieces_without(n_views: int, sequence: int, removed: set[int]) -> list[tuple[ViewRef, ...]]:
