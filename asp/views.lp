@@ -42,8 +42,9 @@
 %                   (the parity of the turn_arounds between C and T).
 % -----------------------------------------------------------------------------
 v_step(T)            :- view(T,_).
-v_turn(turn_left).  v_turn(turn_right).  v_turn(turn_around).
-v_side(turn_left).  v_side(turn_right).
+v_has_steps        :- v_step(_).
+v_turn(turn_left; turn_right; turn_around) :- v_has_steps.
+v_side(turn_left; turn_right)              :- v_has_steps.
 
 v_turned_into(T+1)   :- act(T,A), v_turn(A).
 v_visit(T,T)         :- v_step(T), not v_turned_into(T).
