@@ -11,7 +11,9 @@ traces into one fact file. Then:
 * PM: :func:`bridge.pathmerge.merge_paths` on the traces' views
   (:func:`bridge.pathmerge_features.view_sequences`); the place of a visit is
   its class of correspondences. "PM+rev" also aligns against the reversed
-  reference (our extension; the paper only aligns forwards).
+  reference (our extension; the paper only aligns forwards). "ideal" is
+  PM+rev on perfect views (one-hot true place): the ceiling of the method's
+  structure, whatever the features.
 
 All scores are over visit pairs *across traces* (u, v of different robots),
 the pairs a merge decides. ``same`` is the number of such pairs at one true
@@ -102,10 +104,21 @@ def score(same: Sequence[bool], truth: Sequence[bool]) -> Scores:
                   hits / t.sum() if t.sum() else 1.0)
 
 
-def pathmerge_places(run: Run, both_directions: bool) -> dict[int, int]:
-    """Visit -> place (smallest visit of its class) by path merging."""
+def ideal_views(run: Run, visits: Sequence[int]) -> np.ndarray:
+    """Perfect perception: each visit's view is the one-hot code of its true place."""
+    views = np.zeros((len(visits), len(set(run.place_of))), dtype=bool)
+    names = {p: i for i, p in enumerate(sorted(set(run.place_of)))}
+    for row, v in enumerate(visits):
+        views[row, names[run.place_of[v]]] = True
+    return views
+
+
+def pathmerge_places(run: Run, both_directions: bool, ideal: bool = False) -> dict[int, int]:
+    """Visit -> place (smallest visit of its class) by path merging; with
+    ``ideal`` on perfect views instead of the star features."""
     seqs = view_sequences(run.obs)
-    merged = merge_paths([s.views for s in seqs], MergeParams(both_directions=both_directions))
+    views = [ideal_views(run, s.visits) if ideal else s.views for s in seqs]
+    merged = merge_paths(views, MergeParams(both_directions=both_directions))
     return {seqs[v.sequence].visits[v.index]: seqs[p.sequence].visits[p.index]
             for v, p in merged.place_of.items()}
 
@@ -123,12 +136,14 @@ def run_case(case: Case, travels: int) -> dict[str, object]:
     pm = pathmerge_places(run, both_directions=False)
     pm_time = time.perf_counter() - started
     pmr = pathmerge_places(run, both_directions=True)
-    verdicts = {name: [m[u] == m[v] for u, v in pairs] for name, m in (("asp", asp), ("pm", pm), ("pmr", pmr))}
+    ideal = pathmerge_places(run, both_directions=True, ideal=True)
+    verdicts = {name: [m[u] == m[v] for u, v in pairs]
+                for name, m in (("asp", asp), ("pm", pm), ("pmr", pmr), ("ideal", ideal))}
     row: dict[str, object] = {
         "case": f"office{case.n} s{case.seed} r{case.robots}", "visits": len(run.place_of),
         "same": sum(truth), "asp_time": asp_time, "pm_time": pm_time,
         "asp_ok": result.map is not None}
-    for name in ("asp", "pm", "pmr"):
+    for name in ("asp", "pm", "pmr", "ideal"):
         row[name] = score(verdicts[name], truth)
     for name in ("pm", "pmr"):
         a, b = np.array(verdicts["asp"]), np.array(verdicts[name])
@@ -141,7 +156,7 @@ def run_case(case: Case, travels: int) -> dict[str, object]:
 def print_table(rows: list[dict[str, object]]) -> None:
     """One line per case, then the means of every numeric column."""
     head = (f"{'case':<18}{'visits':>7}{'same':>6} | {'ASP acc  P    R':<16}| {'PM acc   P    R':<16}"
-            f"| {'PM+rev acc P  R':<16}| {'agree':>6}{'both':>6} {'agreeR':>7}{'bothR':>6} | {'t_asp':>6}{'t_pm':>6}")
+            f"| {'PM+rev acc P  R':<16}| {'agree':>6}{'both':>6} {'agreeR':>7}{'bothR':>6} | {'ideal P  R':>10} | {'t_asp':>6}{'t_pm':>6}")
     print(head)
     print("-" * len(head))
 
@@ -151,13 +166,13 @@ def print_table(rows: list[dict[str, object]]) -> None:
     for r in rows:
         print(f"{r['case']:<18}{r['visits']:>7}{r['same']:>6} | {fmt(r['asp'])}| {fmt(r['pm'])}| {fmt(r['pmr'])}"
               f"| {r['agree_pm']:6.3f}{r['both_pm']:6.2f} {r['agree_pmr']:7.3f}{r['both_pmr']:6.2f} | "
-              f"{r['asp_time']:6.2f}{r['pm_time']:6.2f}")
+              f"{r['ideal'].precision:5.2f}{r['ideal'].recall:5.2f} | {r['asp_time']:6.2f}{r['pm_time']:6.2f}")
     mean = {k: np.mean([np.array(r[k]) for r in rows], axis=0)
-            for k in ("asp", "pm", "pmr", "agree_pm", "both_pm", "agree_pmr", "both_pmr", "asp_time", "pm_time")}
+            for k in ("asp", "pm", "pmr", "ideal", "agree_pm", "both_pm", "agree_pmr", "both_pmr", "asp_time", "pm_time")}
     print("-" * len(head))
     print(f"{'mean':<31} | {fmt(Scores(*mean['asp']))}| {fmt(Scores(*mean['pm']))}| {fmt(Scores(*mean['pmr']))}"
           f"| {mean['agree_pm']:6.3f}{mean['both_pm']:6.2f} {mean['agree_pmr']:7.3f}{mean['both_pmr']:6.2f} | "
-          f"{mean['asp_time']:6.2f}{mean['pm_time']:6.2f}")
+          f"{mean['ideal'][1]:5.2f}{mean['ideal'][2]:5.2f} | {mean['asp_time']:6.2f}{mean['pm_time']:6.2f}")
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -107,7 +107,7 @@ def _initial_means(x: np.ndarray, n_components: int, prior: float,
 
 def _smoothed(rows: np.ndarray, prior: float) -> np.ndarray:
     """Binary centres pulled off 0 and 1, as starting means."""
-    smooth = max(prior, 0.05)
+    smooth = max(prior, 0.01)
     return np.clip((rows + smooth) / (1.0 + 2.0 * smooth), EPS, 1.0 - EPS)
 
 
@@ -542,7 +542,7 @@ class MergeParams(NamedTuple):
     components: int | None = None
     kind_radius: float = 0.2
     max_components: int = 64
-    prior: float = 0.5
+    prior: float = 0.05
     seed: int = 0
     both_directions: bool = False
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from bridge.graphworld import aces_grid, simulate
+from bridge.gridoffice import office
 from bridge.pathmerge import (BernoulliMixture, HmmParams, MergeParams, ViewRef,
                               find_overlaps, fit_bernoulli_mixture, fit_views,
                               initial_log_probabilities, lost_state, merge_pair, merge_paths,
@@ -200,3 +201,21 @@ def test_traces_and_view_sequences_follow_the_travels() -> None:
 def test_adapter_rejects_a_visit_without_dstates() -> None:
     with pytest.raises(ValueError, match="no dstate"):
         features_from_observations(aces_run().obs, 99)
+
+
+
+def test_two_robots_sharing_a_stretch_of_an_office_are_merged_on_it() -> None:
+    """Robot A walks 0 -> 8 places; robot B comes in from another neighbour
+    of A's 4th place, follows A's walk for five places and stops. Only the
+    shared stretch may be merged, and only onto the right visits. (On the
+    symmetric ACES floor this would be ill-posed: its views repeat.)"""
+    world, route = office(4, 1)
+    walk = route[:9]
+    entry = next(q for q in world.neighbours(walk[3]) if q not in walk)
+    run = simulate(world, [walk, [entry, *walk[3:8]]], frames_deg=[0.0, 71.0], seed=4)
+    seqs = view_sequences(run.obs)
+    merged = merge_paths([s.views for s in seqs])
+    visit = {v: seqs[v.sequence].visits[v.index] for v in merged.place_of}
+    same = {(visit[v], visit[p]) for v, p in merged.place_of.items() if v != p}
+    assert all(run.place_of[a] == run.place_of[b] for a, b in same)
+    assert {run.place_of[a] for a, _ in same} == set(walk[3:8])
