@@ -198,6 +198,18 @@ def test_count_round_trip() -> None:
     assert maps(trace("a", T, "a", A, "a", T, "a", A, "b")) == [(0, 1, 2, 3, 4)]
 
 
+@pytest.mark.parametrize("name,count,best", [
+    ("views_round_trip.lp", 2, [(0, 1, 2, 3, 0)]),
+    ("views_four_turns.lp", 7, [(0, 1, 0, 1, 0)]),
+    ("views_places_first.lp", 5, [(0, 1, 2, 3, 4, 5, 0)]),
+])
+def test_examples_as_documented(name: str, count: int, best: list[Identification]) -> None:
+    with open(f"asp/examples/{name}", encoding="utf-8") as handle:
+        facts = handle.read()
+    assert len(maps(facts)) == count
+    assert preferred(facts)[1] == best
+
+
 def test_each_answer_set_is_one_identification() -> None:
     facts = trace("a", L, "a", T, "a", A, "a", L, "a", T, "a", A, "a")
     found = maps(facts)
