@@ -483,10 +483,15 @@ class FreeBeamNodeDetector:
         return self._take(reading)
 
     def finish(self) -> list[FreeBeamNode]:
-        """End of the run: the node of the region still open, if it is one."""
-        node = self._close()
-        self._region, self._glitches = [], []
-        return [node] if node else []
+        """End of the run: the nodes of the region still open and of trailing glitches."""
+        nodes: list[FreeBeamNode] = []
+        while self._region:
+            node = self._close()
+            pending, self._region, self._glitches = self._glitches, [], []
+            nodes += [node] if node else []
+            for reading in pending:  # each pass leaves fewer glitches behind
+                nodes += self._take(reading)
+        return nodes
 
     def _take(self, reading: _Reading) -> list[FreeBeamNode]:
         """Extend the current region, bridge a glitch, or close the region and start anew."""

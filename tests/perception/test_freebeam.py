@@ -189,3 +189,12 @@ def test_detector_rejects_bad_configuration_and_poses():
     ranges, angles = cast(STRAIGHT, (0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="pose"):
         FreeBeamNodeDetector().update(ranges, angles, MAX_RANGE, (0.0, 0.0))
+
+
+def test_a_trailing_glitch_is_not_lost_at_the_end_of_the_run():
+    """With window 1 every steady stretch is a region, even a last scan still held back as
+    a possible glitch when the run ends."""
+    run = list(drive(T_JUNCTION, [(-1.0, 0.0), (1.0, 0.0)], step=0.1))  # Sum_t = 3
+    dead = next(drive(DEAD_END, [(0.0, 0.0), (0.2, 0.0)]))  # Sum_t = 1
+    nodes = detect_nodes(run + [dead], DetectorConfig(window=1, tolerance=1))
+    assert [n.node_type for n in nodes] == [NodeType.III, NodeType.I]
