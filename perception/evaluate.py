@@ -10,11 +10,11 @@ lines drawn into ``*_gt_segmentation.png``.  A detection matches a line when
 its midpoint is within 0.3 m and its direction within 20 degrees (one-to-one,
 closest first).  Prints recall and precision per plan and over all plans.
 
-logs: segments each SLAM-corrected CARMEN log into visits (perception.segment),
-clusters the visits' place centres (within 1.5 m: one place), and compares
-them with the hand-picked junctions of tests/data/log_junctions.csv: how many
-truth points have a detected place within 1.5 m, and how many detected places
-lie within 1.5 m of no truth point.
+logs: segments each SLAM-corrected CARMEN log into visits (perception.segment)
+and compares the visits' place centres with the hand-picked junctions of
+tests/data/log_junctions.csv: how many truth points have a visit within 1.5 m,
+and how many detected places (visit centres clustered greedily: within 1.5 m
+of a cluster's first visit) have no visit within 1.5 m of any truth point.
 """
 from __future__ import annotations
 
@@ -176,17 +176,17 @@ def load_truth(path: Path = DEFAULT_TRUTH) -> dict[str, list[tuple[float, float,
     return out
 
 
-def cluster_points(points, radius: float) -> list[tuple[float, float]]:
+def cluster_points(points, radius: float) -> list[list[tuple[float, float]]]:
     """Greedy clustering in order: a point within radius of a cluster's first point joins it."""
     clusters: list[list] = []
     for p in points:
         for c in clusters:
             if math.dist(c[0], p) <= radius:
-                c.append(p)
+                c.append(tuple(p))
                 break
         else:
-            clusters.append([p])
-    return [tuple(np.mean(np.array(c), axis=0)) for c in clusters]
+            clusters.append([tuple(p)])
+    return clusters
 
 
 def evaluate_log(name: str, logs_dir: Path = DEFAULT_LOGS, truth_path: Path = DEFAULT_TRUTH,
@@ -196,10 +196,11 @@ def evaluate_log(name: str, logs_dir: Path = DEFAULT_LOGS, truth_path: Path = DE
 
     records = read_laser(logs_dir / LOG_FILES[name])
     seg = segment_run(records)
-    places = cluster_points([v.core_xy for v in seg.visits], radius)
+    clusters = cluster_points([v.core_xy for v in seg.visits], radius)
+    places = [c[0] for c in clusters]
     truth = load_truth(truth_path).get(name, [])
-    found = [t for t in truth if any(math.dist(t[:2], p) <= radius for p in places)]
-    unmatched = [p for p in places if not any(math.dist(t[:2], p) <= radius for t in truth)]
+    found = [t for t in truth if any(math.dist(t[:2], v.core_xy) <= radius for v in seg.visits)]
+    unmatched = [c for c in clusters if not any(math.dist(t[:2], p) <= radius for t in truth for p in c)]
     by_kind: dict[str, list[int]] = {}
     for t in truth:
         k = by_kind.setdefault(t[2], [0, 0])

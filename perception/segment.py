@@ -77,7 +77,7 @@ def _motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> f
     return math.atan2(float(d[1]), float(d[0]))
 
 
-def _nearest_dstate(star: Star, heading: float | None, arriving: bool) -> int | None:
+def nearest_dstate(star: Star, heading: float | None, arriving: bool) -> int | None:
     """Travelable dstate nearest a heading; on arrival, one whose reverse is travelable
     (the robot came in through that reverse) may be non-travelable itself."""
     if heading is None:
@@ -152,8 +152,8 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
     out_visits = []
     travels = []
     for k, (first, last, core, star) in enumerate(visits):
-        arrive = _nearest_dstate(star, _motion_heading(xy, first, False, config.motion_window_m), True) if k else None
-        leave = (_nearest_dstate(star, _motion_heading(xy, last, True, config.motion_window_m), False)
+        arrive = nearest_dstate(star, _motion_heading(xy, first, False, config.motion_window_m), True) if k else None
+        leave = (nearest_dstate(star, _motion_heading(xy, last, True, config.motion_window_m), False)
                  if k + 1 < len(visits) else None)
         out_visits.append(Visit(first, last, core, star, arrive, leave))
     for k in range(len(out_visits) - 1):

@@ -20,7 +20,8 @@ def test_match_lines_is_one_to_one():
 
 
 def test_cluster_points():
-    assert len(cluster_points([(0, 0), (1, 0), (5, 5), (5.5, 5)], 1.5)) == 2
+    clusters = cluster_points([(0, 0), (1, 0), (5, 5), (5.5, 5)], 1.5)
+    assert [len(c) for c in clusters] == [2, 2] and clusters[1][0] == (5, 5)
 
 
 def test_truth_fixture_has_eight_points_per_log():
