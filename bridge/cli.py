@@ -91,7 +91,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: Other modules add subcommands here (explore, replay, demo).
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = []
+def _register_explore(sub: argparse._SubParsersAction) -> None:
+    from bridge.explore_cli import register
+    register(sub)
+
+
+_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [_register_explore]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,300 @@
+"""Online exploration of a simulated world: sim -> perception -> facts -> abducer.
+
+The loop of SPEC section 5 (``python -m bridge explore``):
+
+1. at a place neighbourhood, the robot's local perceptual model (built by
+   ``perception`` from the scans of its approach and of the place) gives the
+   small-scale star, numbered from the arrival heading;
+2. the visit's facts (star, headings in the odometry frame, the travel that
+   arrived and its odometric length) go to the incremental abducer;
+3. from the current preferred map, the robot picks the nearest place node
+   (through the map) that has a travelable dstate without a segment, and
+   leaves along the first dstate of the way there, by its control law,
+   until perception says it has entered the next place neighbourhood;
+4. it stops when the preferred map has no travelable dstate without a
+   segment (known from the map, never from the world's ground truth), then
+   scores the map against the ground truth.
+
+Every fact comes from ``perception`` on the simulated scans and odometry; the
+world's ground truth is read only to score the final map and to draw.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from collections import deque
+from dataclasses import dataclass, field
+from typing import TextIO
+
+from bridge.abducer import TopoMap
+from bridge.schema import TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, Travel, TravelLength
+
+#: Metres of approach (odometric path) whose scans go into a place's LPM.
+APPROACH_M = 4.0
+
+
+class ExploreError(RuntimeError):
+    """The robot could not go on (perception found no place, a travel failed)."""
+
+
+@dataclass
+class VisitRecord:
+    """What the robot saw at one visit (odometry frame) and where it truly was."""
+
+    visit: int
+    star: object                     # perception.star.Star
+    center: tuple[float, float]
+    true_xy: tuple[float, float]
+    trajectory_index: int
+    scans: list = field(default_factory=list)   # (perception Scan, Pose) behind its LPM
+
+
+@dataclass
+class Exploration:
+    """The outcome of :func:`explore_world`."""
+
+    obs: Observations = field(default_factory=Observations)
+    visits: list[VisitRecord] = field(default_factory=list)
+    results: list = field(default_factory=list)      # Result after each visit
+    counts: list[int | None] = field(default_factory=list)
+    capped: list[bool] = field(default_factory=list)
+    stopped: str = ""
+    robot: object = None                              # the sim Robot (trajectories)
+
+
+def star_facts(visit: int, star) -> Observations:
+    """The SPEC section 1 facts of one perceived star (headings to degrees)."""
+    obs = Observations()
+    for i, d in enumerate(star.dstates):
+        obs.dstates.append(Dstate(visit, i, d.law))
+        obs.reverses.append(Reverse(visit, i, d.reverse_index))
+        obs.headings.append(Heading(visit, i, int(round(math.degrees(d.heading_rad))) % 360))
+    return obs
+
+
+def _angle_diff(a: float, b: float) -> float:
+    return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
+
+
+def arrival_dstate(star, heading: float) -> int:
+    """The dstate the robot arrived on: facing along the travel direction, and
+    whose reverse (the way it came in) is travelable."""
+    ok = [i for i, d in enumerate(star.dstates)
+          if star.dstates[d.reverse_index].law in TRAVEL_LAWS]
+    if not ok:
+        raise ExploreError("the perceived star has no dstate the robot can have arrived on")
+    return min(ok, key=lambda i: (_angle_diff(star.dstates[i].heading_rad, heading), i))
+
+
+def unexplored(topo: TopoMap) -> list[tuple[int, int]]:
+    """Place nodes with a travelable control law and no segment leaving them."""
+    left = {(s.place, s.dstate) for s in topo.segments}
+    return [(p, d) for p in topo.places for d, law in enumerate(topo.stars[p])
+            if law in TRAVEL_LAWS and (p, d) not in left]
+
+
+def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:
+    """The place dstate to leave ``here`` along, towards the nearest place (in
+    travels through the map) with an unexplored dstate; and the planned places.
+    None when the map has nothing left to explore."""
+    todo = set(unexplored(topo))
+    if not todo:
+        return None
+    succ: dict[int, list[tuple[int, int]]] = {}
+    for s in sorted(topo.segments):
+        succ.setdefault(s.place, []).append((s.dstate, s.to_place))
+    first: dict[int, tuple[int, list[int]] | None] = {here: None}
+    queue = deque([here])
+    while queue:
+        p = queue.popleft()
+        mine = sorted(d for q, d in todo if q == p)
+        if mine:
+            if p == here:
+                return mine[0], [here]
+            return first[p]  # type: ignore[return-value]
+        for d, q in succ.get(p, []):
+            if q not in first:
+                plan = first[p]
+                first[q] = (d, [here, q]) if plan is None else (plan[0], plan[1] + [q])
+                queue.append(q)
+    return None
+
+
+class SimRobotAgent:
+    """The robot side: drive by control laws, perceive places with perception."""
+
+    def __init__(self, world, seed: int):
+        from sim.robot import Robot
+        self.robot = Robot(world, seed=seed)
+        self.buffer: list[tuple[object, object]] = []   # (perception Scan, Pose) of the approach
+        self.core: tuple[float, float] | None = None    # place centre perception last reported
+        self.star = None                                 # the star read on arrival
+
+    def _record(self) -> None:
+        from perception.lpm import Pose, make_scan
+        s, o = self.robot.scan, self.robot.odom
+        self.buffer.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+
+    def _trim(self) -> None:
+        """Keep only the scans of the last APPROACH_M metres."""
+        if not self.buffer:
+            return
+        last = self.buffer[-1][1]
+        keep = []
+        dist = 0.0
+        prev = last
+        for scan, pose in reversed(self.buffer):
+            dist += math.hypot(pose.x - prev.x, pose.y - prev.y)
+            prev = pose
+            if dist > APPROACH_M:
+                break
+            keep.append((scan, pose))
+        self.buffer = list(reversed(keep))
+
+    def perceive(self, arrival_heading: float | None):
+        """The star of the place the robot is in (odometry frame), numbered
+        from the arrival heading: the one :meth:`leave` read on arrival, or,
+        at the start, from the scans where the robot stands."""
+        from perception.detector import DetectorConfig, star_from_scans
+        if self.star is not None:
+            return self.star
+        self._record()
+        self._trim()
+        o = self.robot.odom
+        centre = self.core if self.core is not None else (o.x, o.y)
+        star = star_from_scans(self.buffer, centre, arrival_heading, DetectorConfig())
+        if star is None or not star.dstates:
+            raise ExploreError(f"perception finds no place at odometry ({o.x:.2f}, {o.y:.2f})")
+        return star
+
+    def goto(self, xy: tuple[float, float], tol: float = 0.15, max_steps: int = 300) -> None:
+        """Drive to a point of the place neighbourhood (odometry frame)."""
+        from sim.control import turn_to
+        for _ in range(max_steps):
+            o = self.robot.odom
+            dx, dy = xy[0] - o.x, xy[1] - o.y
+            dist = math.hypot(dx, dy)
+            if dist < tol:
+                return
+            heading = math.atan2(dy, dx)
+            if _angle_diff(heading, o.theta) > 0.3:
+                turn_to(self.robot, heading)
+                continue
+            err = (heading - o.theta + math.pi) % (2 * math.pi) - math.pi
+            self.robot.step(min(0.5, dist), 2.0 * err)
+            self._record()
+
+    def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
+        """Turn to ``heading`` and travel by ``law`` to the next place; return
+        the odometric length (m) and the corridor axis on arrival (radians,
+        odometry frame: the arrival heading), the approach scans left in the
+        buffer.
+
+        Perception's detector stops the robot where it may be entering a
+        place neighbourhood; when the LPM around that point shows no place
+        (a plain stretch of corridor, a door or alcove), the robot goes on
+        along the same law: it made no visit there."""
+        from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
+        from perception.lpm import Pose, make_scan
+        from sim.control import travel, turn_to
+        turn_to(self.robot, heading)
+        self.buffer = []
+        self.core = None
+        self.star = None
+        detector = PlaceDetector()
+
+        def stop(scan, odom) -> bool:
+            pscan = make_scan(scan.ranges, scan.angles, scan.max_range)
+            pose = Pose(odom.x, odom.y, odom.theta)
+            self.buffer.append((pscan, pose))
+            state = detector.update(pscan, pose)
+            if state.in_place:
+                self.core = state.core_xy
+            return state.in_place
+
+        length, axis = 0.0, heading
+        for _ in range(max_stops):
+            result = travel(self.robot, law, stop, axis=axis)
+            length += result.distance
+            axis = result.axis
+            if result.reason != "stop":
+                raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                                   f"ended {result.reason} after {length:.1f} m")
+            if self.core is not None:
+                o = self.robot.odom
+                on_axis = (o.x, o.y)
+                self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
+                self._record()
+                self._trim()
+                star = star_from_scans(self.buffer, self.core, axis, DetectorConfig())
+                if star is not None and star.is_place():
+                    self.star = star
+                    return length, axis
+                self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+            turn_to(self.robot, axis)
+            detector = PlaceDetector()
+            self.core = None
+        raise ExploreError(f"no place found after {max_stops} stops along heading "
+                           f"{math.degrees(heading):.0f} deg")
+
+
+def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
+                  cap: int = 100_000, out: TextIO | None = sys.stdout) -> Exploration:
+    """Explore ``world`` (a sim World) until the preferred map has nothing left."""
+    from bridge.abducer import IncrementalAbducer
+    agent = SimRobotAgent(world, seed)
+    abducer = IncrementalAbducer()
+    run = Exploration(robot=agent.robot)
+    arriving: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
+    arrival_heading: float | None = None
+    for v in range(max_travels + 1):
+        star = agent.perceive(arrival_heading)
+        facts = star_facts(v, star)
+        if arriving is not None:
+            src, dst_i, length = arriving
+            j = arrival_dstate(star, arrival_heading)  # type: ignore[arg-type]
+            facts.travels.append(Travel(src, dst_i, v, j))
+            facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
+        pose = agent.robot.pose
+        run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
+                                      len(agent.robot.trajectory) - 1, list(agent.buffer)))
+        result = abducer.add_visit(facts)
+        if result.map is None and facts.travels:
+            if out:
+                print(f"visit {v}: no map explains it; the trace is split here", file=out)
+            result = abducer.cut(v)
+            facts.travels, facts.lengths = [], []
+        for name in ("dstates", "reverses", "travels", "lengths", "headings"):
+            getattr(run.obs, name).extend(getattr(facts, name))
+        n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
+        result.candidates, result.capped = n, capped
+        run.results.append(result)
+        run.counts.append(n)
+        run.capped.append(capped)
+        topo = result.map
+        if topo is None:
+            run.stopped = f"no map explains visit {v}"
+            break
+        if out:
+            print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
+                  f"{topo.num_segments} segments, candidates {n}{'+' if capped else ''}"
+                  + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
+        plan = next_departure(topo, topo.place_of[v])
+        if plan is None:
+            run.stopped = "the preferred map has no travelable dstate without a segment"
+            break
+        if v == max_travels:
+            run.stopped = f"stopped after {max_travels} travels"
+            break
+        place_dstate, _ = plan
+        k = len(star.dstates)
+        i = (place_dstate - topo.rotation[v]) % k
+        d = star.dstates[i]
+        agent.goto(star.center)
+        try:
+            length, arrival_heading = agent.leave(d.heading_rad, d.law)
+        except ExploreError as exc:
+            run.stopped = f"after visit {v}: {exc}"
+            break
+        arriving = (v, i, length)
+    return run

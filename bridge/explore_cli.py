@@ -1,0 +1,83 @@
+"""``python -m bridge explore``: explore a simulated world online, write
+facts.lp, map.json (SPEC section 6) and pictures into the output folder."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+from bridge.report import TruthCounts
+
+
+def load_world(name: str):
+    """A built-in world name, a JSON world file or a ROS map .yaml (sim.worlds.load)."""
+    from sim.worlds import load
+    try:
+        return load(name)
+    except (FileNotFoundError, KeyError, ValueError) as exc:
+        raise ValueError(f"--world {name!r}: {exc}") from None
+
+
+def truth_counts(world) -> TruthCounts | None:
+    if world.truth is None:
+        return None
+    t = world.truth
+    return TruthCounts(len(t.places), t.num_paths(), t.num_segments())
+
+
+def run_explore(args: argparse.Namespace) -> int:
+    from bridge.explore import explore_world
+    from bridge.explore_pictures import draw_lpms, draw_patchwork, draw_world
+    from bridge.online import OnlineRun, write_outputs
+    if args.mode != "lpm":
+        print("input error: --mode views (the classic exploration in the simulator) is not "
+              "built yet; the classic mode runs on fact files: python -m bridge solve", file=sys.stderr)
+        return 2
+    if args.robots != 1:
+        print("input error: --robots N > 1 (team exploration) is not built yet", file=sys.stderr)
+        return 2
+    try:
+        world = load_world(args.world)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return 2
+    start = time.perf_counter()
+    print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
+    run = explore_world(world, seed=args.seed, max_travels=args.max_travels, cap=args.count_cap)
+    print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
+    online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
+                       counts=run.counts, capped=run.capped)
+    if online.result is None or online.result.map is None:
+        print("no map: nothing to write", file=sys.stderr)
+        return 1
+    os.makedirs(args.out, exist_ok=True)
+    data = write_outputs(online, args.out, truth=truth_counts(world),
+                         title=f"{args.world}: preferred map, relaxed layout")
+    from bridge.layout import relax
+    layout = relax(online.result.map, run.obs)
+    draw_world(world, run, os.path.join(args.out, "world.png"))
+    draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"))
+    draw_lpms(run, online.result.map, args.out)
+    t = data["truth"]
+    verdict = "" if t is None else (" = the true map" if t["correct"] else
+                                    f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
+                                    f"{t['num_segments']} segments)")
+    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
+          f"{data['num_segments']} segments{verdict}; "
+          + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
+          + f"; {data['candidates']} candidate maps")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("explore", help="explore a simulated world online")
+    p.add_argument("--world", required=True, help="built-in world (aces, tmaze, ...), JSON file or ROS .yaml")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--mode", choices=["lpm", "views"], default="lpm")
+    p.add_argument("--robots", type=int, default=1)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--max-travels", type=int, default=60)
+    p.add_argument("--count-cap", type=int, default=100_000)
+    p.set_defaults(run=run_explore)
