@@ -225,11 +225,17 @@ def _draw_log(name, records, seg, places, truth, out_dir: Path) -> None:
     grid = build_run_map(records)
     draw_run_map(grid, records, out_dir / f"run_{name}.png", places=places,
                  truth=[t[:2] for t in truth], title=f"{name}: truth x (green), detected places o (red)")
+    from perception.segment import SegmentConfig
     cfg = DetectorConfig()
+    gather = SegmentConfig().gather_m
     xy = np.array([r.pose[:2] for r in records])
     for k, v in enumerate(seg.visits[:12]):
-        near = [i for i in range(len(records)) if math.dist(xy[i], v.core_xy) <= 4.0
-                and (k == 0 or i > seg.visits[k - 1].last) and (k + 1 == len(seg.visits) or i < seg.visits[k + 1].first)]
+        lo, hi = v.first, v.last
+        while lo > 0 and math.dist(xy[lo - 1], v.core_xy) <= gather:
+            lo -= 1
+        while hi + 1 < len(records) and math.dist(xy[hi + 1], v.core_xy) <= gather:
+            hi += 1
+        near = range(lo, hi + 1)
         lpm = build_lpm([(records[i].scan, records[i].pose) for i in near], v.core_xy, cfg.lpm)
         graph = _graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
         draw_lpm(lpm, graph, v.star, out_dir / f"lpm_{name}_{k:02d}.png",

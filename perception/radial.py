@@ -326,16 +326,21 @@ def image_signature(image: np.ndarray, config: RadialConfig = RadialConfig(), ha
     return signature(radial_edges(image, config), harmonics)
 
 
-def match(a: Signature, b: Signature, tolerance: float = math.radians(4.0),
-          length_ratio: float = 0.0) -> Match:
+def match(a: Signature, b: Signature, tolerance: float = math.radians(3.0),
+          near_tolerance: float = math.radians(4.0), length_ratio: float = 0.5,
+          weighted: bool = True) -> Match:
     """The best rotation between two signatures and how well they agree under it.
 
     Every rotation that puts an edge of ``b`` exactly on an edge of ``a`` is
-    tried (so the result does not depend on either heading); under each,
-    edges within ``tolerance`` radians pair off one to one, nearest first. With
-    ``length_ratio`` > 0 two edges pair only if the shorter is at least that
-    fraction of the longer. The score is the Dice share ``2 m / (n_a + n_b)``
-    of matched edges; two empty signatures score 1.
+    tried (so the result does not depend on either heading). Under each, two
+    edges may pair when their bearings differ by at most ``tolerance +
+    near_tolerance * L`` radians, L the longer edge's length (fraction of the
+    image height, at most 1): near edges are long and move most when the robot
+    stops a little off the place; and when the shorter edge is at least
+    ``length_ratio`` of the longer (0: any lengths). Edges pair off one to one,
+    nearest first. The score is the Dice share of matched edges, each edge
+    weighted by its length when ``weighted`` (``2 sum min(l_a, l_b) / (sum
+    l_a + sum l_b)``), by 1 otherwise. Two empty signatures score 1.
     """
     na, nb = a.count, b.count
     if na == 0 and nb == 0:
@@ -343,49 +348,51 @@ def match(a: Signature, b: Signature, tolerance: float = math.radians(4.0),
     if na == 0 or nb == 0:
         return Match(0.0, 0, 0.0)
     ba, bb = a.bearings(), b.bearings()
-    compatible = np.ones((na, nb), dtype=bool)
-    if length_ratio > 0:
-        la, lb = a.lengths[:, None], b.lengths[None, :]
-        compatible = np.minimum(la, lb) >= length_ratio * np.maximum(la, lb)
+    la, lb = a.lengths[:, None], b.lengths[None, :]
+    compatible = np.minimum(la, lb) >= length_ratio * np.maximum(la, lb)
+    reach = tolerance + near_tolerance * np.minimum(np.maximum(la, lb), 1.0)
+    pair_weight = np.minimum(la, lb) if weighted else np.ones((na, nb))
+    total = float(a.lengths.sum() + b.lengths.sum()) if weighted else float(na + nb)
     rotations = (ba[:, None] - bb[None, :])[compatible]
-    if len(rotations) == 0:
+    if len(rotations) == 0 or total <= 0:
         return Match(0.0, 0, 0.0)
     # circular distance of every edge pair under every candidate rotation: (R, na, nb)
     diff = np.abs(wrap(ba[None, :, None] - bb[None, None, :] - rotations[:, None, None]))
-    close = (diff <= tolerance) & compatible[None]
-    # an upper bound first (edges with any partner), exact greedy pairing on the best few
-    bound = np.minimum(close.any(axis=2).sum(axis=1), close.any(axis=1).sum(axis=1))
-    best = Match(0.0, 0, 0.0)
+    close = (diff <= reach[None]) & compatible[None]
+    # an upper bound first (each edge's best partner), exact greedy pairing on the best few
+    w = np.where(close, pair_weight[None], 0.0)
+    bound = np.minimum(w.max(axis=2).sum(axis=1), w.max(axis=1).sum(axis=1))
+    best, best_weight = Match(0.0, 0, 0.0), 0.0
     for r in np.argsort(-bound, kind="stable")[:8]:
-        if bound[r] <= best.matched:
+        if bound[r] <= best_weight:
             break
-        m = greedy_pairs(diff[r], close[r])
-        if m > best.matched:
-            pairs = close[r]
-            mean_offset = float(np.mean(wrap((ba[:, None] - bb[None, :] - rotations[r])[pairs])))
-            best = Match(2.0 * m / (na + nb), m, float(wrap(rotations[r] + mean_offset)))
+        rows, cols = greedy_pairs(diff[r], close[r])
+        got = float(pair_weight[rows, cols].sum())
+        if got > best_weight:
+            offset = float(np.mean(wrap(ba[rows] - bb[cols] - rotations[r])))
+            best_weight = got
+            best = Match(2.0 * got / total, len(rows), float(wrap(rotations[r] + offset)))
     return best
 
 
-def greedy_pairs(distance: np.ndarray, allowed: np.ndarray) -> int:
-    """Number of one-to-one pairs taken nearest first among the ``allowed`` ones."""
+def greedy_pairs(distance: np.ndarray, allowed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One-to-one pairs (row and column indices) taken nearest first among the ``allowed`` ones."""
     rows, cols = np.nonzero(allowed)
-    if len(rows) == 0:
-        return 0
-    order = np.argsort(distance[rows, cols], kind="stable")
     used_r, used_c = set(), set()
-    for i in order:
+    out_r, out_c = [], []
+    for i in np.argsort(distance[rows, cols], kind="stable"):
         r, c = int(rows[i]), int(cols[i])
         if r not in used_r and c not in used_c:
             used_r.add(r)
             used_c.add(c)
-    return len(used_r)
+            out_r.append(r)
+            out_c.append(c)
+    return np.array(out_r, dtype=np.int64), np.array(out_c, dtype=np.int64)
 
 
-def similarity(a: Signature, b: Signature, tolerance: float = math.radians(4.0),
-               length_ratio: float = 0.0) -> float:
-    """Similarity of two place signatures, 0..1 (the score of :func:`match`)."""
-    return match(a, b, tolerance, length_ratio).score
+def similarity(a: Signature, b: Signature, **options) -> float:
+    """Similarity of two place signatures, 0..1: the score of :func:`match` (same options)."""
+    return match(a, b, **options).score
 
 
 def spectrum_distance(a: Signature, b: Signature) -> float:

@@ -5,8 +5,8 @@
 2. A raw visit whose place is the one the previous visit was at (cores within
    ``same_place_m``) is the same visit: the robot turned back in the corridor
    without reaching another place, which is no travel.
-3. Each visit's LPM is built from every scan taken within ``gather_m`` of its
-   core between the previous visit and the next one (a recorded log has a
+3. Each visit's LPM is built from every scan of the stretch of trajectory
+   around the visit that stays within ``gather_m`` of its core (a recorded log has a
    180-degree front laser and a scan every half metre: the scans of the
    approach see what lies behind the robot in the place).  Its star is read
    off that LPM, numbered from the arrival heading; a visit whose star turns
@@ -136,8 +136,12 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
     spans = merge_turn_backs(raw_visits(records, config.detector), config.same_place_m)
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
-        lo = spans[k - 1][1] + 1 if k > 0 else 0
-        hi = spans[k + 1][0] - 1 if k + 1 < len(spans) else len(records) - 1
+        # the scans of this stay, and of the approach and departure while within gather_m
+        lo, hi = first, last
+        while lo > 0 and math.dist(xy[lo - 1], core) <= config.gather_m:
+            lo -= 1
+        while hi + 1 < len(records) and math.dist(xy[hi + 1], core) <= config.gather_m:
+            hi += 1
         near = [i for i in range(lo, hi + 1) if math.dist(xy[i], core) <= config.gather_m]
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
