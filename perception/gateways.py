@@ -55,7 +55,7 @@ class GatewayConfig(NamedTuple):
     plateau_tol_m: float = 0.06
     plateau_window_m: float = 1.0
     min_corridor_m: float = 3.0
-    min_open_corridor_m: float = 1.5
+    min_open_corridor_m: float = 0.5
     corridor_widen_ratio: float = 1.8
     min_fragment_halfwidth_m: float = 0.4
     corridor_widen_m: float = 0.25
@@ -211,12 +211,8 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
 
 
 def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
-    """Does a frontier (free space next to unexplored space, or the grid border) run within about
-    the corridor's width of a cell?  Unknown space behind walls does not count."""
-    r, c = int(rc[0]), int(rc[1])
-    k = int(math.ceil(1.5 * max(clearance, 0.3) / graph.resolution))
-    window = (slice(max(0, r - k), r + k + 1), slice(max(0, c - k), c + k + 1))
-    return int(graph.frontier[window].sum()) >= max(3, int(0.3 / graph.resolution))
+    """Is a frontier near this cell (see SkeletonGraph.near_frontier)?"""
+    return graph.near_frontier(rc, clearance)
 
 
 def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,

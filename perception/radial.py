@@ -412,9 +412,21 @@ def opposite_pairs(bearings: Sequence[float], tolerance: float = math.radians(3.
     return list(zip(i.tolist(), j.tolist()))
 
 
-def track_edges(frames: Sequence[Sequence[float]], tolerance: float = math.radians(4.0)) -> list[np.ndarray]:
-    """Track radial edges through a sequence of images (bearings per frame).
+def frame_bearings(frame) -> tuple[np.ndarray, np.ndarray]:
+    """Bearings and lengths of one frame: a sequence of :class:`RadialEdge` or of
+    bearings (lengths then 1)."""
+    items = list(frame)
+    if items and isinstance(items[0], RadialEdge):
+        return (np.array([e.bearing for e in items], dtype=float),
+                np.array([e.length for e in items], dtype=float))
+    b = np.asarray(items, dtype=float).ravel()
+    return b, np.ones(len(b))
 
+
+def track_edges(frames: Sequence, tolerance: float = math.radians(4.0)) -> list[np.ndarray]:
+    """Track radial edges through a sequence of images.
+
+    ``frames``: per image, its :class:`RadialEdge` values or bearings (radians).
     Edges of consecutive frames pair off one to one, nearest first, within
     ``tolerance`` radians. Returns per frame an int array: the track id of
     each of its edges (ids count up from 0 in order of appearance).
@@ -423,7 +435,7 @@ def track_edges(frames: Sequence[Sequence[float]], tolerance: float = math.radia
     next_id = 0
     prev = np.zeros(0)
     for k, frame in enumerate(frames):
-        cur = np.asarray(frame, dtype=float).ravel()
+        cur, _ = frame_bearings(frame)
         labels = -np.ones(len(cur), dtype=np.int64)
         if k > 0 and len(cur) and len(prev):
             dist = np.abs(wrap(cur[:, None] - prev[None, :]))
@@ -442,27 +454,42 @@ def track_edges(frames: Sequence[Sequence[float]], tolerance: float = math.radia
     return ids
 
 
-def edge_events(frames: Sequence[Sequence[float]], tolerance: float = math.radians(4.0),
-                min_frames: int = 2, opposite_tolerance: float = math.radians(6.0)) -> list[EdgeEvent]:
-    """Events of a translation (paper 002, section 4.3) from bearings per frame.
+def edge_events(frames: Sequence, tolerance: float = math.radians(4.0), min_frames: int = 3,
+                opposite_tolerance: float = math.radians(15.0), abeam: float = math.radians(25.0),
+                opposite_length: float = 0.5) -> list[EdgeEvent]:
+    """Events of a translation (paper 002, section 4.3).
 
-    ``appear`` at the first frame of a track, ``vanish`` at the frame after
-    its last one (tracks shorter than ``min_frames`` are flicker and give
-    neither; nothing appears in frame 0 or vanishes after the last frame);
-    ``opposite`` where two tracks' bearing difference passes through 180
-    degrees between one frame and the next (both frames within
-    ``opposite_tolerance`` of it); ``double-opposite`` when two such pairs
-    pass in the same frame.
+    ``frames``: per image along a straight travel, its :class:`RadialEdge`
+    values (or bearings), in the robot frame with the direction of travel at
+    bearing 0. Edges are tracked (:func:`track_edges`). Events:
+
+    * ``appear`` at the first frame of a track (an edge exits from
+      occlusion), ``vanish`` at the frame after its last (it became
+      occluded); tracks shorter than ``min_frames`` are detection flicker and
+      give neither; nothing appears in frame 0 or vanishes after the last.
+    * ``opposite``: two tracks whose bearing difference passes through 180
+      degrees between one frame and the next (changes sign about it, within
+      ``opposite_tolerance`` on both frames), both edges within ``abeam`` of
+      the robot's side (90 degrees) and at least ``opposite_length`` long:
+      the posts of a door or the corners of a corridor's mouth as the robot
+      passes between them. Edges far ahead and far behind along a corridor
+      are always nearly opposite and carry no event; the side condition
+      leaves them out.
+    * ``double-opposite``: two such pairs in the same frame.
     """
     if min_frames < 1:
         raise ValueError(f"min_frames must be >= 1, got {min_frames}")
-    frames = [np.asarray(f, dtype=float).ravel() for f in frames]
+    frames = list(frames)
     ids = track_edges(frames, tolerance)
     first: dict[int, int] = {}
     last: dict[int, int] = {}
     where: list[dict[int, float]] = []
-    for k, (labels, b) in enumerate(zip(ids, frames)):
+    strong: list[set[int]] = []
+    for k, (labels, frame) in enumerate(zip(ids, frames)):
+        b, lengths = frame_bearings(frame)
         where.append({int(t): float(x) for t, x in zip(labels, b)})
+        side = np.abs(np.abs(wrap(b)) - math.pi / 2) <= abeam
+        strong.append({int(t) for t, ok in zip(labels, side & (lengths >= opposite_length)) if ok})
         for t in labels:
             first.setdefault(int(t), k)
             last[int(t)] = k
@@ -477,13 +504,13 @@ def edge_events(frames: Sequence[Sequence[float]], tolerance: float = math.radia
             events.append(EdgeEvent(last[t] + 1, "vanish", (where[last[t]][t],), (t,)))
     for k in range(1, n):
         crossing = []
-        common = sorted(set(where[k - 1]) & set(where[k]))
+        common = sorted(strong[k - 1] & strong[k])
         for i, ti in enumerate(common):
             for tj in common[i + 1:]:
                 d0 = float(wrap(where[k - 1][tj] - where[k - 1][ti] - math.pi))
                 d1 = float(wrap(where[k][tj] - where[k][ti] - math.pi))
                 if abs(d0) <= opposite_tolerance and abs(d1) <= opposite_tolerance and \
-                        (d0 == 0.0 or d1 == 0.0 or (d0 < 0) != (d1 < 0)):
+                        (d1 == 0.0 or (d0 < 0) != (d1 < 0)):
                     crossing.append((ti, tj))
         for ti, tj in crossing:
             events.append(EdgeEvent(k, "opposite", (where[k][ti], where[k][tj]), (ti, tj)))
@@ -495,11 +522,11 @@ def edge_events(frames: Sequence[Sequence[float]], tolerance: float = math.radia
 
 # ---- classic-mode views -----------------------------------------------------------------
 
-def view_code(sig: Signature, long_edge: float = 0.6) -> str:
+def view_code(sig: Signature, long_edge: float = 0.9) -> str:
     """A short view constant for the classic mode's ``view(T, W)`` (SPEC section 3).
 
     ``"r<N>"`` where N is the number of *long* radial edges (length at least
-    ``long_edge`` of the image height: vertical structure within about 2-4 m,
+    ``long_edge`` of the image height: vertical structure within about 2 m,
     the place's own corners, door posts and posters). It is rotation
     invariant, so every dstate of a place gets the same view, and coarse on
     purpose: V1 demands that two visits of one place give the *same* view,

@@ -32,7 +32,9 @@ class SkeletonConfig(NamedTuple):
 
     min_clearance_m: skeleton cells closer than this to an obstacle are dropped (too narrow to pass).
     obstacle_fill_m2: occupied blobs smaller than this inside free space are ignored (clutter, noise).
-    spur_factor, spur_min_m: a leaf edge is a spur when shorter than spur_factor * junction clearance + spur_min_m.
+    spur_factor, spur_max_m, spur_min_m: a leaf edge is a spur when shorter than
+        min(spur_factor * junction clearance, spur_max_m) + spur_min_m (the cap keeps the short
+        arms of a wide open space such as an atrium).
     cluster_factor: two junctions closer than cluster_factor * their larger clearance are one junction.
     unknown_is_wall: unknown cells count as obstacles for clearance, gateway lines and laws.
     """
@@ -41,6 +43,7 @@ class SkeletonConfig(NamedTuple):
     obstacle_fill_m2: float = 0.02
     spur_factor: float = 1.5
     spur_min_m: float = 0.4
+    spur_max_m: float = 2.0
     cluster_factor: float = 1.2
     unknown_is_wall: bool = True
 
@@ -112,6 +115,14 @@ class SkeletonGraph:
     def other_end(self, eid: int, node: int) -> int:
         e = self.edges[eid]
         return e.b if e.a == node else e.a
+
+    def near_frontier(self, rc, clearance: float) -> bool:
+        """Does a frontier (free space next to unexplored space, or the grid border) run within
+        about the corridor's width of a cell?  Unknown space behind walls does not count."""
+        r, c = int(round(float(rc[0]))), int(round(float(rc[1])))
+        k = int(np.ceil(1.5 * max(clearance, 0.3) / self.resolution))
+        window = (slice(max(0, r - k), r + k + 1), slice(max(0, c - k), c + k + 1))
+        return int(self.frontier[window].sum()) >= max(3, int(0.3 / self.resolution))
 
     def junctions(self) -> list[int]:
         return [n for n in self.nodes if self.degree(n) >= 3]
@@ -266,7 +277,8 @@ def prune_spurs(graph: SkeletonGraph, config: SkeletonConfig) -> None:
                 continue
             if da == 1 or db == 1:
                 hub = e.b if da == 1 else e.a
-                if graph.degree(hub) >= 3 and length < config.spur_factor * graph.node_clearance(hub) + config.spur_min_m:
+                reach = min(config.spur_factor * graph.node_clearance(hub), config.spur_max_m)
+                if graph.degree(hub) >= 3 and length < reach + config.spur_min_m:
                     spurs_at.setdefault(hub, []).append(eid)
         for hub, spurs in sorted(spurs_at.items()):
             if len(spurs) >= graph.degree(hub):
