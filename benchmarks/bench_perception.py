@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/bench_perception.py
 
     .venv/bin/python benchmarks/bench_perception.py --pictures out/perception/synthetic
+    .venv/bin/python benchmarks/bench_perception.py --sim    # stars vs the simulator's ground truth
 
 Prints the median time of (1) an LPM update from one 360-beam scan and (2) star extraction
 (skeleton, gateways, fragments, star) from a 240 x 240 grid (12 m at 5 cm), on a synthetic
@@ -60,7 +61,46 @@ def draw_synthetic(out_dir: Path) -> None:
     print(f"pictures in {out_dir}")
 
 
+def check_sim_worlds() -> tuple[int, int]:
+    """Star at every true place of every built-in simulator world (four 360-degree scans near the
+    place's centre) against the world's ground truth: same laws in the same clockwise order from
+    the first true dstate, headings within 20 degrees. Imports sim/ (perception itself never does)."""
+    from perception.detector import star_from_scans
+    from perception.lpm import make_scan
+    from sim import worlds
+    from sim.lidar import Lidar
+    from sim.robot import Pose as SimPose
+
+    lidar = Lidar()
+    good = total = 0
+    for name in worlds.names():
+        if ":" in name:
+            continue  # parametrised generators, not built-in worlds
+        world = worlds.load(name)
+        if world.truth is None:
+            continue
+        for place in world.truth.places:
+            pairs = []
+            for dx, dy, th in ((0.0, 0.0, 0.0), (0.3, 0.0, 1.5), (-0.3, 0.2, 3.0), (0.0, -0.3, 4.5)):
+                s = lidar.scan(world, SimPose(place.x + dx, place.y + dy, th))
+                pairs.append((make_scan(s.ranges, s.angles, s.max_range), Pose(place.x + dx, place.y + dy, th)))
+            star = star_from_scans(pairs, (place.x, place.y), place.star[0].heading)
+            truth_laws = tuple(d.law for d in place.star)
+            ok = (star is not None and star.laws == truth_laws
+                  and all(abs(math.remainder(a.heading_rad - b.heading, 2 * math.pi)) < math.radians(20)
+                          for a, b in zip(star.dstates, place.star)))
+            total += 1
+            good += ok
+            if not ok:
+                got = star.laws if star is not None else None
+                print(f"  {name} place {place.id} at ({place.x:.1f}, {place.y:.1f}): truth {truth_laws}, got {got}")
+    print(f"sim worlds: {good} of {total} true places get the true star")
+    return good, total
+
+
 def main() -> int:
+    if "--sim" in sys.argv:
+        check_sim_worlds()
     if "--pictures" in sys.argv:
         draw_synthetic(Path(sys.argv[sys.argv.index("--pictures") + 1]))
     world = corridor_t()

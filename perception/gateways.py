@@ -210,6 +210,28 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
     return walk(eid, from_node, graph.path_from(eid, from_node)[start_index:], frozenset({eid}), 0.0)
 
 
+def _ray_continuation(graph: SkeletonGraph, rc, heading: float, gw_clear: float,
+                      config: GatewayConfig) -> tuple[float, bool]:
+    """The same question asked straight along the gateway's outward heading through the grid:
+    how far free space of about the gateway's width goes on, and whether it ran off the known map.
+    Robust where the skeleton of a corridor stops short (at the LPM border, say)."""
+    limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
+    h, w = graph.free.shape
+    step = graph.resolution
+    t = 0.0
+    while t < config.min_corridor_m:
+        r = int(round(float(rc[0]) + t / step * math.sin(heading)))
+        c = int(round(float(rc[1]) + t / step * math.cos(heading)))
+        if not (0 <= r < h and 0 <= c < w) or graph.frontier[r, c]:
+            return t, True
+        if graph.blocked[r, c]:
+            return t, not graph.occupied[r, c] and graph.near_frontier((r, c), gw_clear)
+        if graph.clearance_m[r, c] > limit:
+            return t, False
+        t += step
+    return t, False
+
+
 def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
     """Is a frontier near this cell (see SkeletonGraph.near_frontier)?"""
     return graph.near_frontier(rc, clearance)
@@ -238,6 +260,9 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             heading = _direction(path, i, half)
             gw_clear = float(clear[i])
             length, open_end = _continuation_path(graph, eid, core, path, i, gw_clear, config)
+            ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
+            if ray_length > length:
+                length, open_end = ray_length, ray_open
             beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
             opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
                      and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
