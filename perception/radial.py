@@ -371,7 +371,7 @@ def match(a: Signature, b: Signature, tolerance: float = math.radians(3.0),
         if got > best_weight:
             offset = float(np.mean(wrap(ba[rows] - bb[cols] - rotations[r])))
             best_weight = got
-            best = Match(2.0 * got / total, len(rows), float(wrap(rotations[r] + offset)))
+            best = Match(2.0 * got / total, len(rows), float(wrap(rotations[r] + offset + a.anchor - b.anchor)))
     return best
 
 
@@ -510,7 +510,7 @@ def edge_events(frames: Sequence, tolerance: float = math.radians(4.0), min_fram
                 d0 = float(wrap(where[k - 1][tj] - where[k - 1][ti] - math.pi))
                 d1 = float(wrap(where[k][tj] - where[k][ti] - math.pi))
                 if abs(d0) <= opposite_tolerance and abs(d1) <= opposite_tolerance and \
-                        (d1 == 0.0 or (d0 < 0) != (d1 < 0)):
+                        (d0 < 0.0 <= d1 or d0 > 0.0 >= d1):
                     crossing.append((ti, tj))
         for ti, tj in crossing:
             events.append(EdgeEvent(k, "opposite", (where[k][ti], where[k][tj]), (ti, tj)))
