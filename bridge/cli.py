@@ -96,7 +96,13 @@ def _register_explore(sub: argparse._SubParsersAction) -> None:
     register(sub)
 
 
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [_register_explore]
+def _register_replay(sub: argparse._SubParsersAction) -> None:
+    from bridge.replay import register
+    register(sub)
+
+
+_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [_register_explore,
+                                                                        _register_replay]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
