@@ -60,7 +60,7 @@ class GatewayConfig(NamedTuple):
     min_fragment_halfwidth_m: float = 0.4
     corridor_widen_m: float = 0.25
     tangent_m: float = 0.6
-    max_gateway_dist_m: float = 5.0
+    max_gateway_dist_m: float = 6.0
     plan_ratio: float = 1.3
     plan_window_m: float = 1.5
 
@@ -161,18 +161,21 @@ def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, headin
 
 
 def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, config: GatewayConfig,
-                       resolution: float) -> int | None:
-    """Index of the first point, walking outward, where clearance has dropped and stops falling."""
+                       resolution: float, end_trim: int = 0) -> int | None:
+    """Index of the first point, walking outward, where clearance has dropped and stops falling.
+    The last end_trim cells (where an arm runs off the LPM and its clearance falls only because
+    the grid ends) are not looked at."""
     running_max = np.maximum.accumulate(np.maximum(clear, 0.0))
     running_max = np.maximum(running_max, start_max)
     window = max(1, int(config.plateau_window_m / resolution))
     n = len(clear)
+    usable = max(1, n - end_trim)
     for i in range(n):
         if arc[i] > config.max_gateway_dist_m:
             return None
         if arc[i] < running_max[i] or clear[i] > config.drop_ratio * running_max[i]:
             continue  # still inside the maximal disc of the core, or no real drop yet
-        ahead = clear[i:min(n, i + window)]
+        ahead = clear[i:max(i + 1, min(usable, i + window))]
         if clear[i] <= ahead.min() + config.plateau_tol_m:
             return i
     return None
@@ -252,9 +255,13 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             seen_loops.add(eid)
         else:
             paths = [graph.path_from(eid, core)]
+        far = graph.other_end(eid, core)
+        open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
+            graph.nodes[far], graph.node_clearance(far))
         for path in paths:
             clear, arc = _profile(graph, path)
-            i = first_constriction(clear, arc, core_clear, config, graph.resolution)
+            trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+            i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
             if i is None:
                 continue
             heading = _direction(path, i, half)

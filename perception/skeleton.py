@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 from scipy import ndimage
-from skimage.morphology import remove_small_holes, skeletonize
+from skimage.morphology import skeletonize
 
 from perception.lpm import FREE, OCCUPIED
 
@@ -32,6 +32,8 @@ class SkeletonConfig(NamedTuple):
 
     min_clearance_m: skeleton cells closer than this to an obstacle are dropped (too narrow to pass).
     obstacle_fill_m2: occupied blobs smaller than this inside free space are ignored (clutter, noise).
+    unknown_fill_m2: unobserved pockets enclosed by free space up to this size count as free.
+    loop_min_m: skeleton loops shorter than this (around a pillar or a speck) are cut.
     spur_factor, spur_max_m, spur_min_m: a leaf edge is a spur when shorter than
         min(spur_factor * junction clearance, spur_max_m) + spur_min_m (the cap keeps the short
         arms of a wide open space such as an atrium).
@@ -41,6 +43,8 @@ class SkeletonConfig(NamedTuple):
 
     min_clearance_m: float = 0.25
     obstacle_fill_m2: float = 0.02
+    unknown_fill_m2: float = 0.5
+    loop_min_m: float = 4.0
     spur_factor: float = 1.5
     spur_min_m: float = 0.4
     spur_max_m: float = 2.0
@@ -145,8 +149,8 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     occupied = ndimage.binary_dilation(occupancy == OCCUPIED, structure=np.ones((3, 3), bool))
     # the fan of each scan already fills between beams; closing mends what is left
     free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((3, 3), bool)) & ~occupied
-    hole_cells = max(1, int(config.obstacle_fill_m2 / resolution ** 2))
-    filled = _fill_small_holes(free, hole_cells)  # isolated clutter (chair legs, people, noise)
+    filled = _fill_holes(free, occupied, int(config.obstacle_fill_m2 / resolution ** 2),
+                         int(config.unknown_fill_m2 / resolution ** 2))
     occupied = occupied & ~(filled & ~free)
     free = filled
     blocked = ~free if config.unknown_is_wall else occupied
@@ -154,12 +158,20 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     return free, occupied, blocked, (dist * resolution, nearest)
 
 
-def _fill_small_holes(mask: np.ndarray, max_cells: int) -> np.ndarray:
-    """mask with enclosed non-mask blobs of at most max_cells cells filled in."""
-    import inspect
-    if "max_size" in inspect.signature(remove_small_holes).parameters:
-        return remove_small_holes(mask, max_size=max_cells)
-    return remove_small_holes(mask, area_threshold=max_cells + 1)
+def _fill_holes(free: np.ndarray, occupied: np.ndarray, max_obstacle_cells: int,
+                max_unknown_cells: int) -> np.ndarray:
+    """free with its enclosed holes filled: small clutter (holes holding an obstacle, at most
+    max_obstacle_cells) and unobserved pockets (no obstacle, at most max_unknown_cells)."""
+    labels, n = ndimage.label(~free)
+    if n == 0:
+        return free
+    area = np.bincount(labels.ravel(), minlength=n + 1)
+    has_obstacle = np.bincount(labels.ravel(), weights=occupied.ravel().astype(float), minlength=n + 1) > 0
+    border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    fill = np.where(has_obstacle, area <= max_obstacle_cells, area <= max_unknown_cells)
+    fill[0] = False
+    fill[border] = False
+    return free | fill[labels]
 
 
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
@@ -173,8 +185,33 @@ def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
     _trace(graph, skel)
     prune_spurs(graph, config)
     cluster_junctions(graph, config)
+    cut_small_loops(graph, config)
     prune_spurs(graph, config)
     return graph
+
+
+def cut_small_loops(graph: SkeletonGraph, config: SkeletonConfig) -> None:
+    """Remove self-loops and the longer of two parallel edges when the loop they close is short:
+    a loop around a pillar or an unobserved speck is no path structure."""
+    changed = True
+    while changed:
+        changed = False
+        for eid in sorted(graph.edges, key=graph.edge_length_m, reverse=True):
+            e = graph.edges[eid]
+            if e.a == e.b:
+                if graph.edge_length_m(eid) < config.loop_min_m:
+                    del graph.edges[eid]
+                    changed = True
+                    break
+                continue
+            twins = [o for o in graph.edges if o != eid and {graph.edges[o].a, graph.edges[o].b} == {e.a, e.b}]
+            if twins and graph.edge_length_m(eid) + min(graph.edge_length_m(o) for o in twins) < config.loop_min_m:
+                del graph.edges[eid]
+                changed = True
+                break
+    for node in list(graph.nodes):
+        _remove_node_if_isolated(graph, node)
+    dissolve_degree_two(graph)
 
 
 def _trace(graph: SkeletonGraph, skel: np.ndarray) -> None:
