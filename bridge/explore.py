@@ -31,6 +31,10 @@ from bridge.schema import TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, T
 
 #: Metres of approach (odometric path) whose scans go into a place's LPM.
 APPROACH_M = 4.0
+#: A place reached by travel lies on the path travelled: a place centre further
+#: than this (metres) to the side of the corridor axis is a side opening (an
+#: alcove, a door), not the next place.
+OFF_AXIS_M = 1.0
 
 
 class ExploreError(RuntimeError):
@@ -70,6 +74,12 @@ def star_facts(visit: int, star) -> Observations:
         obs.reverses.append(Reverse(visit, i, d.reverse_index))
         obs.headings.append(Heading(visit, i, int(round(math.degrees(d.heading_rad))) % 360))
     return obs
+
+
+def _off_axis(point: tuple[float, float], origin: tuple[float, float], axis: float) -> float:
+    """Distance (m) of ``point`` from the line through ``origin`` along ``axis``."""
+    dx, dy = point[0] - origin[0], point[1] - origin[1]
+    return abs(-math.sin(axis) * dx + math.cos(axis) * dy)
 
 
 def _angle_diff(a: float, b: float) -> float:
@@ -220,8 +230,8 @@ class SimRobotAgent:
             if result.reason != "stop":
                 raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
                                    f"ended {result.reason} after {length:.1f} m")
-            if self.core is not None:
-                o = self.robot.odom
+            o = self.robot.odom
+            if self.core is not None and _off_axis(self.core, (o.x, o.y), axis) <= OFF_AXIS_M:
                 on_axis = (o.x, o.y)
                 self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
                 self._record()
