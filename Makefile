@@ -19,7 +19,8 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
-	$(PY) benchmarks/bench_abducer.py
+	PYTHONPATH=. $(PY) benchmarks/bench_abducer.py
+	PYTHONPATH=. $(PY) benchmarks/seed_table.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache
