@@ -264,7 +264,9 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
             if i is None:
                 continue
-            heading = _direction(path, i, half)
+            # the direction of leaving: along the corridor beyond the gateway, not across the core
+            ahead = path[i:min(len(path), i + 3 * half)]
+            heading = _direction(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else _direction(path, i, half)
             gw_clear = float(clear[i])
             length, open_end = _continuation_path(graph, eid, core, path, i, gw_clear, config)
             ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
