@@ -288,7 +288,7 @@ def _solve_preferred(ctl: clingo.Control, decoder: _Decoder) -> Result:
     return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost)
 
 
-def _count(ctl: clingo.Control, cap: int) -> tuple[int, bool]:
+def count_models(ctl: clingo.Control, cap: int) -> tuple[int, bool]:
     """Every consistent candidate map (opt-mode ignore), up to ``cap``."""
     ctl.configuration.solve.opt_mode = "ignore"
     ctl.configuration.solve.models = cap + 1
@@ -313,7 +313,7 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
     decoder.add(obs)
     result = _solve_preferred(ctl, decoder)
     if count and result.map is not None:
-        result.candidates, result.capped = _count(ctl, cap)
+        result.candidates, result.capped = count_models(ctl, cap)
     elif count:
         result.candidates = 0
     return result
@@ -396,7 +396,7 @@ class IncrementalAbducer:
 
     def count(self, cap: int = DEFAULT_CAP) -> tuple[int, bool]:
         """Candidate maps of the visits so far (capped count, and whether capped)."""
-        return _count(self._ctl, cap)
+        return count_models(self._ctl, cap)
 
 
 def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:

@@ -35,6 +35,8 @@ APPROACH_M = 4.0
 #: than this (metres) to the side of the corridor axis is a side opening (an
 #: alcove, a door), not the next place.
 OFF_AXIS_M = 1.0
+#: A wall this close straight ahead (metres, robot's own scan) ends a travel.
+WALL_AHEAD_M = 1.0
 
 
 class ExploreError(RuntimeError):
@@ -206,7 +208,7 @@ class SimRobotAgent:
         along the same law: it made no visit there."""
         from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
         from perception.lpm import Pose, make_scan
-        from sim.control import travel, turn_to
+        from sim.control import free_ahead, travel, turn_to
         turn_to(self.robot, heading)
         self.buffer = []
         self.core = None
@@ -220,7 +222,13 @@ class SimRobotAgent:
             state = detector.update(pscan, pose)
             if state.in_place:
                 self.core = state.core_xy
-            return state.in_place
+                return True
+            if free_ahead(scan) < WALL_AHEAD_M:
+                # A wall across the way (a dead end, a corner): the robot's own
+                # scan says the travel is over; the LPM decides what is here.
+                self.core = (odom.x, odom.y)
+                return True
+            return False
 
         length, axis = 0.0, heading
         for _ in range(max_stops):
@@ -252,6 +260,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                   cap: int = 100_000, out: TextIO | None = sys.stdout) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left."""
     from bridge.abducer import IncrementalAbducer
+    from bridge.online import add_visit_online, merge_into
     agent = SimRobotAgent(world, seed)
     abducer = IncrementalAbducer()
     run = Exploration(robot=agent.robot)
@@ -268,27 +277,15 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         pose = agent.robot.pose
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result = abducer.add_visit(facts)
-        if result.map is None and facts.travels:
-            if out:
-                print(f"visit {v}: no map explains it; the trace is split here", file=out)
-            result = abducer.cut(v)
-            facts.travels, facts.lengths = [], []
-        for name in ("dstates", "reverses", "travels", "lengths", "headings"):
-            getattr(run.obs, name).extend(getattr(facts, name))
-        n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
-        result.candidates, result.capped = n, capped
+        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out)
+        merge_into(run.obs, facts)
         run.results.append(result)
-        run.counts.append(n)
-        run.capped.append(capped)
+        run.counts.append(result.candidates)
+        run.capped.append(result.capped)
         topo = result.map
         if topo is None:
             run.stopped = f"no map explains visit {v}"
             break
-        if out:
-            print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
-                  f"{topo.num_segments} segments, candidates {n}{'+' if capped else ''}"
-                  + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:
             run.stopped = "the preferred map has no travelable dstate without a segment"

@@ -33,9 +33,40 @@ class OnlineRun:
     cuts: list[int] = field(default_factory=list)
 
 
-def _merge_into(target: Observations, part: Observations) -> None:
+def merge_into(target: Observations, part: Observations) -> None:
+    """Append the facts of ``part`` to ``target``."""
     for name in ("dstates", "reverses", "travels", "lengths", "headings"):
         getattr(target, name).extend(getattr(part, name))
+
+
+def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
+                     cap: int, out: TextIO | None) -> tuple[Result, Observations, bool]:
+    """Add one visit to the online abducer; when no map explains it and a
+    travel arrives at it, split the trace there (a kidnapping). Counts the
+    candidate maps when ``count`` and prints the progress line. Returns the
+    result, the visit's facts as kept, and whether the trace was split."""
+    v = part.visits()[0]
+    result = abducer.add_visit(part)
+    split = False
+    if result.map is None and part.travels:
+        if out:
+            print(f"visit {v}: no map explains it; splitting the trace here "
+                  f"(the robot was moved without notice)", file=out)
+        result = abducer.cut(v)
+        part = Observations(dstates=part.dstates, reverses=part.reverses, headings=part.headings)
+        split = True
+    n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
+    result.candidates, result.capped = n, capped
+    if out:
+        topo = result.map
+        if topo is None:
+            print(f"step {v:3d}: no map explains the observations", file=out)
+        else:
+            more = "+" if capped else ""
+            print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
+                  f"{topo.num_segments} segments, candidates {n}{more}"
+                  + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
+    return result, part, split
 
 
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
@@ -46,31 +77,14 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
     abducer = IncrementalAbducer(consts)
     run = OnlineRun()
     for part in visits:
+        result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out)
         v = part.visits()[0]
-        result = abducer.add_visit(part)
-        if result.map is None and part.travels:
-            if out:
-                print(f"visit {v}: no map explains it; splitting the trace here "
-                      f"(the robot was moved without notice)", file=out)
-            result = abducer.cut(v)
+        if split:
             run.cuts.append(v)
-            part = Observations(dstates=part.dstates, reverses=part.reverses,
-                                headings=part.headings)
-        _merge_into(run.obs, part)
-        n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
-        run.counts.append(n)
-        run.capped.append(capped)
-        result.candidates, result.capped = n, capped
+        merge_into(run.obs, part)
+        run.counts.append(result.candidates)
+        run.capped.append(result.capped)
         run.result = result
-        if out:
-            topo = result.map
-            if topo is None:
-                print(f"step {v:3d}: no map explains the observations", file=out)
-            else:
-                more = "+" if capped else ""
-                print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
-                      f"{topo.num_segments} segments, candidates {n}{more}"
-                      + ("" if result.unique else " (preferred map not unique)"), file=out)
         if on_step:
             on_step(v, result)
     return run

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import clingo
 
-from bridge.abducer import ASP_DIR, DEFAULT_CAP
+from bridge.abducer import ASP_DIR, DEFAULT_CAP, count_models
 from bridge.schema import Observations
 
 
@@ -74,15 +74,7 @@ def solve_views(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CA
     result = ViewResult(dstate_of=best[0][0], place_of=best[0][1], unique=len(best) == 1,
                         cost=cost)
     if count:
-        ctl.configuration.solve.opt_mode = "ignore"
-        ctl.configuration.solve.models = cap + 1
-        n = 0
-        with ctl.solve(yield_=True) as handle:
-            for _ in handle:
-                n += 1
-                if n > cap:
-                    break
-        result.candidates, result.capped = min(n, cap), n > cap
+        result.candidates, result.capped = count_models(ctl, cap)
     return result
 
 
