@@ -45,6 +45,8 @@ class GatewayConfig(NamedTuple):
         corridor_widen_ratio * the gateway's + corridor_widen_m; wider means a room, not a corridor.
     min_fragment_halfwidth_m: a gateway whose corridor beyond (median clearance along the edge)
         is narrower than twice this opens no path fragment: corridors are wider than doors.
+    min_gateway_halfwidth_m: nor does a gateway whose own opening is narrower than twice this
+        (a door, or a cubicle opening, into a room: its inside may run into unexplored space).
     tangent_m: half-length of skeleton used to estimate the direction at a gateway.
     max_gateway_dist_m: gateways are looked for no further than this from the core.
     plan_ratio, plan_window_m: floor-plan doorways need a maximum of at least plan_ratio times
@@ -58,6 +60,7 @@ class GatewayConfig(NamedTuple):
     min_open_corridor_m: float = 0.5
     corridor_widen_ratio: float = 1.8
     min_fragment_halfwidth_m: float = 0.4
+    min_gateway_halfwidth_m: float = 0.55
     corridor_widen_m: float = 0.25
     tangent_m: float = 0.6
     max_gateway_dist_m: float = 6.0
@@ -274,6 +277,7 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
                 length, open_end = ray_length, ray_open
             beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
             opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
+                     and gw_clear >= config.min_gateway_halfwidth_m
                      and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
             out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
                                heading, gw_clear, bool(opens), eid, int(i)))
