@@ -70,6 +70,14 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return EXIT_MAP
 
 
+def _demo(args: argparse.Namespace) -> int:
+    """``make demo``: the ACES exploration of SPEC section 5."""
+    from bridge.explore_cli import run_explore
+    ns = argparse.Namespace(world="aces", out=args.out, mode="lpm", robots=1, seed=0,
+                            max_travels=60, count_cap=100_000)
+    return run_explore(ns)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m bridge",
                                      description="SSH topological map abduction")
@@ -82,9 +90,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
                    help="set an encoding constant, e.g. -c head_tol=20")
     p.set_defaults(run=cmd_solve)
-    d = sub.add_parser("demo", help="the built-in job: online abduction on ACES, with pictures")
+    d = sub.add_parser("demo", help="the built-in job: explore the simulated ACES floor, with pictures")
     d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    d.set_defaults(run=lambda a: __import__("bridge.online", fromlist=["demo"]).demo(a.out))
+    d.set_defaults(run=_demo)
     for register in _EXTRA_COMMANDS:
         register(sub)
     return parser

@@ -68,13 +68,31 @@ class Exploration:
     robot: object = None                              # the sim Robot (trajectories)
 
 
+def clockwise_degrees(headings_rad: list[float]) -> list[int]:
+    """Integer degrees 0..359 of clockwise-ordered headings, kept strictly
+    clockwise: two dstates that round to one degree are set 1 degree apart
+    (SPEC section 1 wants distinct headings in clockwise order).
+
+    >>> clockwise_degrees([math.radians(a) for a in (90.2, 89.9, 0.0)])
+    [90, 89, 0]
+    """
+    out: list[int] = []
+    for h in headings_rad:
+        deg = int(round(math.degrees(h))) % 360
+        if out and (out[-1] - deg) % 360 == 0:
+            deg = (out[-1] - 1) % 360
+        out.append(deg)
+    return out
+
+
 def star_facts(visit: int, star) -> Observations:
     """The SPEC section 1 facts of one perceived star (headings to degrees)."""
     obs = Observations()
+    degrees = clockwise_degrees([d.heading_rad for d in star.dstates])
     for i, d in enumerate(star.dstates):
         obs.dstates.append(Dstate(visit, i, d.law))
         obs.reverses.append(Reverse(visit, i, d.reverse_index))
-        obs.headings.append(Heading(visit, i, int(round(math.degrees(d.heading_rad))) % 360))
+        obs.headings.append(Heading(visit, i, degrees[i]))
     return obs
 
 

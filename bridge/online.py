@@ -4,8 +4,7 @@
 prints a live progress line after each (step, places, paths, candidate maps),
 splits the trace when no map explains the latest visit (a kidnapping), and
 :func:`write_outputs` writes what SPEC section 5 promises in the output
-folder: facts.lp, map.json and pictures. ``python -m bridge demo`` runs it on
-the built-in ACES route (see :mod:`bridge.examples`).
+folder: facts.lp, map.json and pictures. Used by ``explore`` and ``replay``.
 """
 from __future__ import annotations
 
@@ -109,20 +108,3 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
                 os.path.join(folder, "counts.png"),
                 capped={"local topology (LPM)": run.capped[1:]})
     return data
-
-
-def demo(folder: str) -> int:
-    """The built-in job until the simulator drives it: ACES, online."""
-    from bridge.examples import examples
-    ex = {e.name: e for e in examples()}["aces_route"]
-    obs = ex.run.obs
-    print("ACES (symmetric 3x3 hallway grid), the 14-travel route, online:")
-    run = abduce_online([obs.for_visit(v) for v in obs.visits()])
-    truth = TruthCounts(9, 6, 12)
-    data = write_outputs(run, folder, truth=truth, title="ACES: preferred map, relaxed layout")
-    verdict = "the true map" if data["truth"]["correct"] else "NOT the true map"
-    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
-          f"{data['num_segments']} segments ({verdict}; unique: {data['unique']}; "
-          f"{data['candidates']} candidate maps)")
-    print(f"wrote {folder}/facts.lp, map.json, map.png, counts.png")
-    return 0

@@ -12,24 +12,21 @@ visit after it starts a new trace, and the replay says so.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 import time
 
-from bridge.schema import (TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, Travel,
-                           TravelLength)
+from bridge.schema import TRAVEL_LAWS, Observations, Travel, TravelLength
 
 
 def segmentation_facts(seg) -> tuple[Observations, list[str]]:
     """SPEC facts of a perception Segmentation, and notes on what was dropped."""
+    from bridge.explore import star_facts
+    from bridge.online import merge_into
     obs = Observations()
     notes: list[str] = []
     for v, visit in enumerate(seg.visits):
-        for i, d in enumerate(visit.star.dstates):
-            obs.dstates.append(Dstate(v, i, d.law))
-            obs.reverses.append(Reverse(v, i, d.reverse_index))
-            obs.headings.append(Heading(v, i, int(round(math.degrees(d.heading_rad))) % 360))
+        merge_into(obs, star_facts(v, visit.star))
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
         ok = (t.leave_dstate is not None and t.arrive_dstate is not None

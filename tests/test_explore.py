@@ -84,3 +84,21 @@ def test_next_departure_goes_to_the_nearest_unexplored_dstate() -> None:
     assert (1, 3) in todo                      # the junction's west corridor
     d, plan = next_departure(topo, 2)           # from the east dead end: back to the junction
     assert plan == [2, 1] and d == 1
+
+
+def test_aces_exploration_gives_the_true_map_as_unique_preferred_map() -> None:
+    # SPEC section 5: the seed's floor, 9 places, 6 paths, 12 segments, found
+    # online from simulated scans, doors, alcoves and offices left out.
+    world = load_world("aces")
+    run = explore_world(world, seed=0, out=None, count=False)
+    assert run.stopped == "the preferred map has no travelable dstate without a segment"
+    result = run.results[-1]
+    topo = result.map
+    assert (topo.num_places, topo.num_paths, topo.num_segments) == (9, 6, 12)
+    assert result.unique
+    true_of = [world.truth.place_at(*rec.true_xy, radius=2.0) for rec in run.visits]
+    first = {}
+    for v, p in enumerate(true_of):
+        first.setdefault(p, v)
+    assert None not in true_of
+    assert topo.place_of == {v: first[p] for v, p in enumerate(true_of)}
