@@ -115,7 +115,7 @@ _EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [_register
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if getattr(args, "count_cap", 1) is not None and getattr(args, "count_cap", 1) < 1:
+    if getattr(args, "count_cap", 1) < 1:
         print("input error: --count-cap must be at least 1", file=sys.stderr)
         return EXIT_INPUT
     return args.run(args)
