@@ -24,6 +24,7 @@
 #const len_rel = 25.     % percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.
+#const appearance = 1.  % A9 (extension): 0 off, 1 hard, 2 soft (docs/SPEC-extensions.md)
 
 step(T) :- dstate(T,_,_).
 
@@ -33,5 +34,6 @@ step(T) :- dstate(T,_,_).
 #include "topology.lp".   % A4 paths (counting), A5 order
 #include "metrical.lp".   % A6 lengths, A7 headings
 #include "preference.lp". % the circumscription policy
+#include "appearance.lp". % A9 appearance (extension; inert without its facts)
 #include "display.lp".    % shown atoms, path classes for display
 #include "views.lp".      % classic view mode V1-V9 (inert without view/2 facts)

@@ -32,11 +32,12 @@ from bridge.schema import Observations
 ASP_DIR = FsPath(__file__).resolve().parent.parent / "asp"
 #: The files holding the axioms and the preference (display.lp is for the CLI).
 CORE_FILES = ("input.lp", "local.lp", "causal.lp", "topology.lp", "metrical.lp",
-              "preference.lp")
+              "preference.lp", "appearance.lp")
 #: Constants and axiom switches, defined in ssh.lp, restated here for online use.
 DEFAULT_CONSTS: dict[str, int] = {"head_tol": 30, "head_drift": 10, "len_abs": 100,
                                   "len_rel": 25, "a1": 1, "a2": 1, "a3": 1, "a4": 1,
-                                  "a5": 1, "a6": 1, "a7": 1}
+                                  "a5": 1, "a6": 1, "a7": 1,
+                                  "appearance": 1}  # A9 extension: 0 off, 1 hard, 2 soft
 DEFAULT_CAP = 100_000
 
 

@@ -106,6 +106,23 @@ class Heading(NamedTuple):
     degrees: int
 
 
+class LooksSame(NamedTuple):
+    """``looks_same(U, V)``, U < V (extension A9, docs/SPEC-extensions.md): the
+    panoramas of visits U and V match under some rotation."""
+
+    earlier: int
+    later: int
+
+
+class LooksDifferent(NamedTuple):
+    """``looks_different(U, V)``, U < V (extension A9, docs/SPEC-extensions.md):
+    the panoramas of visits U and V match under no rotation, so with the
+    appearance mode hard they are never one place."""
+
+    earlier: int
+    later: int
+
+
 class View(NamedTuple):
     """``view(T, W)``: classic mode, step T observed view W."""
 
@@ -131,15 +148,18 @@ SIGNATURES: dict[tuple[str, int], type] = {
     ("travel", 4): Travel,
     ("travel_length", 2): TravelLength,
     ("heading", 3): Heading,
+    ("looks_same", 2): LooksSame,
+    ("looks_different", 2): LooksDifferent,
     ("view", 2): View,
     ("act", 2): Act,
 }
 
 
-Fact = Dstate | Reverse | Travel | TravelLength | Heading | View | Act
+Fact = Dstate | Reverse | Travel | TravelLength | Heading | LooksSame | LooksDifferent | View | Act
 
 for _kind, _name in ((Dstate, "dstate"), (Reverse, "reverse"), (Travel, "travel"),
                      (TravelLength, "travel_length"), (Heading, "heading"),
+                     (LooksSame, "looks_same"), (LooksDifferent, "looks_different"),
                      (View, "view"), (Act, "act")):
     PREDICATES[_kind] = _name
     _kind.to_fact = _to_fact  # type: ignore[attr-defined]
@@ -160,6 +180,8 @@ class Observations:
     travels: list[Travel] = field(default_factory=list)
     lengths: list[TravelLength] = field(default_factory=list)
     headings: list[Heading] = field(default_factory=list)
+    looks_same: list[LooksSame] = field(default_factory=list)
+    looks_different: list[LooksDifferent] = field(default_factory=list)
     views: list[View] = field(default_factory=list)
     acts: list[Act] = field(default_factory=list)
     malformed: list[str] = field(default_factory=list)
@@ -177,7 +199,8 @@ class Observations:
         vals = [_value(a) for a in sym.arguments]
         kind = SIGNATURES[key]
         ints = {Dstate: (0, 1), Reverse: (0, 1, 2), Travel: (0, 1, 2, 3),
-                TravelLength: (0, 1), Heading: (0, 1, 2), View: (0,), Act: (0,)}[kind]
+                TravelLength: (0, 1), Heading: (0, 1, 2), LooksSame: (0, 1),
+                LooksDifferent: (0, 1), View: (0,), Act: (0,)}[kind]
         if key == ("travel", 3):
             if not all(isinstance(v, int) for v in vals):
                 self.malformed.append(str(sym))
@@ -188,13 +211,14 @@ class Observations:
             return
         record = kind(*vals)
         {Dstate: self.dstates, Reverse: self.reverses, Travel: self.travels,
-         TravelLength: self.lengths, Heading: self.headings, View: self.views,
+         TravelLength: self.lengths, Heading: self.headings, LooksSame: self.looks_same,
+         LooksDifferent: self.looks_different, View: self.views,
          Act: self.acts}[kind].append(record)
 
     def facts(self) -> list[Fact]:
         """Every fact, grouped by predicate."""
         return [*self.dstates, *self.reverses, *self.travels, *self.lengths,
-                *self.headings, *self.views, *self.acts]
+                *self.headings, *self.looks_same, *self.looks_different, *self.views, *self.acts]
 
     def to_text(self) -> str:
         """The observations as a fact file, one fact per line."""
@@ -206,7 +230,8 @@ class Observations:
 
     def for_visit(self, visit: int) -> "Observations":
         """The facts that arrive with visit ``visit`` in online use: its star and
-        headings, and the travel that arrives at it with that travel's length."""
+        headings, the travel that arrives at it with that travel's length, and
+        the appearance facts (extension A9) whose later visit it is."""
         arriving = [t for t in self.travels if t.to_visit == visit]
         sources = {t.visit for t in arriving}
         return Observations(
@@ -215,6 +240,8 @@ class Observations:
             travels=arriving,
             lengths=[x for x in self.lengths if x.visit in sources],
             headings=[h for h in self.headings if h.visit == visit],
+            looks_same=[a for a in self.looks_same if max(a) == visit],
+            looks_different=[a for a in self.looks_different if max(a) == visit],
         )
 
 
@@ -249,7 +276,8 @@ def parse_file(path: str) -> Observations:
 
 def _sort(obs: Observations) -> None:
     """Deterministic order, independent of clingo's atom order."""
-    for name in ("dstates", "reverses", "travels", "lengths", "headings", "views", "acts"):
+    for name in ("dstates", "reverses", "travels", "lengths", "headings", "looks_same",
+                 "looks_different", "views", "acts"):
         getattr(obs, name).sort(key=lambda f: tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in f))
 
 
