@@ -1,0 +1,444 @@
+"""Free-beam nodes (paper 001) against the LPM star on the same simulated runs, and SIFT node matching.
+
+Issue 6, "Free-beam nodes": compare the free-beam node with the LPM star at
+every visit of an exploration run, and match nodes by SIFT features of the
+camera views along their openings.
+
+For each world, ``bridge.explore.explore_world`` explores it once (seed
+``--seed``) and every visit (:class:`bridge.explore.VisitRecord`) is
+analysed twice from its own scans (the ``(Scan, Pose)`` pairs behind its
+LPM, odometry frame):
+
+* **scan**: ``perception.freebeam.find_openings`` on the one scan whose pose
+  is nearest the star's centre (the place centre the LPM gives);
+* **detector**: ``perception.freebeam.detect_nodes`` over all the visit's
+  scans (its approach and the drive into the place), the detected node
+  nearest the star's centre (within :data:`NODE_REACH_M`) taken as the
+  visit's node; "-" when the detector reports none there.
+
+Settings (documented choices, not tuned per world):
+
+* ``max_range`` of the free-beam analysis, :data:`ANALYSIS_RANGE_M` = 6 m: a
+  beam reading at least 6 m is a free beam. The simulated lidar reaches 10 m,
+  but a corridor whose far end lies within 10 m (most corridors between two
+  places here) would then show no opening at all; 6 m is longer than the
+  half width of every hall and atrium (the 4 m atrium of ``aces``, the 7 m
+  halls of the random offices) and shorter than the corridors. ``--sweep``
+  prints the type agreement for 3..10 m, which is how this was chosen.
+* ``min_gap_m`` = 1.1 m: an opening narrower than that (a door, a cubicle)
+  is dropped, as perception drops gateways narrower than 1.1 m.
+* ``min_beams`` = 3 (of 360), ``side_beams`` = 6: the module's defaults.
+* detector: ``window`` 5 scans, ``tolerance`` 1, ``corner_angle`` 150
+  degrees, ``angle_variation`` 0.3 rad (the paper's), and ``dead_end_m`` =
+  1.5 m: a one-opening stretch is a type I node only when the wall opposite
+  its opening comes within 1.5 m (the simulator's own dead-end rule: a
+  robot-wide sweep meeting a wall within 1.5 m); without it the approach to
+  every corner looks like a dead end.
+
+Comparison: node type I / II / III (one, two, three or more openings) against
+the star's number of travelable dstates (midline, leftwall, rightwall: 1 ->
+I, 2 -> II, >= 3 -> III); opening directions (robot frame + the scan's
+odometry heading) against the travelable dstates' headings (odometry frame),
+paired one-to-one, nearest first, when within :data:`MATCH_DEG` degrees; the
+directions agree when every opening and every travelable heading is paired.
+The true place (``world.truth.place_at(*true_xy, radius=2.0)``) and its true
+type (travelable dstates of the ground-truth star) are listed beside each
+disagreement, to show which side is wrong.
+
+SIFT: the panorama (``sim.camera.Camera``, 720 x 120, the world's default
+appearance) is rendered at each visit's true pose; each node is described
+(``perception.nodeview.describe_node``) by one 60-degree view
+(``view_along``) along each of its openings from the **scan** analysis
+(turned into the robot frame of the visit's final pose). Every pair of
+visits whose true places are known is matched (``match_nodes``, default
+``SiftConfig``: ratio 0.75, C_th = 8): same-place pairs should be ``.same``,
+different-place pairs not.
+
+Run::
+
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py            # all five worlds
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py --worlds tmaze --no-sift
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py --sweep     # max range 3..10 m
+
+Everything is deterministic (fixed seeds; OpenCV's SIFT is deterministic).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from typing import NamedTuple, Sequence
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+import numpy as np  # noqa: E402
+
+from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNode, NodeType,  # noqa: E402
+                                 angle_between, detect_nodes, find_openings, wrap_angle)
+from perception.star import TRAVELABLE, Star  # noqa: E402
+
+#: The five worlds of the issue's table.
+WORLDS = ("aces", "tmaze", "around-the-block", "aliased-office", "random-office:3:1")
+#: A beam reading at least this (metres) is a free beam (the lidar itself reaches 10 m).
+ANALYSIS_RANGE_M = 6.0
+#: Openings narrower than this (metres between their bounding blocked beams) are dropped.
+MIN_GAP_M = 1.1
+#: The detector's dead-end rule (metres to the wall opposite a lone opening).
+DEAD_END_M = 1.5
+#: An opening and a dstate heading closer than this (degrees) are paired.
+MATCH_DEG = 20.0
+#: A detected node further than this (metres) from the star's centre is not the visit's node.
+NODE_REACH_M = 1.5
+#: ``place_at`` radius for the true place of a visit (metres).
+PLACE_RADIUS_M = 2.0
+#: Width of each SIFT view cut out of the panorama (radians).
+VIEW_FOV = math.radians(60.0)
+#: Max ranges tried by ``--sweep`` (metres).
+SWEEP_M = (3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+
+TYPE_NAMES = {0: "-", 1: "I", 2: "II", 3: "III"}
+
+
+class Settings(NamedTuple):
+    """How the free-beam side is computed (see the module docstring)."""
+
+    max_range: float = ANALYSIS_RANGE_M
+    min_gap_m: float = MIN_GAP_M
+    dead_end_m: float = DEAD_END_M
+    match_deg: float = MATCH_DEG
+
+    @property
+    def scan_config(self) -> FreeBeamConfig:
+        """The per-scan opening rules."""
+        return FreeBeamConfig(min_gap_m=self.min_gap_m)
+
+    @property
+    def detector_config(self) -> DetectorConfig:
+        """The detector's rules (paper 001 thresholds, plus ``dead_end_m``)."""
+        return DetectorConfig(dead_end_m=self.dead_end_m, scan=self.scan_config)
+
+
+class VisitComparison(NamedTuple):
+    """One visit: the star, the free-beam node (scan and detector) and the truth.
+
+    Directions and headings are radians in the odometry frame; types are 0 (no
+    node / no opening), 1, 2, 3. ``true_place`` is None when no true place lies
+    within :data:`PLACE_RADIUS_M`; ``true_type`` is then 0.
+    """
+
+    visit: int
+    true_place: int | None
+    true_type: int
+    star_type: int
+    star_headings: tuple[float, ...]
+    scan_type: int
+    scan_dirs: tuple[float, ...]
+    scan_pose: tuple[float, float, float]
+    det_type: int
+    det_dirs: tuple[float, ...]
+    scan_paired: int
+    det_paired: int
+
+    @property
+    def scan_type_ok(self) -> bool:
+        """The scan's node type is the star's."""
+        return self.scan_type == self.star_type
+
+    @property
+    def det_type_ok(self) -> bool:
+        """The detector's node type is the star's."""
+        return self.det_type == self.star_type
+
+    @property
+    def scan_dirs_ok(self) -> bool:
+        """Every opening of the scan pairs with a travelable heading and vice versa."""
+        return self.scan_paired == len(self.scan_dirs) == len(self.star_headings)
+
+    @property
+    def det_dirs_ok(self) -> bool:
+        """Every opening of the detected node pairs with a travelable heading and vice versa."""
+        return self.det_paired == len(self.det_dirs) == len(self.star_headings)
+
+
+# ------------------------------------------------------------------ pieces
+def type_of_count(count: int) -> int:
+    """Node type of a number of openings or travelable dstates: 0, 1 (I), 2 (II), 3 (III)."""
+    return int(NodeType(min(max(count, 0), 3)))
+
+
+def travelable_headings(star: Star) -> tuple[float, ...]:
+    """Headings (radians, odometry frame) of the star's travelable dstates, clockwise."""
+    return tuple(d.heading_rad for d in star.dstates if d.law in TRAVELABLE)
+
+
+def true_type(world, place: int | None) -> int:
+    """Node type of a true place: the number of travelable dstates of its ground-truth star."""
+    if place is None:
+        return 0
+    return type_of_count(sum(1 for d in world.truth.places[place].star if d.law in TRAVELABLE))
+
+
+def paired_directions(a: Sequence[float], b: Sequence[float], tol_deg: float) -> int:
+    """How many directions of ``a`` pair one-to-one with directions of ``b`` within ``tol_deg``.
+
+    Pairs are taken nearest first (greedy on the angle between them); openings and
+    dstate headings of one place lie far more than twice the tolerance apart, so
+    this is the maximum pairing in practice, and it is deterministic.
+    """
+    tol = math.radians(tol_deg)
+    candidates = sorted((angle_between(x, y), i, j) for i, x in enumerate(a) for j, y in enumerate(b))
+    used_a: set[int] = set()
+    used_b: set[int] = set()
+    for gap, i, j in candidates:
+        if gap > tol:
+            break
+        if i in used_a or j in used_b:
+            continue
+        used_a.add(i)
+        used_b.add(j)
+    return len(used_a)
+
+
+def centre_scan(scans: Sequence[tuple], centre: tuple[float, float]) -> tuple:
+    """The ``(Scan, Pose)`` pair of a visit whose pose is nearest the place centre (the first on ties)."""
+    if not scans:
+        raise ValueError("a visit with no scans")
+    return min(scans, key=lambda sp: math.hypot(sp[1].x - centre[0], sp[1].y - centre[1]))
+
+
+def scan_node(scan, pose, settings: Settings) -> tuple[int, tuple[float, ...]]:
+    """Node type and odometry-frame opening directions of one scan."""
+    result = find_openings(scan.ranges, scan.angles, settings.max_range, settings.scan_config)
+    dirs = tuple(wrap_angle(pose.theta + o.direction) for o in result.openings)
+    return int(result.node_type), dirs
+
+
+def detector_node(scans: Sequence[tuple], centre: tuple[float, float],
+                  settings: Settings) -> FreeBeamNode | None:
+    """The node the free-beam detector finds over a visit's scans nearest the place centre,
+    or None when none lies within :data:`NODE_REACH_M`."""
+    run = [(s.ranges, s.angles, settings.max_range, (p.x, p.y, p.theta)) for s, p in scans]
+    nodes = detect_nodes(run, settings.detector_config)
+    near = [(math.dist(n.position, centre), n.scan_index, n) for n in nodes
+            if math.dist(n.position, centre) <= NODE_REACH_M]
+    return min(near, key=lambda t: (t[0], t[1]))[2] if near else None
+
+
+def compare_visit(world, rec, settings: Settings) -> VisitComparison:
+    """The free-beam node of one visit against its LPM star."""
+    star = rec.star
+    headings = travelable_headings(star)
+    scan, pose = centre_scan(rec.scans, star.center)
+    s_type, s_dirs = scan_node(scan, pose, settings)
+    node = detector_node(rec.scans, star.center, settings)
+    d_type = int(node.node_type) if node is not None else 0
+    d_dirs = node.directions if node is not None else ()
+    place = world.truth.place_at(*rec.true_xy, radius=PLACE_RADIUS_M)
+    return VisitComparison(rec.visit, place, true_type(world, place), type_of_count(len(headings)),
+                           headings, s_type, s_dirs, (pose.x, pose.y, pose.theta), d_type, d_dirs,
+                           paired_directions(s_dirs, headings, settings.match_deg),
+                           paired_directions(d_dirs, headings, settings.match_deg))
+
+
+def compare_run(world, run, settings: Settings = Settings()) -> list[VisitComparison]:
+    """Every visit of an exploration run compared."""
+    return [compare_visit(world, rec, settings) for rec in run.visits]
+
+
+# ------------------------------------------------------------------ tables
+def _deg(angles: Sequence[float]) -> str:
+    """Directions as integer degrees 0..359, sorted."""
+    return "[" + " ".join(str(int(round(math.degrees(a))) % 360) for a in sorted(
+        angles, key=lambda a: math.degrees(a) % 360)) + "]"
+
+
+def _rate(k: int, n: int) -> str:
+    return f"{k}/{n} ({100.0 * k / n:.0f}%)" if n else "0/0"
+
+
+def summary_row(name: str, rows: Sequence[VisitComparison]) -> str:
+    """One markdown row: visits, type and direction agreement for scan and detector."""
+    n = len(rows)
+    return (f"| {name} | {n} | {_rate(sum(r.scan_type_ok for r in rows), n)} | "
+            f"{_rate(sum(r.scan_dirs_ok for r in rows), n)} | "
+            f"{_rate(sum(r.det_type_ok for r in rows), n)} | "
+            f"{_rate(sum(r.det_dirs_ok for r in rows), n)} | "
+            f"{_rate(sum(r.star_type == r.true_type for r in rows), n)} |")
+
+
+SUMMARY_HEADER = ("| world | visits | type agree (scan) | directions agree (scan) | type agree (detector) "
+                  "| directions agree (detector) | star type = true type |\n"
+                  "|---|---|---|---|---|---|---|")
+
+
+def world_table(name: str, rows: Sequence[VisitComparison]) -> str:
+    """The markdown table of one world: the summary row and every disagreement."""
+    lines = [f"### {name}", "", SUMMARY_HEADER, summary_row(name, rows), ""]
+    bad = [r for r in rows if not (r.scan_type_ok and r.scan_dirs_ok and r.det_type_ok and r.det_dirs_ok)]
+    if not bad:
+        lines.append("No disagreements.")
+        return "\n".join(lines)
+    lines += ["Disagreements (directions in degrees, odometry frame; type '-' = no node):", "",
+              "| visit | true place | true type | star type | star headings | scan type | scan openings "
+              "| detector type | detector openings | what disagrees |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in bad:
+        what = []
+        if not r.scan_type_ok:
+            what.append("scan type")
+        if not r.scan_dirs_ok:
+            what.append(f"scan dirs ({r.scan_paired} paired)")
+        if not r.det_type_ok:
+            what.append("detector type")
+        if not r.det_dirs_ok:
+            what.append(f"detector dirs ({r.det_paired} paired)")
+        lines.append(f"| {r.visit} | {r.true_place if r.true_place is not None else '-'} | "
+                     f"{TYPE_NAMES[r.true_type]} | {TYPE_NAMES[r.star_type]} | {_deg(r.star_headings)} | "
+                     f"{TYPE_NAMES[r.scan_type]} | {_deg(r.scan_dirs)} | {TYPE_NAMES[r.det_type]} | "
+                     f"{_deg(r.det_dirs)} | {', '.join(what)} |")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------ SIFT
+class SiftResult(NamedTuple):
+    """Pairs of visits matched by SIFT node matching.
+
+    same_pairs / same_matched: pairs of visits of one true place, and how many
+    of them ``match_nodes(...).same`` accepts; diff_pairs / diff_rejected:
+    pairs of different true places, and how many it rejects. described: visits
+    with at least one opening (a view); skipped: visits without (no node) or
+    without a true place.
+    """
+
+    same_pairs: int
+    same_matched: int
+    diff_pairs: int
+    diff_rejected: int
+    described: int
+    skipped: int
+    seconds: float
+
+
+def visit_views(world, run, rows: Sequence[VisitComparison], camera) -> list[tuple[int | None, object]]:
+    """(true place, NodeDescription or None) per visit: views along the scan's openings,
+    cut from the panorama rendered at the visit's true pose."""
+    from perception.nodeview import describe_node, view_along
+    out: list[tuple[int | None, object]] = []
+    for rec, row in zip(run.visits, rows):
+        if not row.scan_dirs or row.true_place is None:
+            out.append((row.true_place, None))
+            continue
+        true_pose = run.robot.trajectory[rec.trajectory_index]
+        odom_theta = rec.scans[-1][1].theta  # the odometry heading at the visit (its last scan)
+        pano = camera.render((true_pose.x, true_pose.y, true_pose.theta)).image
+        bgr = np.ascontiguousarray(pano[:, :, ::-1])  # the camera gives RGB, OpenCV wants BGR
+        robot_dirs = [wrap_angle(d - odom_theta) for d in row.scan_dirs]
+        images = [view_along(bgr, d, VIEW_FOV, column0_angle=math.pi, clockwise=True) for d in robot_dirs]
+        out.append((row.true_place, describe_node(images, robot_dirs)))
+    return out
+
+
+def sift_match(world, run, rows: Sequence[VisitComparison], seed: int = 0) -> SiftResult:
+    """SIFT node matching over every pair of described visits of one run."""
+    from perception.nodeview import match_nodes
+    from sim.camera import Camera
+    t0 = time.process_time()
+    described = visit_views(world, run, rows, Camera(world, seed=seed))
+    same = same_ok = diff = diff_ok = 0
+    for i in range(len(described)):
+        pi, ni = described[i]
+        if ni is None:
+            continue
+        for j in range(i + 1, len(described)):
+            pj, nj = described[j]
+            if nj is None:
+                continue
+            ok = match_nodes(ni, nj).same
+            if pi == pj:
+                same += 1
+                same_ok += ok
+            else:
+                diff += 1
+                diff_ok += not ok
+    n_desc = sum(1 for _, n in described if n is not None)
+    return SiftResult(same, same_ok, diff, diff_ok, n_desc, len(described) - n_desc,
+                      time.process_time() - t0)
+
+
+SIFT_HEADER = ("| world | visits described | same-place pairs matched | different-place pairs rejected "
+               "| CPU s |\n|---|---|---|---|---|")
+
+
+def sift_row(name: str, res: SiftResult) -> str:
+    """One markdown row of the SIFT table."""
+    return (f"| {name} | {res.described} (skipped {res.skipped}) | {_rate(res.same_matched, res.same_pairs)} | "
+            f"{_rate(res.diff_rejected, res.diff_pairs)} | {res.seconds:.1f} |")
+
+
+# ------------------------------------------------------------------ main
+def explore(name: str, seed: int):
+    """The world and one exploration run of it (no counting, silent)."""
+    from bridge.explore import explore_world
+    from sim.worlds import load
+    world = load(name)
+    return world, explore_world(world, seed=seed, out=None, count=False)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the per-world agreement tables, the overall row, and the SIFT table."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--worlds", nargs="+", default=list(WORLDS))
+    ap.add_argument("--seed", type=int, default=0, help="exploration (robot) seed; camera seed too")
+    ap.add_argument("--range", type=float, default=ANALYSIS_RANGE_M, dest="max_range",
+                    help="free-beam max range, metres (default %(default)s)")
+    ap.add_argument("--sweep", action="store_true", help="also print type agreement for max range 3..10 m")
+    ap.add_argument("--no-sift", action="store_true", help="skip the SIFT matching")
+    args = ap.parse_args(argv)
+    settings = Settings(max_range=args.max_range)
+    print(f"# Free-beam nodes vs LPM star (seed {args.seed}; max range {settings.max_range:g} m, "
+          f"min gap {settings.min_gap_m:g} m, dead_end_m {settings.dead_end_m:g} m, "
+          f"directions within {settings.match_deg:g} deg)\n")
+    runs = []
+    all_rows: list[VisitComparison] = []
+    for name in args.worlds:
+        t0 = time.process_time()
+        world, run = explore(name, args.seed)
+        rows = compare_run(world, run, settings)
+        runs.append((name, world, run, rows))
+        all_rows += rows
+        print(world_table(name, rows))
+        print(f"\n(run: {len(run.visits)} visits, stopped: {run.stopped}; {time.process_time() - t0:.1f} s CPU)\n",
+              flush=True)
+    print("### all worlds\n")
+    print(SUMMARY_HEADER)
+    for name, _, _, rows in runs:
+        print(summary_row(name, rows))
+    print(summary_row("**all**", all_rows))
+    if args.sweep:
+        print("\n### max range sweep (type agreement, scan / detector, all worlds)\n")
+        print("| max range m | type agree (scan) | directions agree (scan) | type agree (detector) "
+              "| directions agree (detector) |\n|---|---|---|---|---|")
+        for r in SWEEP_M:
+            s = Settings(max_range=r)
+            rows = [row for _, world, run, _ in runs for row in compare_run(world, run, s)]
+            n = len(rows)
+            print(f"| {r:g} | {_rate(sum(x.scan_type_ok for x in rows), n)} | "
+                  f"{_rate(sum(x.scan_dirs_ok for x in rows), n)} | {_rate(sum(x.det_type_ok for x in rows), n)} | "
+                  f"{_rate(sum(x.det_dirs_ok for x in rows), n)} |", flush=True)
+    if not args.no_sift:
+        print("\n### SIFT node matching (views along the scan's openings, panorama at the true pose)\n")
+        print(SIFT_HEADER)
+        totals = [0, 0, 0, 0]
+        for name, world, run, rows in runs:
+            res = sift_match(world, run, rows, seed=args.seed)
+            totals = [totals[0] + res.same_matched, totals[1] + res.same_pairs,
+                      totals[2] + res.diff_rejected, totals[3] + res.diff_pairs]
+            print(sift_row(name, res), flush=True)
+        print(f"| **all** | | {_rate(totals[0], totals[1])} | {_rate(totals[2], totals[3])} | |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
