@@ -82,7 +82,7 @@ from perception.star import TRAVELABLE, Star  # noqa: E402
 #: The five worlds of the issue's table.
 WORLDS = ("aces", "tmaze", "around-the-block", "aliased-office", "random-office:3:1")
 #: A beam reading at least this (metres) is a free beam (the lidar itself reaches 10 m).
-ANALYSIS_RANGE_M = 6.0
+ANALYSIS_RANGE_M = 5.0
 #: Openings narrower than this (metres between their bounding blocked beams) are dropped.
 MIN_GAP_M = 1.1
 #: The detector's dead-end rule (metres to the wall opposite a lone opening).
