@@ -30,13 +30,19 @@ def run_explore(args: argparse.Namespace) -> int:
     from bridge.explore import explore_world
     from bridge.explore_pictures import draw_lpms, draw_patchwork, draw_world
     from bridge.online import OnlineRun, write_outputs
-    if args.mode != "lpm":
-        print("input error: --mode views (the classic exploration in the simulator) is not "
-              "built yet; the classic mode runs on fact files: python -m bridge solve", file=sys.stderr)
+    if args.robots < 1:
+        print(f"input error: --robots {args.robots}: at least one robot explores", file=sys.stderr)
         return 2
-    if args.robots != 1:
-        print("input error: --robots N > 1 (team exploration) is not built yet", file=sys.stderr)
-        return 2
+    if args.robots > 1:
+        try:
+            from bridge.team import run_team
+        except ImportError:
+            print("input error: --robots N > 1 (team exploration) is not built yet", file=sys.stderr)
+            return 2
+        return run_team(args)
+    if args.mode == "views":
+        from bridge.explore_views import run_views
+        return run_views(args)
     try:
         world = load_world(args.world)
     except ValueError as exc:
