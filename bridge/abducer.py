@@ -389,7 +389,8 @@ class IncrementalAbducer:
         sources = {t.visit for t in keep}
         return Observations(dstates=obs.dstates, reverses=obs.reverses, travels=keep,
                             lengths=[x for x in obs.lengths if x.visit in sources],
-                            headings=obs.headings)
+                            headings=obs.headings, looks_same=obs.looks_same,
+                            looks_different=obs.looks_different)
 
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder)

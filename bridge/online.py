@@ -8,6 +8,7 @@ folder: facts.lp, map.json and pictures. Used by ``explore`` and ``replay``.
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 from dataclasses import dataclass, field
@@ -33,9 +34,9 @@ class OnlineRun:
 
 
 def merge_into(target: Observations, part: Observations) -> None:
-    """Append the facts of ``part`` to ``target``."""
-    for name in ("dstates", "reverses", "travels", "lengths", "headings"):
-        getattr(target, name).extend(getattr(part, name))
+    """Append the facts of ``part`` to ``target`` (every predicate)."""
+    for f in dataclasses.fields(Observations):
+        getattr(target, f.name).extend(getattr(part, f.name))
 
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
@@ -52,7 +53,7 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
             print(f"visit {v}: no map explains it; splitting the trace here "
                   f"(the robot was moved without notice)", file=out)
         result = abducer.cut(v)
-        part = Observations(dstates=part.dstates, reverses=part.reverses, headings=part.headings)
+        part = dataclasses.replace(part, travels=[], lengths=[])
         split = True
     n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
     result.candidates, result.capped = n, capped

@@ -82,7 +82,8 @@ def validate(obs: Observations) -> list[InputError]:
     found += _view_errors(_unique(obs.views))
     found += _act_errors(_unique(obs.acts), _unique(obs.views))
     found.sort(key=lambda f: f.key)
-    return [f.error for f in found]
+    from bridge.appearance import appearance_errors  # the A9 extension's facts
+    return [f.error for f in found] + appearance_errors(obs)
 
 
 def check(obs: Observations) -> None:
