@@ -16,15 +16,18 @@ LPM, odometry frame):
   nearest the star's centre (within :data:`NODE_REACH_M`) taken as the
   visit's node; "-" when the detector reports none there.
 
-Settings (documented choices, not tuned per world):
+Settings (one for all worlds):
 
-* ``max_range`` of the free-beam analysis, :data:`ANALYSIS_RANGE_M` = 6 m: a
-  beam reading at least 6 m is a free beam. The simulated lidar reaches 10 m,
-  but a corridor whose far end lies within 10 m (most corridors between two
-  places here) would then show no opening at all; 6 m is longer than the
-  half width of every hall and atrium (the 4 m atrium of ``aces``, the 7 m
-  halls of the random offices) and shorter than the corridors. ``--sweep``
-  prints the type agreement for 3..10 m, which is how this was chosen.
+* ``max_range`` of the free-beam analysis, :data:`ANALYSIS_RANGE_M` = 5 m: a
+  beam reading at least 5 m is a free beam. The simulated lidar reaches 10 m,
+  but a route whose far wall lies within the max range shows no opening at
+  all: at 6 m and more the 5 m dead-end spurs of ``aliased-office`` vanish
+  from its crossings, and corridors shorter than 10 m do elsewhere. At 3 and
+  4 m the wall of the 4 m atrium of ``aces`` (place 4; the robot stands off
+  its centre) is out of range on some sides and neighbouring openings merge
+  (3 of its visits wrong). 5 m lies between the two; it was chosen
+  with ``--sweep`` (type agreement for 3..10 m) **on these same runs**, so
+  its agreement figures are in-sample; the sweep table shows the others.
 * ``min_gap_m`` = 1.1 m: an opening narrower than that (a door, a cubicle)
   is dropped, as perception drops gateways narrower than 1.1 m.
 * ``min_beams`` = 3 (of 360), ``side_beams`` = 6: the module's defaults.
@@ -52,13 +55,17 @@ appearance) is rendered at each visit's true pose; each node is described
 (turned into the robot frame of the visit's final pose). Every pair of
 visits whose true places are known is matched (``match_nodes``, default
 ``SiftConfig``: ratio 0.75, C_th = 8): same-place pairs should be ``.same``,
-different-place pairs not.
+different-place pairs not. ``.same`` needs both nodes to have as many views,
+so the different-place pairs of equal view counts are counted apart.
+``--sift-sweep`` repeats this with 90-degree views, SIFT contrast threshold
+0.02 and C_th 5 or 3 (the simulator's pastel walls give 9..30 keypoints per
+60-degree view, so C_th = 8 is seldom reached).
 
 Run::
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py            # all five worlds
     PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py --worlds tmaze --no-sift
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py --sweep     # max range 3..10 m
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_freebeam_vs_star.py --sweep --sift-sweep  # + variants
 
 Everything is deterministic (fixed seeds; OpenCV's SIFT is deterministic).
 """
@@ -95,6 +102,9 @@ NODE_REACH_M = 1.5
 PLACE_RADIUS_M = 2.0
 #: Width of each SIFT view cut out of the panorama (radians).
 VIEW_FOV = math.radians(60.0)
+#: (view width degrees, SIFT contrast threshold, C_th) tried by ``--sift-sweep``.
+SIFT_VARIANTS = ((60.0, 0.04, 8), (60.0, 0.04, 5), (60.0, 0.04, 3), (90.0, 0.04, 8), (90.0, 0.04, 5),
+                 (60.0, 0.02, 8), (90.0, 0.02, 8), (90.0, 0.02, 5))
 #: Max ranges tried by ``--sweep`` (metres).
 SWEEP_M = (3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 
@@ -307,7 +317,9 @@ class SiftResult(NamedTuple):
 
     same_pairs / same_matched: pairs of visits of one true place, and how many
     of them ``match_nodes(...).same`` accepts; diff_pairs / diff_rejected:
-    pairs of different true places, and how many it rejects. described: visits
+    pairs of different true places, and how many it rejects; alike_pairs /
+    alike_rejected: those of them whose nodes have as many views (``same``
+    needs equal counts, so the others are rejected by their type alone). described: visits
     with at least one opening (a view); skipped: visits without (no node) or
     without a true place.
     """
@@ -316,15 +328,19 @@ class SiftResult(NamedTuple):
     same_matched: int
     diff_pairs: int
     diff_rejected: int
+    alike_pairs: int
+    alike_rejected: int
     described: int
     skipped: int
     seconds: float
 
 
-def visit_views(world, run, rows: Sequence[VisitComparison], camera) -> list[tuple[int | None, object]]:
+def visit_views(world, run, rows: Sequence[VisitComparison], camera, fov: float = VIEW_FOV,
+                config=None) -> list[tuple[int | None, object]]:
     """(true place, NodeDescription or None) per visit: views along the scan's openings,
     cut from the panorama rendered at the visit's true pose."""
-    from perception.nodeview import describe_node, view_along
+    from perception.nodeview import SiftConfig, describe_node, view_along
+    config = SiftConfig() if config is None else config
     out: list[tuple[int | None, object]] = []
     for rec, row in zip(run.visits, rows):
         if not row.scan_dirs or row.true_place is None:
@@ -335,18 +351,21 @@ def visit_views(world, run, rows: Sequence[VisitComparison], camera) -> list[tup
         pano = camera.render((true_pose.x, true_pose.y, true_pose.theta)).image
         bgr = np.ascontiguousarray(pano[:, :, ::-1])  # the camera gives RGB, OpenCV wants BGR
         robot_dirs = [wrap_angle(d - odom_theta) for d in row.scan_dirs]
-        images = [view_along(bgr, d, VIEW_FOV, column0_angle=math.pi, clockwise=True) for d in robot_dirs]
-        out.append((row.true_place, describe_node(images, robot_dirs)))
+        images = [view_along(bgr, d, fov, column0_angle=math.pi, clockwise=True) for d in robot_dirs]
+        out.append((row.true_place, describe_node(images, robot_dirs, config)))
     return out
 
 
-def sift_match(world, run, rows: Sequence[VisitComparison], seed: int = 0) -> SiftResult:
-    """SIFT node matching over every pair of described visits of one run."""
-    from perception.nodeview import match_nodes
+def sift_match(world, run, rows: Sequence[VisitComparison], seed: int = 0, fov: float = VIEW_FOV,
+               config=None) -> SiftResult:
+    """SIFT node matching over every pair of described visits of one run (a fresh camera
+    seeded ``seed``, so every call renders the same images)."""
+    from perception.nodeview import SiftConfig, match_nodes
     from sim.camera import Camera
+    config = SiftConfig() if config is None else config
     t0 = time.process_time()
-    described = visit_views(world, run, rows, Camera(world, seed=seed))
-    same = same_ok = diff = diff_ok = 0
+    described = visit_views(world, run, rows, Camera(world, seed=seed), fov, config)
+    same = same_ok = diff = diff_ok = alike = alike_ok = 0
     for i in range(len(described)):
         pi, ni = described[i]
         if ni is None:
@@ -355,26 +374,35 @@ def sift_match(world, run, rows: Sequence[VisitComparison], seed: int = 0) -> Si
             pj, nj = described[j]
             if nj is None:
                 continue
-            ok = match_nodes(ni, nj).same
+            ok = match_nodes(ni, nj, config).same
             if pi == pj:
                 same += 1
                 same_ok += ok
             else:
                 diff += 1
                 diff_ok += not ok
+                if len(ni.views) == len(nj.views):
+                    alike += 1
+                    alike_ok += not ok
     n_desc = sum(1 for _, n in described if n is not None)
-    return SiftResult(same, same_ok, diff, diff_ok, n_desc, len(described) - n_desc,
+    return SiftResult(same, same_ok, diff, diff_ok, alike, alike_ok, n_desc, len(described) - n_desc,
                       time.process_time() - t0)
 
 
 SIFT_HEADER = ("| world | visits described | same-place pairs matched | different-place pairs rejected "
-               "| CPU s |\n|---|---|---|---|---|")
+               "| ... of them with as many views | CPU s |\n|---|---|---|---|---|---|")
+
+
+def pooled(results: Sequence[SiftResult]) -> SiftResult:
+    """Several worlds' SIFT results added up."""
+    return SiftResult(*(sum(getattr(r, f) for r in results) for f in SiftResult._fields))
 
 
 def sift_row(name: str, res: SiftResult) -> str:
     """One markdown row of the SIFT table."""
     return (f"| {name} | {res.described} (skipped {res.skipped}) | {_rate(res.same_matched, res.same_pairs)} | "
-            f"{_rate(res.diff_rejected, res.diff_pairs)} | {res.seconds:.1f} |")
+            f"{_rate(res.diff_rejected, res.diff_pairs)} | {_rate(res.alike_rejected, res.alike_pairs)} | "
+            f"{res.seconds:.1f} |")
 
 
 # ------------------------------------------------------------------ main
@@ -395,6 +423,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="free-beam max range, metres (default %(default)s)")
     ap.add_argument("--sweep", action="store_true", help="also print type agreement for max range 3..10 m")
     ap.add_argument("--no-sift", action="store_true", help="skip the SIFT matching")
+    ap.add_argument("--sift-sweep", action="store_true",
+                    help="also try wider views, a lower SIFT contrast threshold and lower C_th")
     args = ap.parse_args(argv)
     settings = Settings(max_range=args.max_range)
     print(f"# Free-beam nodes vs LPM star (seed {args.seed}; max range {settings.max_range:g} m, "
@@ -430,13 +460,25 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_sift:
         print("\n### SIFT node matching (views along the scan's openings, panorama at the true pose)\n")
         print(SIFT_HEADER)
-        totals = [0, 0, 0, 0]
+        results = []
         for name, world, run, rows in runs:
             res = sift_match(world, run, rows, seed=args.seed)
-            totals = [totals[0] + res.same_matched, totals[1] + res.same_pairs,
-                      totals[2] + res.diff_rejected, totals[3] + res.diff_pairs]
+            results.append(res)
             print(sift_row(name, res), flush=True)
-        print(f"| **all** | | {_rate(totals[0], totals[1])} | {_rate(totals[2], totals[3])} | |")
+        print(sift_row("**all**", pooled(results)))
+        if args.sift_sweep:
+            from perception.nodeview import SiftConfig
+            print("\n### SIFT variants (all worlds pooled)\n")
+            print("| view width deg | contrast threshold | C_th | same-place pairs matched "
+                  "| different-place pairs rejected | ... of them with as many views |\n"
+                  "|---|---|---|---|---|---|")
+            for fov_deg, contrast, c_th in SIFT_VARIANTS:
+                config = SiftConfig(contrast_threshold=contrast, min_matches=c_th)
+                res = pooled([sift_match(world, run, rows, args.seed, math.radians(fov_deg), config)
+                              for _, world, run, rows in runs])
+                print(f"| {fov_deg:g} | {contrast:g} | {c_th} | {_rate(res.same_matched, res.same_pairs)} | "
+                      f"{_rate(res.diff_rejected, res.diff_pairs)} | "
+                      f"{_rate(res.alike_rejected, res.alike_pairs)} |", flush=True)
     return 0
 
 
