@@ -34,6 +34,11 @@ and the **action** between two steps (SPEC section 3):
   and stops when that map has no travelable dstate without a segment, or
   after ``max_travels``. The LPM facts only steer (and give the comparison
   count); the facts written and scored are the view facts.
+* **Re-aiming**: the odometry heading drifts while the robot turns (about a
+  full circle per place), so before a travel it re-reads the star from the
+  scans it took at the place centre while turning and leaves along the
+  corridor of that star nearest the planned heading (:func:`aim`); without
+  this the robot ran into the round atrium's wall on ACES.
 * **Counting**: after each travel and the turns at the place it reached (the
   rows of the seed's table, as ``bridge.viewgen.measure``), the candidate maps
   of the view facts so far are counted with ``asp/views.lp``
@@ -76,7 +81,7 @@ VIEW_TOL_DEG = 30.0
 #: this many degrees of the planned heading (see :func:`aim`).
 AIM_TOL_DEG = 35.0
 
-#: The cap of the count, and the optimal maps looked at to say "unique".
+#: Candidate maps are counted up to this many (SPEC section 3).
 DEFAULT_CAP = 100_000
 
 
