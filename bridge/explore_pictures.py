@@ -3,7 +3,6 @@ the visits; each place's LPM with skeleton, gateways and star; the patchwork
 map (each place's LPM drawn at its relaxed pose, Beeson et al. figure 4c)."""
 from __future__ import annotations
 
-import math
 import os
 
 import matplotlib

@@ -6,7 +6,6 @@ import json
 import subprocess
 import sys
 
-import pytest
 
 from bridge.explore import explore_world, next_departure, unexplored
 from bridge.explore_cli import load_world
