@@ -27,7 +27,7 @@ def truth_counts(world) -> TruthCounts | None:
 
 
 def run_explore(args: argparse.Namespace) -> int:
-    from bridge.explore import explore_world
+    from bridge.explore import ExploreError, explore_world
     from bridge.explore_pictures import draw_lpms, draw_patchwork, draw_world
     from bridge.online import OnlineRun, write_outputs
     if args.robots < 1:
@@ -50,7 +50,12 @@ def run_explore(args: argparse.Namespace) -> int:
         return 2
     start = time.perf_counter()
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
-    run = explore_world(world, seed=args.seed, max_travels=args.max_travels, cap=args.count_cap)
+    try:
+        run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
+                            cap=args.count_cap)
+    except ExploreError as exc:
+        print(f"exploration failed at the start: {exc}", file=sys.stderr)
+        return 1
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
                        counts=run.counts, capped=run.capped)
