@@ -272,6 +272,66 @@ def first_step(topo: TopoMap, graph: dict, here: int, target: tuple[int, int]) -
     return min(s.dstate for s in topo.segments if s.place == here and s.to_place == nxt)
 
 
+def trace_starts(obs: Observations) -> dict[int, int]:
+    """Visit -> the first visit of its trace (travels as kept: cut ones dropped)."""
+    came = {t.to_visit: t.visit for t in obs.travels}
+    start: dict[int, int] = {}
+    for v in obs.visits():
+        start[v] = start[came[v]] if v in came else v
+    return start
+
+
+Check = tuple[int, tuple[tuple[int, int], ...], frozenset[int]]
+
+
+def verification_targets(topo: TopoMap, obs: Observations, members: list[TeamMember]) -> list[Check]:
+    """Segments of the map travelled (either way) by robots of fewer than two
+    traces, while a robot of another trace is still going: (segment number,
+    its two departure nodes, the traces that travelled it)."""
+    trace = trace_starts(obs)
+    active = {trace[m.visit] for m in members if not m.lost and m.visit is not None}
+    segs = topo.undirected_segments()
+    node_seg: dict[tuple[int, int], int] = {}
+    ends: list[tuple[tuple[int, int], ...]] = []
+    for k, s in enumerate(segs):
+        back = (s.to_place, topo.reverses[(s.to_place, s.to_dstate)])
+        node_seg[(s.place, s.dstate)] = node_seg[back] = k
+        ends.append(((s.place, s.dstate), back))
+    seen: list[set[int]] = [set() for _ in segs]
+    for t in obs.travels:
+        k = node_seg.get(place_node(topo, t.visit, t.dstate))
+        if k is not None:
+            seen[k].add(trace[t.visit])
+    return [(k, ends[k], frozenset(seen[k])) for k in range(len(segs))
+            if len(seen[k]) < 2 and active - seen[k]]
+
+
+def eligible_auction(graph: dict, robots: dict[int, tuple[int, int]],
+                     checks: list[Check]) -> list[tuple[int, tuple[int, int]]]:
+    """Sequential single-item auction of verification targets: robot -> (place,
+    trace); a robot bids only on segments its trace has not travelled, its cost
+    the way (m) to the nearer end; lowest bid first, ties to the lower robot,
+    then the lower segment. Returns (robot, departure node) awards."""
+    table = []
+    for r, (place, tr) in robots.items():
+        dist, _ = shortest_paths(graph, place)
+        for k, ends, seen in checks:
+            if tr in seen:
+                continue
+            options = [(dist[e[0]], e) for e in ends if e[0] in dist]
+            if options:
+                cost, end = min(options)
+                table.append((round(cost, 9), r, k, end))
+    table.sort()
+    awards, done_r, done_k = [], set(), set()
+    for _, r, k, end in table:
+        if r not in done_r and k not in done_k:
+            awards.append((r, end))
+            done_r.add(r)
+            done_k.add(k)
+    return awards
+
+
 def _known_segment(topo: TopoMap, place: int, dstate: int) -> bool:
     return any(s.place == place and s.dstate == dstate for s in topo.segments)
 
@@ -321,11 +381,20 @@ def _kidnap_destination(world, here: int, rng: np.random.Generator) -> tuple[int
 # ------------------------------------------------------------------ driver
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
                  max_travels: int = 80, kidnap: tuple[int, int] | None = None,
-                 cap: int = 100_000, out: TextIO | None = sys.stdout) -> TeamRun:
+                 verify: bool = True, cap: int = 100_000,
+                 out: TextIO | None = sys.stdout) -> TeamRun:
     """Explore ``world`` with ``robots`` robots sharing one abducer (see the module
     docstring). ``kidnap=(robot, n)``: that robot is moved without notice once, on
     its first arrival after at least ``n`` of its travels along a known segment.
-    ``max_travels`` bounds the travels of the whole team."""
+    ``max_travels`` bounds the travels of the whole team.
+
+    ``verify``: when the map has no unexplored dstate, go on until every
+    segment of the map has been travelled by robots of two different traces
+    (or no robot of another trace is left): fewest places merges traces in
+    unrelated frames wherever their stars allow, and only a robot travelling
+    a segment another trace observed can refute a wrong merge (A7 compares
+    headings within its own trace). Without it the run stops at the first
+    complete map, as the single-robot explorer does."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, robots, START_MODES.index(start)
                                                         if start in START_MODES else 9]))
     places = start_places(world, robots, start, rng)
@@ -400,10 +469,13 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if topo is None:
             run.stopped = f"no map explains visit {v - 1}"
             break
-        if not unexplored(topo):
+        todo = unexplored(topo)
+        checks = verification_targets(topo, run.obs, run.members) if verify and not todo else []
+        if not todo and not checks:
             if queue and queue[0][0] <= now and queue[0][3].travel is None:
                 continue   # robots still to make their start visit at this moment
-            run.stopped = STOP_DONE
+            run.stopped = STOP_DONE + (" and every segment was travelled by two traces"
+                                       if verify and len(run.members) > 1 else "")
             break
         if total_travels >= max_travels:
             run.stopped = f"stopped after {max_travels} travels"
@@ -411,23 +483,29 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         # ---- the market: idle robots bid for the free targets
         idle = [m for m in run.members if not m.busy and not m.lost and m.visit is not None]
         claimed = {place_node(topo, *m.claim) for m in run.members if m.busy and m.claim}
-        targets = [Target((p, d), ((p, 0.0),)) for p, d in unexplored(topo) if (p, d) not in claimed]
         graph = map_graph(topo, run.obs)
-        awards = sequential_auction(graph, {m.index: topo.place_of[m.visit] for m in idle}, targets) \
-            if targets and idle else []
+        if todo:
+            targets = [Target((p, d), ((p, 0.0),)) for p, d in todo if (p, d) not in claimed]
+            awards = [(a.robot, a.target) for a in
+                      sequential_auction(graph, {m.index: topo.place_of[m.visit] for m in idle}, targets)] \
+                if targets and idle else []
+        else:
+            trace = trace_starts(run.obs)
+            awards = eligible_auction(graph, {m.index: (topo.place_of[m.visit], trace[m.visit]) for m in idle},
+                                      [c for c in checks if not claimed & set(c[1])])
         if awards:
             run.auctions += 1
-        for award in awards:
+        for robot, target in awards:
             if total_travels >= max_travels:
                 break
-            m = run.members[award.robot]
+            m = run.members[robot]
             here = topo.place_of[m.visit]
-            place_d = first_step(topo, graph, here, award.target)
+            place_d = first_step(topo, graph, here, target)
             if m.clock < now:
                 m.waited += now - m.clock
             do_kidnap = (kidnap_pending and m.index == kidnap[0] and m.travels >= kidnap[1]
                          and _known_segment(topo, here, place_d))
-            arrival = _depart(world, m, topo, place_d, award.target, do_kidnap, rng)
+            arrival = _depart(world, m, topo, place_d, target, do_kidnap, rng)
             total_travels += 1
             if arrival is None:
                 continue
