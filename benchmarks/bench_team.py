@@ -1,0 +1,90 @@
+"""Team exploration figures (issue 6; paper 001, sec. 4, Fig. 7): time to cover
+every segment and the repeat coverage rate for 1 to 4 robots, from dispersed
+and from the same start, on ``aces`` and a small random office.
+
+Every run is the full simulator -> perception -> shared abducer loop of
+:func:`bridge.team.explore_team` (robots in unrelated odometry frames, market
+allocation, verification travels across traces). Printed as a markdown table:
+
+- cover s / cover tr: simulated seconds (and team travels) until every true
+  segment had been travelled by some robot ("-": never);
+- end s: simulated time the run stopped; stop: why;
+- repeat % (places): the paper's 100 (N_visit - N_total) / N_total over
+  places; repeat % (segs): the same over segments (travels);
+- map: places/paths/segments of the final preferred map, "true" when it has
+  the true sizes *and* puts every visit at its true place, "unique" when it is
+  the only optimal map; lost: robots that dropped out (a travel or
+  perception failure).
+
+``.venv/bin/python benchmarks/bench_team.py [--quick] [--seeds 0 1] [--jobs 2]``
+(``PYTHONPATH=.``). ``--quick``: tmaze and around-the-block only.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+WORLDS = ("aces", "random-office:3:11")
+QUICK_WORLDS = ("tmaze", "around-the-block")
+
+
+def one(job: tuple[str, int, str, int, int]) -> dict:
+    """One team run, scored (in a worker process)."""
+    from bridge.explore_cli import load_world
+    from bridge.team import explore_team, score
+    name, robots, start, seed, max_travels = job
+    world = load_world(name)
+    began = time.perf_counter()
+    try:
+        run = explore_team(world, robots, seed=seed, start=start, max_travels=max_travels, out=None)
+    except Exception as exc:  # a run that crashes is a result too; say what happened
+        return {"job": job, "error": f"{type(exc).__name__}: {exc}"}
+    s = score(world, run, start)
+    return {"job": job, "score": s, "lost": sum(1 for m in run.members if m.lost),
+            "wall": time.perf_counter() - began}
+
+
+def row(r: dict) -> str:
+    name, robots, start, seed, _ = r["job"]
+    if "error" in r:
+        return f"| {name} | {robots} | {start} | {seed} | error: {r['error']} |" + " |" * 8
+    s = r["score"]
+    cover = "-" if s.cover_time is None else f"{s.cover_time:.0f}"
+    ctr = "-" if s.cover_travels is None else str(s.cover_travels)
+    verdict = ("true" if s.sizes_true and s.partition_true else
+               "sizes only" if s.sizes_true else "wrong") + (", unique" if s.unique else "")
+    stop = ("done" if s.stopped.startswith("the preferred map") else
+            "travel cap" if s.stopped.startswith("stopped after") else
+            "stuck" if s.stopped.startswith("no robot") else s.stopped[:20])
+    return (f"| {name} | {robots} | {start} | {seed} | {cover} | {ctr} | {s.end_time:.0f} | "
+            f"{s.node_repeat:.0f} | {s.segment_repeat:.0f} | {s.places}/{s.paths}/{s.segments} "
+            f"({'/'.join(map(str, s.truth))}) | {verdict} | {r['lost']} | {stop} | {r['wall']:.0f} |")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0])
+    p.add_argument("--robots", type=int, nargs="+", default=[1, 2, 3, 4])
+    p.add_argument("--max-travels", type=int, default=40)
+    p.add_argument("--jobs", type=int, default=2)
+    args = p.parse_args(argv)
+    worlds = QUICK_WORLDS if args.quick else WORLDS
+    jobs = [(w, n, start, seed, args.max_travels) for w in worlds for start in ("dispersed", "same")
+            for n in args.robots for seed in args.seeds]
+    began = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        results = list(pool.map(one, jobs))
+    print("| world | robots | start | seed | cover s | cover tr | end s | repeat % (places) | "
+          "repeat % (segs) | map (truth) | map vs truth | lost | stop | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        print(row(r))
+    print(f"\n{len(jobs)} runs in {time.perf_counter() - began:.0f} s wall clock", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
