@@ -274,13 +274,41 @@ class SimRobotAgent:
                            f"{math.degrees(heading):.0f} deg")
 
 
+class _Eyes:
+    """The optional panoramic camera: looks_same / looks_different facts
+    (extension A9, docs/SPEC-extensions.md) for each visit against earlier ones."""
+
+    def __init__(self, world, seed: int) -> None:
+        from bridge.appearance import AppearanceTracker
+        from sim.appearance import Appearance
+        from sim.camera import Camera
+        self.camera = Camera(world, Appearance.for_world(world, seed), seed=seed)
+        self.tracker = AppearanceTracker()
+
+    def look(self, visit: int, star_size: int, pose, facts: Observations) -> None:
+        from perception.radial import image_signature
+        sig = image_signature(self.camera.render((pose.x, pose.y, pose.theta)).image)
+        found = self.tracker.add(visit, star_size, sig)
+        facts.looks_same.extend(found.same)
+        facts.looks_different.extend(found.different)
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
-                  cap: int = 100_000, out: TextIO | None = sys.stdout) -> Exploration:
-    """Explore ``world`` (a sim World) until the preferred map has nothing left."""
+                  cap: int = 100_000, out: TextIO | None = sys.stdout,
+                  appearance: str = "off") -> Exploration:
+    """Explore ``world`` (a sim World) until the preferred map has nothing left.
+
+    ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
+    renders a panorama at each visit and the abducer uses "looks the same"
+    as a constraint or as a preference (A9)."""
+    if appearance not in ("off", "hard", "soft"):
+        raise ValueError(f"appearance must be off, hard or soft, not {appearance!r}")
     from bridge.abducer import IncrementalAbducer
     from bridge.online import add_visit_online, merge_into
     agent = SimRobotAgent(world, seed)
-    abducer = IncrementalAbducer()
+    eyes = _Eyes(world, seed) if appearance != "off" else None
+    abducer = IncrementalAbducer({"appearance": 1 if appearance == "hard" else 2}
+                                 if eyes else None)
     run = Exploration(robot=agent.robot)
     arriving: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
     arrival_heading: float | None = None
@@ -293,6 +321,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             facts.travels.append(Travel(src, dst_i, v, j))
             facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
         pose = agent.robot.pose
+        if eyes is not None:
+            eyes.look(v, len(star.dstates), pose, facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out)

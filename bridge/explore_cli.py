@@ -52,7 +52,7 @@ def run_explore(args: argparse.Namespace) -> int:
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
     try:
         run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap)
+                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"))
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
@@ -89,6 +89,9 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=["lpm", "views"], default="lpm")
     p.add_argument("--robots", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--appearance", choices=["off", "hard", "soft"], default="off",
+                   help="also use a panoramic camera: looks-the-same as a constraint or a "
+                        "preference (extension A9; default off)")
     p.add_argument("--max-travels", type=int, default=60)
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)

@@ -101,3 +101,15 @@ def test_aces_exploration_gives_the_true_map_as_unique_preferred_map() -> None:
         first.setdefault(p, v)
     assert None not in true_of
     assert topo.place_of == {v: first[p] for v, p in enumerate(true_of)}
+
+
+def test_exploration_with_a_camera_writes_appearance_facts() -> None:
+    # Extension A9: panoramas at the visits give looks_same / looks_different
+    # pairs; as a preference (soft) they keep the true map of the T-maze.
+    world = load_world("tmaze")
+    run = explore_world(world, seed=0, out=None, count=False, appearance="soft")
+    assert run.obs.looks_same or run.obs.looks_different
+    from bridge.validate import validate
+    assert validate(run.obs) == []
+    topo = run.results[-1].map
+    assert (topo.num_places, topo.num_paths, topo.num_segments) == (4, 2, 3)
