@@ -346,6 +346,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         i = (place_dstate - topo.rotation[v]) % k
         d = star.dstates[i]
         agent.goto(star.center)
+        # Leave from the fragment's gateway: there the corridor's walls are in
+        # reach of the control law, whatever open space the place has.
+        agent.goto(tuple(d.gateway.point))
         try:
             length, arrival_heading = agent.leave(d.heading_rad, d.law)
         except ExploreError as exc:
