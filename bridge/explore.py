@@ -159,6 +159,7 @@ class SimRobotAgent:
         self.buffer: list[tuple[object, object]] = []   # (perception Scan, Pose) of the approach
         self.core: tuple[float, float] | None = None    # place centre perception last reported
         self.star = None                                 # the star read on arrival
+        self.walled = False                              # the last stop was a wall ahead
 
     def _record(self) -> None:
         from perception.lpm import Pose, make_scan
@@ -238,18 +239,23 @@ class SimRobotAgent:
             pose = Pose(odom.x, odom.y, odom.theta)
             self.buffer.append((pscan, pose))
             state = detector.update(pscan, pose)
-            if state.in_place:
+            if state.entered:
+                # Only the entry counts: in open space the detector can stay
+                # "in place" for many metres, and a stop test that keeps
+                # saying yes would never let the travel arm.
                 self.core = state.core_xy
                 return True
             if free_ahead(scan) < WALL_AHEAD_M:
                 # A wall across the way (a dead end, a corner): the robot's own
                 # scan says the travel is over; the LPM decides what is here.
                 self.core = (odom.x, odom.y)
+                self.walled = True
                 return True
             return False
 
         length, axis = 0.0, heading
         for _ in range(max_stops):
+            self.walled = False
             result = travel(self.robot, law, stop, axis=axis)
             length += result.distance
             axis = result.axis
@@ -266,6 +272,9 @@ class SimRobotAgent:
                 if star is not None and star.is_place():
                     self.star = star
                     return length, axis
+                if self.walled:
+                    raise ExploreError("the travel ran into a wall where perception sees no "
+                                       "place (an open hall's far wall?)")
                 self.goto(on_axis)     # no place here (a door, an alcove): back on the way
             turn_to(self.robot, axis)
             detector = PlaceDetector()
