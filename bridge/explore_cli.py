@@ -89,6 +89,10 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=["lpm", "views"], default="lpm")
     p.add_argument("--robots", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--start", choices=["dispersed", "same"], default="dispersed",
+                   help="with --robots N > 1: robots start at N different places or at one")
+    p.add_argument("--kidnap", metavar="ROBOT:TRAVELS", default=None,
+                   help="with --robots: move robot ROBOT without notice after TRAVELS travels")
     p.add_argument("--appearance", choices=["off", "hard", "soft"], default="off",
                    help="also use a panoramic camera: looks-the-same as a constraint or a "
                         "preference (extension A9; default off)")
