@@ -37,6 +37,16 @@ APPROACH_M = 4.0
 OFF_AXIS_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
 WALL_AHEAD_M = 1.0
+#: Side of the LPM a place's star is read from (metres): large enough that the
+#: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
+STAR_LPM_M = 16.0
+
+
+def star_config():
+    """perception's detector configuration with the LPM size for reading stars."""
+    from perception.detector import DetectorConfig
+    base = DetectorConfig()
+    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
 
 
 class ExploreError(RuntimeError):
@@ -182,18 +192,30 @@ class SimRobotAgent:
             keep.append((scan, pose))
         self.buffer = list(reversed(keep))
 
+    def _motion_heading(self, fallback: float, over_m: float = 1.5) -> float:
+        """The direction the robot moved in over its last ``over_m`` metres
+        (odometry frame): the arrival heading, whatever the control law's
+        axis estimate says in open space."""
+        if len(self.buffer) < 2:
+            return fallback
+        end = self.buffer[-1][1]
+        for _, pose in reversed(self.buffer):
+            if math.hypot(end.x - pose.x, end.y - pose.y) >= over_m:
+                return math.atan2(end.y - pose.y, end.x - pose.x)
+        return fallback
+
     def perceive(self, arrival_heading: float | None):
         """The star of the place the robot is in (odometry frame), numbered
         from the arrival heading: the one :meth:`leave` read on arrival, or,
         at the start, from the scans where the robot stands."""
-        from perception.detector import DetectorConfig, star_from_scans
+        from perception.detector import star_from_scans
         if self.star is not None:
             return self.star
         self._record()
         self._trim()
         o = self.robot.odom
         centre = self.core if self.core is not None else (o.x, o.y)
-        star = star_from_scans(self.buffer, centre, arrival_heading, DetectorConfig())
+        star = star_from_scans(self.buffer, centre, arrival_heading, star_config())
         if star is None or not star.dstates:
             raise ExploreError(f"perception finds no place at odometry ({o.x:.2f}, {o.y:.2f})")
         return star
@@ -225,7 +247,7 @@ class SimRobotAgent:
         place neighbourhood; when the LPM around that point shows no place
         (a plain stretch of corridor, a door or alcove), the robot goes on
         along the same law: it made no visit there."""
-        from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
+        from perception.detector import PlaceDetector, star_from_scans
         from perception.lpm import Pose, make_scan
         from sim.control import free_ahead, travel, turn_to
         turn_to(self.robot, heading)
@@ -258,7 +280,7 @@ class SimRobotAgent:
             self.walled = False
             result = travel(self.robot, law, stop, axis=axis)
             length += result.distance
-            axis = result.axis
+            axis = self._motion_heading(result.axis)
             if result.reason != "stop":
                 raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
                                    f"ended {result.reason} after {length:.1f} m")
@@ -268,7 +290,7 @@ class SimRobotAgent:
                 self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
                 self._record()
                 self._trim()
-                star = star_from_scans(self.buffer, self.core, axis, DetectorConfig())
+                star = star_from_scans(self.buffer, self.core, axis, star_config())
                 if star is not None and star.is_place():
                     self.star = star
                     return length, axis

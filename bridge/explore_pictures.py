@@ -27,9 +27,9 @@ def draw_world(world, run, path: str) -> None:
 
 
 def _lpm_of(record):
-    from perception.detector import DetectorConfig
+    from bridge.explore import star_config
     from perception.lpm import build_lpm
-    return build_lpm(record.scans, record.center, DetectorConfig().lpm)
+    return build_lpm(record.scans, record.center, star_config().lpm)
 
 
 def draw_lpms(run, topo: TopoMap, folder: str) -> None:

@@ -42,12 +42,14 @@ TRAVELABLE = (MIDLINE, LEFTWALL, RIGHTWALL)
 class StarConfig(NamedTuple):
     """law_wall_m: a wall this close to the fragment axis supports a wall-following law (metres).
     law_sample_m: the stretch beyond a gateway whose walls decide its law (metres).
+    law_search_m: how far beyond the gateway the first wall beside the axis is looked for.
     pair_angle_deg: two gateways can share a fragment when their outward headings are at least
         180 - pair_angle_deg apart.
     pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
 
     law_wall_m: float = 1.5
     law_sample_m: tuple[float, float] = (0.3, 1.5)
+    law_search_m: float = 3.0
     pair_angle_deg: float = 45.0
     pair_margin_m: float = 0.3
 
@@ -108,9 +110,22 @@ def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, rea
 
 def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, heading: float,
                 config: StarConfig = StarConfig()) -> str:
-    """The law for leaving through `gateway` along `heading`: walls beside the axis beyond it."""
+    """The law for leaving through `gateway` along `heading`: walls beside the axis beyond it.
+
+    The walls are judged from the first point along the axis (up to `law_search_m` beyond
+    the gateway) that has a wall within `law_wall_m` on either side, over `law_sample_m`
+    from there: a fragment leaving an open space (an atrium, a hall) is judged on the
+    corridor it enters, as the simulator's rule does, so that the law does not depend on
+    how much of the open space the LPM happened to see."""
     lo, hi = config.law_sample_m
-    samples = np.linspace(lo, hi, 5)
+    start = lo
+    for t in np.arange(lo, config.law_search_m + 1e-9, frame.resolution * 5):
+        p = (gateway.point[0] + t * math.cos(heading), gateway.point[1] + t * math.sin(heading))
+        if (_wall_within(occupied, frame, p, heading + math.pi / 2, config.law_wall_m)
+                or _wall_within(occupied, frame, p, heading - math.pi / 2, config.law_wall_m)):
+            start = float(t)
+            break
+    samples = np.linspace(start, start + (hi - lo), 5)
     left = right = 0
     for t in samples:
         p = (gateway.point[0] + t * math.cos(heading), gateway.point[1] + t * math.sin(heading))
