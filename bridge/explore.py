@@ -106,6 +106,19 @@ def star_facts(visit: int, star) -> Observations:
     return obs
 
 
+def visit_facts(visit: int, star, arriving: tuple[int, int, float] | None,
+                arrival_heading: float | None) -> Observations:
+    """The facts of a visit: its star, and the travel that arrived at it
+    (``arriving`` = (from visit, dstate left along, odometric length m))."""
+    facts = star_facts(visit, star)
+    if arriving is not None:
+        src, left_along, length = arriving
+        j = arrival_dstate(star, arrival_heading)  # type: ignore[arg-type]
+        facts.travels.append(Travel(src, left_along, visit, j))
+        facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
+    return facts
+
+
 def _off_axis(point: tuple[float, float], origin: tuple[float, float], axis: float) -> float:
     """Distance (m) of ``point`` from the line through ``origin`` along ``axis``."""
     dx, dy = point[0] - origin[0], point[1] - origin[1]
@@ -345,12 +358,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
         star = agent.perceive(arrival_heading)
-        facts = star_facts(v, star)
-        if arriving is not None:
-            src, dst_i, length = arriving
-            j = arrival_dstate(star, arrival_heading)  # type: ignore[arg-type]
-            facts.travels.append(Travel(src, dst_i, v, j))
-            facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
+        facts = visit_facts(v, star, arriving, arrival_heading)
         pose = agent.robot.pose
         if eyes is not None:
             eyes.look(v, len(star.dstates), pose, facts)

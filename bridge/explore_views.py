@@ -71,7 +71,7 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
-from bridge.schema import TRAVEL_LAWS, Act, Observations, Travel, TravelLength, View
+from bridge.schema import TRAVEL_LAWS, Act, Observations, View
 
 #: A side of a dstate's heading is open when a travelable dstate lies within
 #: this many degrees of it.
@@ -218,7 +218,7 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     view/act facts and count the view-mode candidate maps after each travel."""
     from bridge.abducer import IncrementalAbducer
     from bridge.explore import (Exploration, ExploreError, SimRobotAgent, VisitRecord,
-                                arrival_dstate, next_departure, star_facts)
+                                next_departure, visit_facts)
     from bridge.online import add_visit_online, merge_into
     from bridge.views_abducer import solve_views
     from perception.lpm import Pose, make_scan
@@ -245,12 +245,9 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
 
     for v in range(max_travels + 1):
         star = agent.perceive(arrival_heading)
-        facts = star_facts(v, star)
+        facts = visit_facts(v, star, arriving, arrival_heading)
         if arriving is not None:
-            src, dst_i, length = arriving
-            facing = arrival_dstate(star, arrival_heading)  # type: ignore[arg-type]
-            facts.travels.append(Travel(src, dst_i, v, facing))
-            facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
+            facing = facts.travels[0].arrival
         else:
             theta = agent.robot.odom.theta
             facing = min(range(len(star.dstates)),
