@@ -77,6 +77,12 @@ class Exploration:
     stopped: str = ""
     robot: object = None                              # the sim Robot (trajectories)
 
+    def add_result(self, result) -> None:
+        """Keep a visit's result and its candidate count."""
+        self.results.append(result)
+        self.counts.append(result.candidates)
+        self.capped.append(result.capped)
+
 
 def clockwise_degrees(headings_rad: list[float]) -> list[int]:
     """Integer degrees 0..359 of clockwise-ordered headings, kept strictly
@@ -366,9 +372,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out)
         merge_into(run.obs, facts)
-        run.results.append(result)
-        run.counts.append(result.candidates)
-        run.capped.append(result.capped)
+        run.add_result(result)
         topo = result.map
         if topo is None:
             run.stopped = f"no map explains visit {v}"

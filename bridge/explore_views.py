@@ -257,9 +257,7 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                                         len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count_lpm, cap=cap, out=None)
         merge_into(steer.obs, facts)
-        steer.results.append(result)
-        steer.counts.append(result.candidates)
-        steer.capped.append(result.capped)
+        steer.add_result(result)
         run.lpm_counts.append(result.candidates)
         run.lpm_capped.append(result.capped)
 

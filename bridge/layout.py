@@ -31,15 +31,6 @@ class Layout(NamedTuple):
     visit_heading_offset: dict[int, float]   # radians: visit frame -> global frame
 
 
-def _trace_starts(obs: Observations) -> dict[int, int]:
-    """Visit -> first visit of its trace."""
-    arrival = {t.to_visit: t.visit for t in obs.travels}
-    start: dict[int, int] = {}
-    for v in obs.visits():
-        start[v] = start[arrival[v]] if v in arrival else v
-    return start
-
-
 def _circular_mean(angles: list[float]) -> float:
     return math.atan2(sum(math.sin(a) for a in angles), sum(math.cos(a) for a in angles))
 
@@ -47,7 +38,7 @@ def _circular_mean(angles: list[float]) -> float:
 def relax(topo: TopoMap, obs: Observations) -> Layout:
     """Least-squares positions of the map's places."""
     heading = {(h.visit, h.index): math.radians(h.degrees) for h in obs.headings}
-    start = _trace_starts(obs)
+    start = obs.trace_starts()
     visits = obs.visits()
     # Frame of each trace against the first trace, through shared places.
     frames: dict[int, float] = {start[visits[0]]: 0.0} if visits else {}

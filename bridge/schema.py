@@ -224,6 +224,15 @@ class Observations:
         """The observations as a fact file, one fact per line."""
         return "".join(f.to_fact() + "\n" for f in self.facts())
 
+    def trace_starts(self) -> dict[int, int]:
+        """Visit -> the first visit of its trace (a visit no travel arrives at
+        starts one, SPEC section 1)."""
+        came = {t.to_visit: t.visit for t in self.travels}
+        start: dict[int, int] = {}
+        for v in self.visits():
+            start[v] = start[came[v]] if v in came else v
+        return start
+
     def visits(self) -> list[int]:
         """Visit numbers that have dstates, ascending."""
         return sorted({d.visit for d in self.dstates})

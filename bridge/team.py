@@ -274,11 +274,7 @@ def first_step(topo: TopoMap, graph: dict, here: int, target: tuple[int, int]) -
 
 def trace_starts(obs: Observations) -> dict[int, int]:
     """Visit -> the first visit of its trace (travels as kept: cut ones dropped)."""
-    came = {t.to_visit: t.visit for t in obs.travels}
-    start: dict[int, int] = {}
-    for v in obs.visits():
-        start[v] = start[came[v]] if v in came else v
-    return start
+    return obs.trace_starts()
 
 
 Check = tuple[int, tuple[tuple[int, int], ...], frozenset[int]]
