@@ -73,8 +73,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
 def _demo(args: argparse.Namespace) -> int:
     """``make demo``: the ACES exploration of SPEC section 5."""
     from bridge.explore_cli import run_explore
-    # Seed 1: seeds 1-10 all give the true map; seed 0 does not yet (README).
-    ns = argparse.Namespace(world="aces", out=args.out, mode="lpm", robots=1, seed=1,
+    ns = argparse.Namespace(world="aces", out=args.out, mode="lpm", robots=1, seed=0,
                             max_travels=60, count_cap=100_000, appearance="off")
     return run_explore(ns)
 

@@ -37,6 +37,9 @@ APPROACH_M = 4.0
 OFF_AXIS_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
 WALL_AHEAD_M = 1.0
+#: A dead end read while the way ahead is open further than this (metres) is
+#: not the end yet.
+DEAD_END_OPEN_M = 2.0
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
 STAR_LPM_M = 16.0
@@ -211,6 +214,16 @@ class SimRobotAgent:
             keep.append((scan, pose))
         self.buffer = list(reversed(keep))
 
+    def _open_ahead(self, star, axis: float) -> bool:
+        """A star whose only way on is back where the robot came from (a dead
+        end) while its own scan sees the way ahead open for more than
+        DEAD_END_OPEN_M: the LPM has not yet seen the end, the travel goes on."""
+        from sim.control import free_ahead
+        if sum(d.law in TRAVEL_LAWS for d in star.dstates) != 1:
+            return False
+        o = self.robot.odom
+        return free_ahead(self.robot.scan, axis - o.theta) > DEAD_END_OPEN_M
+
     def _motion_heading(self, fallback: float, over_m: float = 1.5) -> float:
         """The direction the robot moved in over its last ``over_m`` metres
         (odometry frame): the arrival heading, whatever the control law's
@@ -310,7 +323,7 @@ class SimRobotAgent:
                 self._record()
                 self._trim()
                 star = star_from_scans(self.buffer, self.core, axis, star_config())
-                if star is not None and star.is_place():
+                if star is not None and star.is_place() and not self._open_ahead(star, axis):
                     self.star = star
                     return length, axis
                 if self.walled:

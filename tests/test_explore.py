@@ -88,10 +88,8 @@ def test_next_departure_goes_to_the_nearest_unexplored_dstate() -> None:
 def test_aces_exploration_gives_the_true_map_as_unique_preferred_map() -> None:
     # SPEC section 5: the seed's floor, 9 places, 6 paths, 12 segments, found
     # online from simulated scans, doors, alcoves and offices left out.
-    # Seeds 1-10 all give it; seed 0 does not yet (it stops 2 m short of a
-    # corner and reads a dead end there): see the issue notes.
     world = load_world("aces")
-    run = explore_world(world, seed=1, out=None, count=False)
+    run = explore_world(world, seed=0, out=None, count=False)
     assert run.stopped == "the preferred map has no travelable dstate without a segment"
     result = run.results[-1]
     topo = result.map
