@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from bridge.report import TruthCounts
+from bridge.report import TruthCounts, summary_line
 
 
 def load_world(name: str):
@@ -17,6 +17,15 @@ def load_world(name: str):
         return load(name)
     except (FileNotFoundError, KeyError, ValueError) as exc:
         raise ValueError(f"--world {name!r}: {exc}") from None
+
+
+def load_world_or_report(name: str):
+    """:func:`load_world`, or None after printing the input error."""
+    try:
+        return load_world(name)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return None
 
 
 def truth_counts(world) -> TruthCounts | None:
@@ -43,10 +52,8 @@ def run_explore(args: argparse.Namespace) -> int:
     if args.mode == "views":
         from bridge.explore_views import run_views
         return run_views(args)
-    try:
-        world = load_world(args.world)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    world = load_world_or_report(args.world)
+    if world is None:
         return 2
     start = time.perf_counter()
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
@@ -74,10 +81,7 @@ def run_explore(args: argparse.Namespace) -> int:
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
                                     f"{t['num_segments']} segments)")
-    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
-          f"{data['num_segments']} segments{verdict}; "
-          + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
-          + f"; {data['candidates']} candidate maps")
+    print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
     return 0
 

@@ -478,16 +478,14 @@ def run_views(args: argparse.Namespace) -> int:
     """The ``explore --mode views`` command: explore, write facts.lp,
     map.json, counts.png (both modes) and world.png; exit 0, 1 when no map
     explains the views, 2 on an input error."""
-    from bridge.explore_cli import load_world, truth_counts
+    from bridge.explore_cli import load_world_or_report, truth_counts
     from bridge.pictures import draw_counts
     from bridge.report import write_map_json
     if args.count_cap < 1:
         print(f"input error: --count-cap {args.count_cap}: must be at least 1", file=sys.stderr)
         return 2
-    try:
-        world = load_world(args.world)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    world = load_world_or_report(args.world)
+    if world is None:
         return 2
     start = time.perf_counter()
     print(f"exploring {args.world} the classic way (views, seed {args.seed}); "

@@ -43,6 +43,7 @@ def segmentation_facts(seg) -> tuple[Observations, list[str]]:
 
 def run_replay(args: argparse.Namespace) -> int:
     from bridge.online import abduce_online, write_outputs
+    from bridge.report import summary_line
     from bridge.validate import describe_errors, validate
     from perception.carmen import CarmenFormatError, read_laser
     from perception.segment import segment_run
@@ -74,9 +75,7 @@ def run_replay(args: argparse.Namespace) -> int:
     data = write_outputs(run, args.out, truth=None,
                          title=f"{os.path.basename(args.log)}: preferred map, relaxed layout")
     _draw_run(records, seg, run, args.out)
-    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
-          f"{data['num_segments']} segments; " + ("unique" if data["unique"] else "NOT unique")
-          + f"; {data['candidates']} candidate maps ({time.perf_counter() - start:.1f} s)")
+    print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png")
     return 0
 

@@ -37,6 +37,17 @@ def describe_map(topo: TopoMap) -> str:
     return "\n".join(lines)
 
 
+def summary_line(data: dict[str, Any], verdict: str = "") -> str:
+    """One line on a map.json dictionary: sizes, ``verdict`` (e.g. against the
+    truth), uniqueness and the candidate count (``+`` when the cap was hit)."""
+    count = data["candidates"]
+    more = "+" if data.get("candidates_capped") else ""
+    return (f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
+            f"{data['num_segments']} segments{verdict}; "
+            + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
+            + f"; {count}{more} candidate maps")
+
+
 def map_json(result: Result, *, visits: int, travels: int,
              truth: TruthCounts | None = None) -> dict[str, Any]:
     """The SPEC section 6 dictionary for a solved result."""

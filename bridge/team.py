@@ -693,7 +693,7 @@ def run_team(args: argparse.Namespace) -> int:
     from bridge.explore_cli import load_world, truth_counts
     from bridge.layout import relax
     from bridge.pictures import draw_map
-    from bridge.report import map_json, write_map_json
+    from bridge.report import map_json, summary_line, write_map_json
     if getattr(args, "mode", "lpm") != "lpm":
         print("input error: team exploration runs in --mode lpm only", file=sys.stderr)
         return 2
@@ -745,10 +745,7 @@ def run_team(args: argparse.Namespace) -> int:
     verdict = " = the true map" if s.sizes_true and s.partition_true else \
         f" (truth: {t['num_places']} places, {t['num_paths']} paths, {t['num_segments']} segments" \
         + ("; sizes agree but visits are grouped wrongly" if s.sizes_true else "") + ")"
-    print(f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
-          f"{data['num_segments']} segments{verdict}; "
-          + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
-          + f"; {data['candidates']}{'+' if data['candidates_capped'] else ''} candidate maps")
+    print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png trajectories.png")
     return 0
 
