@@ -29,12 +29,18 @@ Usage (from the repository root)::
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_pathmerge.py
     PYTHONPATH=. .venv/bin/python benchmarks/bench_pathmerge.py --travels 25 --cases 12
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_pathmerge.py --sim aces:2:0 aces:3:0 --travels 40
+
+``--sim``: the traces of team explorations in the pymunk simulator
+(``bridge.team.explore_team``, facts from perception) instead of random walks
+on graph offices; ``--travels`` then bounds the whole team's travels.
 
 Prints one row per case and the means; asserts nothing.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from itertools import combinations
@@ -125,7 +131,25 @@ def pathmerge_places(run: Run, both_directions: bool, ideal: bool = False) -> di
 
 def run_case(case: Case, travels: int) -> dict[str, object]:
     """Every measurement of one case, as a row."""
-    run = make_run(case, travels)
+    return measure(make_run(case, travels), f"office{case.n} s{case.seed} r{case.robots}")
+
+
+def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int) -> Run:
+    """The traces of a team exploration in the pymunk simulator
+    (:func:`bridge.team.explore_team`: perception's facts, unrelated odometry
+    frames, market allocation) as a :class:`Run` whose truth is the true place
+    of each visit (a visit at no true place gets a place of its own)."""
+    from bridge.explore_cli import load_world
+    from bridge.team import explore_team
+    team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels, out=None)
+    n = len(team.true_place_of)
+    place_of = tuple(p if p is not None else -1 - v for v, p in enumerate(team.true_place_of))
+    return Run(team.obs, place_of, (0,) * n, tuple(team.robot_of), tuple(math.degrees(m.frame[2])
+               for m in team.members), ())
+
+
+def measure(run: Run, name: str) -> dict[str, object]:
+    """Every measurement of one run of several traces, as a row named ``name``."""
     pairs = cross_pairs(run)
     truth = [run.place_of[u] == run.place_of[v] for u, v in pairs]
     started = time.perf_counter()
@@ -140,7 +164,7 @@ def run_case(case: Case, travels: int) -> dict[str, object]:
     verdicts = {name: [m[u] == m[v] for u, v in pairs]
                 for name, m in (("asp", asp), ("pm", pm), ("pmr", pmr), ("ideal", ideal))}
     row: dict[str, object] = {
-        "case": f"office{case.n} s{case.seed} r{case.robots}", "visits": len(run.place_of),
+        "case": name, "visits": len(run.place_of),
         "same": sum(truth), "asp_time": asp_time, "pm_time": pm_time,
         "asp_ok": result.map is not None}
     for name in ("asp", "pm", "pmr", "ideal"):
@@ -180,7 +204,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--travels", type=int, default=20, help="travels per robot (default 20)")
     parser.add_argument("--cases", type=int, default=8, help="number of cases (default 8)")
     parser.add_argument("--sizes", type=int, nargs="+", default=[3, 4, 5], help="office sizes")
+    parser.add_argument("--sim", nargs="+", metavar="WORLD:ROBOTS:SEED", default=None,
+                        help="instead of graph offices: team explorations in the pymunk simulator, "
+                             "e.g. aces:2:0 random-office:3:11:3:0 (the last two fields are robots, seed)")
     args = parser.parse_args(argv)
+    if args.sim:
+        rows = []
+        for spec in args.sim:
+            *world, robots, seed = spec.split(":")
+            rows.append(measure(sim_team_run(":".join(world), int(robots), int(seed), args.travels),
+                                f"{':'.join(world)} r{robots} s{seed}"[:18]))
+        print(f"path merging vs ASP abducer on simulated team explorations (at most {args.travels} "
+              f"travels in all), scores over cross-trace visit pairs")
+        print_table(rows)
+        return
     cases = [Case(args.sizes[k % len(args.sizes)], k, 2 + k % 2) for k in range(args.cases)]
     rows = [run_case(c, args.travels) for c in cases]
     print(f"path merging vs ASP abducer: {args.cases} cases, {args.travels} travels per robot, "

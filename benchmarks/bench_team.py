@@ -16,8 +16,12 @@ allocation, verification travels across traces). Printed as a markdown table:
   the only optimal map; lost: robots that dropped out (a travel or
   perception failure).
 
-``.venv/bin/python benchmarks/bench_team.py [--quick] [--seeds 0 1] [--jobs 2]``
-(``PYTHONPATH=.``). ``--quick``: tmaze and around-the-block only.
+- appearance: off, or soft / hard (A9 facts from one panoramic camera at
+  every arrival); facts: wrong looks_same / wrong looks_different of all.
+
+``.venv/bin/python benchmarks/bench_team.py [--quick] [--seeds 0 1] [--jobs 2]
+[--appearance off soft hard] [--worlds aces ...]`` (``PYTHONPATH=.``).
+``--quick``: tmaze and around-the-block only.
 """
 from __future__ import annotations
 
@@ -30,26 +34,33 @@ WORLDS = ("aces", "random-office:3:11")
 QUICK_WORLDS = ("tmaze", "around-the-block")
 
 
-def one(job: tuple[str, int, str, int, int]) -> dict:
+def one(job: tuple[str, int, str, int, int, str]) -> dict:
     """One team run, scored (in a worker process)."""
+    from bridge.appearance import fact_accuracy
     from bridge.explore_cli import load_world
     from bridge.team import explore_team, score
-    name, robots, start, seed, max_travels = job
+    name, robots, start, seed, max_travels, appearance = job
     world = load_world(name)
     began = time.perf_counter()
     try:
-        run = explore_team(world, robots, seed=seed, start=start, max_travels=max_travels, out=None)
+        run = explore_team(world, robots, seed=seed, start=start, max_travels=max_travels,
+                           appearance=appearance, out=None)
     except Exception as exc:  # a run that crashes is a result too; say what happened
         return {"job": job, "error": f"{type(exc).__name__}: {exc}"}
     s = score(world, run, start)
+    known = [p if p is not None else -1 - v for v, p in enumerate(run.true_place_of)]
+    acc = fact_accuracy(run.obs, known)
+    facts = "-" if appearance == "off" else (
+        f"{acc['same_wrong']}/{acc['same_right'] + acc['same_wrong']} s, "
+        f"{acc['different_wrong']}/{acc['different_right'] + acc['different_wrong']} d")
     return {"job": job, "score": s, "lost": sum(1 for m in run.members if m.lost),
-            "wall": time.perf_counter() - began}
+            "facts": facts, "wall": time.perf_counter() - began}
 
 
 def row(r: dict) -> str:
-    name, robots, start, seed, _ = r["job"]
+    name, robots, start, seed, _, appearance = r["job"]
     if "error" in r:
-        return f"| {name} | {robots} | {start} | {seed} | error: {r['error']} |" + " |" * 8
+        return f"| {name} | {robots} | {start} | {seed} | {appearance} | error: {r['error']} |" + " |" * 9
     s = r["score"]
     cover = "-" if s.cover_time is None else f"{s.cover_time:.0f}"
     ctr = "-" if s.cover_travels is None else str(s.cover_travels)
@@ -58,9 +69,9 @@ def row(r: dict) -> str:
     stop = ("done" if s.stopped.startswith("the preferred map") else
             "travel cap" if s.stopped.startswith("stopped after") else
             "stuck" if s.stopped.startswith("no robot") else s.stopped[:20])
-    return (f"| {name} | {robots} | {start} | {seed} | {cover} | {ctr} | {s.end_time:.0f} | "
+    return (f"| {name} | {robots} | {start} | {seed} | {appearance} | {cover} | {ctr} | {s.end_time:.0f} | "
             f"{s.node_repeat:.0f} | {s.segment_repeat:.0f} | {s.places}/{s.paths}/{s.segments} "
-            f"({'/'.join(map(str, s.truth))}) | {verdict} | {r['lost']} | {stop} | {r['wall']:.0f} |")
+            f"({'/'.join(map(str, s.truth))}) | {verdict} | {r['facts']} | {r['lost']} | {stop} | {r['wall']:.0f} |")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,16 +81,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--robots", type=int, nargs="+", default=[1, 2, 3, 4])
     p.add_argument("--max-travels", type=int, default=40)
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--appearance", nargs="+", choices=["off", "soft", "hard"], default=["off"])
+    p.add_argument("--worlds", nargs="+", default=None, help="instead of the default worlds")
+    p.add_argument("--starts", nargs="+", choices=["dispersed", "same"], default=["dispersed", "same"])
     args = p.parse_args(argv)
-    worlds = QUICK_WORLDS if args.quick else WORLDS
-    jobs = [(w, n, start, seed, args.max_travels) for w in worlds for start in ("dispersed", "same")
-            for n in args.robots for seed in args.seeds]
+    worlds = args.worlds or (QUICK_WORLDS if args.quick else WORLDS)
+    jobs = [(w, n, start, seed, args.max_travels, a) for w in worlds for start in args.starts
+            for n in args.robots for seed in args.seeds for a in args.appearance]
     began = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         results = list(pool.map(one, jobs))
-    print("| world | robots | start | seed | cover s | cover tr | end s | repeat % (places) | "
-          "repeat % (segs) | map (truth) | map vs truth | lost | stop | wall s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| world | robots | start | seed | appearance | cover s | cover tr | end s | repeat % (places) | "
+          "repeat % (segs) | map (truth) | map vs truth | wrong facts | lost | stop | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         print(row(r))
     print(f"\n{len(jobs)} runs in {time.perf_counter() - began:.0f} s wall clock", file=sys.stderr)

@@ -75,6 +75,17 @@ class AppearanceConfig(NamedTuple):
         return self
 
 
+#: Thresholds for robots that stop where perception puts the place centre
+#: (0.2-0.5 m off the true centre, so one place's signatures vary): a margin
+#: of unknown pairs between 0.42 and 0.65. Chosen on simulated ACES team runs
+#: (seed 0 with 2 robots, seed 1 with 3): no visit pair of one place scored
+#: below 0.45 and no pair of two places scored 0.65 or more; with the single
+#: 0.60 threshold 4 % of the pairs of one place looked different, which hard
+#: mode turns into a wrong map. ``benchmarks/bench_team.py --appearance``
+#: reports the facts' accuracy on other seeds and worlds.
+EXPLORE_CONFIG = AppearanceConfig(same_at=0.65, different_below=0.42)
+
+
 class AppearanceFacts(NamedTuple):
     """The facts of some visit pairs, each list sorted by (earlier, later)."""
 

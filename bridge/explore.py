@@ -33,8 +33,14 @@ from bridge.schema import TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, T
 APPROACH_M = 4.0
 #: A place reached by travel lies on the path travelled: a place centre further
 #: than this (metres) to the side of the corridor axis is a side opening (an
-#: alcove, a door), not the next place.
-OFF_AXIS_M = 1.0
+#: alcove, a door), not the next place. (1.0 m missed the ACES atrium, whose
+#: centre perception put 1.1 m off the axis of a robot crossing it.)
+OFF_AXIS_M = 1.5
+#: Metres: a place centre the scans show this far from the detector's core
+#: is driven to before the star is read (see SimRobotAgent._recentre).
+RECENTRE_M = 0.5
+#: A travel blocked within this many metres of its start did not start well.
+START_BLOCKED_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
 WALL_AHEAD_M = 1.0
 #: A dead end read while the way ahead is open further than this (metres) is
@@ -54,6 +60,11 @@ def star_config():
 
 class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
+
+
+class BlockedAtStart(ExploreError):
+    """A travel was blocked within START_BLOCKED_M of where it began (the
+    robot started it facing a wall corner, not the corridor)."""
 
 
 @dataclass
@@ -79,6 +90,7 @@ class Exploration:
     capped: list[bool] = field(default_factory=list)
     stopped: str = ""
     robot: object = None                              # the sim Robot (trajectories)
+    appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
 
     def add_result(self, result) -> None:
         """Keep a visit's result and its candidate count."""
@@ -214,6 +226,19 @@ class SimRobotAgent:
             keep.append((scan, pose))
         self.buffer = list(reversed(keep))
 
+    def _recentre(self) -> None:
+        """Move to the place centre that the scans gathered up to here show
+        (:func:`perception.detector.place_centre`), when it lies more than
+        RECENTRE_M from the core the detector reported on entry (a wide
+        place entered from one side), and take it as the core."""
+        from perception.detector import place_centre
+        o = self.robot.odom
+        centre = place_centre(self.buffer, (o.x, o.y), star_config())
+        if centre is not None and math.dist(centre, self.core) > RECENTRE_M:
+            self.goto(centre)
+            self._record()
+            self.core = centre
+
     def _open_ahead(self, star, axis: float) -> bool:
         """A star whose only way on is back where the robot came from (a dead
         end) while its own scan sees the way ahead open for more than
@@ -269,6 +294,22 @@ class SimRobotAgent:
             self.robot.step(min(0.5, dist), 2.0 * err)
             self._record()
 
+    def depart(self, star, dstate) -> tuple[float, float]:
+        """Travel along ``dstate`` of ``star`` (the star of the place the robot
+        is at) to the next place: back to the place centre, out to the
+        fragment's gateway (there the corridor's walls are in reach of the
+        control law, whatever open space the place has), then :meth:`leave`.
+        Returns what :meth:`leave` returns."""
+        self.goto(star.center)
+        self.goto(tuple(dstate.gateway.point))
+        try:
+            return self.leave(dstate.heading_rad, dstate.law)
+        except BlockedAtStart:
+            # The gateway lies by a wall corner (a narrow opening): the law
+            # follower starts better from the place centre.
+            self.goto(star.center)
+            return self.leave(dstate.heading_rad, dstate.law)
+
     def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
         """Turn to ``heading`` and travel by ``law`` to the next place; return
         the odometric length (m) and the corridor axis on arrival (radians,
@@ -313,6 +354,9 @@ class SimRobotAgent:
             result = travel(self.robot, law, stop, axis=axis)
             length += result.distance
             axis = self._motion_heading(result.axis)
+            if result.reason == "blocked" and length < START_BLOCKED_M:
+                raise BlockedAtStart(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                                     f"blocked after {length:.1f} m")
             if result.reason != "stop":
                 raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
                                    f"ended {result.reason} after {length:.1f} m")
@@ -322,6 +366,7 @@ class SimRobotAgent:
                 self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
                 self._record()
                 self._trim()
+                self._recentre()
                 star = star_from_scans(self.buffer, self.core, axis, star_config())
                 if star is not None and star.is_place() and not self._open_ahead(star, axis):
                     self.star = star
@@ -337,20 +382,38 @@ class SimRobotAgent:
                            f"{math.degrees(heading):.0f} deg")
 
 
-class _Eyes:
+#: ``--appearance`` choices and the value of the encoding's ``appearance`` constant.
+APPEARANCE_MODES = {"off": 0, "hard": 1, "soft": 2}
+
+
+def appearance_consts(appearance: str) -> dict[str, int] | None:
+    """The abducer constants for an ``--appearance`` mode (None: the encoding's
+    default, which with no appearance facts changes nothing); ValueError names
+    a bad mode."""
+    if appearance not in APPEARANCE_MODES:
+        raise ValueError(f"appearance must be one of {', '.join(APPEARANCE_MODES)}, not {appearance!r}")
+    return None if appearance == "off" else {"appearance": APPEARANCE_MODES[appearance]}
+
+
+class Eyes:
     """The optional panoramic camera: looks_same / looks_different facts
-    (extension A9, docs/SPEC-extensions.md) for each visit against earlier ones."""
+    (extension A9, docs/SPEC-extensions.md) for each visit against earlier ones.
+    One camera and one tracker serve a whole team: the world's appearance is
+    drawn from ``seed`` once, and visits arrive in one numbering."""
 
     def __init__(self, world, seed: int) -> None:
-        from bridge.appearance import AppearanceTracker
+        from bridge.appearance import EXPLORE_CONFIG, AppearanceTracker
         from sim.appearance import Appearance
         from sim.camera import Camera
         self.camera = Camera(world, Appearance.for_world(world, seed), seed=seed)
-        self.tracker = AppearanceTracker()
+        self.tracker = AppearanceTracker(EXPLORE_CONFIG)
 
-    def look(self, visit: int, star_size: int, pose, facts: Observations) -> None:
+    def look(self, visit: int, star_size: int, pose: tuple[float, float, float],
+             facts: Observations) -> None:
+        """Render at the true ``pose`` (x, y m, theta rad) and add the visit's
+        appearance facts with earlier visits to ``facts``."""
         from perception.radial import image_signature
-        sig = image_signature(self.camera.render((pose.x, pose.y, pose.theta)).image)
+        sig = image_signature(self.camera.render(tuple(pose)).image)
         found = self.tracker.add(visit, star_size, sig)
         facts.looks_same.extend(found.same)
         facts.looks_different.extend(found.different)
@@ -364,15 +427,15 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
     renders a panorama at each visit and the abducer uses "looks the same"
     as a constraint or as a preference (A9)."""
-    if appearance not in ("off", "hard", "soft"):
-        raise ValueError(f"appearance must be off, hard or soft, not {appearance!r}")
+    consts = appearance_consts(appearance)
     from bridge.abducer import IncrementalAbducer
     from bridge.online import add_visit_online, merge_into
     agent = SimRobotAgent(world, seed)
-    eyes = _Eyes(world, seed) if appearance != "off" else None
-    abducer = IncrementalAbducer({"appearance": 1 if appearance == "hard" else 2}
-                                 if eyes else None)
+    eyes = Eyes(world, seed) if consts else None
+    abducer = IncrementalAbducer(consts)
     run = Exploration(robot=agent.robot)
+    if eyes is not None:
+        run.appearance_scores = eyes.tracker.scores
     arriving: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
@@ -380,7 +443,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         facts = visit_facts(v, star, arriving, arrival_heading)
         pose = agent.robot.pose
         if eyes is not None:
-            eyes.look(v, len(star.dstates), pose, facts)
+            eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out)
@@ -401,12 +464,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         k = len(star.dstates)
         i = (place_dstate - topo.rotation[v]) % k
         d = star.dstates[i]
-        agent.goto(star.center)
-        # Leave from the fragment's gateway: there the corridor's walls are in
-        # reach of the control law, whatever open space the place has.
-        agent.goto(tuple(d.gateway.point))
         try:
-            length, arrival_heading = agent.leave(d.heading_rad, d.law)
+            length, arrival_heading = agent.depart(star, d)
         except ExploreError as exc:
             run.stopped = f"after visit {v}: {exc}"
             break

@@ -100,6 +100,9 @@ def register(sub) -> None:
     p.add_argument("--appearance", choices=["off", "hard", "soft"], default="off",
                    help="also use a panoramic camera: looks-the-same as a constraint or a "
                         "preference (extension A9; default off)")
+    p.add_argument("--views", choices=["laser", "camera"], default="laser",
+                   help="with --mode views: views from the laser star (left/ahead/right open) "
+                        "or from the panoramic camera's radial edges")
     p.add_argument("--max-travels", type=int, default=60)
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)

@@ -81,6 +81,10 @@ VIEW_TOL_DEG = 30.0
 #: this many degrees of the planned heading (see :func:`aim`).
 AIM_TOL_DEG = 35.0
 
+#: Where the views come from: the laser star (left/ahead/right open), or the
+#: panoramic camera's radial-edge view code (perception.radial.view_code).
+VIEW_SOURCES = ("laser", "camera")
+
 #: Candidate maps are counted up to this many (SPEC section 3).
 DEFAULT_CAP = 100_000
 
@@ -212,10 +216,19 @@ def _true_node(world, robot, visit_xy: tuple[float, float]) -> tuple[int, int] |
 
 def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                         cap: int = DEFAULT_CAP, count: bool = True, count_lpm: bool = True,
+                        views: str = "laser",
                         out: TextIO | None = sys.stdout) -> ViewsExploration:
     """Explore ``world`` the classic way: turn to every dstate at each place,
     then travel along the dstate the steering (LPM-mode) map picks; write
-    view/act facts and count the view-mode candidate maps after each travel."""
+    view/act facts and count the view-mode candidate maps after each travel.
+
+    ``views``: ``laser`` (:func:`view_of`: which of left, ahead, right are
+    open), or ``camera``: a panorama rendered at the place centre (the
+    robot's true pose there), its radial-edge view code
+    (:func:`perception.radial.view_code`, rotation invariant, so every
+    dstate of a visit gets the same view)."""
+    if views not in VIEW_SOURCES:
+        raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
     from bridge.abducer import IncrementalAbducer
     from bridge.explore import (Exploration, ExploreError, SimRobotAgent, VisitRecord,
                                 next_departure, visit_facts)
@@ -225,6 +238,8 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     from sim.control import turn_to
 
     agent = SimRobotAgent(world, seed)
+    camera = _camera(world, seed) if views == "camera" else None
+    camera_view = ""
     abducer = IncrementalAbducer()
     steer = Exploration(robot=agent.robot)
     run = ViewsExploration(steering=steer)
@@ -238,7 +253,7 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         s, o = agent.robot.scan, agent.robot.odom
         here_scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
         t = len(run.steps)
-        view = view_of(star, i)
+        view = camera_view if camera is not None else view_of(star, i)
         run.steps.append(StepRecord(t, visit, i, view,
                                     _true_node(world, agent.robot, visit_xy)))
         run.obs.views.append(View(t, view))
@@ -276,6 +291,8 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
 
         visit_xy = (pose.x, pose.y)
         agent.goto(star.center)
+        if camera is not None:
+            camera_view = _camera_view(camera, agent.robot.pose)
         here_scans.clear()
         face(star, facing, v, visit_xy)
         for action, nxt in turn_plan(star, facing, leave):
@@ -315,6 +332,19 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         run.obs.acts.append(Act(len(run.steps) - 1, "travel"))
         arriving = (v, leave, length)
     return run
+
+
+def _camera(world, seed: int):
+    """The panoramic camera of ``world`` (its appearance drawn from ``seed``)."""
+    from sim.appearance import Appearance
+    from sim.camera import Camera
+    return Camera(world, Appearance.for_world(world, seed), seed=seed)
+
+
+def _camera_view(camera, pose) -> str:
+    """The radial-edge view code of the panorama at a true pose."""
+    from perception.radial import image_signature, view_code
+    return view_code(image_signature(camera.render((pose.x, pose.y, pose.theta)).image))
 
 
 # ---------------------------------------------------------------------------
@@ -488,15 +518,17 @@ def run_views(args: argparse.Namespace) -> int:
     if world is None:
         return 2
     start = time.perf_counter()
-    print(f"exploring {args.world} the classic way (views, seed {args.seed}); "
+    print(f"exploring {args.world} the classic way ({getattr(args, 'views', None) or 'laser'} views, "
+          f"seed {args.seed}); "
           f"one line per travel, counted after the turns at the place reached:")
+    views = getattr(args, "views", None) or "laser"
     run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
-                              cap=args.count_cap)
+                              cap=args.count_cap, views=views)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "facts.lp"), "w", encoding="utf-8") as handle:
         handle.write(f"% classic view facts: python -m bridge explore --world {args.world} "
-                     f"--mode views --seed {args.seed}\n")
+                     f"--mode views --views {views} --seed {args.seed}\n")
         handle.write(run.obs.to_text())
     vm = preferred_view_map(run.obs)
     if vm is None:

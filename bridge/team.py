@@ -67,8 +67,8 @@ from typing import TextIO
 import numpy as np
 
 from bridge.abducer import IncrementalAbducer, Result, TopoMap
-from bridge.explore import (ExploreError, SimRobotAgent, VisitRecord, arrival_dstate,
-                            star_facts, unexplored)
+from bridge.explore import (Eyes, ExploreError, SimRobotAgent, VisitRecord, appearance_consts,
+                            arrival_dstate, star_facts, unexplored)
 from bridge.market import Target, graph_from_edges, path_to, repeat_coverage_rate, \
     sequential_auction, shortest_paths
 from bridge.online import add_visit_online, merge_into
@@ -183,6 +183,7 @@ class TeamRun:
     cover_travels: int | None = None
     covered: set[tuple[int, int, int, int]] = field(default_factory=set)
     auctions: int = 0
+    appearance_scores: dict[tuple[int, int], float] = field(default_factory=dict)  # (u, v) -> match
 
     @property
     def result(self) -> Result | None:
@@ -377,7 +378,7 @@ def _kidnap_destination(world, here: int, rng: np.random.Generator) -> tuple[int
 # ------------------------------------------------------------------ driver
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
                  max_travels: int = 80, kidnap: tuple[int, int] | None = None,
-                 verify: bool = True, cap: int = 100_000,
+                 verify: bool = True, cap: int = 100_000, appearance: str = "off",
                  out: TextIO | None = sys.stdout) -> TeamRun:
     """Explore ``world`` with ``robots`` robots sharing one abducer (see the module
     docstring). ``kidnap=(robot, n)``: that robot is moved without notice once, on
@@ -390,7 +391,15 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
     unrelated frames wherever their stars allow, and only a robot travelling
     a segment another trace observed can refute a wrong merge (A7 compares
     headings within its own trace). Without it the run stops at the first
-    complete map, as the single-robot explorer does."""
+    complete map, as the single-robot explorer does.
+
+    ``appearance``: "off", or "hard" / "soft": one panoramic camera renders at
+    every arrival's true pose and the abducer gets looks_same /
+    looks_different facts (A9) between visits of every robot; this is what
+    can tell apart the merges that a symmetric floor allows between robots
+    whose frames are unrelated."""
+    consts = appearance_consts(appearance)
+    eyes = Eyes(world, seed) if consts else None
     rng = np.random.default_rng(np.random.SeedSequence([seed, robots, START_MODES.index(start)
                                                         if start in START_MODES else 9]))
     places = start_places(world, robots, start, rng)
@@ -399,6 +408,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
     truth = world.truth
     seg_of = _segment_lookup(truth)
     run = TeamRun()
+    if eyes is not None:
+        run.appearance_scores = eyes.tracker.scores
     queue: list[tuple[float, int, int, Arrival]] = []
     order = 0
     for r, p in enumerate(places):
@@ -422,7 +433,7 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         member.busy = True
         heapq.heappush(queue, (0.0, order, r, arrival))
         order += 1
-    abducer = IncrementalAbducer()
+    abducer = IncrementalAbducer(consts)
     kidnap_pending = kidnap is not None
     v = 0
     total_travels = 0
@@ -437,6 +448,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
             j = arrival_dstate(star, arrival.heading)  # type: ignore[arg-type]
             facts.travels.append(Travel(src, dst_i, v, j))
             facts.lengths.append(TravelLength(src, max(1, int(round(length * 100)))))
+        if eyes is not None:
+            eyes.look(v, len(star.dstates), arrival.true_pose, facts)
         run.visits.append(VisitRecord(v, star, star.center, arrival.true_pose[:2],
                                       arrival.trajectory_index, arrival.scans))
         run.robot_of.append(r)
@@ -543,12 +556,11 @@ def _depart(world, m: TeamMember, topo: TopoMap, place_d: int, target: tuple[int
     v = m.visit
     i = visit_dstate(topo, v, place_d)
     d = m.star.dstates[i]
-    agent.goto(m.star.center)
     start_index = len(agent.robot.trajectory) - 1
     m.travels += 1
     m.claim = (target[0], target[1])
     try:
-        length, heading = agent.leave(d.heading_rad, d.law)
+        length, heading = agent.depart(m.star, d)
     except ExploreError as exc:
         m.lost = f"after visit {v}: {exc}"
         m.claim = None
@@ -626,6 +638,15 @@ def score(world, run: TeamRun, start: str) -> TeamScore:
         cuts=len(run.cuts), stopped=run.stopped)
 
 
+def appearance_report(run: TeamRun) -> str:
+    """How many looks_same / looks_different facts of the run are right (scoring)."""
+    from bridge.appearance import fact_accuracy
+    known = [p if p is not None else -1 - v for v, p in enumerate(run.true_place_of)]
+    a = fact_accuracy(run.obs, known)
+    return (f"looks_same {a['same_right']} right, {a['same_wrong']} wrong; "
+            f"looks_different {a['different_right']} right, {a['different_wrong']} wrong")
+
+
 # --------------------------------------------------------------- pictures
 def draw_trajectories(world, run: TeamRun, path: str, title: str = "") -> str:
     """PNG of the world's walls and every robot's true trajectory (one colour
@@ -688,7 +709,7 @@ def run_team(args: argparse.Namespace) -> int:
     explore with a team, write facts.lp, map.json, map.png and trajectories.png
     to ``args.out``. Reads ``args.world, .out, .robots, .seed, .max_travels,
     .count_cap, .mode`` and, when present, ``args.start`` (dispersed|same) and
-    ``args.kidnap`` (ROBOT:TRAVELS). Exit 0 with a map, 1 without, 2 on an
+    ``args.kidnap`` (ROBOT:TRAVELS) and ``args.appearance`` (off|hard|soft). Exit 0 with a map, 1 without, 2 on an
     input error."""
     from bridge.explore_cli import load_world, truth_counts
     from bridge.layout import relax
@@ -706,8 +727,10 @@ def run_team(args: argparse.Namespace) -> int:
         begun = wallclock.perf_counter()
         print(f"exploring {args.world} with {args.robots} robots ({start} start, seed {args.seed}); "
               "one line per visit:")
+        appearance = getattr(args, "appearance", None) or "off"
         run = explore_team(world, args.robots, seed=args.seed, start=start,
-                           max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap)
+                           max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
+                           appearance=appearance)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -716,7 +739,7 @@ def run_team(args: argparse.Namespace) -> int:
     if result is None or result.map is None:
         print("no map: nothing to write", file=sys.stderr)
         return 1
-    abducer = IncrementalAbducer()
+    abducer = IncrementalAbducer(appearance_consts(appearance))
     for w in run.obs.visits():
         abducer.add_visit(run.obs.for_visit(w), solve=False)
     result = abducer.preferred()
@@ -746,6 +769,8 @@ def run_team(args: argparse.Namespace) -> int:
         f" (truth: {t['num_places']} places, {t['num_paths']} paths, {t['num_segments']} segments" \
         + ("; sizes agree but visits are grouped wrongly" if s.sizes_true else "") + ")"
     print(summary_line(data, verdict))
+    if run.obs.looks_same or run.obs.looks_different:
+        print("appearance facts against the truth: " + appearance_report(run))
     print(f"wrote {args.out}/: facts.lp map.json map.png trajectories.png")
     return 0
 
@@ -763,6 +788,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--mode", choices=["lpm", "views"], default="lpm")
     p.add_argument("--start", choices=list(START_MODES), default="dispersed")
     p.add_argument("--kidnap", default=None, help="ROBOT:TRAVELS, e.g. 1:2")
+    p.add_argument("--appearance", choices=["off", "hard", "soft"], default="off")
     return run_team(p.parse_args(argv))
 
 

@@ -128,6 +128,30 @@ class PlaceDetector:
         return False, None, None
 
 
+def place_centre(scans_and_poses, xy, config: DetectorConfig = DetectorConfig(),
+                 reach_m: float = 4.0) -> tuple[float, float] | None:
+    """The centre of the place neighbourhood a robot at ``xy`` is in, from all
+    the scans gathered so far (an LPM centred at ``xy``): the nearest place
+    core within ``reach_m`` metres whose star is a place and whose region
+    (bounded by its gateways) contains ``xy``; None when there is none.
+
+    Why: the detector reports a core as soon as the robot enters a place, from
+    the scans of the approach; in a wide place (an atrium entered from one
+    side) that core can be the junction of the entrance, metres from the
+    centre, and a star read there is wrong. With the scans taken on the way
+    into the place the skeleton's junction moves to the true centre."""
+    lpm = build_lpm(scans_and_poses, xy, config.lpm)
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    near = sorted((math.dist(c.xy, xy), c.node, c) for c in find_place_cores(graph, frame, config.cores)
+                  if math.dist(c.xy, xy) <= reach_m)
+    for _, _, core in near:
+        star = star_at(graph, frame, core.node, None, config.gateway, config.star)
+        if star.is_place() and inside_place_region(graph, frame, star, xy):
+            return (float(core.xy[0]), float(core.xy[1]))
+    return None
+
+
 def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,
                     config: DetectorConfig = DetectorConfig()) -> Star | None:
     """The star of the place at `center_xy` from all the scans gathered in its neighbourhood

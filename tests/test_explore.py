@@ -107,8 +107,14 @@ def test_exploration_with_a_camera_writes_appearance_facts() -> None:
     # Extension A9: panoramas at the visits give looks_same / looks_different
     # pairs; as a preference (soft) they keep the true map of the T-maze.
     world = load_world("tmaze")
+    from bridge.appearance import EXPLORE_CONFIG, judge
     run = explore_world(world, seed=0, out=None, count=False, appearance="soft")
-    assert run.obs.looks_same or run.obs.looks_different
+    assert run.appearance_scores           # pairs of visits with equal star sizes were compared
+    # Every compared pair outside the margin got its fact, none inside it.
+    for pair, value in run.appearance_scores.items():
+        verdict = judge(value, EXPLORE_CONFIG)
+        assert (pair in run.obs.looks_same) == (verdict == "same")
+        assert (pair in run.obs.looks_different) == (verdict == "different")
     from bridge.validate import validate
     assert validate(run.obs) == []
     topo = run.results[-1].map

@@ -129,3 +129,23 @@ def test_view_facts_are_deterministic_and_independent_of_the_ground_truth() -> N
     b = explore_views_world(blind, seed=2, out=None, count=False, count_lpm=False)
     assert a.obs.to_text() == b.obs.to_text() and a.obs.views
     assert b.true_identification() is None and a.true_identification() is not None
+
+
+def test_camera_views_come_from_radial_edges_one_per_visit() -> None:
+    """``--views camera``: the view of every dstate of a visit is the radial-edge
+    code of the panorama there (rotation invariant, so one code per visit), and
+    the same seed gives the same facts."""
+    world = load_world("tmaze")
+    run = explore_views_world(world, seed=0, count=False, count_lpm=False, views="camera", out=None)
+    again = explore_views_world(world, seed=0, count=False, count_lpm=False, views="camera", out=None)
+    assert run.obs.to_text() == again.obs.to_text()
+    views = {v.step: v.view for v in run.obs.views}
+    by_visit: dict[int, set[str]] = {}
+    for step in run.steps:
+        by_visit.setdefault(step.visit, set()).add(views[step.step])
+    assert len(by_visit) == run.travels + 1 >= 4
+    assert all(len(codes) == 1 and next(iter(codes)).startswith("r") for codes in by_visit.values())
+    # Not the laser's letters: the codes are counts of long radial edges.
+    assert all(next(iter(c))[1:].isdigit() for c in by_visit.values())
+    with pytest.raises(ValueError, match="views must be one of laser, camera"):
+        explore_views_world(world, views="sonar", out=None)

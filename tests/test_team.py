@@ -103,3 +103,21 @@ def test_run_team_writes_outputs_and_rejects_bad_input(tmp_path, capsys) -> None
     assert run_team(bad) == 2
     assert "only 4 places" in capsys.readouterr().err
     assert run_team(argparse.Namespace(**{**vars(args), "mode": "views"})) == 2
+
+
+def test_team_with_appearance_writes_a9_facts_that_agree_with_the_truth() -> None:
+    """``appearance="soft"``: one camera renders at every robot's arrivals; the
+    facts pair visits of different robots too, none contradicts the truth on
+    the T maze, and the true map is kept."""
+    world = load_world("tmaze")
+    run = explore_team(world, 2, seed=0, appearance="soft", out=None)
+    s = score(world, run, "dispersed")
+    assert s.sizes_true and s.partition_true
+    facts = [*run.obs.looks_same, *run.obs.looks_different]
+    assert facts and validate(run.obs) == []
+    assert any(run.robot_of[u] != run.robot_of[v] for u, v in facts)
+    assert all((run.true_place_of[u] == run.true_place_of[v]) == (f in run.obs.looks_same)
+               for f in facts for u, v in [f])
+    assert set(run.appearance_scores) >= {(min(f), max(f)) for f in facts}
+    with pytest.raises(ValueError, match="appearance must be one of off, hard, soft"):
+        explore_team(world, 2, appearance="sometimes", out=None)
