@@ -20,6 +20,7 @@ rotation, the segments and the paths in order (SPEC sections 2 and 4).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 from typing import Iterable, NamedTuple, Sequence
@@ -340,6 +341,7 @@ class IncrementalAbducer:
         self._ground([("base", [])])
         self.visits: list[int] = []
         self.cuts: set[int] = set()
+        self.distrusted: set[int] = set()     # visits whose looks_different facts were dropped
         self.last: Result | None = None
 
     def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
@@ -354,7 +356,7 @@ class IncrementalAbducer:
         v = visits[0]
         if self.visits and v <= self.visits[-1]:
             raise ValueError(f"visit {v} added after visit {self.visits[-1]}: visits come in order")
-        obs = self._without_cut_travels(obs) if self.cuts else obs
+        obs = self._kept(obs) if self.cuts or self.distrusted else obs
         self._history.append(obs)
         self._decoder.add(obs)
         part = f"obs_{v}"
@@ -374,23 +376,39 @@ class IncrementalAbducer:
         if visit not in self.visits:
             raise ValueError(f"visit {visit} has not been added")
         self.cuts.add(visit)
-        history = [self._without_cut_travels(o) for o in self._history]
+        return self._rebuild(f"rebuilt after cut", visit)
+
+    def distrust_appearance(self, visit: int) -> Result:
+        """Drop the ``looks_different`` facts whose later visit is ``visit``
+        (extension A9): the camera is a fallible sensor, and when its hard
+        verdicts leave no map they are the likelier error. Rebuilds the
+        Control once, as :meth:`cut` does."""
+        if visit not in self.visits:
+            raise ValueError(f"visit {visit} has not been added")
+        self.distrusted.add(visit)
+        return self._rebuild("rebuilt without looks_different", visit)
+
+    def _rebuild(self, why: str, visit: int) -> Result:
+        history = [self._kept(o) for o in self._history]
         fresh = IncrementalAbducer(self._consts)
         fresh.cuts = set(self.cuts)
+        fresh.distrusted = set(self.distrusted)
         for obs in history:
             fresh.add_visit(obs, solve=False)
         self.__dict__.update(fresh.__dict__)
-        self.ground_log.append([("rebuilt after cut", (visit,))])
+        self.ground_log.append([(why, (visit,))])
         self.last = _solve_preferred(self._ctl, self._decoder)
         return self.last
 
-    def _without_cut_travels(self, obs: Observations) -> Observations:
+    def _kept(self, obs: Observations) -> Observations:
+        """``obs`` without the travels into cut visits and the looks_different
+        facts of distrusted visits."""
         keep = [t for t in obs.travels if t.to_visit not in self.cuts]
         sources = {t.visit for t in keep}
-        return Observations(dstates=obs.dstates, reverses=obs.reverses, travels=keep,
-                            lengths=[x for x in obs.lengths if x.visit in sources],
-                            headings=obs.headings, looks_same=obs.looks_same,
-                            looks_different=obs.looks_different)
+        different = [f for f in obs.looks_different if max(f) not in self.distrusted]
+        return dataclasses.replace(obs, travels=keep,
+                                   lengths=[x for x in obs.lengths if x.visit in sources],
+                                   looks_different=different)
 
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder)

@@ -41,13 +41,22 @@ def merge_into(target: Observations, part: Observations) -> None:
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
                      cap: int, out: TextIO | None) -> tuple[Result, Observations, bool]:
-    """Add one visit to the online abducer; when no map explains it and a
-    travel arrives at it, split the trace there (a kidnapping). Counts the
+    """Add one visit to the online abducer; when no map explains it, first
+    drop its looks_different facts (if any), then, when a travel arrives at
+    it, split the trace there (a kidnapping). Counts the
     candidate maps when ``count`` and prints the progress line. Returns the
     result, the visit's facts as kept, and whether the trace was split."""
     v = part.visits()[0]
     result = abducer.add_visit(part)
     split = False
+    if result.map is None and part.looks_different:
+        # Appearance (A9) is a fallible sensor: before believing in a
+        # kidnapping, try the visit without its looks_different verdicts.
+        if out:
+            print(f"visit {v}: no map explains it with its {len(part.looks_different)} "
+                  f"looks_different facts; dropping them", file=out)
+        result = abducer.distrust_appearance(v)
+        part = dataclasses.replace(part, looks_different=[])
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "

@@ -201,3 +201,28 @@ def test_panoramas_on_aces_unfold_the_fold_without_headings() -> None:
     again, _ = run_appearance(ex.run, aces_grid(), sim, mapping, noise_xy=0.1, seed=0)
     assert again.to_text() == obs.to_text()
     assert all(0.0 <= s <= 1.0 for s in tracker.scores.values()) and not math.isnan(sum(tracker.scores.values()))
+
+
+def test_online_drops_looks_different_that_leave_no_map_before_splitting() -> None:
+    """Out and straight back (A2 + A3 force visit 2 to be visit 0's place): a
+    wrong looks_different(0,2) leaves no map in hard mode; the online driver
+    drops that visit's looks_different facts instead of splitting the trace."""
+    from bridge.online import add_visit_online
+    run = simulate(aces_grid(), [(0, 1, 0)], seed=0)
+    obs = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 2)]))
+    assert solve(obs, consts={"appearance": 1}).map is None
+    online = IncrementalAbducer({"appearance": 1})
+    kept = []
+    for v in obs.visits():
+        result, part, split = add_visit_online(online, obs.for_visit(v), count=False, cap=10, out=None)
+        assert not split
+        kept.append(part)
+    assert result.map is not None and result.map.place_of[2] == 0
+    assert kept[2].looks_different == [] and kept[2].travels == obs.for_visit(2).travels
+    assert online.distrusted == {2} and online.cuts == set()
+    # Facts that a map explains are kept.
+    good = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 1)]))
+    online = IncrementalAbducer({"appearance": 1})
+    kept = [add_visit_online(online, good.for_visit(v), count=False, cap=10, out=None)[1]
+            for v in good.visits()]
+    assert kept[1].looks_different == [LooksDifferent(0, 1)] and online.distrusted == set()
