@@ -32,8 +32,11 @@ Usage (from the repository root)::
     PYTHONPATH=. .venv/bin/python benchmarks/bench_pathmerge.py --sim aces:2:0 aces:3:0 --travels 40
 
 ``--sim``: the traces of team explorations in the pymunk simulator
-(``bridge.team.explore_team``, facts from perception) instead of random walks
-on graph offices; ``--travels`` then bounds the whole team's travels.
+(``bridge.team.explore_team``, facts from perception, appearance soft while
+exploring) instead of random walks on graph offices; ``--travels`` then
+bounds the whole team's travels. Each run gives two rows: the ASP abducer
+on A1-A7 alone (``appearance=0``) and with the appearance facts (``+a``,
+soft); the path-merging columns are the same in both.
 
 Prints one row per case and the means; asserts nothing.
 """
@@ -104,7 +107,7 @@ def cross_pairs(run: Run) -> list[tuple[int, int]]:
 
 def score(same: Sequence[bool], truth: Sequence[bool]) -> Scores:
     """Accuracy, precision and recall of same-place verdicts (1.0 when undefined)."""
-    s, t = np.array(same), np.array(truth)
+    s, t = np.array(same, dtype=bool), np.array(truth, dtype=bool)
     hits = int((s & t).sum())
     return Scores(float((s == t).mean()), hits / s.sum() if s.sum() else 1.0,
                   hits / t.sum() if t.sum() else 1.0)
@@ -134,26 +137,33 @@ def run_case(case: Case, travels: int) -> dict[str, object]:
     return measure(make_run(case, travels), f"office{case.n} s{case.seed} r{case.robots}")
 
 
-def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int) -> Run:
+def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int,
+                 appearance: str = "soft") -> Run:
     """The traces of a team exploration in the pymunk simulator
     (:func:`bridge.team.explore_team`: perception's facts, unrelated odometry
-    frames, market allocation) as a :class:`Run` whose truth is the true place
+    frames, market allocation, appearance facts as ``appearance``) as a
+    :class:`Run` whose truth is the true place
     of each visit (a visit at no true place gets a place of its own)."""
     from bridge.explore_cli import load_world
     from bridge.team import explore_team
-    team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels, out=None)
+    team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels,
+                        appearance=appearance, out=None)
     n = len(team.true_place_of)
     place_of = tuple(p if p is not None else -1 - v for v, p in enumerate(team.true_place_of))
     return Run(team.obs, place_of, (0,) * n, tuple(team.robot_of), tuple(math.degrees(m.frame[2])
                for m in team.members), ())
 
 
-def measure(run: Run, name: str) -> dict[str, object]:
-    """Every measurement of one run of several traces, as a row named ``name``."""
+def measure(run: Run, name: str, consts: dict[str, int] | None = None) -> dict[str, object] | None:
+    """Every measurement of one run of several traces, as a row named ``name``
+    (the ASP abducer solved with ``consts``); None when no two visits of
+    different traces exist (a robot dropped out at its start)."""
     pairs = cross_pairs(run)
+    if not pairs:
+        return None
     truth = [run.place_of[u] == run.place_of[v] for u, v in pairs]
     started = time.perf_counter()
-    result = solve(run.obs)
+    result = solve(run.obs, consts=consts)
     asp_time = time.perf_counter() - started
     asp = result.map.place_of if result.map else {v: v for v in range(len(run.place_of))}
     started = time.perf_counter()
@@ -212,10 +222,18 @@ def main(argv: Sequence[str] | None = None) -> None:
         rows = []
         for spec in args.sim:
             *world, robots, seed = spec.split(":")
-            rows.append(measure(sim_team_run(":".join(world), int(robots), int(seed), args.travels),
-                                f"{':'.join(world)} r{robots} s{seed}"[:18]))
+            run = sim_team_run(":".join(world), int(robots), int(seed), args.travels)
+            label = f"{':'.join(world)[:10]} r{robots}s{seed}"
+            for tag, consts in (("", {"appearance": 0}), ("+a", {"appearance": 2})):
+                row = measure(run, (label + tag)[:18], consts)
+                if row is None:
+                    print(f"{spec}: no visits of two different robots (a robot dropped out)",
+                          file=sys.stderr)
+                    break
+                rows.append(row)
         print(f"path merging vs ASP abducer on simulated team explorations (at most {args.travels} "
-              f"travels in all), scores over cross-trace visit pairs")
+              f"travels in all; appearance soft while exploring), scores over cross-trace visit "
+              f"pairs; ASP rows: A1-A7 alone, '+a' with the appearance facts (soft)")
         print_table(rows)
         return
     cases = [Case(args.sizes[k % len(args.sizes)], k, 2 + k % 2) for k in range(args.cases)]

@@ -39,6 +39,13 @@ robots"; paper 001, sec. 4). What happens:
   through ``place_of``/``rotation``, because place names change when maps
   are revised. The run stops when the preferred map has no unexplored
   dstate.
+- **Appearance** (optional, ``--appearance soft|hard``): one panoramic camera
+  renders at every arrival's true pose and the abducer gets ``looks_same`` /
+  ``looks_different`` facts (extension A9) between visits of any robots.
+  Without them, traces in unrelated frames on a symmetric floor merge in as
+  many ways as the floor has symmetries (the map has the true sizes, the
+  visits are grouped wrongly); soft mode picks among equally simple maps,
+  hard mode also rules out folds with fewer places.
 - **Kidnapping** (optional, once): a chosen robot, on the first arrival
   after a given number of its travels along a segment the map already
   knows, is moved without notice to another true place; the driver's trace
