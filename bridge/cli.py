@@ -1,4 +1,5 @@
-"""Command lines of SPEC section 5: ``python -m bridge solve|explore|replay|demo``.
+"""Command lines of SPEC section 5: ``python -m bridge solve|explore|replay|demo``,
+and ``pathmerge`` (issue 6: path merging from view sequences against the abducer).
 
 Exit codes of ``solve``: 0 a map exists, 1 no map explains the observations
 (the earliest visit or step after which none can is named), 2 input error.
@@ -109,8 +110,14 @@ def _register_replay(sub: argparse._SubParsersAction) -> None:
     register(sub)
 
 
+def _register_pathmerge(sub: argparse._SubParsersAction) -> None:
+    from bridge.pathmerge_cli import register
+    register(sub)
+
+
 _EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [_register_explore,
-                                                                        _register_replay]
+                                                                        _register_replay,
+                                                                        _register_pathmerge]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -533,3 +533,68 @@ def view_code(sig: Signature, long_edge: float = 0.9) -> str:
     so stability beats distinctiveness (the abducer sorts out aliasing).
     """
     return f"r{int(np.sum(sig.lengths >= long_edge))}"
+
+
+# ---- command line -------------------------------------------------------------------------
+
+#: Match score at or above which the command line calls two panoramas the same place.
+SAME_PLACE_SCORE = 0.60
+
+
+def read_panorama(path: str) -> np.ndarray:
+    """An image file as the RGB uint8 (H, W, 3) array this module expects (the simulator's
+    layout; OpenCV reads BGR), or a ValueError naming the file and what is wrong."""
+    try:
+        with open(path, "rb"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot open ({exc.strerror or exc})") from None
+    bgr = cv2.imread(path, cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise ValueError(f"{path}: not a readable image (OpenCV cannot decode it)")
+    try:
+        return check_image(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m perception.radial IMAGE [OTHER]``: radial edges and view code of an unwrapped
+    360-degree panorama (PNG etc.), and with a second image their signature match and verdict.
+
+    It shows what perception sees in a recorded or rendered image without the simulator:
+    each edge's bearing (degrees CCW from straight ahead, the centre column) and length
+    (fraction of the image height). Returns 0, or 2 on bad input (``input error:`` on stderr).
+    """
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog="python -m perception.radial",
+                                 description="Radial edges, view code and place match of unwrapped "
+                                             "360-degree panoramas (paper 002).")
+    ap.add_argument("image", help="panorama image file (columns = azimuth, centre column straight ahead)")
+    ap.add_argument("other", nargs="?", help="a second panorama: compare the two places")
+    args = ap.parse_args(argv)
+    try:
+        images = [(p, read_panorama(p)) for p in [args.image] + ([args.other] if args.other else [])]
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return 2
+    sigs = []
+    for path, image in images:
+        edges = radial_edges(image)
+        sig = signature(edges)
+        sigs.append(sig)
+        print(f"{path}: {image.shape[1]} x {image.shape[0]} pixels, {len(edges)} radial edges")
+        for e in edges:
+            print(f"  bearing {math.degrees(e.bearing):+7.1f} deg  length {e.length:.2f}")
+        print(f"  view code: {view_code(sig)}")
+    if len(sigs) == 2:
+        score = match(*sigs).score
+        verdict = "same place" if score >= SAME_PLACE_SCORE else "different places"
+        print(f"match score {score:.3f} (threshold {SAME_PLACE_SCORE:.2f}): {verdict}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
