@@ -559,3 +559,81 @@ def detect_nodes(scans: Iterable[tuple[np.ndarray, np.ndarray, float, Sequence[f
     for ranges, angles, max_range, pose in scans:
         nodes += detector.update(ranges, angles, max_range, pose)
     return nodes + detector.finish()
+
+
+# ------------------------------------------------------------ command line
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m perception.freebeam LOG [--max-range M] [--limit N]``: free-beam nodes of a
+    recorded CARMEN log (FLASER / ROBOTLASER1 lines, plain or ``.gz``).
+
+    Runs :class:`FreeBeamNodeDetector` (default :class:`DetectorConfig`: the paper's rules)
+    over the log's scans at their odometry poses, to see what the cooperative-exploration
+    seed's place detector makes of real data without the simulator. Prints one line per
+    node as its region closes (odometry frame; opening directions in degrees, CCW), then
+    a count per type. Returns 0, or 2 on bad input (``input error:`` on stderr).
+    """
+    import argparse
+    import sys
+
+    from perception.carmen import LaserRecord, read_carmen
+
+    def positive(kind):
+        def parse(text: str):
+            value = kind(text)
+            if not value > 0:
+                raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+            return value
+        return parse
+
+    ap = argparse.ArgumentParser(prog="python -m perception.freebeam",
+                                 description="Free-beam nodes (types I/II/III, paper 001) along a CARMEN log.")
+    ap.add_argument("log", help="CARMEN log file (.log, .clf, optionally .gz)")
+    ap.add_argument("--max-range", type=positive(float), default=None, metavar="M",
+                    help="free-beam maximum range, metres: a reading >= M is a free beam "
+                         "(default: the sensor's maximum range given by the log; never more than it)")
+    ap.add_argument("--limit", type=positive(int), default=None, metavar="N", help="stop after N scans")
+    args = ap.parse_args(argv)
+
+    detector = FreeBeamNodeDetector()
+    times: list[float] = []
+    counts = {t: 0 for t in (NodeType.I, NodeType.II, NodeType.III)}
+
+    def report(nodes: list[FreeBeamNode]) -> None:
+        for node in nodes:
+            k = sum(counts.values())
+            counts[node.node_type] += 1
+            dirs = " ".join(f"{math.degrees(d):+.0f}" for d in node.directions)
+            print(f"node {k:4d}  scan {node.scan_index:5d}  t {times[node.scan_index]:.2f}  "
+                  f"type {node.node_type.name:3s}  at ({node.position[0]:+8.2f}, {node.position[1]:+8.2f}) m  "
+                  f"openings {dirs} deg")
+
+    try:
+        for record in read_carmen(args.log):
+            if not isinstance(record, LaserRecord):
+                continue
+            if args.limit is not None and len(times) >= args.limit:
+                break
+            scan = record.scan
+            max_range = scan.max_range if args.max_range is None else min(args.max_range, scan.max_range)
+            times.append(record.timestamp)
+            try:
+                report(detector.update(scan.ranges, scan.angles, max_range, record.odom))
+            except ValueError as exc:
+                raise ValueError(f"{args.log}: laser scan {len(times) - 1}: {exc}") from None
+            if len(times) % 1000 == 0:
+                print(f"... {len(times)} scans, {sum(counts.values())} nodes", file=sys.stderr, flush=True)
+        if not times:
+            raise ValueError(f"{args.log}: no laser scans (no FLASER or ROBOTLASER1 lines)")
+    except (OSError, EOFError, ValueError) as exc:  # missing / unreadable file, broken gzip, bad line
+        message = str(exc) if args.log in str(exc) else f"{args.log}: {exc}"
+        print(f"input error: {message}", file=sys.stderr)
+        return 2
+    report(detector.finish())
+    summary = ", ".join(f"{t.name} {n}" for t, n in counts.items())
+    range_note = "from the log" if args.max_range is None else f"{args.max_range:g} m"
+    print(f"{len(times)} scans, {sum(counts.values())} nodes ({summary}); max range {range_note}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
