@@ -14,6 +14,10 @@
 %     2  soft: a preference below places and paths (priority 0): among the
 %        maps the SPEC's policy prefers, fewest one-place pairs that look
 %        different, most one-place pairs that look the same.
+%     3  repair: fewest one-place pairs that look different FIRST (priority
+%        3, above places), then the SPEC's policy. Used by the online driver
+%        when hard mode leaves no map: the clashes of this mode's preferred
+%        map are the fewest looks_different facts to drop.
 % looks_same is never a hard constraint: two places may look alike
 % (perceptual aliasing), which is what the map abducer is for.
 %
@@ -45,3 +49,6 @@ a9_merge(T,U) :- step(T), a9_same(T,U), at_place(T,P,_), at_place(U,P,_).
 % Soft: priority 0, below fewest places (2) and fewest paths (1).
 #minimize { 1@0,T,U,a9_clash : a9_clash(T,U), appearance = 2, step(T) ;
            -1@0,T,U,a9_merge : a9_merge(T,U), step(T) }.
+
+% Repair: fewest clashes above everything else (priority 3).
+#minimize { 1@3,T,U,a9_clash : a9_clash(T,U), appearance = 3, step(T) }.

@@ -24,7 +24,7 @@
 #const len_rel = 25.     % percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.
-#const appearance = 1.  % A9 (extension): 0 off, 1 hard, 2 soft (docs/SPEC-extensions.md)
+#const appearance = 1.  % A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 
 step(T) :- dstate(T,_,_).
 

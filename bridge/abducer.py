@@ -341,7 +341,7 @@ class IncrementalAbducer:
         self._ground([("base", [])])
         self.visits: list[int] = []
         self.cuts: set[int] = set()
-        self.distrusted: set[int] = set()     # visits whose looks_different facts were dropped
+        self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
         self.last: Result | None = None
 
     def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
@@ -356,7 +356,7 @@ class IncrementalAbducer:
         v = visits[0]
         if self.visits and v <= self.visits[-1]:
             raise ValueError(f"visit {v} added after visit {self.visits[-1]}: visits come in order")
-        obs = self._kept(obs) if self.cuts or self.distrusted else obs
+        obs = self._kept(obs) if self.cuts or self.dropped else obs
         self._history.append(obs)
         self._decoder.add(obs)
         part = f"obs_{v}"
@@ -378,21 +378,38 @@ class IncrementalAbducer:
         self.cuts.add(visit)
         return self._rebuild(f"rebuilt after cut", visit)
 
-    def distrust_appearance(self, visit: int) -> Result:
-        """Drop the ``looks_different`` facts whose later visit is ``visit``
-        (extension A9): the camera is a fallible sensor, and when its hard
-        verdicts leave no map they are the likelier error. Rebuilds the
-        Control once, as :meth:`cut` does."""
-        if visit not in self.visits:
-            raise ValueError(f"visit {visit} has not been added")
-        self.distrusted.add(visit)
-        return self._rebuild("rebuilt without looks_different", visit)
+    def repair_appearance(self) -> Result:
+        """When hard appearance (A9) leaves no map: drop the fewest
+        ``looks_different`` facts that make a map possible, and re-solve.
+
+        The camera is a fallible sensor. The visits so far are solved once
+        more with ``appearance=3`` (fewest one-place pairs that look
+        different first, then the SPEC's policy); the pairs its preferred
+        map puts at one place are dropped for good (:attr:`dropped`) and the
+        Control is rebuilt once, as :meth:`cut` does. When even that mode
+        finds no map, the travels or stars themselves contradict each other
+        and nothing is dropped. Returns the new preferred result."""
+        if not self.visits:
+            raise ValueError("no visit has been added")
+        everything = Observations()
+        for obs in self._history:
+            for f in dataclasses.fields(Observations):
+                getattr(everything, f.name).extend(getattr(obs, f.name))
+        repair = solve(everything, consts={**(self._consts or {}), "appearance": 3})
+        if repair.map is None:
+            return self.last if self.last is not None else repair
+        place = repair.map.place_of
+        clashes = {(min(f), max(f)) for f in everything.looks_different if place[f[0]] == place[f[1]]}
+        if not clashes:
+            return self.last if self.last is not None else repair
+        self.dropped |= clashes
+        return self._rebuild("rebuilt without looks_different", self.visits[-1])
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
         fresh = IncrementalAbducer(self._consts)
         fresh.cuts = set(self.cuts)
-        fresh.distrusted = set(self.distrusted)
+        fresh.dropped = set(self.dropped)
         for obs in history:
             fresh.add_visit(obs, solve=False)
         self.__dict__.update(fresh.__dict__)
@@ -401,11 +418,11 @@ class IncrementalAbducer:
         return self.last
 
     def _kept(self, obs: Observations) -> Observations:
-        """``obs`` without the travels into cut visits and the looks_different
-        facts of distrusted visits."""
+        """``obs`` without the travels into cut visits and the dropped
+        looks_different facts."""
         keep = [t for t in obs.travels if t.to_visit not in self.cuts]
         sources = {t.visit for t in keep}
-        different = [f for f in obs.looks_different if max(f) not in self.distrusted]
+        different = [f for f in obs.looks_different if (min(f), max(f)) not in self.dropped]
         return dataclasses.replace(obs, travels=keep,
                                    lengths=[x for x in obs.lengths if x.visit in sources],
                                    looks_different=different)

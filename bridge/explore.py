@@ -446,7 +446,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out)
+        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
+                                            so_far=run.obs)
         merge_into(run.obs, facts)
         run.add_result(result)
         topo = result.map

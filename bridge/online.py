@@ -40,23 +40,34 @@ def merge_into(target: Observations, part: Observations) -> None:
 
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
-                     cap: int, out: TextIO | None) -> tuple[Result, Observations, bool]:
+                     cap: int, out: TextIO | None,
+                     so_far: Observations | None = None) -> tuple[Result, Observations, bool]:
     """Add one visit to the online abducer; when no map explains it, first
-    drop its looks_different facts (if any), then, when a travel arrives at
-    it, split the trace there (a kidnapping). Counts the
+    drop the fewest looks_different facts that allow one
+    (:meth:`IncrementalAbducer.repair_appearance`; the dropped facts of
+    earlier visits are also removed from ``so_far``, the facts merged so far,
+    when given), then, when a travel arrives at it and there is still no
+    map, split the trace there (a kidnapping). Counts the
     candidate maps when ``count`` and prints the progress line. Returns the
     result, the visit's facts as kept, and whether the trace was split."""
     v = part.visits()[0]
     result = abducer.add_visit(part)
     split = False
-    if result.map is None and part.looks_different:
+    if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
         # Appearance (A9) is a fallible sensor: before believing in a
-        # kidnapping, try the visit without its looks_different verdicts.
-        if out:
-            print(f"visit {v}: no map explains it with its {len(part.looks_different)} "
-                  f"looks_different facts; dropping them", file=out)
-        result = abducer.distrust_appearance(v)
-        part = dataclasses.replace(part, looks_different=[])
+        # kidnapping, drop the fewest looks_different facts that allow a map.
+        before = set(abducer.dropped)
+        result = abducer.repair_appearance()
+        gone = abducer.dropped - before
+        if gone:
+            if out:
+                print(f"visit {v}: no map explains it with the appearance facts; dropping "
+                      f"looks_different {sorted(gone)}", file=out)
+            part = dataclasses.replace(part, looks_different=[
+                f for f in part.looks_different if (min(f), max(f)) not in gone])
+            if so_far is not None:
+                so_far.looks_different[:] = [f for f in so_far.looks_different
+                                             if (min(f), max(f)) not in gone]
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "
@@ -86,7 +97,8 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
     abducer = IncrementalAbducer(consts)
     run = OnlineRun()
     for part in visits:
-        result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out)
+        result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out,
+                                               so_far=run.obs)
         v = part.visits()[0]
         if split:
             run.cuts.append(v)

@@ -468,7 +468,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
             run.covered.add(seg_of[arrival.true_segment])
             if run.cover_time is None and len(run.covered) == len(truth.segments):
                 run.cover_time, run.cover_travels = now, total_travels
-        result, facts, split = add_visit_online(abducer, facts, count=False, cap=cap, out=None)
+        result, facts, split = add_visit_online(abducer, facts, count=False, cap=cap, out=None,
+                                                so_far=run.obs)
         if split:
             run.cuts.append(v)
         if out:

@@ -206,23 +206,32 @@ def test_panoramas_on_aces_unfold_the_fold_without_headings() -> None:
 def test_online_drops_looks_different_that_leave_no_map_before_splitting() -> None:
     """Out and straight back (A2 + A3 force visit 2 to be visit 0's place): a
     wrong looks_different(0,2) leaves no map in hard mode; the online driver
-    drops that visit's looks_different facts instead of splitting the trace."""
+    drops exactly that fact (the fewest that allow a map) instead of
+    splitting the trace, and keeps the right ones."""
     from bridge.online import add_visit_online
     run = simulate(aces_grid(), [(0, 1, 0)], seed=0)
-    obs = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 2)]))
+    obs = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 1), LooksDifferent(0, 2)]))
     assert solve(obs, consts={"appearance": 1}).map is None
     online = IncrementalAbducer({"appearance": 1})
+    so_far = Observations()
     kept = []
     for v in obs.visits():
-        result, part, split = add_visit_online(online, obs.for_visit(v), count=False, cap=10, out=None)
+        result, part, split = add_visit_online(online, obs.for_visit(v), count=False, cap=10,
+                                               out=None, so_far=so_far)
         assert not split
         kept.append(part)
     assert result.map is not None and result.map.place_of[2] == 0
     assert kept[2].looks_different == [] and kept[2].travels == obs.for_visit(2).travels
-    assert online.distrusted == {2} and online.cuts == set()
-    # Facts that a map explains are kept.
-    good = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 1)]))
-    online = IncrementalAbducer({"appearance": 1})
-    kept = [add_visit_online(online, good.for_visit(v), count=False, cap=10, out=None)[1]
-            for v in good.visits()]
-    assert kept[1].looks_different == [LooksDifferent(0, 1)] and online.distrusted == set()
+    assert kept[1].looks_different == [LooksDifferent(0, 1)]      # a right fact stays
+    assert online.dropped == {(0, 2)} and online.cuts == set()
+
+
+def test_a9_repair_mode_puts_fewest_clashes_before_fewest_places() -> None:
+    """appearance=3: a map that keeps two visits which look different apart
+    wins over one with fewer places that puts them together."""
+    facts = crossing(0) + crossing(1) + "looks_different(0,1).\n"
+    assert has_map(facts, {1: (0, 0)}, appearance=3)          # not a constraint
+    plain = solve(parse_text(crossing(0) + crossing(1)))
+    repair = solve(parse_text(facts), consts={"appearance": 3})
+    assert plain.map.num_places == 1                             # fewest places merges them
+    assert repair.map.num_places == 2 and repair.map.place_of[1] == 1
