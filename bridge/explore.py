@@ -24,7 +24,9 @@ import math
 import sys
 from collections import deque
 from dataclasses import dataclass, field
-from typing import TextIO
+from typing import Sequence, TextIO
+
+import numpy as np
 
 from bridge.abducer import TopoMap
 from bridge.schema import TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, Travel, TravelLength
@@ -39,6 +41,9 @@ OFF_AXIS_M = 1.5
 #: Metres: a place centre the scans show this far from the detector's core
 #: is driven to before the star is read (see SimRobotAgent._recentre).
 RECENTRE_M = 0.5
+#: Metres: a travel passing this close to the arrival centre (beyond the
+#: closest it gets) has reached it, for its length (see centre_to_centre).
+CENTRE_PASS_M = 0.6
 #: A travel blocked within this many metres of its start did not start well.
 START_BLOCKED_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
@@ -194,6 +199,29 @@ def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:
     return None
 
 
+def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
+    """Metres along ``path`` (poses with x, y, from the departure place's
+    centre) up to the first point that comes within ``CENTRE_PASS_M`` of the
+    closest the path gets to the arrival place's ``centre``, plus the
+    straight rest: the travel's length as a property of the segment. The
+    robot may have run past the centre (to a hall's far wall) and come back,
+    or stopped short of it before driving there; neither counts twice.
+
+    >>> from collections import namedtuple
+    >>> P = namedtuple("P", "x y")
+    >>> path = [P(0, 0), P(5, 0), P(10, 0), P(12, 0), P(10, 0.1)]   # past the centre and back
+    >>> round(centre_to_centre(path, (10.0, 0.1)), 2)
+    10.1
+    """
+    if not path:
+        return 0.0
+    xy = np.array([(p.x, p.y) for p in path], dtype=float)
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    gap = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1])
+    k = int(np.flatnonzero(gap <= gap.min() + CENTRE_PASS_M)[0])
+    return float(arc[k] + gap[k])
+
+
 class SimRobotAgent:
     """The robot side: drive by control laws, perceive places with perception."""
 
@@ -299,16 +327,23 @@ class SimRobotAgent:
         is at) to the next place: back to the place centre, out to the
         fragment's gateway (there the corridor's walls are in reach of the
         control law, whatever open space the place has), then :meth:`leave`.
-        Returns what :meth:`leave` returns."""
+        Returns the odometric length (m) from place centre to place centre
+        (the odometer from leaving the centre here to reaching the centre
+        there: a property of the segment, whereas the travel alone starts at
+        a gateway and ends wherever the detector fired, metres apart in a
+        hall) and the arrival heading."""
         self.goto(star.center)
+        start = len(self.robot.odom_trajectory) - 1
         self.goto(tuple(dstate.gateway.point))
         try:
-            return self.leave(dstate.heading_rad, dstate.law)
+            _, heading = self.leave(dstate.heading_rad, dstate.law)
         except BlockedAtStart:
             # The gateway lies by a wall corner (a narrow opening): the law
             # follower starts better from the place centre.
             self.goto(star.center)
-            return self.leave(dstate.heading_rad, dstate.law)
+            start = len(self.robot.odom_trajectory) - 1
+            _, heading = self.leave(dstate.heading_rad, dstate.law)
+        return centre_to_centre(self.robot.odom_trajectory[start:], self.star.center), heading
 
     def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
         """Turn to ``heading`` and travel by ``law`` to the next place; return

@@ -18,9 +18,10 @@ heading.
 
 Control law for leaving along a dstate (the rule shared with the simulator):
 ``midline`` when walls lie within ``law_wall_m`` of the fragment's axis on
-both sides, ``leftwall`` / ``rightwall`` when only on that side, ``none``
-when on neither; ``deadend`` for an inward dstate whose projection is
-blocked.
+both sides, ``leftwall`` / ``rightwall`` when only on that side and the
+other side has no wall within ``law_open_m`` (else ``midline``: a corridor
+of borderline width), ``none`` when on neither; ``deadend`` for an inward
+dstate whose projection is blocked.
 
 Headings are radians, counter-clockwise, in the LPM's (odometry) frame.
 """
@@ -43,11 +44,13 @@ class StarConfig(NamedTuple):
     """law_wall_m: a wall this close to the fragment axis supports a wall-following law (metres).
     law_sample_m: the stretch beyond a gateway whose walls decide its law (metres).
     law_search_m: how far beyond the gateway the first wall beside the axis is looked for.
+    law_open_m: a side is open (for leftwall/rightwall on the other) only with no wall this close.
     pair_angle_deg: two gateways can share a fragment when their outward headings are at least
         180 - pair_angle_deg apart.
     pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
 
     law_wall_m: float = 1.5
+    law_open_m: float = 2.0
     law_sample_m: tuple[float, float] = (0.3, 1.5)
     law_search_m: float = 3.0
     pair_angle_deg: float = 45.0
@@ -126,14 +129,18 @@ def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, headin
             start = float(t)
             break
     samples = np.linspace(start, start + (hi - lo), 5)
-    left = right = 0
+    left = right = left_near = right_near = 0
     for t in samples:
         p = (gateway.point[0] + t * math.cos(heading), gateway.point[1] + t * math.sin(heading))
         left += _wall_within(occupied, frame, p, heading + math.pi / 2, config.law_wall_m)
         right += _wall_within(occupied, frame, p, heading - math.pi / 2, config.law_wall_m)
+        left_near += _wall_within(occupied, frame, p, heading + math.pi / 2, config.law_open_m)
+        right_near += _wall_within(occupied, frame, p, heading - math.pi / 2, config.law_open_m)
     has_left = left * 2 > len(samples)
     has_right = right * 2 > len(samples)
-    if has_left and has_right:
+    # A wall-following law needs the other side clearly open (the simulator's
+    # band, sim/laws.py): a corridor of borderline width is midline.
+    if (has_left or has_right) and left_near * 2 > len(samples) and right_near * 2 > len(samples):
         return MIDLINE
     if has_left:
         return LEFTWALL

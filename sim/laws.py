@@ -14,7 +14,13 @@ fragment's axis:
   it enters): a side *has a wall* when at least half the samples there see a
   wall within ``WALL_RANGE`` = 1.5 m of the axis on that side;
 - ``midline`` with walls on both sides, ``leftwall`` / ``rightwall`` with a
-  wall on that side only, ``none`` with walls on neither side (open space).
+  wall on that side only, ``none`` with walls on neither side (open space);
+- a band against borderline widths: a wall-following law also needs the
+  other side clearly open (no wall within ``WIDE_RANGE`` = 2.0 m on at
+  least half the samples); a corridor with one wall within 1.5 m and the
+  other within 2.0 m is ``midline``. (Without it a 3 m corridor, walls at
+  1.5 m give or take the sensor's noise, read midline at one visit and
+  leftwall at the next, and the two visits could not be one place.)
 
 Names follow the facts of SPEC section 1 (and Beeson et al. 2005, section 4.3,
 paper 000: Midline, LeftWall, RightWall, DeadEnd, None).
@@ -31,6 +37,8 @@ from .geometry import cast_rays
 WALL_RANGE = 1.5
 #: A fragment is blocked when a robot-wide sweep along it meets a wall this close.
 BLOCK_RANGE = 1.5
+#: A side counts as open for a wall-following law only when its nearest wall is further than this.
+WIDE_RANGE = 2.0
 #: Axis window (metres past the start of wall support) over which the sides are judged.
 WINDOW = (0.0, 3.0)
 #: How far along the axis the start of wall support is looked for (then: open space).
@@ -47,11 +55,22 @@ TERMINAL_LAWS = ("deadend", "none")
 LAWS = TRAVEL_LAWS + TERMINAL_LAWS
 
 
-def law_rule(left_wall: bool, right_wall: bool, blocked: bool) -> str:
-    """The control law of a fragment from its wall support (see the module text)."""
+def law_rule(left_wall: bool, right_wall: bool, blocked: bool,
+             left_near: bool | None = None, right_near: bool | None = None) -> str:
+    """The control law of a fragment from its wall support (see the module text).
+
+    ``left_wall`` / ``right_wall``: a wall within WALL_RANGE on that side;
+    ``left_near`` / ``right_near``: a wall within WIDE_RANGE (default: the
+    same as within WALL_RANGE, the rule without the band).
+
+    >>> law_rule(True, False, False), law_rule(True, False, False, True, True)
+    ('leftwall', 'midline')
+    """
     if blocked:
         return "deadend"
-    if left_wall and right_wall:
+    left_near = left_wall if left_near is None else (left_near or left_wall)
+    right_near = right_wall if right_near is None else (right_near or right_wall)
+    if (left_wall or right_wall) and left_near and right_near:
         return "midline"
     if left_wall:
         return "leftwall"
@@ -78,7 +97,9 @@ def law_from_support(free_ahead: float, axis: np.ndarray, left: np.ndarray, righ
         return law_rule(False, False, False)
     s0 = axis[support[0]]
     win = (axis >= s0 + WINDOW[0]) & (axis <= s0 + WINDOW[1])
-    return law_rule(bool(lw[win].mean() >= 0.5), bool(rw[win].mean() >= 0.5), False)
+    return law_rule(bool(lw[win].mean() >= 0.5), bool(rw[win].mean() >= 0.5), False,
+                    bool((left[ok][win] <= WIDE_RANGE).mean() >= 0.5),
+                    bool((right[ok][win] <= WIDE_RANGE).mean() >= 0.5))
 
 
 def axis_samples() -> np.ndarray:
