@@ -43,7 +43,7 @@ OFF_AXIS_M = 1.5
 RECENTRE_M = 0.5
 #: Metres: a travel passing this close to the arrival centre (beyond the
 #: closest it gets) has reached it, for its length (see centre_to_centre).
-CENTRE_PASS_M = 0.6
+CENTRE_PASS_M = 1.0
 #: A travel blocked within this many metres of its start did not start well.
 START_BLOCKED_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
