@@ -255,23 +255,37 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
         e = graph.edges[eid]
         if e.a == e.b == core:
             paths = [e.path] if eid not in seen_loops else [e.path[::-1]]
+            pieces = [(eid, core, 0)]
+            far = core
             seen_loops.add(eid)
         else:
             paths = [graph.path_from(eid, core)]
-        far = graph.other_end(eid, core)
-        open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
-            graph.nodes[far], graph.node_clearance(far))
+            pieces = [(eid, core, 0)]
+            far = graph.other_end(eid, core)
         for path in paths:
+            open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
+                graph.nodes[far], graph.node_clearance(far))
             clear, arc = _profile(graph, path)
             trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
             i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
+            if i is None and far != core and graph.degree(far) == 2:
+                # no constriction before a sharp-turn node: look on beyond it
+                path, pieces, far = _through_turns(graph, eid, core)
+                open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
+                    graph.nodes[far], graph.node_clearance(far))
+                clear, arc = _profile(graph, path)
+                trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+                i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
             if i is None:
                 continue
             # the direction of leaving: along the corridor beyond the gateway, not across the core
             ahead = path[i:min(len(path), i + 3 * half)]
             heading = _direction(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else _direction(path, i, half)
             gw_clear = float(clear[i])
-            length, open_end = _continuation_path(graph, eid, core, path, i, gw_clear, config)
+            # the edge (piece) the constriction lies on, and its index there
+            eid_i, from_i, offset = max((p for p in pieces if p[2] <= i), key=lambda p: p[2])
+            local = path if offset == 0 else graph.path_from(eid_i, from_i)
+            length, open_end = _continuation_path(graph, eid_i, from_i, local, i - offset, gw_clear, config)
             ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
             if ray_length > length:
                 length, open_end = ray_length, ray_open
@@ -280,8 +294,31 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
                      and gw_clear >= config.min_gateway_halfwidth_m
                      and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
             out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
-                               heading, gw_clear, bool(opens), eid, int(i)))
+                               heading, gw_clear, bool(opens), eid_i, int(i - offset)))
     return out
+
+
+def _through_turns(graph: SkeletonGraph, eid: int, core: int) -> tuple[np.ndarray, list[tuple[int, int, int]], int]:
+    """The cells from ``core`` along edge ``eid``, continued through nodes of
+    degree 2 (the sharp-turn nodes that perception.places.find_place_cores
+    inserts into edges; a corridor's mouth can lie beyond one, in a hall whose
+    skeleton bends on the way to it). Returns the path, its pieces as (edge,
+    the node it is walked from, index of its first cell in the path), and the
+    node where the walk ended."""
+    path = graph.path_from(eid, core)
+    pieces = [(eid, core, 0)]
+    seen = {eid}
+    node = graph.other_end(eid, core)
+    while node != core and graph.degree(node) == 2:
+        nxt = [x for x in graph.incident(node) if x not in seen]
+        if len(nxt) != 1:
+            break
+        step = nxt[0]
+        seen.add(step)
+        pieces.append((step, node, len(path) - 1))
+        path = np.concatenate([path, graph.path_from(step, node)[1:]])
+        node = graph.other_end(step, node)
+    return path, pieces, node
 
 
 def _continuation_path(graph, eid, core, path, i, gw_clear, config):

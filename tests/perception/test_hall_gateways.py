@@ -1,0 +1,38 @@
+"""A corridor mouth beyond a sharp-turn node: the centre of a hall is still a place.
+
+In ``random-office:3:11`` a robot coming down the north corridor into the
+south-east hall sees a skeleton that bends on its way from the hall's centre
+to the corridor mouths; ``find_place_cores`` inserts turn nodes there, and
+before ``perception.gateways._through_turns`` the junction at the centre had
+no gateway at all (no place: the robot ran on to the hall's far wall and
+dropped out of the team run).
+"""
+from __future__ import annotations
+
+import math
+
+from perception.detector import star_from_scans
+from perception.lpm import Pose, make_scan
+from sim.geometry import Pose as SimPose
+from sim.robot import Robot
+from sim.worlds import load
+
+
+def _approach_scans():
+    world = load("random-office:3:11")
+    robot = Robot(world, pose=SimPose(23.1, 8.0, -math.pi / 2), seed=0)
+    scans = []
+    while robot.odom.y > 0.3:
+        robot.step(0.5, 0.0)
+        s, o = robot.scan, robot.odom
+        scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+    return scans, (robot.odom.x, robot.odom.y)
+
+
+def test_hall_centre_reached_from_a_corridor_is_a_place() -> None:
+    from bridge.explore import star_config
+    scans, here = _approach_scans()
+    star = star_from_scans(scans, here, None, star_config())
+    assert star is not None and star.is_place()
+    travelable = [d for d in star.dstates if d.outward and d.law in ("midline", "leftwall", "rightwall")]
+    assert len(travelable) >= 2          # the corridor it came down and the one going west
