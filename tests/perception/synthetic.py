@@ -11,6 +11,22 @@ from perception.lpm import LocalPerceptualModel, LpmConfig, Pose, Scan
 WORLD_RES = 0.025
 
 
+def segment_ranges(walls, pose, angles: np.ndarray) -> np.ndarray:
+    """Exact ranges from pose (x, y, theta) along robot-frame beam ``angles`` to
+    wall segments (x0, y0, x1, y1); inf where a beam meets none."""
+    x, y, th = pose
+    d = np.column_stack((np.cos(angles + th), np.sin(angles + th)))
+    seg = np.asarray(walls, dtype=float)
+    e = seg[:, 2:] - seg[:, :2]
+    w = seg[:, :2] - np.array([x, y])
+    den = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[None, :, 0] * e[None, :, 1] - w[None, :, 1] * e[None, :, 0]) / den
+        u = (w[None, :, 0] * d[:, None, 1] - w[None, :, 1] * d[:, None, 0]) / den
+    hit = (np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1)
+    return np.where(hit, t, np.inf).min(axis=1)
+
+
 class World:
     """A boolean wall grid: everything is wall except the given free rectangles (x0, y0, x1, y1)."""
 

@@ -10,6 +10,7 @@ import pytest
 
 from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNodeDetector, NodeType,
                                  angle_between, detect_nodes, find_openings, free_runs)
+from tests.perception.synthetic import segment_ranges
 
 MAX_RANGE = 6.0
 ARM = 20.0
@@ -26,21 +27,11 @@ ROOM_WITH_SLOT = [(-2, -2, 2, -2), (-2, 2, 2, 2), (-2, -2, -2, 2), (2, -2, 2, -0
 
 def cast(walls, pose, n_beams=360, fov=2 * math.pi, max_range=MAX_RANGE):
     """Exact ray casting of a scan at pose (x, y, theta): inf where no wall is within range."""
-    x, y, th = pose
     if fov >= 2 * math.pi - 1e-9:
         angles = -math.pi + np.arange(n_beams) * 2 * math.pi / n_beams
     else:
         angles = -fov / 2 + np.arange(n_beams) * fov / (n_beams - 1)
-    d = np.column_stack((np.cos(angles + th), np.sin(angles + th)))
-    seg = np.asarray(walls, dtype=float)
-    e = seg[:, 2:] - seg[:, :2]
-    w = seg[:, :2] - np.array([x, y])
-    den = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (w[None, :, 0] * e[None, :, 1] - w[None, :, 1] * e[None, :, 0]) / den
-        u = (w[None, :, 0] * d[:, None, 1] - w[None, :, 1] * d[:, None, 0]) / den
-    hit = (np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1)
-    ranges = np.where(hit, t, np.inf).min(axis=1)
+    ranges = segment_ranges(walls, pose, angles)
     ranges[ranges > max_range] = np.inf
     return ranges, angles
 

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from perception.freebeam import main
+from tests.perception.synthetic import segment_ranges
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 ARM = 20.0
@@ -31,17 +32,7 @@ SUMMARY = re.compile(r"^(\d+) scans, (\d+) nodes \(I (\d+), II (\d+), III (\d+)\
 def cast(walls, pose, angles: np.ndarray) -> np.ndarray:
     """Exact ranges from pose (x, y, theta) along robot-frame beam angles; SENSOR_RANGE where
     no wall is that near (the logs' "no return")."""
-    x, y, th = pose
-    d = np.column_stack((np.cos(angles + th), np.sin(angles + th)))
-    seg = np.asarray(walls, dtype=float)
-    e = seg[:, 2:] - seg[:, :2]
-    w = seg[:, :2] - np.array([x, y])
-    den = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (w[None, :, 0] * e[None, :, 1] - w[None, :, 1] * e[None, :, 0]) / den
-        u = (w[None, :, 0] * d[:, None, 1] - w[None, :, 1] * d[:, None, 0]) / den
-    hit = (np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1)
-    return np.minimum(np.where(hit, t, np.inf).min(axis=1), SENSOR_RANGE)
+    return np.minimum(segment_ranges(walls, pose, angles), SENSOR_RANGE)
 
 
 def poses(waypoints, step: float = 0.2):
