@@ -149,7 +149,7 @@ def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int,
     team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels,
                         appearance=appearance, out=None)
     n = len(team.true_place_of)
-    place_of = tuple(p if p is not None else -1 - v for v, p in enumerate(team.true_place_of))
+    place_of = tuple(team.true_places())
     return Run(team.obs, place_of, (0,) * n, tuple(team.robot_of), tuple(math.degrees(m.frame[2])
                for m in team.members), ())
 

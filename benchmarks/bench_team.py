@@ -48,8 +48,7 @@ def one(job: tuple[str, int, str, int, int, str]) -> dict:
     except Exception as exc:  # a run that crashes is a result too; say what happened
         return {"job": job, "error": f"{type(exc).__name__}: {exc}"}
     s = score(world, run, start)
-    known = [p if p is not None else -1 - v for v, p in enumerate(run.true_place_of)]
-    acc = fact_accuracy(run.obs, known)
+    acc = fact_accuracy(run.obs, run.true_places())
     facts = "-" if appearance == "off" else (
         f"{acc['same_wrong']}/{acc['same_right'] + acc['same_wrong']} s, "
         f"{acc['different_wrong']}/{acc['different_right'] + acc['different_wrong']} d")

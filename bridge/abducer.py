@@ -376,7 +376,7 @@ class IncrementalAbducer:
         if visit not in self.visits:
             raise ValueError(f"visit {visit} has not been added")
         self.cuts.add(visit)
-        return self._rebuild(f"rebuilt after cut", visit)
+        return self._rebuild("rebuilt after cut", visit)
 
     def repair_appearance(self) -> Result:
         """When hard appearance (A9) leaves no map: drop the fewest
@@ -393,8 +393,7 @@ class IncrementalAbducer:
             raise ValueError("no visit has been added")
         everything = Observations()
         for obs in self._history:
-            for f in dataclasses.fields(Observations):
-                getattr(everything, f.name).extend(getattr(obs, f.name))
+            everything.extend(obs)
         repair = solve(everything, consts={**(self._consts or {}), "appearance": 3})
         if repair.map is None:
             return self.last if self.last is not None else repair
@@ -422,10 +421,8 @@ class IncrementalAbducer:
         looks_different facts."""
         keep = [t for t in obs.travels if t.to_visit not in self.cuts]
         sources = {t.visit for t in keep}
-        different = [f for f in obs.looks_different if (min(f), max(f)) not in self.dropped]
-        return dataclasses.replace(obs, travels=keep,
-                                   lengths=[x for x in obs.lengths if x.visit in sources],
-                                   looks_different=different)
+        return dataclasses.replace(obs.without_different(self.dropped), travels=keep,
+                                   lengths=[x for x in obs.lengths if x.visit in sources])
 
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder)

@@ -430,6 +430,14 @@ def appearance_consts(appearance: str) -> dict[str, int] | None:
     return None if appearance == "off" else {"appearance": APPEARANCE_MODES[appearance]}
 
 
+def panorama_signature(camera, pose: tuple[float, float, float]):
+    """The radial-edge signature (:mod:`perception.radial`) of the panorama
+    ``camera`` (a :class:`sim.camera.Camera`) renders at the true ``pose``
+    (x, y m, theta rad)."""
+    from perception.radial import image_signature
+    return image_signature(camera.render(tuple(pose)).image)
+
+
 class Eyes:
     """The optional panoramic camera: looks_same / looks_different facts
     (extension A9, docs/SPEC-extensions.md) for each visit against earlier ones.
@@ -438,18 +446,15 @@ class Eyes:
 
     def __init__(self, world, seed: int) -> None:
         from bridge.appearance import EXPLORE_CONFIG, AppearanceTracker
-        from sim.appearance import Appearance
         from sim.camera import Camera
-        self.camera = Camera(world, Appearance.for_world(world, seed), seed=seed)
+        self.camera = Camera(world, seed=seed)     # the world's appearance drawn from seed
         self.tracker = AppearanceTracker(EXPLORE_CONFIG)
 
     def look(self, visit: int, star_size: int, pose: tuple[float, float, float],
              facts: Observations) -> None:
         """Render at the true ``pose`` (x, y m, theta rad) and add the visit's
         appearance facts with earlier visits to ``facts``."""
-        from perception.radial import image_signature
-        sig = image_signature(self.camera.render(tuple(pose)).image)
-        found = self.tracker.add(visit, star_size, sig)
+        found = self.tracker.add(visit, star_size, panorama_signature(self.camera, pose))
         facts.looks_same.extend(found.same)
         facts.looks_different.extend(found.different)
 
@@ -464,7 +469,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     as a constraint or as a preference (A9)."""
     consts = appearance_consts(appearance)
     from bridge.abducer import IncrementalAbducer
-    from bridge.online import add_visit_online, merge_into
+    from bridge.online import add_visit_online
     agent = SimRobotAgent(world, seed)
     eyes = Eyes(world, seed) if consts else None
     abducer = IncrementalAbducer(consts)
@@ -483,7 +488,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                             so_far=run.obs)
-        merge_into(run.obs, facts)
+        run.obs.extend(facts)
         run.add_result(result)
         topo = result.map
         if topo is None:

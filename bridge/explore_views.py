@@ -231,14 +231,16 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
     from bridge.abducer import IncrementalAbducer
     from bridge.explore import (Exploration, ExploreError, SimRobotAgent, VisitRecord,
-                                next_departure, visit_facts)
-    from bridge.online import add_visit_online, merge_into
+                                next_departure, panorama_signature, visit_facts)
+    from bridge.online import add_visit_online
     from bridge.views_abducer import solve_views
     from perception.lpm import Pose, make_scan
+    from perception.radial import view_code
+    from sim.camera import Camera
     from sim.control import turn_to
 
     agent = SimRobotAgent(world, seed)
-    camera = _camera(world, seed) if views == "camera" else None
+    camera = Camera(world, seed=seed) if views == "camera" else None
     camera_view = ""
     abducer = IncrementalAbducer()
     steer = Exploration(robot=agent.robot)
@@ -271,7 +273,7 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                         len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, _ = add_visit_online(abducer, facts, count=count_lpm, cap=cap, out=None)
-        merge_into(steer.obs, facts)
+        steer.obs.extend(facts)
         steer.add_result(result)
         run.lpm_counts.append(result.candidates)
         run.lpm_capped.append(result.capped)
@@ -292,7 +294,8 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         visit_xy = (pose.x, pose.y)
         agent.goto(star.center)
         if camera is not None:
-            camera_view = _camera_view(camera, agent.robot.pose)
+            at = agent.robot.pose
+            camera_view = view_code(panorama_signature(camera, (at.x, at.y, at.theta)))
         here_scans.clear()
         face(star, facing, v, visit_xy)
         for action, nxt in turn_plan(star, facing, leave):
@@ -332,19 +335,6 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         run.obs.acts.append(Act(len(run.steps) - 1, "travel"))
         arriving = (v, leave, length)
     return run
-
-
-def _camera(world, seed: int):
-    """The panoramic camera of ``world`` (its appearance drawn from ``seed``)."""
-    from sim.appearance import Appearance
-    from sim.camera import Camera
-    return Camera(world, Appearance.for_world(world, seed), seed=seed)
-
-
-def _camera_view(camera, pose) -> str:
-    """The radial-edge view code of the panorama at a true pose."""
-    from perception.radial import image_signature, view_code
-    return view_code(image_signature(camera.render((pose.x, pose.y, pose.theta)).image))
 
 
 # ---------------------------------------------------------------------------
@@ -518,10 +508,9 @@ def run_views(args: argparse.Namespace) -> int:
     if world is None:
         return 2
     start = time.perf_counter()
-    print(f"exploring {args.world} the classic way ({getattr(args, 'views', None) or 'laser'} views, "
-          f"seed {args.seed}); "
-          f"one line per travel, counted after the turns at the place reached:")
     views = getattr(args, "views", None) or "laser"
+    print(f"exploring {args.world} the classic way ({views} views, seed {args.seed}); "
+          f"one line per travel, counted after the turns at the place reached:")
     run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
                               cap=args.count_cap, views=views)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")

@@ -33,12 +33,6 @@ class OnlineRun:
     cuts: list[int] = field(default_factory=list)
 
 
-def merge_into(target: Observations, part: Observations) -> None:
-    """Append the facts of ``part`` to ``target`` (every predicate)."""
-    for f in dataclasses.fields(Observations):
-        getattr(target, f.name).extend(getattr(part, f.name))
-
-
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
                      cap: int, out: TextIO | None,
                      so_far: Observations | None = None) -> tuple[Result, Observations, bool]:
@@ -63,11 +57,9 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
             if out:
                 print(f"visit {v}: no map explains it with the appearance facts; dropping "
                       f"looks_different {sorted(gone)}", file=out)
-            part = dataclasses.replace(part, looks_different=[
-                f for f in part.looks_different if (min(f), max(f)) not in gone])
+            part = part.without_different(gone)
             if so_far is not None:
-                so_far.looks_different[:] = [f for f in so_far.looks_different
-                                             if (min(f), max(f)) not in gone]
+                so_far.looks_different[:] = so_far.without_different(gone).looks_different
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "
@@ -102,7 +94,7 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         v = part.visits()[0]
         if split:
             run.cuts.append(v)
-        merge_into(run.obs, part)
+        run.obs.extend(part)
         run.counts.append(result.candidates)
         run.capped.append(result.capped)
         run.result = result

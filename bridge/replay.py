@@ -22,11 +22,10 @@ from bridge.schema import TRAVEL_LAWS, Observations, Travel, TravelLength
 def segmentation_facts(seg) -> tuple[Observations, list[str]]:
     """SPEC facts of a perception Segmentation, and notes on what was dropped."""
     from bridge.explore import star_facts
-    from bridge.online import merge_into
     obs = Observations()
     notes: list[str] = []
     for v, visit in enumerate(seg.visits):
-        merge_into(obs, star_facts(v, visit.star))
+        obs.extend(star_facts(v, visit.star))
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
         ok = (t.leave_dstate is not None and t.arrive_dstate is not None

@@ -15,7 +15,7 @@ the SPEC: travel lengths in integer centimetres, headings in integer degrees
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from typing import Iterable, NamedTuple
 
 import clingo
@@ -223,6 +223,17 @@ class Observations:
     def to_text(self) -> str:
         """The observations as a fact file, one fact per line."""
         return "".join(f.to_fact() + "\n" for f in self.facts())
+
+    def extend(self, other: "Observations") -> None:
+        """Append every fact of ``other`` (each predicate to its own list)."""
+        for f in fields(Observations):
+            getattr(self, f.name).extend(getattr(other, f.name))
+
+    def without_different(self, pairs: set[tuple[int, int]]) -> "Observations":
+        """A copy without the looks_different facts of ``pairs`` (written
+        (earlier, later)), whichever order a fact names its visits in."""
+        return replace(self, looks_different=[f for f in self.looks_different
+                                              if (min(f), max(f)) not in pairs])
 
     def trace_starts(self) -> dict[int, int]:
         """Visit -> the first visit of its trace (a visit no travel arrives at

@@ -78,7 +78,7 @@ from bridge.explore import (Eyes, ExploreError, SimRobotAgent, VisitRecord, appe
                             arrival_dstate, star_facts, unexplored)
 from bridge.market import Target, graph_from_edges, path_to, repeat_coverage_rate, \
     sequential_auction, shortest_paths
-from bridge.online import add_visit_online, merge_into
+from bridge.online import add_visit_online
 from bridge.schema import TRAVEL_LAWS, Observations, Travel, TravelLength
 
 #: Start modes: robots at N different true places, or all at one.
@@ -195,6 +195,11 @@ class TeamRun:
     @property
     def result(self) -> Result | None:
         return self.results[-1] if self.results else None
+
+    def true_places(self) -> list[int]:
+        """Visit -> its true place (scoring); a visit at no true place gets a
+        place of its own, ``-1 - visit``, so it equals no other visit's."""
+        return [p if p is not None else -1 - v for v, p in enumerate(self.true_place_of)]
 
 
 # ------------------------------------------------------------ start poses
@@ -474,7 +479,7 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
             run.cuts.append(v)
         if out:
             _progress(out, v, r, now, result, split)
-        merge_into(run.obs, facts)
+        run.obs.extend(facts)
         run.results.append(result)
         member.visit = v
         member.star = star
@@ -649,8 +654,7 @@ def score(world, run: TeamRun, start: str) -> TeamScore:
 def appearance_report(run: TeamRun) -> str:
     """How many looks_same / looks_different facts of the run are right (scoring)."""
     from bridge.appearance import fact_accuracy
-    known = [p if p is not None else -1 - v for v, p in enumerate(run.true_place_of)]
-    a = fact_accuracy(run.obs, known)
+    a = fact_accuracy(run.obs, run.true_places())
     return (f"looks_same {a['same_right']} right, {a['same_wrong']} wrong; "
             f"looks_different {a['different_right']} right, {a['different_wrong']} wrong")
 

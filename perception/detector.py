@@ -113,14 +113,9 @@ class PlaceDetector:
         cfg = self.config
         graph = build_skeleton_graph(self.lpm.occupancy(), self.lpm.resolution, cfg.skeleton)
         frame = GridFrame(self.lpm.origin, self.lpm.resolution)
-        cores = find_place_cores(graph, frame, cfg.cores)
         anchor = prev.core_xy if prev.in_place else robot_xy
         reach = cfg.keep_core_m if prev.in_place else cfg.core_reach_m
-        near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach)
-        for _, _, core in near:
-            star = star_at(graph, frame, core.node, None, cfg.gateway, cfg.star)
-            if not star.is_place():
-                continue
+        for core, star in _place_stars_near(graph, frame, anchor, reach, cfg):
             if inside_place_region(graph, frame, star, robot_xy):
                 return True, core.xy, star
             if prev.in_place:
@@ -143,13 +138,22 @@ def place_centre(scans_and_poses, xy, config: DetectorConfig = DetectorConfig(),
     lpm = build_lpm(scans_and_poses, xy, config.lpm)
     graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
     frame = GridFrame(lpm.origin, lpm.resolution)
-    near = sorted((math.dist(c.xy, xy), c.node, c) for c in find_place_cores(graph, frame, config.cores)
-                  if math.dist(c.xy, xy) <= reach_m)
-    for _, _, core in near:
-        star = star_at(graph, frame, core.node, None, config.gateway, config.star)
-        if star.is_place() and inside_place_region(graph, frame, star, xy):
+    for core, star in _place_stars_near(graph, frame, xy, reach_m, config):
+        if inside_place_region(graph, frame, star, xy):
             return (float(core.xy[0]), float(core.xy[1]))
     return None
+
+
+def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: float,
+                      config: DetectorConfig):
+    """(core, star) of the place cores within ``reach_m`` of ``anchor`` whose
+    star is a place, nearest first."""
+    cores = find_place_cores(graph, frame, config.cores)
+    near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach_m)
+    for _, _, core in near:
+        star = star_at(graph, frame, core.node, None, config.gateway, config.star)
+        if star.is_place():
+            yield core, star
 
 
 def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,

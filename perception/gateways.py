@@ -249,33 +249,33 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
     (two for a self-loop edge, one from each end), in no particular order."""
     half = max(1, int(config.tangent_m / graph.resolution))
     core_clear = graph.node_clearance(core)
+
+    def constriction(path: np.ndarray, far: int) -> tuple[np.ndarray, int | None]:
+        """Clearance along ``path`` (from the core to node ``far``) and its first constriction."""
+        open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
+            graph.nodes[far], graph.node_clearance(far))
+        clear, arc = _profile(graph, path)
+        trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+        return clear, first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
+
     out: list[Gateway] = []
     seen_loops: set[int] = set()
     for eid in graph.incident(core):
         e = graph.edges[eid]
+        pieces = [(eid, core, 0)]
         if e.a == e.b == core:
             paths = [e.path] if eid not in seen_loops else [e.path[::-1]]
-            pieces = [(eid, core, 0)]
             far = core
             seen_loops.add(eid)
         else:
             paths = [graph.path_from(eid, core)]
-            pieces = [(eid, core, 0)]
             far = graph.other_end(eid, core)
         for path in paths:
-            open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
-                graph.nodes[far], graph.node_clearance(far))
-            clear, arc = _profile(graph, path)
-            trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
-            i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
+            clear, i = constriction(path, far)
             if i is None and far != core and graph.degree(far) == 2:
                 # no constriction before a sharp-turn node: look on beyond it
                 path, pieces, far = _through_turns(graph, eid, core)
-                open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
-                    graph.nodes[far], graph.node_clearance(far))
-                clear, arc = _profile(graph, path)
-                trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
-                i = first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
+                clear, i = constriction(path, far)
             if i is None:
                 continue
             # the direction of leaving: along the corridor beyond the gateway, not across the core
