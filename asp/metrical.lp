@@ -10,7 +10,10 @@
 % longer of L and M is (L + M + |L-M|) / 2, so the relative test reads
 % |L-M| * 200 > len_rel * (L + M + |L-M|).
 % -----------------------------------------------------------------------------
-length_clash(T,U) :- step(T), tlen(T,L), tlen(U,M), U < T,
+% map_len(T,L): length of the travel the map sees arriving at T (tlen, or
+% with a phantom place before T the joined travel, misperception.lp).
+map_len(T,L)      :- step(T), tlen(T,L), arr(T,V,_,_), not mp_phantom(V).
+length_clash(T,U) :- step(T), map_len(T,L), map_len(U,M), U < T,
                      |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
 :- step(T), a6 = 1, same_src(T,_,U,_), U < T, length_clash(T,U).
 
@@ -29,4 +32,5 @@ length_clash(T,U) :- step(T), tlen(T,L), tlen(U,M), U < T,
 a7_differs(T,U,D) :- step(T), a7 = 1, same_trace(T,U,N), k(T,K), k(U,K), D = 0..K-1,
                      hd(T,I,A), hd(U,(I+D)\K,B), C = 180 - |(|A-B|) - 180|,
                      C > head_tol, (C-head_tol)*(C-head_tol) > head_drift*head_drift*N.
-:- step(T), at_place(T,P,R), at_place(U,P,S), U < T, k(T,K), a7_differs(T,U,(R-S+K)\K).
+:- step(T), at_place(T,P,R), at_place(U,P,S), U < T, k(T,K), a7_differs(T,U,(R-S+K)\K),
+   not mp_star(T), not mp_star(U).   % a star misperceived by a fragment: misperception.lp

@@ -25,6 +25,8 @@
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.
 #const appearance = 1.  % A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
+#const misperception = 0.  % M1-M6 (extension): 0 off, 1 on (misperception.lp, docs/SPEC-extensions.md)
+#const mp_turn = 60.        % degrees: M5/M6, a misread dstate lies this close to the one read
 
 step(T) :- dstate(T,_,_).
 
@@ -35,5 +37,6 @@ step(T) :- dstate(T,_,_).
 #include "metrical.lp".   % A6 lengths, A7 headings
 #include "preference.lp". % the circumscription policy
 #include "appearance.lp". % A9 appearance (extension; inert without its facts)
+#include "misperception.lp". % M1-M6 perception errors (extension; inert when off)
 #include "display.lp".    % shown atoms, path classes for display
 #include "views.lp".      % classic view mode V1-V9 (inert without view/2 facts)

@@ -19,7 +19,7 @@
 % -----------------------------------------------------------------------------
 fragments(T,K/2)  :- step(T), new_place(T), k(T,K).
 known_segment(T)  :- step(T), same_src(T,0,U,_), U < T.
-new_segment(T)    :- step(T), arrived(T), not known_segment(T).
+new_segment(T)    :- step(T), arrived(T), not known_segment(T), not mp_phantom(T).
 
 % -----------------------------------------------------------------------------
 % A5 order: along a path in one direction the places are strictly ordered:
