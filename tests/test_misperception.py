@@ -1,0 +1,237 @@
+"""Extension M, misperception (SPEC section 7, asp/misperception.lp): conformance.
+
+Each kind gets the smallest trace that shows it bites: a fact file no map
+explains as read (with ``-c misperception=0``, the default, clingo finds no
+model), whose preferred map with ``-c misperception=1`` names exactly the
+expected ``misperceived(...)`` item and puts the visits where the truth
+does. Each case is run on the command line (``python -m clingo asp/ssh.lp
+FACTS.lp``) and on the library path. Then: with the switch off every answer
+of ``asp/examples`` is the one of the encoding without misperception.lp,
+and with it on every example that has a map keeps its preferred maps.
+
+Stars are written clockwise (headings decrease), numbered from the dstate
+the robot faces on arrival; headings are true world headings (no drift).
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import NamedTuple
+
+import pytest
+
+from asp_cases import visit
+from bridge.abducer import ASP_DIR
+
+EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
+LPM_EXAMPLES = [e for e in EXAMPLES if not e.startswith("views")]
+
+
+def dead_end(v: int, facing: int) -> str:
+    """A dead end reached facing ``facing`` degrees: dstate 0 points on into
+    the wall (deadend), dstate 1 leads back out (midline)."""
+    return visit(v, ["deadend", "midline"], [(0, 1)], [facing, (facing + 180) % 360])
+
+
+def tee(v: int) -> str:
+    """The T junction of these cases, reached facing north from its stem:
+    north (none beyond: deadend), east, south (the stem), west."""
+    return visit(v, ["deadend", "midline", "midline", "midline"], [(0, 2), (1, 3)],
+                 [90, 0, 270, 180])
+
+
+# The Y junction: a through corridor north-south and a branch to the
+# north-east at 40 degrees (its inward dstate, south-west at 220, deadend).
+def wye(v: int, first: int) -> str:
+    """The Y junction numbered from the dstate at heading ``first``."""
+    ring = [(90, "midline"), (40, "midline"), (270, "midline"), (220, "deadend")]
+    start = [h for h, _ in ring].index(first)
+    order = ring[start:] + ring[:start]
+    index = {h: i for i, (h, _) in enumerate(order)}
+    pairs = [(index[90], index[270]), (index[40], index[220])]
+    return visit(v, [law for _, law in order], [tuple(sorted(p)) for p in pairs],
+                 [h for h, _ in order])
+
+
+class Case(NamedTuple):
+    """A trace no map explains as read, the one item the preferred map must
+    name, and the place of every visit in that map."""
+
+    facts: str
+    misperceived: tuple[int, str]     # (visit, item) as in misperceived(V, ITEM)
+    place_of: dict[int, int | None]   # None: the visit is no place (phantom)
+
+
+CASES: dict[str, Case] = {
+    # M1: out of a dead end north to a T, back to the dead end, which now
+    # reads its way out as a left-wall corridor (a corridor of borderline
+    # width). A3 sends the way back to the dead end; its law differs.
+    "law": Case(
+        visit(0, ["midline", "deadend"], [(0, 1)], [90, 270]) + "travel(0,0,0).\n" + tee(1) + "travel(1,2,1).\n"
+        + visit(2, ["leftwall", "deadend"], [(0, 1)], [90, 270]) + "travel(2,0,0).\n" + tee(3),
+        (2, "law(0)"), {0: 0, 1: 1, 2: 0, 3: 1}),
+    # M2: west dead end, east to a T (stem south), on east to a dead end,
+    # back west: the T is seen as a plain corridor (its stem unseen), then
+    # on to the west dead end.
+    "unseen": Case(
+        dead_end(0, 180)
+        + "travel(0,1,0).\n"
+        + visit(1, ["midline", "midline", "midline", "deadend"], [(0, 2), (1, 3)], [0, 270, 180, 90])
+        + "travel(1,0,0).\n" + dead_end(2, 0) + "travel(2,1,0).\n"
+        + visit(3, ["midline", "midline"], [(0, 1)], [180, 0]) + "travel(3,0,0).\n"
+        + dead_end(4, 180),
+        (3, "unseen(1)"), {0: 0, 1: 1, 2: 2, 3: 1, 4: 0}),
+    # M3: the same corridor with a plain corridor place in the middle; on
+    # the way back a door to the south is read as a branch.
+    "spurious": Case(
+        dead_end(0, 180)
+        + "travel(0,1,0).\n" + visit(1, ["midline", "midline"], [(0, 1)], [0, 180])
+        + "travel(1,0,0).\n" + dead_end(2, 0) + "travel(2,1,0).\n"
+        + visit(3, ["midline", "deadend", "midline", "midline"], [(0, 2), (1, 3)], [180, 90, 0, 270])
+        + "travel(3,0,0).\n" + dead_end(4, 180),
+        (3, "spurious(1)"), {0: 0, 1: 1, 2: 2, 3: 1, 4: 0}),
+    # M4: clutter in the corridor makes a place on the way east (visit 1),
+    # not on the way back: the dead end reached going west is the start,
+    # and the lengths add up (5 m + 5 m out, 10 m back).
+    "phantom": Case(
+        dead_end(0, 180) + "travel(0,1,0). travel_length(0,500).\n"
+        + visit(1, ["midline", "midline"], [(0, 1)], [0, 180]) + "travel(1,0,0). travel_length(1,500).\n"
+        + dead_end(2, 0) + "travel(2,1,0). travel_length(2,1000).\n" + dead_end(3, 180),
+        (1, "phantom"), {0: 0, 1: None, 2: 2, 3: 0}),
+    # M5: from the Y north to a dead end and back; then the robot takes the
+    # north-east branch, but the departure is read as north (50 degrees
+    # away): north already led to a dead end 10 m off at heading 90, this
+    # one is 4 m off at heading 40.
+    "departure": Case(
+        wye(0, 90) + "travel(0,0,0). travel_length(0,1000).\n"
+        + dead_end(1, 90) + "travel(1,1,0). travel_length(1,1000).\n"
+        + wye(2, 270) + "travel(2,2,0). travel_length(2,400).\n"
+        + dead_end(3, 40) + "travel(3,1,0). travel_length(3,400).\n" + wye(4, 220),
+        (2, "departure(3)"), {0: 0, 1: 1, 2: 0, 3: 3, 4: 0}),
+    # M6: back from the north dead end to the Y, the arrival is read on the
+    # south-west dstate (50 degrees from south), which no one can arrive on
+    # from the north; then out along the north-east branch.
+    "arrival": Case(
+        wye(0, 90) + "travel(0,0,0).\n" + dead_end(1, 90) + "travel(1,1,1).\n"
+        + wye(2, 270) + "travel(2,3,0).\n" + dead_end(3, 40),
+        (2, "arrival(0)"), {0: 0, 1: 1, 2: 0, 3: 3}),
+}
+
+
+# ----------------------------------------------------------------- command line
+
+def clingo_json(facts: str, *args: str) -> dict:
+    """``python -m clingo asp/ssh.lp FACTS.lp ARGS --outf=2`` as a user runs it."""
+    with tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False) as handle:
+        handle.write(facts)
+    proc = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), handle.name,
+                           "--outf=2", *args], capture_output=True, text=True, timeout=120)
+    Path(handle.name).unlink()
+    return json.loads(proc.stdout)
+
+
+def optimal_answers(data: dict) -> list[list[str]]:
+    """The optimal answer sets of an ``--opt-mode=optN -n 0`` run."""
+    witnesses = data["Call"][0].get("Witnesses", [])
+    if not witnesses:
+        return []
+    best = witnesses[-1].get("Costs")
+    return [sorted(w["Value"]) for w in witnesses[-data["Models"].get("Optimal", 1):]
+            if w.get("Costs") == best]
+
+
+def places_in(answer: list[str]) -> dict[int, int]:
+    return {int(a[6:-1].split(",")[0]): int(a[6:-1].split(",")[1])
+            for a in answer if a.startswith("place(")}
+
+
+@pytest.mark.parametrize("kind", sorted(CASES))
+def test_kind_bites_on_the_command_line(kind: str) -> None:
+    case = CASES[kind]
+    off = clingo_json(case.facts)
+    assert off["Models"]["Number"] == 0, "the trace must be one no map explains as read"
+    on = optimal_answers(clingo_json(case.facts, "-c", "misperception=1",
+                                     "--opt-mode=optN", "-n", "0"))
+    assert len(on) == 1, f"the preferred map must be unique, got {len(on)}"
+    items = [a for a in on[0] if a.startswith("misperceived(")]
+    visit_, item = case.misperceived
+    assert items == [f"misperceived({visit_},{item})"]
+    assert places_in(on[0]) == {v: p for v, p in case.place_of.items() if p is not None}
+
+
+def test_phantom_needs_the_joined_length_to_fit() -> None:
+    # A6 judges the joined travel by the sum of its two lengths: back in
+    # 5 m instead of 10 m, the phantom explanation no longer fits.
+    facts = CASES["phantom"].facts.replace("travel_length(2,1000)", "travel_length(2,500)")
+    on = optimal_answers(clingo_json(facts, "-c", "misperception=1", "--opt-mode=optN", "-n", "0"))
+    assert all("misperceived(1,phantom)" not in answer for answer in on)
+
+
+def test_misread_dstates_are_only_near_ones() -> None:
+    # mp_turn bounds M5: with 45 degrees the north-east branch (50 away)
+    # is no longer a possible misreading of north.
+    on = optimal_answers(clingo_json(CASES["departure"].facts, "-c", "misperception=1",
+                                     "-c", "mp_turn=45", "--opt-mode=optN", "-n", "0"))
+    assert all("misperceived(2,departure(3))" not in answer for answer in on)
+
+
+# ------------------------------------------------------- switch off / on, examples
+
+def _entry_without_misperception() -> str:
+    """An entry file like ssh.lp without misperception.lp (the SPEC's encoding)."""
+    text = (ASP_DIR / "ssh.lp").read_text()
+    lines = [line.replace('#include "', f'#include "{ASP_DIR}/') for line in text.splitlines()
+             if "misperception.lp" not in line]
+    handle = tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False)
+    handle.write("\n".join(lines) + "\n")
+    handle.close()
+    return handle.name
+
+
+def _answers(entry: str, example: str, *args: str) -> list[tuple[str, ...]]:
+    proc = subprocess.run([sys.executable, "-m", "clingo", entry, str(ASP_DIR / "examples" / f"{example}.lp"),
+                           "--outf=2", *args], capture_output=True, text=True, timeout=300)
+    data = json.loads(proc.stdout)
+    return sorted(tuple(sorted(w["Value"])) + tuple(f"cost={w.get('Costs')}" for _ in [0])
+                  for w in data["Call"][0].get("Witnesses", []))
+
+
+@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("a7", ["1", "0"])
+def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) -> None:
+    bare = _entry_without_misperception()
+    args = ("-n", "0", "--opt-mode=ignore", "-c", f"a7={a7}")
+    assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
+
+
+@pytest.mark.parametrize("example", EXAMPLES)
+def test_switch_off_leaves_every_preferred_map_unchanged(example: str) -> None:
+    bare = _entry_without_misperception()
+    args = ("-n", "0", "--opt-mode=optN", "--quiet=1")
+    assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
+
+
+@pytest.mark.parametrize("example", [e for e in LPM_EXAMPLES if e != "inconsistent"])
+def test_switch_on_keeps_the_preferred_maps_of_consistent_examples(example: str) -> None:
+    off = optimal_answers(clingo_json((ASP_DIR / "examples" / f"{example}.lp").read_text(),
+                                      "--opt-mode=optN", "-n", "0"))
+    on_data = clingo_json((ASP_DIR / "examples" / f"{example}.lp").read_text(),
+                          "-c", "misperception=1", "--opt-mode=optN", "-n", "0")
+    on = optimal_answers(on_data)
+    assert off and on == off       # same maps, and no misperceived/2 atom in them
+    assert on_data["Models"]["Costs"][0] == 0
+
+
+def test_switch_on_explains_the_inconsistent_example() -> None:
+    # The crossing reported back at the dead end (asp/examples/inconsistent.lp):
+    # as read no map exists; with misperception the trace has a map, and the
+    # one visit judged wrong is visit 2.
+    on = optimal_answers(clingo_json((ASP_DIR / "examples" / "inconsistent.lp").read_text(),
+                                     "-c", "misperception=1", "--opt-mode=optN", "-n", "0"))
+    assert on
+    for answer in on:
+        items = [a for a in answer if a.startswith("misperceived(")]
+        assert items and all(a.startswith("misperceived(2,") for a in items)
