@@ -209,8 +209,11 @@ def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) 
 
 @pytest.mark.parametrize("example", EXAMPLES)
 def test_switch_off_leaves_every_preferred_map_unchanged(example: str) -> None:
+    # The view examples have a great many optimal maps: compare the first
+    # optimum found and its cost there (the same program gives the same run).
     bare = _entry_without_misperception()
-    args = ("-n", "0", "--opt-mode=optN", "--quiet=1")
+    args = (("-n", "0", "--opt-mode=optN", "--quiet=1") if example in LPM_EXAMPLES
+            else ("--opt-mode=opt", "--quiet=1", "-c", "v_display=0"))
     assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
 
 
