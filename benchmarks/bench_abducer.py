@@ -1,6 +1,6 @@
 """Speed of the map abducer on grid offices (issue 2, "Speed").
 
-For the 5x5, 8x8 and 10x10 benchmark offices of :mod:`bridge.gridoffice`
+For the 5x5, 8x8 and 10x10 benchmark offices of :mod:`bridge.synthetic.gridoffice`
 (fixed seeds, about 55, 150 and 230 visits), prints the number of visits,
 whether the preferred map is the true one (places, paths, segments and the
 place of every visit against the ground truth), the single-shot time to a
@@ -20,7 +20,7 @@ Usage (from the repository root)::
 Each measurement runs in a child process, killed after ``--timeout`` seconds
 (default 120) and capped at ``--memory-gb`` of address space (default 8).
 
-It uses ``bridge.abducer`` (``solve``, ``IncrementalAbducer``). When that
+It uses ``bridge.abduce.abducer`` (``solve``, ``IncrementalAbducer``). When that
 module cannot be imported it falls back to a plain single-shot clingo solve of
 ``asp/ssh.lp`` and reports no incremental times.
 """
@@ -40,9 +40,10 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.graphworld import GraphWorld, Run, Truth, simulate  # noqa: E402
-from bridge.gridoffice import office  # noqa: E402
-from bridge.schema import Observations  # noqa: E402
+from bridge.abduce.abducer import solve  # noqa: E402
+from bridge.facts.schema import Observations  # noqa: E402
+from bridge.synthetic.graphworld import GraphWorld, Run, Truth, simulate  # noqa: E402
+from bridge.synthetic.gridoffice import office  # noqa: E402
 
 #: Benchmark offices: grid size -> (office seed, fact-noise seed). Office seeds
 #: are chosen so the visit counts land near the issue's 55, 150 and 230.
@@ -104,7 +105,7 @@ def correct(summary: MapSummary | None, bench: Bench) -> bool:
 
 
 def _summary_of(result) -> MapSummary | None:
-    """A ``bridge.abducer.Result`` as a :class:`MapSummary` (None when no map)."""
+    """A ``bridge.abduce.topomap.Result`` as a :class:`MapSummary` (None when no map)."""
     m = result.map
     if m is None:
         return None
@@ -114,39 +115,9 @@ def _summary_of(result) -> MapSummary | None:
 
 def single_shot(obs: Observations) -> tuple[MapSummary | None, float]:
     """Preferred map of all facts and the wall time to prove it, seconds."""
-    try:
-        from bridge import abducer
-    except ImportError:
-        return _clingo_single_shot(obs)
     start = time.perf_counter()
-    result = abducer.solve(obs)
+    result = solve(obs)
     return _summary_of(result), time.perf_counter() - start
-
-
-def _clingo_single_shot(obs: Observations) -> tuple[MapSummary | None, float]:
-    """Fallback without ``bridge.abducer``: clingo on ``asp/ssh.lp``, last (optimal) model."""
-    import clingo
-    start = time.perf_counter()
-    ctl = clingo.Control(["--warn=none"])
-    ctl.load(str(ROOT / "asp" / "ssh.lp"))
-    ctl.add("base", [], obs.to_text())
-    ctl.ground([("base", [])])
-    best: list[clingo.Symbol] = []
-
-    def on_model(model: clingo.Model) -> None:
-        best[:] = model.symbols(shown=True)
-
-    ctl.solve(on_model=on_model)
-    elapsed = time.perf_counter() - start
-    if not best:
-        return None, elapsed
-    place_of = {s.arguments[0].number: s.arguments[1].number for s in best if s.match("place", 2)}
-    segments = [tuple(a.number for a in s.arguments) for s in best if s.match("segment", 4)]
-    travelled = {(p, d) for p, d, _, _ in segments}
-    paths = {str(s.arguments[2]) for s in best if s.match("on_path", 4)
-             and (s.arguments[0].number, s.arguments[1].number) in travelled}
-    # segment/4 lists both directions of every segment
-    return MapSummary(len(set(place_of.values())), len(paths), len(segments) // 2, place_of, None), elapsed
 
 
 def incremental(obs: Observations, report=None) -> tuple[MapSummary | None, list[float]] | None:
@@ -154,10 +125,10 @@ def incremental(obs: Observations, report=None) -> tuple[MapSummary | None, list
 
     ``report(visit, seconds)`` is called after each step (the worker streams
     step times so a run cut off by the timeout still reports them). None when
-    ``bridge.abducer`` is not available.
+    ``bridge.abduce.abducer`` is not available.
     """
     try:
-        from bridge.abducer import IncrementalAbducer
+        from bridge.abduce.abducer import IncrementalAbducer
     except ImportError:
         return None
     abducer = IncrementalAbducer()

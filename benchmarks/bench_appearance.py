@@ -11,11 +11,11 @@ as a hard constraint (``-c appearance=1``) or a soft preference
 
 Tables printed:
 
-1. the single ``aces_route`` example (``bridge.examples``, perfect odometry):
+1. the single ``aces_route`` example (``bridge.synthetic.examples``, perfect odometry):
    candidate maps, the preferred map, how many optimal maps, whether it is
    the true map, for local topology alone (A1-A6), with A7, and with
    appearance hard / soft (each with and without A7);
-2. two robots in unrelated frames (``bridge.graphworld.simulate`` with
+2. two robots in unrelated frames (``bridge.synthetic.graphworld.simulate`` with
    ``frames_deg`` and ``schedule="round_robin"``): the same rows;
 3. the facts against the truth at several position-noise levels, and what
    a wrong ``looks_different`` does to hard and soft mode.
@@ -34,14 +34,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import clingo  # noqa: E402
 
-from bridge.abducer import _control, _Decoder, count_models, load_program  # noqa: E402
-from bridge.appearance import aces_place_map, fact_accuracy, run_appearance  # noqa: E402
-from bridge.examples import ACES_ROUTE, examples  # noqa: E402
-from bridge.graphworld import Run, aces_grid, simulate  # noqa: E402
-from bridge.schema import Observations  # noqa: E402
+from bridge.abduce.abducer import count_models
+from bridge.abduce.program import SHOW, load_program, make_control  # noqa: E402
+from bridge.abduce.topomap import Decoder
+from bridge.facts.appearance import fact_accuracy  # noqa: E402
+from bridge.facts.schema import Observations  # noqa: E402
+from bridge.synthetic.appearance_runs import aces_place_map, run_appearance
+from bridge.synthetic.examples import ACES_ROUTE, examples  # noqa: E402
+from bridge.synthetic.graphworld import Run, aces_grid, simulate  # noqa: E402
 from sim.worlds import load  # noqa: E402
-
-_SHOW = "#show at_place/3. #show src/4. #show dst/4."
 
 #: (row label, clingo constants)
 SETTINGS: tuple[tuple[str, dict[str, int]], ...] = (
@@ -57,13 +58,13 @@ SETTINGS: tuple[tuple[str, dict[str, int]], ...] = (
 def analyse(obs: Observations, consts: dict[str, int], cap: int) -> dict:
     """Candidate maps (capped), every optimal map (capped) and its cost."""
     def control() -> clingo.Control:
-        ctl = _control(consts)
-        load_program(ctl, online=False, extra=_SHOW)
+        ctl = make_control(consts)
+        load_program(ctl, online=False, extra=SHOW)
         ctl.add("base", [], obs.to_text())
         ctl.ground([("base", [])])
         return ctl
 
-    decoder = _Decoder()
+    decoder = Decoder()
     decoder.add(obs)
     ctl = control()
     ctl.configuration.solve.opt_mode = "optN"
@@ -133,7 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         run = simulate(graph, [ACES_ROUTE, route_b], frames_deg=[0.0, 137.0], schedule="round_robin",
                        seed=args.seed)
         obs, _ = run_appearance(run, graph, sim, mapping, noise_xy=args.noise_xy, seed=args.seed)
-        table(f"2. two robots, frames 0 and 137 deg, round robin: A = aces_route, B = "
+        table("2. two robots, frames 0 and 137 deg, round robin: A = aces_route, B = "
               + " ".join(map(str, route_b)) + " (odometry noise: graphworld defaults)",
               obs, run, args.cap)
 

@@ -37,8 +37,14 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import numpy as np  # noqa: E402
 
-from perception.radial import (edge_events, image_signature, radial_bearings, radial_edges,  # noqa: E402
-                               similarity, view_code)
+from perception.radial import (  # noqa: E402
+    edge_events,
+    image_signature,
+    radial_bearings,
+    radial_edges,
+    similarity,
+    view_code,
+)
 from sim.camera import Camera  # noqa: E402
 from sim.worlds import load  # noqa: E402
 

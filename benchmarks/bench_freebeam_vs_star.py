@@ -4,8 +4,8 @@ Issue 6, "Free-beam nodes": compare the free-beam node with the LPM star at
 every visit of an exploration run, and match nodes by SIFT features of the
 camera views along their openings.
 
-For each world, ``bridge.explore.explore_world`` explores it once (seed
-``--seed``) and every visit (:class:`bridge.explore.VisitRecord`) is
+For each world, ``bridge.agents.explore.explore_world`` explores it once (seed
+``--seed``) and every visit (:class:`bridge.agents.explore.VisitRecord`) is
 analysed twice from its own scans (the ``(Scan, Pose)`` pairs behind its
 LPM, odometry frame):
 
@@ -82,8 +82,16 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import numpy as np  # noqa: E402
 
-from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNode, NodeType,  # noqa: E402
-                                 angle_between, detect_nodes, find_openings, wrap_angle)
+from perception.freebeam import (  # noqa: E402
+    DetectorConfig,
+    FreeBeamConfig,
+    FreeBeamNode,
+    NodeType,
+    angle_between,
+    detect_nodes,
+    find_openings,
+    wrap_angle,
+)
 from perception.star import TRAVELABLE, Star  # noqa: E402
 
 #: The five worlds of the issue's table.
@@ -408,7 +416,7 @@ def sift_row(name: str, res: SiftResult) -> str:
 # ------------------------------------------------------------------ main
 def explore(name: str, seed: int):
     """The world and one exploration run of it (no counting, silent)."""
-    from bridge.explore import explore_world
+    from bridge.agents.explore import explore_world
     from sim.worlds import load
     world = load(name)
     return world, explore_world(world, seed=seed, out=None, count=False)

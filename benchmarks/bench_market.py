@@ -4,12 +4,12 @@
 
 For 1 to 4 robots, from one start (place 0) and from dispersed starts (place 0,
 then repeatedly the place farthest by corridor length from those chosen),
-robots explore a graph world with :func:`bridge.market.explore_graph` until
+robots explore a graph world with :func:`bridge.agents.auction.explore_graph` until
 every corridor has been travelled. Printed as a markdown table per world:
 time (seconds at 1 m/s until the last corridor is covered), travels (corridor
 traversals of all robots), and the repeat coverage rates, the paper's over
 places, ``100 (N_visit - N_total) / N_total``, and the same over corridors.
-Offices are ``bridge.gridoffice.office(n, seed)``, averaged over the seeds.
+Offices are ``bridge.synthetic.gridoffice.office(n, seed)``, averaged over the seeds.
 """
 from __future__ import annotations
 
@@ -22,9 +22,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.graphworld import aces_grid  # noqa: E402
-from bridge.gridoffice import office  # noqa: E402
-from bridge.market import TeamRun, dispersed_starts, explore_graph  # noqa: E402
+from bridge.agents.auction import TeamRun, dispersed_starts, explore_graph  # noqa: E402
+from bridge.synthetic.graphworld import aces_grid  # noqa: E402
+from bridge.synthetic.gridoffice import office  # noqa: E402
 
 ROBOTS = (1, 2, 3, 4)
 SPREADS = ("same", "dispersed")

@@ -1,15 +1,15 @@
 """Path merging from view sequences (paper 003) against the ASP abducer, on
 the same multi-robot traces (issue 6, "Merging paths from view sequences").
 
-Each case is a grid office of :func:`bridge.gridoffice.office` and 2 or 3
+Each case is a grid office of :func:`bridge.synthetic.gridoffice.office` and 2 or 3
 robots that start at random places (unknown to each other, unrelated odometry
 frames) and random-walk a fixed number of travels (no immediate U-turn except
-at a dead end; all seeded). :func:`bridge.graphworld.simulate` writes their
+at a dead end; all seeded). :func:`bridge.synthetic.graphworld.simulate` writes their
 traces into one fact file. Then:
 
-* ASP: :func:`bridge.abducer.solve` on the facts; ``map.place_of``.
-* PM: :func:`bridge.pathmerge.merge_paths` on the traces' views
-  (:func:`bridge.pathmerge_features.view_sequences`); the place of a visit is
+* ASP: :func:`bridge.abduce.abducer.solve` on the facts; ``map.place_of``.
+* PM: :func:`bridge.merge.pathmerge.merge_paths` on the traces' views
+  (:func:`bridge.merge.features.view_sequences`); the place of a visit is
   its class of correspondences. "PM+rev" also aligns against the reversed
   reference (our extension; the paper only aligns forwards). "ideal" is
   PM+rev on perfect views (one-hot true place): the ceiling of the method's
@@ -32,7 +32,7 @@ Usage (from the repository root)::
     PYTHONPATH=. .venv/bin/python benchmarks/bench_pathmerge.py --sim aces:2:0 aces:3:0 --travels 40
 
 ``--sim``: the traces of team explorations in the pymunk simulator
-(``bridge.team.explore_team``, facts from perception, appearance soft while
+(``bridge.agents.team.loop.explore_team``, facts from perception, appearance soft while
 exploring) instead of random walks on graph offices; ``--travels`` then
 bounds the whole team's travels. Each run gives two rows: the ASP abducer
 on A1-A7 alone (``appearance=0``) and with the appearance facts (``+a``,
@@ -55,11 +55,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.abducer import solve  # noqa: E402
-from bridge.graphworld import GraphWorld, Run, simulate  # noqa: E402
-from bridge.gridoffice import office  # noqa: E402
-from bridge.pathmerge import MergeParams, merge_paths  # noqa: E402
-from bridge.pathmerge_features import view_sequences  # noqa: E402
+from bridge.abduce.abducer import solve  # noqa: E402
+from bridge.merge.features import view_sequences  # noqa: E402
+from bridge.merge.pathmerge import MergeParams, merge_paths  # noqa: E402
+from bridge.synthetic.graphworld import GraphWorld, Run, simulate  # noqa: E402
+from bridge.synthetic.gridoffice import office  # noqa: E402
 
 
 class Case(NamedTuple):
@@ -140,12 +140,12 @@ def run_case(case: Case, travels: int) -> dict[str, object]:
 def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int,
                  appearance: str = "soft") -> Run:
     """The traces of a team exploration in the pymunk simulator
-    (:func:`bridge.team.explore_team`: perception's facts, unrelated odometry
+    (:func:`bridge.agents.team.loop.explore_team`: perception's facts, unrelated odometry
     frames, market allocation, appearance facts as ``appearance``) as a
     :class:`Run` whose truth is the true place
     of each visit (a visit at no true place gets a place of its own)."""
-    from bridge.explore_cli import load_world
-    from bridge.team import explore_team
+    from bridge.agents.team.loop import explore_team
+    from bridge.cli.common import load_world
     team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels,
                         appearance=appearance, out=None)
     n = len(team.true_place_of)

@@ -3,7 +3,7 @@ every segment and the repeat coverage rate for 1 to 4 robots, from dispersed
 and from the same start, on ``aces`` and a small random office.
 
 Every run is the full simulator -> perception -> shared abducer loop of
-:func:`bridge.team.explore_team` (robots in unrelated odometry frames, market
+:func:`bridge.agents.team.loop.explore_team` (robots in unrelated odometry frames, market
 allocation, verification travels across traces). Printed as a markdown table:
 
 - cover s / cover tr: simulated seconds (and team travels) until every true
@@ -36,9 +36,10 @@ QUICK_WORLDS = ("tmaze", "around-the-block")
 
 def one(job: tuple[str, int, str, int, int, str]) -> dict:
     """One team run, scored (in a worker process)."""
-    from bridge.appearance import fact_accuracy
-    from bridge.explore_cli import load_world
-    from bridge.team import explore_team, score
+    from bridge.agents.team.loop import explore_team
+    from bridge.agents.team.scoring import score
+    from bridge.cli.common import load_world
+    from bridge.facts.appearance import fact_accuracy
     name, robots, start, seed, max_travels, appearance = job
     world = load_world(name)
     began = time.perf_counter()

@@ -6,8 +6,8 @@ preferred map is the true one.
     PYTHONPATH=. python benchmarks/seed_table.py [--cap N] [--out DIR]
 
 Writes DIR/seed_table.md and DIR/seed_counts.png and prints the table. The
-route and floor are the perfectly symmetric ones of ``bridge.examples`` (LPM
-facts with exact headings and lengths) and ``bridge.viewgen`` (views: which of
+route and floor are the perfectly symmetric ones of ``bridge.synthetic.examples`` (LPM
+facts with exact headings and lengths) and ``bridge.synthetic.viewgen`` (views: which of
 left / ahead / right are open corridors). LPM mode is counted with A1-A7 and,
 for comparison with the seed (which had no headings), with A1-A6.
 """
@@ -18,13 +18,13 @@ import os
 import sys
 import time
 
-from bridge.abducer import IncrementalAbducer
-from bridge.examples import ACES_ROUTE, examples
-from bridge.pictures import draw_counts
-from bridge.viewgen import ACES_NAMES, aces_world, classic_exploration
-from bridge.views_abducer import solve_views
+from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.views import solve_views
+from bridge.report.pictures import draw_counts
+from bridge.synthetic.examples import ACES_ROUTE, examples
+from bridge.synthetic.viewgen import ACES_NAMES, aces_world, classic_exploration
 
-#: Place index 3*row+col of bridge.graphworld -> the compass names of viewgen.
+#: Place index 3*row+col of bridge.synthetic.graphworld -> the compass names of viewgen.
 NAME_OF = {3 * y + x: name for (x, y), name in ACES_NAMES.items()}
 
 
@@ -34,13 +34,14 @@ def lpm_counts(consts: dict[str, int] | None, cap: int) -> tuple[list[int], list
     ex = {e.name: e for e in examples()}["aces_route"]
     obs = ex.run.obs
     online = IncrementalAbducer(consts)
-    counts, true_unique = [], False
+    counts, capped, true_unique = [], [], False
     for v in obs.visits():
         result = online.add_visit(obs.for_visit(v))
-        n, capped = online.count(cap)
+        n, hit_cap = online.count(cap)
         counts.append(n)
+        capped.append(hit_cap)
         true_unique = result.unique and result.map.place_of == ex.run.true_place_names()
-    return counts[1:], [False] * (len(counts) - 1), true_unique
+    return counts[1:], capped[1:], true_unique
 
 
 def view_counts(cap: int) -> tuple[list[int], list[bool], list[bool]]:
@@ -62,7 +63,7 @@ def view_counts(cap: int) -> tuple[list[int], list[bool], list[bool]]:
 
 
 def prefix_obs(trace):
-    from bridge.schema import parse_text
+    from bridge.facts.schema import parse_text
     return parse_text(trace.to_text())
 
 
@@ -72,14 +73,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="out/seed_table")
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
-    lpm, _, lpm_true = lpm_counts(None, args.cap)
-    no_a7, _, no_a7_true = lpm_counts({"a7": 0}, args.cap)
+    lpm, lpm_capped, lpm_true = lpm_counts(None, args.cap)
+    no_a7, no_a7_capped, no_a7_true = lpm_counts({"a7": 0}, args.cap)
     views, vcapped, vtrue = view_counts(args.cap)
     lines = ["| travel | LPM, A1-A7 | LPM, A1-A6 (no headings) | views only (classic) |",
              "|---:|---:|---:|---:|"]
     for k in range(len(lpm)):
-        v = f"{views[k]}" + ("+ (cap)" if vcapped[k] else "")
-        lines.append(f"| {k + 1} | {lpm[k]} | {no_a7[k]} | {v} |")
+        cells = [f"{n}" + ("+ (cap)" if hit else "") for n, hit in
+                 ((lpm[k], lpm_capped[k]), (no_a7[k], no_a7_capped[k]), (views[k], vcapped[k]))]
+        lines.append(f"| {k + 1} | " + " | ".join(cells) + " |")
     lines.append("")
     lines.append(f"Preferred map after the last travel is the true one (9 places, 6 paths, "
                  f"12 segments) and unique: LPM A1-A7 **{lpm_true}**, LPM A1-A6 "
@@ -93,7 +95,8 @@ def main(argv: list[str] | None = None) -> int:
         handle.write(table + "\n")
     draw_counts({"local topology, A1-A7": lpm, "local topology, A1-A6": no_a7,
                  "views only": views}, os.path.join(args.out, "seed_counts.png"),
-                capped={"views only": vcapped},
+                capped={"local topology, A1-A7": lpm_capped, "local topology, A1-A6": no_a7_capped,
+                        "views only": vcapped},
                 title="ACES, 14-travel route: candidate maps after each travel")
     return 0
 

@@ -1,6 +1,6 @@
-"""``python -m bridge``: see :mod:`bridge.cli`."""
+"""``python -m bridge``: see :mod:`bridge.cli.main`."""
 import sys
 
-from bridge.cli import main
+from bridge.cli.main import main
 
 sys.exit(main())

@@ -12,7 +12,7 @@ from typing import Iterable, Sequence
 
 import clingo
 
-from bridge.abducer import ASP_DIR, DEFAULT_CONSTS, load_program
+from bridge.abduce.program import ASP_DIR, DEFAULT_CONSTS, load_program
 
 Assignment = dict[int, tuple[int, int]]
 
@@ -78,8 +78,8 @@ def has_map(facts: str, assignment: Assignment, **consts: int) -> bool:
 
 def preferred_places(facts: str, **consts: int) -> int | None:
     """Number of places of the preferred map (None when no map exists)."""
-    from bridge.abducer import solve
-    from bridge.schema import parse_text
+    from bridge.abduce.abducer import solve
+    from bridge.facts.schema import parse_text
     result = solve(parse_text(facts), consts=consts)
     return None if result.map is None else result.map.num_places
 

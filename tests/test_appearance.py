@@ -9,16 +9,24 @@ from __future__ import annotations
 import math
 
 import pytest
-
-import bridge.abducer as abducer
 from asp_cases import candidate_maps, crossing, has_map
-from bridge.abducer import ASP_DIR, IncrementalAbducer, solve
-from bridge.appearance import (AppearanceConfig, AppearanceTracker, aces_place_map,
-                               appearance_errors, fact_accuracy, judge, run_appearance,
-                               with_appearance, AppearanceFacts)
-from bridge.examples import ACES_ROUTE, examples
-from bridge.graphworld import Run, aces_grid, simulate
-from bridge.schema import LooksDifferent, LooksSame, Observations, parse_file, parse_text
+
+import bridge.abduce.program as program
+from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.program import ASP_DIR
+from bridge.facts.appearance import (
+    AppearanceConfig,
+    AppearanceFacts,
+    AppearanceTracker,
+    appearance_errors,
+    fact_accuracy,
+    judge,
+    with_appearance,
+)
+from bridge.facts.schema import LooksDifferent, LooksSame, Observations, parse_file, parse_text
+from bridge.synthetic.appearance_runs import aces_place_map, run_appearance
+from bridge.synthetic.examples import ACES_ROUTE, examples
+from bridge.synthetic.graphworld import Run, aces_grid, simulate
 from perception.radial import signature
 
 EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
@@ -101,7 +109,7 @@ def test_files_without_the_predicate_answer_exactly_as_before(name: str, monkeyp
     now = {mode: (solve(obs, count=True, consts={"appearance": mode}),
                   sorted(map(sorted_items, candidate_maps(text, appearance=mode))))
            for mode in (0, 1, 2)}
-    monkeypatch.setattr(abducer, "CORE_FILES", tuple(f for f in abducer.CORE_FILES if f != "appearance.lp"))
+    monkeypatch.setattr(program, "CORE_FILES", tuple(f for f in program.CORE_FILES if f != "appearance.lp"))
     before = solve(obs, count=True)
     before_maps = sorted(map(sorted_items, candidate_maps(text)))
     for result, maps in now.values():
@@ -208,7 +216,7 @@ def test_online_drops_looks_different_that_leave_no_map_before_splitting() -> No
     wrong looks_different(0,2) leaves no map in hard mode; the online driver
     drops exactly that fact (the fewest that allow a map) instead of
     splitting the trace, and keeps the right ones."""
-    from bridge.online import add_visit_online
+    from bridge.abduce.online import add_visit_online
     run = simulate(aces_grid(), [(0, 1, 0)], seed=0)
     obs = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 1), LooksDifferent(0, 2)]))
     assert solve(obs, consts={"appearance": 1}).map is None

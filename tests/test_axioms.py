@@ -11,8 +11,16 @@ dstate 0 out (midline) and 1 in (deadend), a corridor place two midlines.
 """
 from __future__ import annotations
 
-from asp_cases import (candidate_maps, corridor_place, crossing, dead_end, has_map,
-                       preferred_places, run_clingo, visit)
+from asp_cases import (
+    candidate_maps,
+    corridor_place,
+    crossing,
+    dead_end,
+    has_map,
+    preferred_places,
+    run_clingo,
+    visit,
+)
 
 # ----------------------------------------------------------------- A1 local topology
 
@@ -169,8 +177,8 @@ def _plus_tour(ends: int, turn_per_return: int) -> str:
     """A crossing with four dead-end arms: from the crossing out to an arm
     end and back, ``ends`` times; the odometry frame turns by
     ``turn_per_return`` degrees between successive visits of the crossing."""
-    from bridge.examples import t_world
-    from bridge.graphworld import simulate
+    from bridge.synthetic.examples import t_world
+    from bridge.synthetic.graphworld import simulate
     route = [0]
     for arm in range(ends):
         route += [1 + arm % 4, 0]
@@ -203,8 +211,8 @@ def test_a7_tolerance_grows_with_the_distance_between_visits() -> None:
 
 def test_a7_does_not_compare_visits_of_different_traces() -> None:
     # Two robots with frames 90 degrees apart still merge (asp/examples).
-    from bridge.abducer import solve
-    from bridge.examples import examples
+    from bridge.abduce.abducer import solve
+    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["two_robots"]
     result = solve(ex.run.obs)
     assert result.unique
@@ -216,8 +224,8 @@ def test_a7_rules_out_the_aces_fold() -> None:
     # SPEC section 2: on the symmetric ACES floor with the 14-travel route,
     # A1-A6 alone fold the floor to 5 places; A7 makes the true map the
     # unique preferred map among 16 candidate maps.
-    from bridge.abducer import solve
-    from bridge.examples import examples
+    from bridge.abduce.abducer import solve
+    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["aces_route"]
     folded = solve(ex.run.obs, consts={"a7": 0})
     assert folded.map.num_places == 5
@@ -233,8 +241,8 @@ def test_a7_rules_out_the_aces_fold() -> None:
 def test_preference_fewer_places_wins() -> None:
     # Around the block: closing the loop (4 places) against never closing it
     # (6 places); both are candidate maps, the 4-place map is preferred.
-    from bridge.abducer import solve
-    from bridge.examples import examples
+    from bridge.abduce.abducer import solve
+    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["around_block"]
     maps = candidate_maps(ex.run.obs.to_text())
     sizes = sorted(len({p for p, _ in m.values()}) for m in maps)
@@ -270,5 +278,5 @@ def _models(clingo_output: str) -> int:
 
 
 def _example(name: str) -> str:
-    from bridge.abducer import ASP_DIR
+    from bridge.abduce.program import ASP_DIR
     return str(ASP_DIR / "examples" / f"{name}.lp")

@@ -13,11 +13,11 @@ import sim
 
 
 def _modules_with_examples() -> list[str]:
-    """Modules of bridge/, perception/ and sim/ whose docstrings hold examples."""
+    """Modules of bridge/ (its subpackages too), perception/ and sim/ whose docstrings hold examples."""
     finder = doctest.DocTestFinder()
     names = []
     for package in (bridge, perception, sim):
-        for info in pkgutil.iter_modules(package.__path__, package.__name__ + "."):
+        for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
             if info.name.endswith("__main__"):
                 continue
             module = importlib.import_module(info.name)

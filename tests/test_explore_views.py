@@ -11,9 +11,10 @@ import sys
 
 import pytest
 
-from bridge.explore_cli import load_world, run_explore
-from bridge.explore_views import (consistent, explore_views_world, turn_plan, view_of,
-                                  view_place)
+from bridge.abduce.views import consistent
+from bridge.agents.views import explore_views_world, turn_plan, view_of, view_place
+from bridge.cli.common import load_world
+from bridge.cli.explore import run_explore
 from perception.star import Star, StarDstate
 
 #: map.json keys of SPEC section 6, in order.
@@ -101,12 +102,11 @@ def test_views_leave_at_least_as_many_maps_as_local_topology() -> None:
     assert sum(a.action == "travel" for a in run.obs.acts) == run.travels == 4
 
 
-def test_robots_route_to_the_team_or_say_it_is_missing(monkeypatch, capsys, tmp_path) -> None:
-    monkeypatch.setitem(sys.modules, "bridge.team", None)    # import fails: ImportError
-    args = argparse.Namespace(world="tmaze", out=str(tmp_path), mode="lpm", robots=2, seed=0,
+def test_robots_route_to_the_team_which_runs_in_lpm_mode_only(capsys, tmp_path) -> None:
+    args = argparse.Namespace(world="tmaze", out=str(tmp_path), mode="views", robots=2, seed=0,
                               max_travels=5, count_cap=10)
     assert run_explore(args) == 2
-    assert "not built yet" in capsys.readouterr().err
+    assert "--mode lpm only" in capsys.readouterr().err
     args.robots, args.mode, args.world = 1, "views", "nowhere"
     assert run_explore(args) == 2
     err = capsys.readouterr().err

@@ -12,8 +12,15 @@ import math
 
 import pytest
 
-from benchmarks.bench_freebeam_vs_star import (SUMMARY_HEADER, Settings, compare_run, explore,
-                                               paired_directions, type_of_count, world_table)
+from benchmarks.bench_freebeam_vs_star import (
+    SUMMARY_HEADER,
+    Settings,
+    compare_run,
+    explore,
+    paired_directions,
+    type_of_count,
+    world_table,
+)
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Synthetic worlds (bridge.graphworld, bridge.gridoffice): stars, truth, and
+"""Synthetic worlds (bridge.synthetic.graphworld, bridge.synthetic.gridoffice): stars, truth, and
 facts that obey SPEC section 1."""
 from __future__ import annotations
 
@@ -6,9 +6,18 @@ import math
 
 import pytest
 
-from bridge.graphworld import (GraphWorld, Place, aces_grid, aces_routes, corridor,
-                               covering_routes, multi_route_facts, route_facts, simulate)
-from bridge.schema import TRAVEL_LAWS, Observations, parse_text
+from bridge.facts.schema import TRAVEL_LAWS, Observations, parse_text
+from bridge.synthetic.graphworld import (
+    GraphWorld,
+    Place,
+    aces_grid,
+    aces_routes,
+    corridor,
+    covering_routes,
+    multi_route_facts,
+    route_facts,
+    simulate,
+)
 
 
 def spec_violations(obs: Observations) -> list[str]:
@@ -209,7 +218,7 @@ def test_circular_path_is_rejected() -> None:
 
 
 # ------------------------------------------------------------ grid offices
-from bridge.gridoffice import frontier_route, office  # noqa: E402
+from bridge.synthetic.gridoffice import frontier_route, office  # noqa: E402
 
 
 @pytest.mark.parametrize("n, seed, visits", [(5, 2, 55), (8, 1, 150)])
@@ -242,7 +251,7 @@ def test_frontier_route_only_moves_along_corridors() -> None:
 
 
 def test_generated_facts_pass_the_project_validator() -> None:
-    from bridge.validate import validate
+    from bridge.facts.validate import validate
     world, route = office(5, 2)
     assert validate(simulate(world, [route], seed=0).obs) == []
     two = simulate(aces_grid(), [[0, 1, 2, 5], [8, 7, 6]], schedule="round_robin", seed=2)
@@ -253,7 +262,7 @@ def test_aces_route_true_map_is_unique_preferred_with_headings_only() -> None:
     """SPEC A7 on generated facts: with headings the true 9-place map is the
     unique preferred map of this 14-travel route; without them the floor folds
     onto its 180-degree image (5 places)."""
-    from bridge.abducer import solve
+    from bridge.abduce.abducer import solve
     route = (1, 0, 3, 4, 1, 2, 5, 4, 7, 4, 5, 8, 7, 6, 3)
     run = simulate(aces_grid(), [route], seed=0)
     with_headings = solve(run.obs, count=True)

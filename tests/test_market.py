@@ -6,10 +6,19 @@ from typing import NamedTuple
 
 import pytest
 
-from bridge.graphworld import aces_grid
-from bridge.gridoffice import office
-from bridge.market import (Award, Target, dispersed_starts, explore_graph, graph_from_edges, path_to,
-                           repeat_coverage_rate, sequential_auction, shortest_paths)
+from bridge.agents.auction import (
+    Award,
+    Target,
+    dispersed_starts,
+    explore_graph,
+    graph_from_edges,
+    path_to,
+    repeat_coverage_rate,
+    sequential_auction,
+    shortest_paths,
+)
+from bridge.synthetic.graphworld import aces_grid
+from bridge.synthetic.gridoffice import office
 
 
 class Corridor(NamedTuple):

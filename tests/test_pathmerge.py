@@ -1,6 +1,6 @@
-"""Path merging from view sequences (bridge.pathmerge, paper 003): the BMM fitted
+"""Path merging from view sequences (bridge.merge.pathmerge, paper 003): the BMM fitted
 by EM, the lost-state HMM and Viterbi, the overlap test, the merge, and the
-LPM visit adapter (bridge.pathmerge_features)."""
+LPM visit adapter (bridge.merge.features)."""
 from __future__ import annotations
 
 from itertools import permutations
@@ -8,14 +8,25 @@ from itertools import permutations
 import numpy as np
 import pytest
 
-from bridge.graphworld import aces_grid, simulate
-from bridge.gridoffice import office
-from bridge.pathmerge import (BernoulliMixture, HmmParams, MergeParams, ViewRef,
-                              find_overlaps, fit_bernoulli_mixture, fit_views,
-                              initial_log_probabilities, lost_state, merge_pair, merge_paths,
-                              similarity_matrix, transition_log_matrix, viterbi_align)
-from bridge.pathmerge_features import (FEATURE_LENGTH, features_from_observations, traces,
-                                       view_sequences)
+from bridge.merge.features import FEATURE_LENGTH, features_from_observations, traces, view_sequences
+from bridge.merge.pathmerge import (
+    BernoulliMixture,
+    HmmParams,
+    MergeParams,
+    ViewRef,
+    find_overlaps,
+    fit_bernoulli_mixture,
+    fit_views,
+    initial_log_probabilities,
+    lost_state,
+    merge_pair,
+    merge_paths,
+    similarity_matrix,
+    transition_log_matrix,
+    viterbi_align,
+)
+from bridge.synthetic.graphworld import aces_grid, simulate
+from bridge.synthetic.gridoffice import office
 
 FEATURES = 60
 

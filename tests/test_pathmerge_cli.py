@@ -5,8 +5,8 @@ import re
 import subprocess
 import sys
 
-from bridge.cli import main
-from bridge.pathmerge_cli import cross_trace_agreement, place_classes
+from bridge.cli.main import main
+from bridge.merge.agreement import cross_trace_agreement, place_classes
 
 
 def test_two_robot_example_is_merged_and_compared(capsys) -> None:

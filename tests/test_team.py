@@ -7,10 +7,13 @@ import math
 
 import pytest
 
-from bridge.explore_cli import load_world
-from bridge.team import (eligible_auction, explore_team, run_team, score, start_places,
-                         TeamError)
-from bridge.validate import validate
+from bridge.agents.team.loop import explore_team
+from bridge.agents.team.members import TeamError, start_places
+from bridge.agents.team.scoring import score
+from bridge.agents.team.verification import eligible_auction
+from bridge.cli.common import load_world
+from bridge.cli.team import run_team
+from bridge.facts.validate import validate
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Input validation (bridge.validate): one test per input error of SPEC sections 1 and 3.
+"""Input validation (bridge.facts.validate): one test per input error of SPEC sections 1 and 3.
 
 Each case is a small fact text with one mistake, the fact the error must name,
 a word or phrase the message must contain, and the corrected text, which must
@@ -10,9 +10,10 @@ import itertools
 
 import pytest
 
-from bridge.schema import parse_text
-from bridge.validate import (InputError, InvalidFacts, check, clockwise_violation,
-                             describe_errors, validate)
+from bridge.facts.errors import InputError, InvalidFacts, describe_errors
+from bridge.facts.schema import parse_text
+from bridge.facts.star_checks import clockwise_violation
+from bridge.facts.validate import check, validate
 
 
 def corridor(v: int) -> str:

@@ -19,8 +19,15 @@ from __future__ import annotations
 import clingo
 import pytest
 
-from bridge.viewgen import (ACES_ROUTE, aces_exploration, aces_world, classic_exploration,
-                            grid_view, measure, plan_turns)
+from bridge.synthetic.viewgen import (
+    ACES_ROUTE,
+    aces_exploration,
+    aces_world,
+    classic_exploration,
+    grid_view,
+    measure,
+    plan_turns,
+)
 
 VIEWS_LP = "asp/views.lp"
 SWITCHES = [f"v{i}" for i in range(1, 10)]
@@ -335,6 +342,6 @@ def test_full_aces_route_reaches_the_cap() -> None:
 
 
 def test_bad_route_is_refused() -> None:
-    from bridge.viewgen import ViewWorldError
+    from bridge.synthetic.viewgen import ViewWorldError
     with pytest.raises(ViewWorldError):
         classic_exploration(aces_world(), ["sw", "c"], "n")

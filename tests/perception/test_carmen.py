@@ -1,11 +1,16 @@
-import gzip
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from perception.carmen import CarmenFormatError, LaserRecord, OdomRecord, flaser_angles, read_carmen, read_laser
+from perception.carmen import (
+    CarmenFormatError,
+    LaserRecord,
+    OdomRecord,
+    flaser_angles,
+    read_carmen,
+    read_laser,
+)
 from perception.lpm import OCCUPIED, LocalPerceptualModel
 
 DATA = Path(__file__).resolve().parent.parent / "data"

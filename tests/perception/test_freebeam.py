@@ -8,8 +8,16 @@ import math
 import numpy as np
 import pytest
 
-from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNodeDetector, NodeType,
-                                 angle_between, detect_nodes, find_openings, free_runs)
+from perception.freebeam import (
+    DetectorConfig,
+    FreeBeamConfig,
+    FreeBeamNodeDetector,
+    NodeType,
+    angle_between,
+    detect_nodes,
+    find_openings,
+    free_runs,
+)
 from tests.perception.synthetic import segment_ranges
 
 MAX_RANGE = 6.0

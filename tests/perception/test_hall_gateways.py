@@ -30,7 +30,7 @@ def _approach_scans():
 
 
 def test_hall_centre_reached_from_a_corridor_is_a_place() -> None:
-    from bridge.explore import star_config
+    from bridge.agents.robot import star_config
     scans, here = _approach_scans()
     star = star_from_scans(scans, here, None, star_config())
     assert star is not None and star.is_place()

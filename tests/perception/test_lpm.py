@@ -3,7 +3,16 @@ import math
 import numpy as np
 import pytest
 
-from perception.lpm import FREE, OCCUPIED, UNKNOWN, LocalPerceptualModel, LpmConfig, LpmError, Pose, make_scan
+from perception.lpm import (
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    LocalPerceptualModel,
+    LpmConfig,
+    LpmError,
+    Pose,
+    make_scan,
+)
 from tests.perception.synthetic import corridor_straight
 
 

@@ -9,8 +9,16 @@ import cv2
 import numpy as np
 import pytest
 
-from perception.nodeview import (NodeDescription, describe_node, describe_view, match_nodes, match_views,
-                                 to_grey, view_along, view_similarity)
+from perception.nodeview import (
+    NodeDescription,
+    describe_node,
+    describe_view,
+    match_nodes,
+    match_views,
+    to_grey,
+    view_along,
+    view_similarity,
+)
 
 
 def texture(seed: int, height: int = 120, width: int = 200) -> np.ndarray:

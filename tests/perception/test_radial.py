@@ -5,10 +5,23 @@ import math
 import numpy as np
 import pytest
 
-from perception.radial import (TABLE1_KERNEL, RadialConfig, bearing_to_column, column_to_bearing,
-                               edge_events, edge_image, image_signature, match, opposite_pairs,
-                               radial_bearings, radial_edges, signature, similarity, track_edges,
-                               view_code)
+from perception.radial import (
+    TABLE1_KERNEL,
+    RadialConfig,
+    bearing_to_column,
+    column_to_bearing,
+    edge_events,
+    edge_image,
+    image_signature,
+    match,
+    opposite_pairs,
+    radial_bearings,
+    radial_edges,
+    signature,
+    similarity,
+    track_edges,
+    view_code,
+)
 
 W, H = 720, 120
 STEP = 2 * math.pi / W

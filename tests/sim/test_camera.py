@@ -6,11 +6,31 @@ import time
 import numpy as np
 import pytest
 
-from perception.radial import (column_to_bearing, edge_events, image_signature, radial_bearings,
-                               radial_edges, similarity)
+from perception.radial import (
+    column_to_bearing,
+    edge_events,
+    image_signature,
+    radial_bearings,
+    radial_edges,
+    similarity,
+)
 from sim.appearance import Appearance, surfaces_of
-from sim.camera import Camera, CameraConfig, cast_panorama, column_bearings, main, wall_rows
-from sim.geometry import Pose, cast_fan, polygon_edges, rectangle, regular_polygon, union_boundary
+from sim.camera import (
+    Camera,
+    CameraConfig,
+    cast_panorama,
+    column_bearings,
+    main,
+    wall_rows,
+)
+from sim.geometry import (
+    Pose,
+    cast_fan,
+    polygon_edges,
+    rectangle,
+    regular_polygon,
+    union_boundary,
+)
 from sim.world import World
 from sim.worlds import load
 

@@ -5,7 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from sim.control import (LEAVE_DISTANCE, PlaceCue, fit_walls, scan_law, scan_star, travel, turn_to)
+from sim.control import (
+    LEAVE_DISTANCE,
+    PlaceCue,
+    fit_walls,
+    scan_law,
+    scan_star,
+    travel,
+    turn_to,
+)
 from sim.geometry import Pose, point_segment_distance
 from sim.laws import TRAVEL_LAWS, law_rule
 from sim.robot import Robot

@@ -4,8 +4,14 @@ import math
 import numpy as np
 import pytest
 
-from sim.geometry import (Pose, cast_fan, cast_rays, point_segment_distance, rectangle,
-                          union_boundary)
+from sim.geometry import (
+    Pose,
+    cast_fan,
+    cast_rays,
+    point_segment_distance,
+    rectangle,
+    union_boundary,
+)
 from sim.lidar import Lidar, LidarConfig
 from sim.world import World
 

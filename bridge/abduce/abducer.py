@@ -1,0 +1,202 @@
+"""The map abducer: the SSH axioms of ``asp/`` solved by clingo, single-shot or online
+(the program is loaded by :mod:`bridge.abduce.program`).
+
+The encoding writes every per-visit rule with the body literal ``step(T)``
+(see ``asp/ssh.lp``). For online use this module parses the same files with
+clingo's AST and moves those rules into a ``#program step(t)`` part, with
+``step(T)`` replaced by ``T = t``: one :class:`clingo.Control` then grounds a
+single new visit per call and never an earlier one (Gebser et al.'s
+multi-shot solving). The single-shot :func:`solve` grounds the very same
+parts at once, so both give the same candidate maps by construction.
+
+Answers come back as :class:`TopoMap` objects: the place of every visit, its
+rotation, the segments and the paths in order (SPEC sections 2 and 4).
+
+>>> from bridge.facts.schema import parse_file
+>>> from bridge.abduce.program import ASP_DIR
+>>> result = solve(parse_file(str(ASP_DIR / "examples" / "tmaze.lp")), count=True)
+>>> (result.map.num_places, result.map.num_paths, result.map.num_segments)
+(4, 2, 3)
+>>> result.unique, result.candidates
+(True, 1)
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import clingo
+
+from bridge.abduce.program import DEFAULT_CAP, SHOW, load_program, make_control
+from bridge.abduce.topomap import Decoder, Result, TopoMap
+from bridge.facts.schema import Observations
+
+
+def _solve_preferred(ctl: clingo.Control, decoder: Decoder) -> Result:
+    """Optimal models: the preferred map and whether it is unique."""
+    ctl.configuration.solve.opt_mode = "optN"
+    ctl.configuration.solve.models = 0
+    optimal: list[TopoMap] = []
+    cost: tuple[int, ...] = ()
+    with ctl.solve(yield_=True) as handle:
+        for model in handle:
+            if model.optimality_proven:
+                optimal.append(decoder.decode(model.symbols(shown=True)))
+                cost = tuple(model.cost)
+                if len(optimal) >= 2:
+                    break
+    if not optimal:
+        return Result(map=None)
+    return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost)
+
+
+def count_models(ctl: clingo.Control, cap: int) -> tuple[int, bool]:
+    """Every consistent candidate map (opt-mode ignore), up to ``cap``."""
+    ctl.configuration.solve.opt_mode = "ignore"
+    ctl.configuration.solve.models = cap + 1
+    n = 0
+    with ctl.solve(yield_=True) as handle:
+        for _ in handle:
+            n += 1
+            if n > cap:
+                return cap, True
+    return n, False
+
+
+def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
+          consts: dict[str, int] | None = None) -> Result:
+    """Single-shot: ground all visits at once, find the preferred map, and
+    count the candidate maps when ``count``."""
+    ctl = make_control(consts)
+    load_program(ctl, online=False, extra=SHOW)
+    ctl.add("base", [], obs.to_text())
+    ctl.ground([("base", [])])
+    decoder = Decoder()
+    decoder.add(obs)
+    result = _solve_preferred(ctl, decoder)
+    if count and result.map is not None:
+        result.candidates, result.capped = count_models(ctl, cap)
+    elif count:
+        result.candidates = 0
+    return result
+
+
+class IncrementalAbducer:
+    """Online abduction: add one visit (with the travel arriving at it) at a
+    time and get the preferred map after each, on one clingo.Control that
+    grounds only the new visit's ``step(t)`` part.
+
+    ``ground_log`` records every ground call (part names and arguments), so a
+    test can check that no part is ever ground twice. The one exception is
+    :meth:`cut` (a kidnapping), which rebuilds the Control once.
+    """
+
+    def __init__(self, consts: dict[str, int] | None = None) -> None:
+        self._consts = consts
+        self._history: list[Observations] = []
+        self._ctl = make_control(consts)
+        load_program(self._ctl, online=True, extra=SHOW)
+        self._decoder = Decoder()
+        self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
+        self._ground([("base", [])])
+        self.visits: list[int] = []
+        self.cuts: set[int] = set()
+        self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
+        self.last: Result | None = None
+
+    def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
+        self.ground_log.append([(name, tuple(a.number for a in args)) for name, args in parts])
+        self._ctl.ground(parts)
+
+    def add_visit(self, obs: Observations, *, solve: bool = True) -> Result | None:
+        """Ground visit ``v`` (the only visit with dstates in ``obs``) and solve."""
+        visits = obs.visits()
+        if len(visits) != 1:
+            raise ValueError(f"add_visit takes the facts of exactly one visit, got visits {visits}")
+        v = visits[0]
+        if self.visits and v <= self.visits[-1]:
+            raise ValueError(f"visit {v} added after visit {self.visits[-1]}: visits come in order")
+        obs = self._kept(obs) if self.cuts or self.dropped else obs
+        self._history.append(obs)
+        self._decoder.add(obs)
+        part = f"obs_{v}"
+        self._ctl.add(part, [], obs.to_text())
+        self._ground([(part, []), ("step", [clingo.Number(v)])])
+        self.visits.append(v)
+        if not solve:
+            return None
+        self.last = _solve_preferred(self._ctl, self._decoder)
+        return self.last
+
+    def cut(self, visit: int) -> Result:
+        """Drop the travel arriving at ``visit``: the visit starts a new trace
+        (the robot was kidnapped). The trace structure is part of every
+        ground step after it, so this is the one operation that rebuilds the
+        Control: it replays the visits so far, once, without that travel."""
+        if visit not in self.visits:
+            raise ValueError(f"visit {visit} has not been added")
+        self.cuts.add(visit)
+        return self._rebuild("rebuilt after cut", visit)
+
+    def repair_appearance(self) -> Result:
+        """When hard appearance (A9) leaves no map: drop the fewest
+        ``looks_different`` facts that make a map possible, and re-solve.
+
+        The camera is a fallible sensor. The visits so far are solved once
+        more with ``appearance=3`` (fewest one-place pairs that look
+        different first, then the SPEC's policy); the pairs its preferred
+        map puts at one place are dropped for good (:attr:`dropped`) and the
+        Control is rebuilt once, as :meth:`cut` does. When even that mode
+        finds no map, the travels or stars themselves contradict each other
+        and nothing is dropped. Returns the new preferred result."""
+        if not self.visits:
+            raise ValueError("no visit has been added")
+        everything = Observations()
+        for obs in self._history:
+            everything.extend(obs)
+        repair = solve(everything, consts={**(self._consts or {}), "appearance": 3})
+        if repair.map is None:
+            return self.last if self.last is not None else repair
+        place = repair.map.place_of
+        clashes = {(min(f), max(f)) for f in everything.looks_different if place[f[0]] == place[f[1]]}
+        if not clashes:
+            return self.last if self.last is not None else repair
+        self.dropped |= clashes
+        return self._rebuild("rebuilt without looks_different", self.visits[-1])
+
+    def _rebuild(self, why: str, visit: int) -> Result:
+        history = [self._kept(o) for o in self._history]
+        fresh = IncrementalAbducer(self._consts)
+        fresh.cuts = set(self.cuts)
+        fresh.dropped = set(self.dropped)
+        for obs in history:
+            fresh.add_visit(obs, solve=False)
+        self.__dict__.update(fresh.__dict__)
+        self.ground_log.append([(why, (visit,))])
+        self.last = _solve_preferred(self._ctl, self._decoder)
+        return self.last
+
+    def _kept(self, obs: Observations) -> Observations:
+        """``obs`` without the travels into cut visits and the dropped
+        looks_different facts."""
+        keep = [t for t in obs.travels if t.to_visit not in self.cuts]
+        sources = {t.visit for t in keep}
+        return dataclasses.replace(obs.without_different(self.dropped), travels=keep,
+                                   lengths=[x for x in obs.lengths if x.visit in sources])
+
+    def preferred(self) -> Result:
+        self.last = _solve_preferred(self._ctl, self._decoder)
+        return self.last
+
+    def count(self, cap: int = DEFAULT_CAP) -> tuple[int, bool]:
+        """Candidate maps of the visits so far (capped count, and whether capped)."""
+        return count_models(self._ctl, cap)
+
+
+def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:
+    """The first visit after which no map explains the observations, or None."""
+    abducer = IncrementalAbducer(consts)
+    for v in obs.visits():
+        result = abducer.add_visit(obs.for_visit(v))
+        if result is None or result.map is None:
+            return v
+    return None

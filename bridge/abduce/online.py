@@ -1,0 +1,100 @@
+"""Online abduction over a stream of visits, with progress and outputs.
+
+:func:`abduce_online` feeds visits one at a time to the incremental abducer,
+prints a live progress line after each (step, places, paths, candidate maps),
+and splits the trace when no map explains the latest visit (a kidnapping).
+Used by ``explore``, ``replay`` and the team explorer.
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+from dataclasses import dataclass, field
+from typing import Callable, TextIO
+
+from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.program import DEFAULT_CAP
+from bridge.abduce.topomap import Result
+from bridge.facts.schema import Observations
+
+
+@dataclass
+class OnlineRun:
+    """Everything an online run learnt: the facts fed, the last result, and
+    the candidate count and preferred-map size after every visit."""
+
+    obs: Observations = field(default_factory=Observations)
+    result: Result | None = None
+    counts: list[int | None] = field(default_factory=list)
+    capped: list[bool] = field(default_factory=list)
+    cuts: list[int] = field(default_factory=list)
+
+
+def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
+                     cap: int, out: TextIO | None,
+                     so_far: Observations | None = None) -> tuple[Result, Observations, bool]:
+    """Add one visit to the online abducer; when no map explains it, first
+    drop the fewest looks_different facts that allow one
+    (:meth:`IncrementalAbducer.repair_appearance`; the dropped facts of
+    earlier visits are also removed from ``so_far``, the facts merged so far,
+    when given), then, when a travel arrives at it and there is still no
+    map, split the trace there (a kidnapping). Counts the
+    candidate maps when ``count`` and prints the progress line. Returns the
+    result, the visit's facts as kept, and whether the trace was split."""
+    v = part.visits()[0]
+    result = abducer.add_visit(part)
+    split = False
+    if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
+        # Appearance (A9) is a fallible sensor: before believing in a
+        # kidnapping, drop the fewest looks_different facts that allow a map.
+        before = set(abducer.dropped)
+        result = abducer.repair_appearance()
+        gone = abducer.dropped - before
+        if gone:
+            if out:
+                print(f"visit {v}: no map explains it with the appearance facts; dropping "
+                      f"looks_different {sorted(gone)}", file=out)
+            part = part.without_different(gone)
+            if so_far is not None:
+                so_far.looks_different[:] = so_far.without_different(gone).looks_different
+    if result.map is None and part.travels:
+        if out:
+            print(f"visit {v}: no map explains it; splitting the trace here "
+                  f"(the robot was moved without notice)", file=out)
+        result = abducer.cut(v)
+        part = dataclasses.replace(part, travels=[], lengths=[])
+        split = True
+    n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
+    result.candidates, result.capped = n, capped
+    if out:
+        topo = result.map
+        if topo is None:
+            print(f"step {v:3d}: no map explains the observations", file=out)
+        else:
+            more = "+" if capped else ""
+            print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
+                  f"{topo.num_segments} segments, candidates {n}{more}"
+                  + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
+    return result, part, split
+
+
+def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
+                  consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
+                  on_step: Callable[[int, Result], None] | None = None) -> OnlineRun:
+    """Add each visit's facts in turn; after each, the preferred map and (when
+    ``count``) the candidate count. A visit no map explains starts a new trace."""
+    abducer = IncrementalAbducer(consts)
+    run = OnlineRun()
+    for part in visits:
+        result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out,
+                                               so_far=run.obs)
+        v = part.visits()[0]
+        if split:
+            run.cuts.append(v)
+        run.obs.extend(part)
+        run.counts.append(result.candidates)
+        run.capped.append(result.capped)
+        run.result = result
+        if on_step:
+            on_step(v, result)
+    return run

@@ -1,0 +1,99 @@
+"""The SSH encoding of ``asp/`` loaded into a clingo Control, single-shot or online.
+
+The encoding writes every per-visit rule with the body literal ``step(T)``
+(see ``asp/ssh.lp``). For online use this module parses the same files with
+clingo's AST and moves those rules into a ``#program step(t)`` part, with
+``step(T)`` replaced by ``T = t``: one :class:`clingo.Control` then grounds a
+single new visit per call and never an earlier one (Gebser et al.'s
+multi-shot solving). The single-shot program grounds the very same parts at
+once, so both give the same candidate maps by construction.
+"""
+from __future__ import annotations
+
+from pathlib import Path as FsPath
+from typing import Sequence
+
+import clingo
+from clingo import ast
+
+ASP_DIR = FsPath(__file__).resolve().parent.parent.parent / "asp"
+#: The files holding the axioms and the preference (display.lp is for the CLI).
+CORE_FILES = ("input.lp", "local.lp", "causal.lp", "topology.lp", "metrical.lp",
+              "preference.lp", "appearance.lp")
+#: Constants and axiom switches, defined in ssh.lp, restated here for online use.
+DEFAULT_CONSTS: dict[str, int] = {"head_tol": 30, "head_drift": 10, "len_abs": 100,
+                                  "len_rel": 25, "a1": 1, "a2": 1, "a3": 1, "a4": 1,
+                                  "a5": 1, "a6": 1, "a7": 1,
+                                  "appearance": 1}  # A9 extension: 0 off, 1 hard, 2 soft
+DEFAULT_CAP = 100_000
+
+
+class _StepTransformer(ast.Transformer):
+    """Turn ``step(T)`` body literals into ``T = t`` (the part's parameter)."""
+
+    def __init__(self) -> None:
+        self.found = False
+
+    def visit_Literal(self, node: ast.AST) -> ast.AST:
+        atom = node.atom
+        if (node.sign == ast.Sign.NoSign and atom.ast_type == ast.ASTType.SymbolicAtom
+                and atom.symbol.ast_type == ast.ASTType.Function
+                and atom.symbol.name == "step" and len(atom.symbol.arguments) == 1):
+            self.found = True
+            param = ast.Function(node.location, "t", [], False)
+            guard = ast.Guard(ast.ComparisonOperator.Equal, param)
+            return ast.Literal(node.location, ast.Sign.NoSign,
+                               ast.Comparison(atom.symbol.arguments[0], [guard]))
+        return node.update(**self.visit_children(node))
+
+
+def _defines_step(stm: ast.AST) -> bool:
+    """The rule ``step(T) :- ...`` of the single-shot program."""
+    if stm.ast_type != ast.ASTType.Rule or stm.head.ast_type != ast.ASTType.Literal:
+        return False
+    atom = stm.head.atom
+    return (atom.ast_type == ast.ASTType.SymbolicAtom
+            and atom.symbol.ast_type == ast.ASTType.Function and atom.symbol.name == "step")
+
+
+def load_program(ctl: clingo.Control, *, online: bool, extra: str = "") -> None:
+    """Add the core axioms to ``ctl``: per-visit rules into ``step(t)`` when
+    ``online``, else as written (into ``base``, with ``step(T)`` from facts)."""
+    files = [str(ASP_DIR / f) for f in CORE_FILES]
+    with ast.ProgramBuilder(ctl) as builder:
+        if not online:
+            ast.parse_string("step(T) :- dstate(T,_,_).", builder.add)
+            ast.parse_files(files, builder.add)
+            if extra:
+                ast.parse_string(extra, builder.add)
+            return
+        loc = ast.Location(ast.Position("<step>", 1, 1), ast.Position("<step>", 1, 1))
+        stepped: list[ast.AST] = []
+        base: list[ast.AST] = []
+
+        def collect(stm: ast.AST) -> None:
+            if stm.ast_type == ast.ASTType.Program or _defines_step(stm):
+                return
+            tr = _StepTransformer()
+            new = tr.visit(stm)
+            (stepped if tr.found else base).append(new)
+
+        ast.parse_files(files, collect)
+        if extra:
+            ast.parse_string(extra, collect)
+        builder.add(ast.Program(loc, "base", []))
+        for stm in base:
+            builder.add(stm)
+        builder.add(ast.Program(loc, "step", [ast.Id(loc, "t")]))
+        for stm in stepped:
+            builder.add(stm)
+
+
+SHOW = "#show at_place/3. #show src/4. #show dst/4."
+
+
+def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = ()) -> clingo.Control:
+    args = ["--warn=none", *extra_args]
+    for name, value in {**DEFAULT_CONSTS, **(consts or {})}.items():
+        args += ["-c", f"{name}={int(value)}"]
+    return clingo.Control(args)

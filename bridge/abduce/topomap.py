@@ -1,0 +1,178 @@
+"""Candidate maps as Python values: the place of every visit, its rotation,
+the segments and the paths in order (SPEC sections 2 and 4), decoded from the
+shown atoms of a clingo model."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, NamedTuple, Sequence
+
+import clingo
+
+from bridge.facts.schema import Observations
+
+
+class Segment(NamedTuple):
+    """Leaving ``place`` along ``dstate`` arrives at ``to_place`` on ``to_dstate``."""
+
+    place: int
+    dstate: int
+    to_place: int
+    to_dstate: int
+
+
+class MapPath(NamedTuple):
+    """A path (A4 class) named by its smallest node, with its places in order
+    along its positive direction; ``travelled`` when it has a segment."""
+
+    id: tuple[int, int]
+    places: tuple[int, ...]
+    travelled: bool
+
+
+@dataclass(frozen=True)
+class TopoMap:
+    """One candidate map: where every visit is, and what follows from it."""
+
+    place_of: dict[int, int]
+    rotation: dict[int, int]
+    segments: tuple[Segment, ...]          # directed: observed and implied (A3)
+    paths: tuple[MapPath, ...]             # every A4 class, untravelled included
+    stars: dict[int, tuple[str, ...]]      # place -> control laws by dstate
+    reverses: dict[tuple[int, int], int]   # (place, dstate) -> its reverse dstate
+
+    @property
+    def places(self) -> list[int]:
+        return sorted(self.stars)
+
+    @property
+    def num_places(self) -> int:
+        return len(self.stars)
+
+    @property
+    def num_paths(self) -> int:
+        """Paths with at least one segment (as map.json counts them)."""
+        return sum(1 for p in self.paths if p.travelled)
+
+    @property
+    def num_classes(self) -> int:
+        """All A4 classes, untravelled fragments included (the preference's count)."""
+        return len(self.paths)
+
+    @property
+    def num_segments(self) -> int:
+        return len(self.undirected_segments())
+
+    def undirected_segments(self) -> list[Segment]:
+        """Each segment once: of a segment and its A3 reverse, the one whose
+        start node is smaller."""
+        keys = set(self.segments)
+        out = []
+        for s in sorted(self.segments):
+            back = Segment(s.to_place, self.reverses[(s.to_place, s.to_dstate)],
+                           s.place, self.reverses[(s.place, s.dstate)])
+            if back not in keys or (s.place, s.dstate) <= (back.place, back.dstate):
+                out.append(s)
+        return out
+
+    def place_dstate(self, visit: int, dstate: int) -> int:
+        """The place dstate that dstate ``dstate`` of ``visit`` is (A1's rotation)."""
+        return (dstate + self.rotation[visit]) % len(self.stars[self.place_of[visit]])
+
+    def visit_dstate(self, visit: int, place_dstate: int) -> int:
+        """The dstate of ``visit`` that is dstate ``place_dstate`` of its place."""
+        return (place_dstate - self.rotation[visit]) % len(self.stars[self.place_of[visit]])
+
+    def visits_of(self, place: int) -> list[int]:
+        return sorted(v for v, p in self.place_of.items() if p == place)
+
+    def key(self) -> tuple:
+        """What makes two candidate maps equal (SPEC: place/2 and rotation/2)."""
+        return tuple(sorted((v, self.place_of[v], self.rotation[v]) for v in self.place_of))
+
+
+@dataclass
+class Result:
+    """What a solve says: the preferred map (None when no map exists), whether
+    it is the only optimal one, and the candidate count when asked for."""
+
+    map: TopoMap | None
+    unique: bool = False
+    optimal: list[TopoMap] = field(default_factory=list)
+    cost: tuple[int, ...] = ()
+    candidates: int | None = None
+    capped: bool = False
+
+    @property
+    def satisfiable(self) -> bool:
+        return self.map is not None
+
+
+class Decoder:
+    """Turns models into TopoMaps, knowing the stars of the visits seen."""
+
+    def __init__(self) -> None:
+        self.laws: dict[int, dict[int, str]] = {}
+        self.reverse: dict[int, dict[int, int]] = {}
+
+    def add(self, obs: Observations) -> None:
+        for d in obs.dstates:
+            self.laws.setdefault(d.visit, {})[d.index] = d.law
+        for r in obs.reverses:
+            self.reverse.setdefault(r.visit, {})[r.first] = r.second
+
+    def decode(self, symbols: Iterable[clingo.Symbol]) -> TopoMap:
+        place_of: dict[int, int] = {}
+        rotation: dict[int, int] = {}
+        src: dict[tuple[int, int], tuple[int, int]] = {}
+        dst: dict[tuple[int, int], tuple[int, int]] = {}
+        for s in symbols:
+            a = [x.number for x in s.arguments]
+            if s.name == "at_place":
+                place_of[a[0]], rotation[a[0]] = a[1], a[2]
+            elif s.name == "src":
+                src[(a[0], a[1])] = (a[2], a[3])
+            elif s.name == "dst":
+                dst[(a[0], a[1])] = (a[2], a[3])
+        segments = sorted({Segment(*src[o], *dst[o]) for o in src if o in dst})
+        stars = {p: tuple(self.laws[p][i] for i in sorted(self.laws[p]))
+                 for p in set(place_of.values())}
+        reverses = {(p, i): j for p in stars for i, j in self.reverse[p].items()}
+        paths = path_classes(stars, reverses, segments)
+        return TopoMap(place_of=place_of, rotation=rotation, segments=tuple(segments),
+                       paths=paths, stars=stars, reverses=reverses)
+
+
+def path_classes(stars: dict[int, tuple[str, ...]], reverses: dict[tuple[int, int], int],
+           segments: Sequence[Segment]) -> tuple[MapPath, ...]:
+    """A4 classes of place nodes, each named by its smallest node, with its
+    places in order along the direction of that node."""
+    succ = {(s.place, s.dstate): (s.to_place, s.to_dstate) for s in segments}
+    pred = {v: k for k, v in succ.items()}
+    seen: set[tuple[int, int]] = set()
+    out = []
+    for node in sorted((p, d) for p, laws in stars.items() for d in range(len(laws))):
+        if node in seen:
+            continue
+        cls = {node}
+        todo = [node]
+        while todo:
+            n = todo.pop()
+            for m in (succ.get(n), pred.get(n), (n[0], reverses[n])):
+                if m is not None and m not in cls:
+                    cls.add(m)
+                    todo.append(m)
+        seen |= cls
+        root = min(cls)
+        start = root
+        guard = 0
+        while start in pred and guard <= len(cls):
+            start = pred[start]
+            guard += 1
+        order = [start[0]]
+        n = start
+        while n in succ and len(order) <= len(cls):
+            n = succ[n]
+            order.append(n[0])
+        travelled = any(n in succ for n in cls)
+        out.append(MapPath(id=root, places=tuple(order), travelled=travelled))
+    return tuple(out)

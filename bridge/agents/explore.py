@@ -1,0 +1,119 @@
+"""Online exploration of a simulated world: sim -> perception -> facts -> abducer.
+
+The loop of SPEC section 5 (``python -m bridge explore``):
+
+1. at a place neighbourhood, the robot's local perceptual model (built by
+   ``perception`` from the scans of its approach and of the place) gives the
+   small-scale star, numbered from the arrival heading;
+2. the visit's facts (star, headings in the odometry frame, the travel that
+   arrived and its odometric length) go to the incremental abducer;
+3. from the current preferred map, the robot picks the nearest place node
+   (through the map) that has a travelable dstate without a segment, and
+   leaves along the first dstate of the way there, by its control law,
+   until perception says it has entered the next place neighbourhood;
+4. it stops when the preferred map has no travelable dstate without a
+   segment (known from the map, never from the world's ground truth), then
+   scores the map against the ground truth.
+
+Every fact comes from ``perception`` on the simulated scans and odometry; the
+world's ground truth is read only to score the final map and to draw.
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from typing import TextIO
+
+from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.online import add_visit_online
+from bridge.agents.eyes import Eyes, appearance_consts
+from bridge.agents.navigation import STOP_DONE, next_departure
+from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
+from bridge.facts.schema import Observations
+from bridge.facts.visit import ArrivingTravel, visit_facts
+
+
+@dataclass
+class VisitRecord:
+    """What the robot saw at one visit (odometry frame) and where it truly was."""
+
+    visit: int
+    star: object                     # perception.star.Star
+    center: tuple[float, float]
+    true_xy: tuple[float, float]
+    trajectory_index: int
+    scans: list = field(default_factory=list)   # (perception Scan, Pose) behind its LPM
+
+
+@dataclass
+class Exploration:
+    """The outcome of :func:`explore_world`."""
+
+    obs: Observations = field(default_factory=Observations)
+    visits: list[VisitRecord] = field(default_factory=list)
+    results: list = field(default_factory=list)      # Result after each visit
+    counts: list[int | None] = field(default_factory=list)
+    capped: list[bool] = field(default_factory=list)
+    stopped: str = ""
+    robot: object = None                              # the sim Robot (trajectories)
+    appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
+
+    def add_result(self, result) -> None:
+        """Keep a visit's result and its candidate count."""
+        self.results.append(result)
+        self.counts.append(result.candidates)
+        self.capped.append(result.capped)
+
+
+def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
+                  cap: int = 100_000, out: TextIO | None = sys.stdout,
+                  appearance: str = "off") -> Exploration:
+    """Explore ``world`` (a sim World) until the preferred map has nothing left.
+
+    ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
+    renders a panorama at each visit and the abducer uses "looks the same"
+    as a constraint or as a preference (A9)."""
+    consts = appearance_consts(appearance)
+    agent = SimRobotAgent(world, seed)
+    eyes = Eyes(world, seed) if consts else None
+    abducer = IncrementalAbducer(consts)
+    run = Exploration(robot=agent.robot)
+    if eyes is not None:
+        run.appearance_scores = eyes.tracker.scores
+    left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
+    arrival_heading: float | None = None
+    for v in range(max_travels + 1):
+        star = agent.perceive(arrival_heading)
+        arriving = None if left is None else ArrivingTravel(
+            left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
+        facts = visit_facts(v, star, arriving)
+        pose = agent.robot.pose
+        if eyes is not None:
+            eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
+        run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
+                                      len(agent.robot.trajectory) - 1, list(agent.buffer)))
+        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
+                                            so_far=run.obs)
+        run.obs.extend(facts)
+        run.add_result(result)
+        topo = result.map
+        if topo is None:
+            run.stopped = f"no map explains visit {v}"
+            break
+        plan = next_departure(topo, topo.place_of[v])
+        if plan is None:
+            run.stopped = STOP_DONE
+            break
+        if v == max_travels:
+            run.stopped = f"stopped after {max_travels} travels"
+            break
+        place_dstate, _ = plan
+        i = topo.visit_dstate(v, place_dstate)
+        d = star.dstates[i]
+        try:
+            length, arrival_heading = agent.depart(star, d)
+        except ExploreError as exc:
+            run.stopped = f"after visit {v}: {exc}"
+            break
+        left = (v, i, length)
+    return run

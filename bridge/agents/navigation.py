@@ -1,0 +1,88 @@
+"""Where to go next, read off the current preferred map only (never the world's
+truth): the unexplored place dstates, the way to the nearest one, and the map
+as a weighted graph for the team's bids."""
+from __future__ import annotations
+
+import math
+from collections import deque
+
+from bridge.abduce.topomap import TopoMap
+from bridge.agents.auction import path_to, shortest_paths
+from bridge.facts.schema import TRAVEL_LAWS, Observations
+
+#: Why an exploration ends when it is complete.
+STOP_DONE = "the preferred map has no travelable dstate without a segment"
+#: Metres: the segment weight in bids before any travel was measured.
+DEFAULT_SEGMENT_M = 10.0
+
+
+def unexplored(topo: TopoMap) -> list[tuple[int, int]]:
+    """Place nodes with a travelable control law and no segment leaving them."""
+    left = {(s.place, s.dstate) for s in topo.segments}
+    return [(p, d) for p in topo.places for d, law in enumerate(topo.stars[p])
+            if law in TRAVEL_LAWS and (p, d) not in left]
+
+
+def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:
+    """The place dstate to leave ``here`` along, towards the nearest place (in
+    travels through the map) with an unexplored dstate; and the planned places.
+    None when the map has nothing left to explore."""
+    todo = set(unexplored(topo))
+    if not todo:
+        return None
+    succ: dict[int, list[tuple[int, int]]] = {}
+    for s in sorted(topo.segments):
+        succ.setdefault(s.place, []).append((s.dstate, s.to_place))
+    first: dict[int, tuple[int, list[int]] | None] = {here: None}
+    queue = deque([here])
+    while queue:
+        p = queue.popleft()
+        mine = sorted(d for q, d in todo if q == p)
+        if mine:
+            if p == here:
+                return mine[0], [here]
+            return first[p]  # type: ignore[return-value]
+        for d, q in succ.get(p, []):
+            if q not in first:
+                plan = first[p]
+                first[q] = (d, [here, q]) if plan is None else (plan[0], plan[1] + [q])
+                queue.append(q)
+    return None
+
+
+def map_graph(topo: TopoMap, obs: Observations) -> dict[int, dict[int, float]]:
+    """The map's places joined by its segments, each weighted by the mean
+    odometric length (m) of the travels the map puts between its two places
+    (the mean of all travels, or DEFAULT_SEGMENT_M, when none)."""
+    length = {x.visit: x.cm / 100.0 for x in obs.lengths}
+    between: dict[frozenset[int], list[float]] = {}
+    for t in obs.travels:
+        if t.visit in length and t.visit in topo.place_of and t.to_visit in topo.place_of:
+            key = frozenset((topo.place_of[t.visit], topo.place_of[t.to_visit]))
+            between.setdefault(key, []).append(length[t.visit])
+    everything = [m for ms in between.values() for m in ms]
+    default = sum(everything) / len(everything) if everything else DEFAULT_SEGMENT_M
+    graph: dict[int, dict[int, float]] = {p: {} for p in topo.places}
+    for s in topo.segments:
+        ms = between.get(frozenset((s.place, s.to_place)))
+        w = sum(ms) / len(ms) if ms else default
+        graph[s.place][s.to_place] = min(w, graph[s.place].get(s.to_place, math.inf))
+    return graph
+
+
+def first_step(topo: TopoMap, graph: dict, here: int, target: tuple[int, int]) -> int:
+    """The place dstate of ``here`` to leave along towards ``target`` (place, dstate):
+    the target dstate itself when ``here`` is its place, else the segment to the
+    next place of the shortest way (the lowest dstate among parallel ones)."""
+    place, dstate = target
+    if place == here:
+        return dstate
+    _, prev = shortest_paths(graph, here)
+    way = path_to(prev, here, place)
+    nxt = way[1]
+    return min(s.dstate for s in topo.segments if s.place == here and s.to_place == nxt)
+
+
+def known_segment(topo: TopoMap, place: int, dstate: int) -> bool:
+    """Whether the map has a segment leaving ``place`` along ``dstate``."""
+    return any(s.place == place and s.dstate == dstate for s in topo.segments)

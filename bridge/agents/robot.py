@@ -1,0 +1,279 @@
+"""The simulated robot as the explorers drive it: control laws from ``sim``,
+place detection and stars from ``perception``, in the robot's odometry frame."""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from bridge.facts.schema import TRAVEL_LAWS
+from perception.angles import angle_diff, wrap_angle
+from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
+from perception.lpm import Pose, make_scan
+from sim.control import free_ahead, travel, turn_to
+from sim.robot import Robot
+
+#: Metres of approach (odometric path) whose scans go into a place's LPM.
+APPROACH_M = 4.0
+#: A place reached by travel lies on the path travelled: a place centre further
+#: than this (metres) to the side of the corridor axis is a side opening (an
+#: alcove, a door), not the next place. (1.0 m missed the ACES atrium, whose
+#: centre perception put 1.1 m off the axis of a robot crossing it.)
+OFF_AXIS_M = 1.5
+#: Metres: a place centre the scans show this far from the detector's core
+#: is driven to before the star is read (see SimRobotAgent._recentre).
+RECENTRE_M = 0.5
+#: Metres: a travel passing this close to the arrival centre (beyond the
+#: closest it gets) has reached it, for its length (see centre_to_centre).
+CENTRE_PASS_M = 1.0
+#: A travel blocked within this many metres of its start did not start well.
+START_BLOCKED_M = 1.0
+#: A wall this close straight ahead (metres, robot's own scan) ends a travel.
+WALL_AHEAD_M = 1.0
+#: A dead end read while the way ahead is open further than this (metres) is
+#: not the end yet.
+DEAD_END_OPEN_M = 2.0
+#: Side of the LPM a place's star is read from (metres): large enough that the
+#: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
+STAR_LPM_M = 16.0
+
+
+def star_config():
+    """perception's detector configuration with the LPM size for reading stars."""
+    base = DetectorConfig()
+    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
+
+
+class ExploreError(RuntimeError):
+    """The robot could not go on (perception found no place, a travel failed)."""
+
+
+class BlockedAtStart(ExploreError):
+    """A travel was blocked within START_BLOCKED_M of where it began (the
+    robot started it facing a wall corner, not the corridor)."""
+
+
+def _off_axis(point: tuple[float, float], origin: tuple[float, float], axis: float) -> float:
+    """Distance (m) of ``point`` from the line through ``origin`` along ``axis``."""
+    dx, dy = point[0] - origin[0], point[1] - origin[1]
+    return abs(-math.sin(axis) * dx + math.cos(axis) * dy)
+
+
+def arrival_dstate(star, heading: float) -> int:
+    """The dstate the robot arrived on: facing along the travel direction, and
+    whose reverse (the way it came in) is travelable."""
+    ok = [i for i, d in enumerate(star.dstates)
+          if star.dstates[d.reverse_index].law in TRAVEL_LAWS]
+    if not ok:
+        raise ExploreError("the perceived star has no dstate the robot can have arrived on")
+    return min(ok, key=lambda i: (angle_diff(star.dstates[i].heading_rad, heading), i))
+
+
+def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
+    """Metres along ``path`` (poses with x, y, from the departure place's
+    centre) up to the first point that comes within ``CENTRE_PASS_M`` of the
+    closest the path gets to the arrival place's ``centre``, plus the
+    straight rest: the travel's length as a property of the segment. The
+    robot may have run past the centre (to a hall's far wall) and come back,
+    or stopped short of it before driving there; neither counts twice.
+
+    >>> from collections import namedtuple
+    >>> P = namedtuple("P", "x y")
+    >>> path = [P(0, 0), P(5, 0), P(10, 0), P(12, 0), P(10, 0.1)]   # past the centre and back
+    >>> round(centre_to_centre(path, (10.0, 0.1)), 2)
+    10.1
+    """
+    if not path:
+        return 0.0
+    xy = np.array([(p.x, p.y) for p in path], dtype=float)
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    gap = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1])
+    k = int(np.flatnonzero(gap <= gap.min() + CENTRE_PASS_M)[0])
+    return float(arc[k] + gap[k])
+
+
+class SimRobotAgent:
+    """The robot side: drive by control laws, perceive places with perception."""
+
+    def __init__(self, world, seed: int):
+        self.robot = Robot(world, seed=seed)
+        self.buffer: list[tuple[object, object]] = []   # (perception Scan, Pose) of the approach
+        self.core: tuple[float, float] | None = None    # place centre perception last reported
+        self.star = None                                 # the star read on arrival
+        self.walled = False                              # the last stop was a wall ahead
+
+    def _record(self) -> None:
+        s, o = self.robot.scan, self.robot.odom
+        self.buffer.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+
+    def _trim(self) -> None:
+        """Keep only the scans of the last APPROACH_M metres."""
+        if not self.buffer:
+            return
+        last = self.buffer[-1][1]
+        keep = []
+        dist = 0.0
+        prev = last
+        for scan, pose in reversed(self.buffer):
+            dist += math.hypot(pose.x - prev.x, pose.y - prev.y)
+            prev = pose
+            if dist > APPROACH_M:
+                break
+            keep.append((scan, pose))
+        self.buffer = list(reversed(keep))
+
+    def _recentre(self) -> None:
+        """Move to the place centre that the scans gathered up to here show
+        (:func:`perception.detector.place_centre`), when it lies more than
+        RECENTRE_M from the core the detector reported on entry (a wide
+        place entered from one side), and take it as the core."""
+        o = self.robot.odom
+        centre = place_centre(self.buffer, (o.x, o.y), star_config())
+        if centre is not None and math.dist(centre, self.core) > RECENTRE_M:
+            self.goto(centre)
+            self._record()
+            self.core = centre
+
+    def _open_ahead(self, star, axis: float) -> bool:
+        """A star whose only way on is back where the robot came from (a dead
+        end) while its own scan sees the way ahead open for more than
+        DEAD_END_OPEN_M: the LPM has not yet seen the end, the travel goes on."""
+        if sum(d.law in TRAVEL_LAWS for d in star.dstates) != 1:
+            return False
+        o = self.robot.odom
+        return free_ahead(self.robot.scan, axis - o.theta) > DEAD_END_OPEN_M
+
+    def _motion_heading(self, fallback: float, over_m: float = 1.5) -> float:
+        """The direction the robot moved in over its last ``over_m`` metres
+        (odometry frame): the arrival heading, whatever the control law's
+        axis estimate says in open space."""
+        if len(self.buffer) < 2:
+            return fallback
+        end = self.buffer[-1][1]
+        for _, pose in reversed(self.buffer):
+            if math.hypot(end.x - pose.x, end.y - pose.y) >= over_m:
+                return math.atan2(end.y - pose.y, end.x - pose.x)
+        return fallback
+
+    def perceive(self, arrival_heading: float | None):
+        """The star of the place the robot is in (odometry frame), numbered
+        from the arrival heading: the one :meth:`leave` read on arrival, or,
+        at the start, from the scans where the robot stands."""
+        if self.star is not None:
+            return self.star
+        self._record()
+        self._trim()
+        o = self.robot.odom
+        centre = self.core if self.core is not None else (o.x, o.y)
+        star = star_from_scans(self.buffer, centre, arrival_heading, star_config())
+        if star is None or not star.dstates:
+            raise ExploreError(f"perception finds no place at odometry ({o.x:.2f}, {o.y:.2f})")
+        return star
+
+    def goto(self, xy: tuple[float, float], tol: float = 0.15, max_steps: int = 300) -> None:
+        """Drive to a point of the place neighbourhood (odometry frame)."""
+        for _ in range(max_steps):
+            o = self.robot.odom
+            dx, dy = xy[0] - o.x, xy[1] - o.y
+            dist = math.hypot(dx, dy)
+            if dist < tol:
+                return
+            heading = math.atan2(dy, dx)
+            if angle_diff(heading, o.theta) > 0.3:
+                turn_to(self.robot, heading)
+                continue
+            err = wrap_angle(heading - o.theta)
+            self.robot.step(min(0.5, dist), 2.0 * err)
+            self._record()
+
+    def depart(self, star, dstate) -> tuple[float, float]:
+        """Travel along ``dstate`` of ``star`` (the star of the place the robot
+        is at) to the next place: back to the place centre, out to the
+        fragment's gateway (there the corridor's walls are in reach of the
+        control law, whatever open space the place has), then :meth:`leave`.
+        Returns the odometric length (m) from place centre to place centre
+        (the odometer from leaving the centre here to reaching the centre
+        there: a property of the segment, whereas the travel alone starts at
+        a gateway and ends wherever the detector fired, metres apart in a
+        hall) and the arrival heading."""
+        self.goto(star.center)
+        start = len(self.robot.odom_trajectory) - 1
+        self.goto(tuple(dstate.gateway.point))
+        try:
+            _, heading = self.leave(dstate.heading_rad, dstate.law)
+        except BlockedAtStart:
+            # The gateway lies by a wall corner (a narrow opening): the law
+            # follower starts better from the place centre.
+            self.goto(star.center)
+            start = len(self.robot.odom_trajectory) - 1
+            _, heading = self.leave(dstate.heading_rad, dstate.law)
+        return centre_to_centre(self.robot.odom_trajectory[start:], self.star.center), heading
+
+    def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
+        """Turn to ``heading`` and travel by ``law`` to the next place; return
+        the odometric length (m) and the corridor axis on arrival (radians,
+        odometry frame: the arrival heading), the approach scans left in the
+        buffer.
+
+        Perception's detector stops the robot where it may be entering a
+        place neighbourhood; when the LPM around that point shows no place
+        (a plain stretch of corridor, a door or alcove), the robot goes on
+        along the same law: it made no visit there."""
+        turn_to(self.robot, heading)
+        self.buffer = []
+        self.core = None
+        self.star = None
+        detector = PlaceDetector()
+
+        def stop(scan, odom) -> bool:
+            pscan = make_scan(scan.ranges, scan.angles, scan.max_range)
+            pose = Pose(odom.x, odom.y, odom.theta)
+            self.buffer.append((pscan, pose))
+            state = detector.update(pscan, pose)
+            if state.entered:
+                # Only the entry counts: in open space the detector can stay
+                # "in place" for many metres, and a stop test that keeps
+                # saying yes would never let the travel arm.
+                self.core = state.core_xy
+                return True
+            if free_ahead(scan) < WALL_AHEAD_M:
+                # A wall across the way (a dead end, a corner): the robot's own
+                # scan says the travel is over; the LPM decides what is here.
+                self.core = (odom.x, odom.y)
+                self.walled = True
+                return True
+            return False
+
+        length, axis = 0.0, heading
+        for _ in range(max_stops):
+            self.walled = False
+            result = travel(self.robot, law, stop, axis=axis)
+            length += result.distance
+            axis = self._motion_heading(result.axis)
+            if result.reason == "blocked" and length < START_BLOCKED_M:
+                raise BlockedAtStart(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                                     f"blocked after {length:.1f} m")
+            if result.reason != "stop":
+                raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                                   f"ended {result.reason} after {length:.1f} m")
+            o = self.robot.odom
+            if self.core is not None and _off_axis(self.core, (o.x, o.y), axis) <= OFF_AXIS_M:
+                on_axis = (o.x, o.y)
+                self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
+                self._record()
+                self._trim()
+                self._recentre()
+                star = star_from_scans(self.buffer, self.core, axis, star_config())
+                if star is not None and star.is_place() and not self._open_ahead(star, axis):
+                    self.star = star
+                    return length, axis
+                if self.walled:
+                    raise ExploreError("the travel ran into a wall where perception sees no "
+                                       "place (an open hall's far wall?)")
+                self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+            turn_to(self.robot, axis)
+            detector = PlaceDetector()
+            self.core = None
+        raise ExploreError(f"no place found after {max_stops} stops along heading "
+                           f"{math.degrees(heading):.0f} deg")

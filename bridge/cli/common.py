@@ -1,0 +1,56 @@
+"""What every command line shares: exit codes, ``-c NAME=V`` constants, fact
+files loaded and validated, worlds loaded with a one-line error."""
+from __future__ import annotations
+
+import sys
+from typing import Sequence
+
+from bridge.facts.errors import describe_errors
+from bridge.facts.schema import Observations, parse_file
+from bridge.facts.validate import validate
+from sim.worlds import load
+
+#: Exit codes of SPEC section 5: a map, no map explains the observations, input error.
+EXIT_MAP, EXIT_NO_MAP, EXIT_INPUT = 0, 1, 2
+
+
+def parse_consts(pairs: Sequence[str]) -> dict[str, int]:
+    """``-c name=value`` pairs as a dictionary (integers only)."""
+    out: dict[str, int] = {}
+    for pair in pairs:
+        name, sep, value = pair.partition("=")
+        if not sep or not name.isidentifier():
+            raise ValueError(f"-c {pair!r}: expected NAME=INTEGER")
+        try:
+            out[name] = int(value)
+        except ValueError:
+            raise ValueError(f"-c {pair!r}: {value!r} is not an integer") from None
+    return out
+
+
+def load_checked(path: str) -> Observations:
+    """Parse and validate a fact file; raise ValueError with every problem."""
+    obs = parse_file(path)
+    errors = validate(obs)
+    if errors:
+        raise ValueError(f"{path}: " + describe_errors(errors))
+    if not obs.dstates and not obs.views:
+        raise ValueError(f"{path}: no dstate/3 or view/2 facts: nothing to map")
+    return obs
+
+
+def load_world(name: str):
+    """A built-in world name, a JSON world file or a ROS map .yaml (sim.worlds.load)."""
+    try:
+        return load(name)
+    except (FileNotFoundError, KeyError, ValueError) as exc:
+        raise ValueError(f"--world {name!r}: {exc}") from None
+
+
+def load_world_or_report(name: str):
+    """:func:`load_world`, or None after printing the input error."""
+    try:
+        return load_world(name)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return None

@@ -1,0 +1,51 @@
+"""Command lines of SPEC section 5: ``python -m bridge solve|explore|replay|demo``,
+and ``pathmerge`` (path merging from view sequences against the abducer).
+
+Exit codes of ``solve``: 0 a map exists, 1 no map explains the observations
+(the earliest visit or step after which none can is named), 2 input error.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+from bridge.cli import explore, pathmerge, replay
+from bridge.cli.common import EXIT_INPUT
+from bridge.cli.explore import run_explore
+from bridge.cli.solve import cmd_solve
+
+
+def _demo(args: argparse.Namespace) -> int:
+    """``make demo``: the ACES exploration of SPEC section 5."""
+    ns = argparse.Namespace(world="aces", out=args.out, mode="lpm", robots=1, seed=0,
+                            max_travels=60, count_cap=100_000, appearance="off")
+    return run_explore(ns)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m bridge",
+                                     description="SSH topological map abduction")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("solve", help="abduce the preferred map of a fact file")
+    p.add_argument("facts", help="fact file (SPEC section 1 or 3)")
+    p.add_argument("--count", action="store_true", help="count every candidate map")
+    p.add_argument("--count-cap", type=int, default=100_000, metavar="N",
+                   help="stop counting at N (default 100000)")
+    p.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
+                   help="set an encoding constant, e.g. -c head_tol=20")
+    p.set_defaults(run=cmd_solve)
+    d = sub.add_parser("demo", help="the built-in job: explore the simulated ACES floor, with pictures")
+    d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    d.set_defaults(run=_demo)
+    for command in (explore, replay, pathmerge):
+        command.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if getattr(args, "count_cap", 1) < 1:
+        print("input error: --count-cap must be at least 1", file=sys.stderr)
+        return EXIT_INPUT
+    return args.run(args)

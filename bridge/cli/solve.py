@@ -1,0 +1,40 @@
+"""``python -m bridge solve FACTS.lp``: validate, solve, print the preferred
+map and whether it is unique (exit 0), or name the earliest visit after which
+no map explains the observations (exit 1); exit 2 on an input error."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from bridge.abduce.abducer import earliest_failure, solve
+from bridge.abduce.views import print_solution
+from bridge.cli.common import EXIT_INPUT, EXIT_MAP, EXIT_NO_MAP, load_checked, parse_consts
+from bridge.facts.schema import FactFileError
+from bridge.report.summary import describe_map
+
+
+def cmd_solve(args: argparse.Namespace) -> int:
+    """Validate, solve, print the preferred map and whether it is unique."""
+    try:
+        obs = load_checked(args.facts)
+        consts = parse_consts(args.const)
+    except (FactFileError, ValueError) as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    if obs.mode == "views":
+        return print_solution(obs, count=args.count, cap=args.count_cap,
+                                            consts=consts)
+    result = solve(obs, count=args.count, cap=args.count_cap, consts=consts)
+    if result.map is None:
+        bad = earliest_failure(obs, consts)
+        print(f"no map explains the observations: none exists after visit {bad} "
+              f"(visits 0..{bad - 1 if bad else 0} still have one)" if bad else
+              "no map explains the observations")
+        return EXIT_NO_MAP
+    print("preferred map: " + describe_map(result.map))
+    print("unique: " + ("yes" if result.unique else
+                        f"no (at least {len(result.optimal)} optimal maps)"))
+    if args.count:
+        more = " (cap reached: a lower bound)" if result.capped else ""
+        print(f"candidate maps: {result.candidates}{more}")
+    return EXIT_MAP

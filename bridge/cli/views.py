@@ -1,0 +1,74 @@
+"""``python -m bridge explore --mode views``: the classic view-based
+exploration, its facts, map.json and pictures."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+from bridge.abduce.views import consistent, preferred_view_map
+from bridge.agents.views import explore_views_world
+from bridge.cli.common import load_world_or_report
+from bridge.report.mapjson import write_map_json
+from bridge.report.pictures import draw_counts
+from bridge.report.truth import truth_counts
+from bridge.report.viewmap import views_map_json
+from bridge.report.world_pictures import draw_world
+
+
+def run_views(args: argparse.Namespace) -> int:
+    """The ``explore --mode views`` command: explore, write facts.lp,
+    map.json, counts.png (both modes) and world.png; exit 0, 1 when no map
+    explains the views, 2 on an input error."""
+    if args.count_cap < 1:
+        print(f"input error: --count-cap {args.count_cap}: must be at least 1", file=sys.stderr)
+        return 2
+    world = load_world_or_report(args.world)
+    if world is None:
+        return 2
+    start = time.perf_counter()
+    views = getattr(args, "views", None) or "laser"
+    print(f"exploring {args.world} the classic way ({views} views, seed {args.seed}); "
+          f"one line per travel, counted after the turns at the place reached:")
+    run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
+                              cap=args.count_cap, views=views)
+    print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "facts.lp"), "w", encoding="utf-8") as handle:
+        handle.write(f"% classic view facts: python -m bridge explore --world {args.world} "
+                     f"--mode views --views {views} --seed {args.seed}\n")
+        handle.write(run.obs.to_text())
+    vm = preferred_view_map(run.obs)
+    if vm is None:
+        print("no map explains the views: wrote facts.lp only", file=sys.stderr)
+        return 1
+    truth = truth_counts(world)
+    data = views_map_json(run, vm, truth)
+    write_map_json(os.path.join(args.out, "map.json"), data)
+    draw_counts({"views (classic)": run.counts, "local topology (LPM)": run.lpm_counts},
+                os.path.join(args.out, "counts.png"),
+                capped={"views (classic)": run.capped, "local topology (LPM)": run.lpm_capped},
+                title=f"{args.world}: candidate maps after each travel")
+    draw_world(world, run.steering, os.path.join(args.out, "world.png"))
+    t = data["truth"]
+    verdict = "" if t is None else (" = the true map" if t["correct"] else
+                                    f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
+                                    f"{t['num_segments']} segments; not the true map)")
+    more = "+ (cap reached: a lower bound)" if data["candidates_capped"] else ""
+    print(f"preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "
+          f"dstates, {data['num_paths']} paths, {data['num_segments']} segments{verdict}; "
+          + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
+          + f"; {data['candidates']}{more} candidate maps")
+    ident = run.true_identification()
+    if ident is not None:
+        print("the true map (as the robot truly faced) is "
+              + ("a candidate map" if consistent(run.obs, ident) else
+                 "NOT a candidate map: the views contradict it")
+              + f"; true map: {len(set(ident.values()))} dstates")
+    steer = run.steering.results[-1].map if run.steering.results else None
+    if steer is not None:
+        print(f"steering (local topology) map: {steer.num_places} places, {steer.num_paths} paths, "
+              f"{steer.num_segments} segments; {run.lpm_counts[-1]} candidate maps")
+    print(f"wrote {args.out}/: facts.lp map.json counts.png world.png")
+    return 0

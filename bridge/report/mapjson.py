@@ -1,0 +1,46 @@
+"""map.json (SPEC section 6): :func:`map_json` is the one place that builds
+it, so explore, replay and solve agree."""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from bridge.abduce.topomap import Result
+from bridge.report.truth import TruthCounts
+
+
+def map_json(result: Result, *, visits: int, travels: int,
+             truth: TruthCounts | None = None) -> dict[str, Any]:
+    """The SPEC section 6 dictionary for a solved result."""
+    topo = result.map
+    if topo is None:
+        raise ValueError("no map to write: the observations have no consistent map")
+    out: dict[str, Any] = {
+        "places": [{"id": p, "visits": topo.visits_of(p), "star": list(topo.stars[p])}
+                   for p in topo.places],
+        "paths": [{"id": list(path.id), "places": list(path.places)}
+                  for path in topo.paths if path.travelled],
+        "segments": [list(s) for s in topo.undirected_segments()],
+        "num_places": topo.num_places,
+        "num_paths": topo.num_paths,
+        "num_segments": topo.num_segments,
+        "unique": result.unique,
+        "candidates": result.candidates,
+        "candidates_capped": result.capped,
+        "visits": visits,
+        "travels": travels,
+        "truth": None,
+    }
+    if truth is not None:
+        out["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
+                        "num_segments": truth.num_segments,
+                        "correct": (topo.num_places, topo.num_paths, topo.num_segments)
+                        == tuple(truth)}
+    return out
+
+
+def write_map_json(path: str, data: dict[str, Any]) -> None:
+    """Write map.json deterministically (sorted keys are not used: SPEC order)."""
+    with open(path, "w", encoding="utf-8") as handle:
+        json.dump(data, handle, indent=1)
+        handle.write("\n")
