@@ -86,6 +86,9 @@ node(T,I,P,D)   :- step(T), mp_choice(T,unseen(P,F,R)), mp_unseen_node(T,P,F,R,I
 at_place(T,P,R) :- step(T), mp_choice(T,unseen(P,_,R)).
 mp_star(T)      :- step(T), mp_choice(T,unseen(_,_,_)).
 mp(T,unseen(F)) :- step(T), mp_choice(T,unseen(_,F,_)).
+% mp_node(T,I,P,D): the dstates of a visit aligned by a fragment (M2, M3),
+% for the library, which otherwise reads them off rotation/2.
+mp_node(T,I,P,D) :- step(T), mp_star(T), node(T,I,P,D).
 
 % -----------------------------------------------------------------------------
 % M3 spurious fragment: T's star without its own fragment G is P's

@@ -5,7 +5,8 @@ explains as read (with ``-c misperception=0``, the default, clingo finds no
 model), whose preferred map with ``-c misperception=1`` names exactly the
 expected ``misperceived(...)`` item and puts the visits where the truth
 does. Each case is run on the command line (``python -m clingo asp/ssh.lp
-FACTS.lp``) and on the library path. Then: with the switch off every answer
+FACTS.lp``) and on the library path (single-shot and online, on one
+clingo.Control). Then: with the switch off every answer
 of ``asp/examples`` is the one of the encoding without misperception.lp,
 and with it on every example that has a map keeps its preferred maps.
 
@@ -24,7 +25,11 @@ from typing import NamedTuple
 import pytest
 
 from asp_cases import visit
-from bridge.abducer import ASP_DIR
+from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
+from bridge.abduce.online import abduce_online
+from bridge.abduce.program import ASP_DIR
+from bridge.abduce.topomap import Misperceived
+from bridge.facts.schema import parse_text
 
 EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
 LPM_EXAMPLES = [e for e in EXAMPLES if not e.startswith("views")]
@@ -238,3 +243,52 @@ def test_switch_on_explains_the_inconsistent_example() -> None:
     for answer in on:
         items = [a for a in answer if a.startswith("misperceived(")]
         assert items and all(a.startswith("misperceived(2,") for a in items)
+
+
+# ----------------------------------------------------------------- library path
+
+def _expected(case: Case) -> tuple[Misperceived, ...]:
+    visit_, item = case.misperceived
+    name, _, rest = item.partition("(")
+    return (Misperceived(visit_, name, int(rest.rstrip(")")) if rest else None),)
+
+
+@pytest.mark.parametrize("kind", sorted(CASES))
+def test_kind_bites_on_the_library_path(kind: str) -> None:
+    case = CASES[kind]
+    obs = parse_text(case.facts)
+    assert solve(obs).map is None
+    result = solve(obs, consts={"misperception": 1}, count=True)
+    assert result.unique
+    assert result.map.misperceived == _expected(case)
+    assert result.map.place_of == {v: p for v, p in case.place_of.items() if p is not None}
+    assert result.candidates >= 1
+
+
+@pytest.mark.parametrize("kind", sorted(CASES))
+def test_online_abducer_explains_each_kind_on_one_control(kind: str) -> None:
+    # Visit by visit on one clingo.Control: no map as read after some
+    # visit; with misperception on, never a visit without a map (so the
+    # online driver never splits), and at the end the single-shot answer.
+    case = CASES[kind]
+    obs = parse_text(case.facts)
+    assert earliest_failure(obs) is not None
+    abducer = IncrementalAbducer({"misperception": 1})
+    for v in obs.visits():
+        result = abducer.add_visit(obs.for_visit(v))
+        assert result.map is not None, f"no map after visit {v}"
+    assert result.unique and result.map.misperceived == _expected(case)
+    assert all(len(parts) == 2 for parts in abducer.ground_log[1:])   # no rebuild
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], consts={"misperception": 1},
+                        out=None)
+    assert run.cuts == [] and run.result.map.misperceived == _expected(case)
+
+
+def test_aligned_visits_map_their_dstates_through_the_fragment() -> None:
+    # M2: visit 3 saw the T as a corridor; its dstates are the place's
+    # west (2) and east (0), and the stem (1, 3) has no dstate of visit 3.
+    topo = solve(parse_text(CASES["unseen"].facts), consts={"misperception": 1}).map
+    assert [topo.place_dstate(3, i) for i in (0, 1)] == [2, 0]
+    assert topo.visit_dstate(3, 0) == 1
+    with pytest.raises(ValueError):
+        topo.visit_dstate(3, 1)

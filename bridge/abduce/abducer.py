@@ -37,21 +37,39 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder) -> Result:
     ctl.configuration.solve.models = 0
     optimal: list[TopoMap] = []
     cost: tuple[int, ...] = ()
+    priority: tuple[int, ...] = ()
     with ctl.solve(yield_=True) as handle:
         for model in handle:
             if model.optimality_proven:
                 optimal.append(decoder.decode(model.symbols(shown=True)))
-                cost = tuple(model.cost)
+                cost, priority = tuple(model.cost), tuple(model.priority)
                 if len(optimal) >= 2:
                     break
     if not optimal:
         return Result(map=None)
-    return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost)
+    return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost,
+                  priority=priority)
 
 
-def count_models(ctl: clingo.Control, cap: int) -> tuple[int, bool]:
-    """Every consistent candidate map (opt-mode ignore), up to ``cap``."""
-    ctl.configuration.solve.opt_mode = "ignore"
+#: The priority of misperceptions in asp/misperception.lp (above everything).
+MISPERCEPTION_PRIORITY = 4
+
+
+def misperception_bound(result: Result | None) -> int | None:
+    """The misperception cost of the preferred map, when misperception is on
+    (its level is the first, as the highest priority), else None."""
+    if result is None or MISPERCEPTION_PRIORITY not in result.priority:
+        return None
+    return result.cost[result.priority.index(MISPERCEPTION_PRIORITY)]
+
+
+def count_models(ctl: clingo.Control, cap: int, bound: int | None = None) -> tuple[int, bool]:
+    """Every consistent candidate map (opt-mode ignore), up to ``cap``. With
+    misperception on, ``bound`` is the preferred map's misperception cost:
+    then the candidates are the maps that explain the facts with no more
+    misperceptions than that (on facts some map explains as read, exactly
+    the SPEC's candidate maps)."""
+    ctl.configuration.solve.opt_mode = "ignore" if bound is None else f"enum,{bound}"
     ctl.configuration.solve.models = cap + 1
     n = 0
     with ctl.solve(yield_=True) as handle:
@@ -74,7 +92,7 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
     decoder.add(obs)
     result = _solve_preferred(ctl, decoder)
     if count and result.map is not None:
-        result.candidates, result.capped = count_models(ctl, cap)
+        result.candidates, result.capped = count_models(ctl, cap, misperception_bound(result))
     elif count:
         result.candidates = 0
     return result
@@ -188,8 +206,10 @@ class IncrementalAbducer:
         return self.last
 
     def count(self, cap: int = DEFAULT_CAP) -> tuple[int, bool]:
-        """Candidate maps of the visits so far (capped count, and whether capped)."""
-        return count_models(self._ctl, cap)
+        """Candidate maps of the visits so far (capped count, and whether capped);
+        with misperception on, those with no more misperceptions than the
+        last preferred map (:func:`count_models`)."""
+        return count_models(self._ctl, cap, misperception_bound(self.last))
 
 
 def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:

@@ -19,12 +19,13 @@ from clingo import ast
 ASP_DIR = FsPath(__file__).resolve().parent.parent.parent / "asp"
 #: The files holding the axioms and the preference (display.lp is for the CLI).
 CORE_FILES = ("input.lp", "local.lp", "causal.lp", "topology.lp", "metrical.lp",
-              "preference.lp", "appearance.lp")
+              "preference.lp", "appearance.lp", "misperception.lp")
 #: Constants and axiom switches, defined in ssh.lp, restated here for online use.
 DEFAULT_CONSTS: dict[str, int] = {"head_tol": 30, "head_drift": 10, "len_abs": 100,
                                   "len_rel": 25, "a1": 1, "a2": 1, "a3": 1, "a4": 1,
                                   "a5": 1, "a6": 1, "a7": 1,
-                                  "appearance": 1}  # A9 extension: 0 off, 1 hard, 2 soft
+                                  "appearance": 1,  # A9 extension: 0 off, 1 hard, 2 soft
+                                  "misperception": 0, "mp_turn": 60}  # extension M: 0 off, 1 on
 DEFAULT_CAP = 100_000
 
 
@@ -89,7 +90,9 @@ def load_program(ctl: clingo.Control, *, online: bool, extra: str = "") -> None:
             builder.add(stm)
 
 
-SHOW = "#show at_place/3. #show src/4. #show dst/4."
+#: What the decoder reads (misperception.lp also shows misperceived/2, and
+#: mp_node/4: the dstates of a visit whose star is aligned by a fragment).
+SHOW = "#show at_place/3. #show src/4. #show dst/4. #show mp_node/4."
 
 
 def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = ()) -> clingo.Control:

@@ -4,7 +4,7 @@ shown atoms of a clingo model."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, NamedTuple, Sequence
+from typing import Any, Iterable, NamedTuple, Sequence
 
 import clingo
 
@@ -29,9 +29,44 @@ class MapPath(NamedTuple):
     travelled: bool
 
 
+class Misperceived(NamedTuple):
+    """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
+    ``kind`` is law | unseen | spurious | phantom | departure | arrival;
+    ``dstate`` is the visit's dstate it concerns (for ``unseen`` the place's
+    dstate of the fragment the visit did not see; None for ``phantom``)."""
+
+    visit: int
+    kind: str
+    dstate: int | None
+
+    def atom(self) -> str:
+        """As the encoding shows it: ``misperceived(3,unseen(1))``."""
+        inner = self.kind if self.dstate is None else f"{self.kind}({self.dstate})"
+        return f"misperceived({self.visit},{inner})"
+
+    def describe(self) -> str:
+        """One line for a person."""
+        what = {"law": "read the control law of its dstate {d} wrongly",
+                "unseen": "did not see the fragment of its place's dstate {d}",
+                "spurious": "saw a fragment that is not there (its dstate {d})",
+                "phantom": "is no place: the travels into and out of it are one",
+                "departure": "was left along its dstate {d}, not the one read",
+                "arrival": "was arrived at on its dstate {d}, not the one read"}[self.kind]
+        return f"visit {self.visit} " + what.format(d=self.dstate)
+
+    def to_json(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"visit": self.visit, "kind": self.kind}
+        if self.dstate is not None:
+            out["place_dstate" if self.kind == "unseen" else "dstate"] = self.dstate
+        return out
+
+
 @dataclass(frozen=True)
 class TopoMap:
-    """One candidate map: where every visit is, and what follows from it."""
+    """One candidate map: where every visit is, and what follows from it.
+    With misperception on, a phantom visit has no place (it is not in
+    ``place_of``) and a visit aligned by a missing or extra fragment maps its
+    dstates to its place's through ``aligned`` rather than its rotation."""
 
     place_of: dict[int, int]
     rotation: dict[int, int]
@@ -39,6 +74,8 @@ class TopoMap:
     paths: tuple[MapPath, ...]             # every A4 class, untravelled included
     stars: dict[int, tuple[str, ...]]      # place -> control laws by dstate
     reverses: dict[tuple[int, int], int]   # (place, dstate) -> its reverse dstate
+    misperceived: tuple[Misperceived, ...] = ()
+    aligned: dict[int, dict[int, int]] = field(default_factory=dict)  # visit -> dstate -> place dstate
 
     @property
     def places(self) -> list[int]:
@@ -76,10 +113,19 @@ class TopoMap:
 
     def place_dstate(self, visit: int, dstate: int) -> int:
         """The place dstate that dstate ``dstate`` of ``visit`` is (A1's rotation)."""
+        if visit in self.aligned:
+            if dstate not in self.aligned[visit]:
+                raise ValueError(f"dstate {dstate} of visit {visit} is judged spurious")
+            return self.aligned[visit][dstate]
         return (dstate + self.rotation[visit]) % len(self.stars[self.place_of[visit]])
 
     def visit_dstate(self, visit: int, place_dstate: int) -> int:
         """The dstate of ``visit`` that is dstate ``place_dstate`` of its place."""
+        if visit in self.aligned:
+            back = {d: i for i, d in self.aligned[visit].items()}
+            if place_dstate not in back:
+                raise ValueError(f"visit {visit} did not see dstate {place_dstate} of its place")
+            return back[place_dstate]
         return (place_dstate - self.rotation[visit]) % len(self.stars[self.place_of[visit]])
 
     def visits_of(self, place: int) -> list[int]:
@@ -99,6 +145,7 @@ class Result:
     unique: bool = False
     optimal: list[TopoMap] = field(default_factory=list)
     cost: tuple[int, ...] = ()
+    priority: tuple[int, ...] = ()          # the priority of each cost level
     candidates: int | None = None
     capped: bool = False
 
@@ -125,9 +172,16 @@ class Decoder:
         rotation: dict[int, int] = {}
         src: dict[tuple[int, int], tuple[int, int]] = {}
         dst: dict[tuple[int, int], tuple[int, int]] = {}
+        wrong: list[Misperceived] = []
+        aligned: dict[int, dict[int, int]] = {}
         for s in symbols:
+            if s.name == "misperceived":
+                wrong.append(_misperceived(s))
+                continue
             a = [x.number for x in s.arguments]
-            if s.name == "at_place":
+            if s.name == "mp_node":
+                aligned.setdefault(a[0], {})[a[1]] = a[3]
+            elif s.name == "at_place":
                 place_of[a[0]], rotation[a[0]] = a[1], a[2]
             elif s.name == "src":
                 src[(a[0], a[1])] = (a[2], a[3])
@@ -139,7 +193,15 @@ class Decoder:
         reverses = {(p, i): j for p in stars for i, j in self.reverse[p].items()}
         paths = path_classes(stars, reverses, segments)
         return TopoMap(place_of=place_of, rotation=rotation, segments=tuple(segments),
-                       paths=paths, stars=stars, reverses=reverses)
+                       paths=paths, stars=stars, reverses=reverses,
+                       misperceived=tuple(sorted(wrong)), aligned=aligned)
+
+
+def _misperceived(symbol: clingo.Symbol) -> Misperceived:
+    """``misperceived(V, KIND)`` or ``misperceived(V, KIND(I))`` as a value."""
+    visit, item = symbol.arguments
+    dstate = item.arguments[0].number if item.arguments else None
+    return Misperceived(visit.number, item.name, dstate)
 
 
 def path_classes(stars: dict[int, tuple[str, ...]], reverses: dict[tuple[int, int], int],
