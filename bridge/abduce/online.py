@@ -72,8 +72,9 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
             print(f"step {v:3d}: no map explains the observations", file=out)
         else:
             more = "+" if capped else ""
+            wrong = f", {len(topo.misperceived)} misperceived" if topo.misperceived else ""
             print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
-                  f"{topo.num_segments} segments, candidates {n}{more}"
+                  f"{topo.num_segments} segments{wrong}, candidates {n}{more}"
                   + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
     return result, part, split
 

@@ -67,16 +67,17 @@ class Exploration:
 
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
-                  appearance: str = "off") -> Exploration:
+                  appearance: str = "off", misperception: bool = False) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
 
     ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
     renders a panorama at each visit and the abducer uses "looks the same"
-    as a constraint or as a preference (A9)."""
+    as a constraint or as a preference (A9). ``misperception``: the abducer
+    may judge observations wrong (asp/misperception.lp)."""
     consts = appearance_consts(appearance)
     agent = SimRobotAgent(world, seed)
     eyes = Eyes(world, seed) if consts else None
-    abducer = IncrementalAbducer(consts)
+    abducer = IncrementalAbducer({**(consts or {}), "misperception": 1} if misperception else consts)
     run = Exploration(robot=agent.robot)
     if eyes is not None:
         run.appearance_scores = eyes.tracker.scores
@@ -100,15 +101,15 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if topo is None:
             run.stopped = f"no map explains visit {v}"
             break
-        plan = next_departure(topo, topo.place_of[v])
-        if plan is None:
+        # A visit judged a phantom place (misperception) is no place: carry straight on.
+        plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None
+        if plan is None and v in topo.place_of:
             run.stopped = STOP_DONE
             break
         if v == max_travels:
             run.stopped = f"stopped after {max_travels} travels"
             break
-        place_dstate, _ = plan
-        i = topo.visit_dstate(v, place_dstate)
+        i = topo.visit_dstate(v, plan[0]) if plan is not None else arriving.arrival_dstate
         d = star.dstates[i]
         try:
             length, arrival_heading = agent.depart(star, d)

@@ -35,7 +35,8 @@ def run_explore(args: argparse.Namespace) -> int:
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
     try:
         run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"))
+                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"),
+                            misperception=getattr(args, "misperception", "off") == "on")
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
@@ -79,5 +80,8 @@ def register(sub) -> None:
                    help="with --mode views: views from the laser star (left/ahead/right open) "
                         "or from the panoramic camera's radial edges")
     p.add_argument("--max-travels", type=int, default=60)
+    p.add_argument("--misperception", choices=["on", "off"], default="off",
+                   help="let the abducer judge observations wrong (asp/misperception.lp); "
+                        "one robot, laser mode")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)

@@ -12,7 +12,7 @@ from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
 from bridge.replay.replay import draw_run, segmentation_facts
 from bridge.report.outputs import write_outputs
-from bridge.report.summary import summary_line
+from bridge.report.summary import misperceived_lines, summary_line
 from perception.carmen import CarmenFormatError, read_laser
 from perception.segment import segment_run
 
@@ -42,11 +42,15 @@ def run_replay(args: argparse.Namespace) -> int:
     if not seg.visits:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
         return 1
-    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap)
+    consts = {"misperception": 1 if args.misperception == "on" else 0}
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap,
+                        consts=consts)
     data = write_outputs(run, args.out, truth=None,
                          title=f"{os.path.basename(args.log)}: preferred map, relaxed layout")
     draw_run(records, seg, run, args.out)
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
+    for line in misperceived_lines(run.result.map):
+        print(line)
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png")
     return 0
 
@@ -56,4 +60,7 @@ def register(sub) -> None:
     p.add_argument("log", help="CARMEN log (.log, .clf, optionally .gz)")
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--count-cap", type=int, default=100_000)
+    p.add_argument("--misperception", choices=["on", "off"], default="on",
+                   help="explain a visit no map explains by the fewest perception errors "
+                        "(asp/misperception.lp) before splitting the trace (default on)")
     p.set_defaults(run=run_replay)

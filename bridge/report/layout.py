@@ -44,12 +44,15 @@ def relax(topo: TopoMap, obs: Observations) -> Layout:
     frames: dict[int, float] = {start[visits[0]]: 0.0} if visits else {}
     for _ in range(len(set(start.values()))):
         for v in visits:
-            p, r, tr = topo.place_of[v], topo.rotation[v], start[v]
+            if v not in topo.place_of:      # a phantom place (misperception)
+                continue
+            p, tr = topo.place_of[v], start[v]
             if tr in frames or start[p] not in frames:
                 continue
-            k = len(topo.stars[p])
-            diffs = [heading[(p, (i + r) % k)] - heading[(v, i)]
-                     for i in range(k) if (v, i) in heading and (p, (i + r) % k) in heading]
+            own = sorted(topo.aligned[v]) if v in topo.aligned else range(len(topo.stars[p]))
+            seen = [(i, topo.place_dstate(v, i)) for i in own]
+            diffs = [heading[(p, d)] - heading[(v, i)]
+                     for i, d in seen if (v, i) in heading and (p, d) in heading]
             if diffs:
                 frames[tr] = frames[start[p]] + _circular_mean(diffs)
     for tr in set(start.values()):

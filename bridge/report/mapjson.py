@@ -29,6 +29,7 @@ def map_json(result: Result, *, visits: int, travels: int,
         "candidates_capped": result.capped,
         "visits": visits,
         "travels": travels,
+        "misperceived": [m.to_json() for m in topo.misperceived],   # SPEC section 7
         "truth": None,
     }
     if truth is not None:

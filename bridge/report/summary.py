@@ -22,7 +22,13 @@ def describe_map(topo: TopoMap) -> str:
             lines.append(f"  path {path.id}: " + " - ".join(str(p) for p in path.places))
     for s in topo.undirected_segments():
         lines.append(f"  segment ({s.place},{s.dstate}) -> ({s.to_place},{s.to_dstate})")
+    lines += misperceived_lines(topo)
     return "\n".join(lines)
+
+
+def misperceived_lines(topo: TopoMap) -> list[str]:
+    """One line per observation the map judges wrong (SPEC section 7)."""
+    return [f"  misperceived: {m.describe()}  [{m.atom()}]" for m in topo.misperceived]
 
 
 def summary_line(data: dict[str, Any], verdict: str = "") -> str:
