@@ -292,3 +292,30 @@ def test_aligned_visits_map_their_dstates_through_the_fragment() -> None:
     assert topo.visit_dstate(3, 0) == 1
     with pytest.raises(ValueError):
         topo.visit_dstate(3, 1)
+
+
+# ----------------------------------------------------------------- outputs
+
+def test_map_json_lists_what_the_map_judged_wrong() -> None:
+    from bridge.report.mapjson import map_json
+    result = solve(parse_text(CASES["unseen"].facts), consts={"misperception": 1})
+    data = map_json(result, visits=5, travels=4)
+    assert data["misperceived"] == [{"visit": 3, "kind": "unseen", "place_dstate": 1}]
+    assert map_json(solve(parse_text(CASES["unseen"].facts.split("travel(2,1,0).")[0])),
+                    visits=3, travels=2)["misperceived"] == []
+    phantom = solve(parse_text(CASES["phantom"].facts), consts={"misperception": 1})
+    assert map_json(phantom, visits=4, travels=3)["misperceived"] == [{"visit": 1, "kind": "phantom"}]
+    assert all(1 not in place["visits"] for place in map_json(phantom, visits=4, travels=3)["places"])
+
+
+def test_solve_prints_one_line_per_misperceived_item(tmp_path: Path) -> None:
+    facts = tmp_path / "departure.lp"
+    facts.write_text(CASES["departure"].facts)
+    run = [sys.executable, "-m", "bridge", "solve", str(facts)]
+    off = subprocess.run(run, capture_output=True, text=True, timeout=120)
+    assert off.returncode == 1 and "none exists after visit 3" in off.stdout
+    on = subprocess.run(run + ["-c", "misperception=1"], capture_output=True, text=True, timeout=120)
+    assert on.returncode == 0
+    lines = [x for x in on.stdout.splitlines() if "misperceived" in x]
+    assert lines == ["  misperceived: visit 2 was left along its dstate 3, not the one read  "
+                     "[misperceived(2,departure(3))]"]
