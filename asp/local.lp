@@ -15,10 +15,11 @@ rotation_candidate(T,P,R) :- step(T), k(T,K), k(P,K), P < T, R = 0..K-1.
 % a1_law(T,P,R,I): the control law of T's dstate I differs from P's.  With
 % misperception on (misperception.lp, kind M1) a law misread within its
 % class (travelable: midline, leftwall, rightwall; terminal: deadend, none)
-% is an error of perception, not a different star, and rules nothing out.
+% is an error of perception, not a different star, and rules nothing out;
+% with misperception=2 also a law misread across the classes (kind M1b).
 a1_law(T,P,R,I)   :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      law(T,I,L), not law(P,(I+R)\K,L).
-a1_differs(T,P,R) :- step(T), a1_law(T,P,R,_), misperception != 1.
+a1_differs(T,P,R) :- step(T), a1_law(T,P,R,_), misperception != 1, misperception != 2.
 a1_differs(T,P,R) :- step(T), a1_law(T,P,R,I), misperception = 1, k(T,K),
                      law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
 a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),

@@ -43,11 +43,13 @@
 % Fragments: mp_frag(V,F,F2) V's fragment of dstates F < F2 (reverses);
 % mp_in_frag(V,F,I) dstate I lies on it; mp_rank(V,F,D,N) without that
 % fragment, dstate D is the N-th of V's star (clockwise order kept).
+mp_on :- misperception = 1.
+mp_on :- misperception = 2.
 mp_travelable(midline).  mp_travelable(leftwall).  mp_travelable(rightwall).
 mp_terminal(deadend).  mp_terminal(none).
 mp_same_class(L,M) :- mp_travelable(L), mp_travelable(M).
 mp_same_class(L,M) :- mp_terminal(L), mp_terminal(M).
-mp_frag(V,F,F2)   :- step(V), misperception = 1, rev(V,F,F2), F < F2.
+mp_frag(V,F,F2)   :- step(V), mp_on, rev(V,F,F2), F < F2.
 mp_in_frag(V,F,F) :- step(V), mp_frag(V,F,_).
 mp_in_frag(V,F,I) :- step(V), mp_frag(V,F,I).
 mp_rank(V,F,D,N)  :- step(V), mp_frag(V,F,F2), law(V,D,_), D != F, D != F2, k(V,K),
@@ -61,7 +63,18 @@ mp_rank(V,F,D,N)  :- step(V), mp_frag(V,F,F2), law(V,D,_), D != F, D != F2, k(V,
 % terminal is not a misread law: it would let any two stars of a grid world
 % be one place, and it is what M2/M3 say at the level of whole fragments.)
 % -----------------------------------------------------------------------------
-mp(T,law(I)) :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star(T).
+mp(T,law(I))    :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star(T),
+                   k(T,K), law(T,I,L), law(P,(I+R)\K,M), mp_same_class(L,M).
+
+% M1b misread branch (misperception=2 only): a law misread across the
+% classes, travelable where the place's dstate is terminal or the reverse:
+% one end of a fragment, a branch behind the laser or a door read as one.
+% Real perception's terminal laws are the least reliable reading, but with
+% this kind any two stars of equal size may be one place at a cost, so the
+% ground program of the ACES route grows about seven times (137,000 to
+% 943,000 rules).
+mp(T,branch(I)) :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star(T),
+                   k(T,K), law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
 
 % -----------------------------------------------------------------------------
 % M2 unseen fragment: T's star is P's without P's fragment F (K_T = K_P - 2).
@@ -126,7 +139,7 @@ mp_spurious(T,I)   :- step(T), mp_choice(T,spurious(_,G,_)), mp_in_frag(T,G,I).
 % travel would start anywhere, and grounding grows with the chain).  A
 % phantom with no travel out yet (the latest visit online) is pending.
 % -----------------------------------------------------------------------------
-mp_option(T,phantom) :- step(T), misperception = 1, arrived(T).
+mp_option(T,phantom) :- step(T), mp_on, arrived(T).
 mp_phantom(T)        :- step(T), mp_choice(T,phantom).
 mp(T,phantom)        :- step(T), mp_phantom(T).
 left_by(T,U,I)       :- step(T), arr(T,V,_,_), mp_phantom(V), mp_left(V,U,I).
@@ -144,16 +157,16 @@ map_len(T,L+M)       :- step(T), tlen(T,L), arr(T,V,_,_), mp_phantom(V), tlen(V,
 % alternatives of every travel would multiply the grounding).  Neither is
 % read at a phantom place (there is no dstate).
 % -----------------------------------------------------------------------------
-mp_near(V,I,I2) :- step(V), misperception = 1, hd(V,I,A), hd(V,I2,B), I != I2,
+mp_near(V,I,I2) :- step(V), mp_on, hd(V,I,A), hd(V,I2,B), I != I2,
                    180 - |(|A-B|) - 180| <= mp_turn.
 { mp_depart(T,I2) : arr(T,V,I,_), mp_near(V,I,I2), law(V,I2,L), mp_travelable(L) } 1
-    :- step(T), misperception = 1, arrived(T).
+    :- step(T), mp_on, arrived(T).
 { mp_arrive(T,J2) : arr(T,_,_,J), mp_near(T,J,J2), rev(T,J2,J3), law(T,J3,L), mp_travelable(L) } 1
-    :- step(T), misperception = 1, arrived(T).
+    :- step(T), mp_on, arrived(T).
 left_by(T,V,I) :- step(T), mp_depart(T,I), arr(T,V,_,_).
 % mp_left(T,V,I): the travel arriving at T left V along I (read or misread),
 % whether or not V is a phantom (for the travel joined through T, M4).
-mp_left(T,V,I) :- step(T), misperception = 1, arr(T,V,I,_), not mp_depart(T,_).
+mp_left(T,V,I) :- step(T), mp_on, arr(T,V,I,_), not mp_depart(T,_).
 mp_left(T,V,I) :- step(T), mp_depart(T,I), arr(T,V,_,_).
 came_by(T,J)   :- step(T), mp_arrive(T,J).
 mp(T,departure(V,I)) :- step(T), mp_depart(T,I), arr(T,V,_,_).

@@ -167,6 +167,27 @@ def test_kind_bites_on_the_command_line(kind: str) -> None:
     assert places_in(on[0]) == {v: p for v, p in case.place_of.items() if p is not None}
 
 
+# M1b (misperception=2 only): back at the T from the dead end, its blocked
+# north (deadend) is read as a corridor (midline): a law across the classes.
+BRANCH = (visit(0, ["midline", "deadend"], [(0, 1)], [90, 270]) + "travel(0,0,0).\n" + tee(1)
+          + "travel(1,2,1).\n" + visit(2, ["midline", "deadend"], [(0, 1)], [90, 270])
+          + "travel(2,0,0).\n" + tee(3).replace("dstate(3,0,deadend)", "dstate(3,0,midline)"))
+
+
+def test_branch_misread_bites_only_with_misperception_2() -> None:
+    assert clingo_json(BRANCH)["Models"]["Number"] == 0
+    def items(answers: list[list[str]]) -> list[list[str]]:
+        return [[a for a in answer if a.startswith("misperceived(")] for answer in answers]
+    level2 = optimal_answers(clingo_json(BRANCH, "-c", "misperception=2", "--opt-mode=optN", "-n", "0"))
+    assert items(level2) == [["misperceived(3,branch(0))"]]
+    assert places_in(level2[0]) == {0: 0, 1: 1, 2: 0, 3: 1}
+    # misperception=1 has no such kind: the cheapest is visit 3 as a pending phantom (2)
+    level1 = optimal_answers(clingo_json(BRANCH, "-c", "misperception=1", "--opt-mode=optN", "-n", "0"))
+    assert items(level1) == [["misperceived(3,phantom)"]]
+    library = solve(parse_text(BRANCH), consts={"misperception": 2})
+    assert library.unique and library.map.misperceived == (Misperceived(3, "branch", 0),)
+
+
 def test_phantom_needs_the_joined_length_to_fit() -> None:
     # A6 judges the joined travel by the sum of its two lengths: back in
     # 5 m instead of 10 m, the phantom explanation no longer fits.

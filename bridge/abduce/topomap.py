@@ -31,7 +31,7 @@ class MapPath(NamedTuple):
 
 class Misperceived(NamedTuple):
     """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
-    ``kind`` is law | unseen | spurious | phantom | departure | arrival;
+    ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival;
     ``dstate`` is the visit's dstate it concerns (for ``unseen`` the place's
     dstate of the fragment the visit did not see; None for ``phantom``)."""
 
@@ -47,6 +47,7 @@ class Misperceived(NamedTuple):
     def describe(self) -> str:
         """One line for a person."""
         what = {"law": "read the control law of its dstate {d} wrongly",
+                "branch": "read its dstate {d} travelable where its place's is not, or the reverse",
                 "unseen": "did not see the fragment of its place's dstate {d}",
                 "spurious": "saw a fragment that is not there (its dstate {d})",
                 "phantom": "is no place: the travels into and out of it are one",
