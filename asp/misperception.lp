@@ -71,8 +71,8 @@ mp(T,law(I))    :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star
 % one end of a fragment, a branch behind the laser or a door read as one.
 % Real perception's terminal laws are the least reliable reading, but with
 % this kind any two stars of equal size may be one place at a cost, so the
-% ground program of the ACES route grows about seven times (137,000 to
-% 943,000 rules).
+% ground program of the ACES route grows about four times (133,000 to
+% 586,000 rules on the command line).
 mp(T,branch(I)) :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star(T),
                    k(T,K), law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
 
