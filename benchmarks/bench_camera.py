@@ -37,8 +37,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import numpy as np  # noqa: E402
 
-from perception.radial import (edge_events, image_signature, radial_bearings, radial_edges,  # noqa: E402
-                               similarity, view_code)
+from perception.angles import angle_diff  # noqa: E402
+from perception.panorama import radial_bearings, radial_edges  # noqa: E402
+from perception.radial import image_signature, similarity, view_code  # noqa: E402
+from perception.travel_events import edge_events  # noqa: E402
 from sim.camera import Camera  # noqa: E402
 from sim.worlds import load  # noqa: E402
 
@@ -139,8 +141,7 @@ def brightness_check(world) -> None:
             changed = radial_bearings(changed_img)
             total += len(base)
             if len(changed):
-                kept += int(np.sum(np.min(np.abs((base[:, None] - changed[None, :] + math.pi) % (2 * math.pi)
-                                                 - math.pi), axis=1) <= math.radians(1.0)))
+                kept += int(np.sum(np.min(angle_diff(base[:, None], changed[None, :]), axis=1) <= math.radians(1.0)))
             sims.append(similarity(image_signature(cam.render(pose).image), image_signature(changed_img)))
         print(f"  brightness {gain:.1f}: {total} edges, {kept / max(total, 1):.3f} kept, "
               f"similarity mean {np.mean(sims):.3f} min {np.min(sims):.3f}")

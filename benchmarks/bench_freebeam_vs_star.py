@@ -82,8 +82,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import numpy as np  # noqa: E402
 
-from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNode, NodeType,  # noqa: E402
-                                 angle_between, detect_nodes, find_openings, wrap_angle)
+from perception.angles import angle_diff, wrap_angle  # noqa: E402
+from perception.freebeam import DetectorConfig, FreeBeamNode, detect_nodes  # noqa: E402
+from perception.openings import FreeBeamConfig, NodeType, find_openings  # noqa: E402
 from perception.star import TRAVELABLE, Star  # noqa: E402
 
 #: The five worlds of the issue's table.
@@ -198,7 +199,7 @@ def paired_directions(a: Sequence[float], b: Sequence[float], tol_deg: float) ->
     this is the maximum pairing in practice, and it is deterministic.
     """
     tol = math.radians(tol_deg)
-    candidates = sorted((angle_between(x, y), i, j) for i, x in enumerate(a) for j, y in enumerate(b))
+    candidates = sorted((angle_diff(x, y), i, j) for i, x in enumerate(a) for j, y in enumerate(b))
     used_a: set[int] = set()
     used_b: set[int] = set()
     for gap, i, j in candidates:

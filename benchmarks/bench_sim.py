@@ -30,11 +30,12 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import numpy as np  # noqa: E402
 import pymunk  # noqa: E402
 
-from sim.control import scan_law, travel, turn_to  # noqa: E402
+from sim.control import travel, turn_to  # noqa: E402
 from sim.geometry import Pose  # noqa: E402
 from sim.laws import TRAVEL_LAWS  # noqa: E402
 from sim.lidar import Lidar  # noqa: E402
 from sim.robot import Robot  # noqa: E402
+from sim.scanview import scan_law  # noqa: E402
 from sim.worlds import load  # noqa: E402
 
 #: An ACES tour over all 12 segments in 15 travels: relative turns at each stop

@@ -1,31 +1,12 @@
-"""Radial edges in panoramic images and rotation-invariant place signatures (paper 002).
+"""Rotation-invariant place signatures from the radial edges of panoramas (paper 002).
 
 After paper 002 (the Spatial Semantic Hierarchy on a robot with an
-omnidirectional camera). Its camera sees the scene in a convex mirror with a
-vertical axis, so vertical edges of the building ("door-posts, corners between
-two walls, the lateral edges of furniture", section 3) become radial lines of
-the image, the azimuth of a radial line is the azimuth of the edge, and a
-rotation of the robot only shifts every azimuth by the same angle. Here the
-image is already unwrapped (a cylinder: column = azimuth, row = elevation), so
-a radial line is a column of edge pixels.
+omnidirectional camera): vertical edges of the building become radial lines
+of its mirror image, and a rotation of the robot only shifts their azimuths.
+The edges themselves are found in :mod:`perception.panorama` (sections 4.2:
+Table 1 smoothing, Canny, the angular histogram), the events of a travel in
+:mod:`perception.travel_events` (section 4.3). Here:
 
-* :func:`edge_image` (section 4.2, "The implemented Sensory Level"): the image
-  is smoothed with the 5x5 kernel of the paper's Table 1 (normalised to sum
-  1; the paper uses it as the weight matrix of its colour gradient) and edges
-  are found with OpenCV's Canny on all three colour channels (OpenCV takes
-  the strongest channel's gradient: our stand-in for the paper's scalar colour
-  gradient). The paper's radial bias of non-maxima suppression becomes a
-  verticality test: an edge pixel is kept when its horizontal gradient
-  dominates the vertical one. Before that, the image is scaled so that its
-  99th intensity percentile is 255: a global brightness change then leaves
-  the edges alone.
-* :func:`radial_edges` (section 4.2, the simplified Hough transform): the
-  histogram of edge pixels over columns (the paper's angular histogram),
-  pooled over a column and its two neighbours, and a radial line wherever
-  the count reaches the minimal length. The paper sets 60 pixels
-  empirically; its lines run across the mirror annulus of a 480-line camera
-  image, about 240 pixels of radius, so 60 pixels is a quarter of the radial
-  extent, and our default is a quarter of the image height (30 of 120 rows).
 * :func:`signature` and :func:`similarity` (section 3, rotational
   invariance, the "exploring around the block" problem): a place's
   signature is the circular sequence of angular gaps between its radial
@@ -33,72 +14,28 @@ a radial line is a column of edge pixels.
   heading the robot arrives with; two signatures are compared over every
   rotation that brings an edge of one onto an edge of the other, scoring the
   share of edges matched within a tolerance (Dice). A magnitude spectrum of
-  the edges' bearings (also rotation invariant) feeds :func:`view_code`.
-* :func:`edge_events` (section 4.3, the events of a translation): edges are
-  tracked from image to image; an edge that starts a track "exits from
-  occlusion" (a disocclusion), one whose track ends "disappears, because
-  occluded"; two tracked edges passing through 180 degrees apart (a door's
-  posts when the robot passes through it, the corners of a corridor's mouth)
-  are a place cue, two such pairs at once a stronger one.
+  the edges' bearings (also rotation invariant) is kept with it.
 * :func:`view_code` (for the classic view mode's ``view(T, W)``, SPEC
   section 3): a short string from the signature, quantised.
+* :data:`SAME_PLACE_SCORE`: the match score at or above which two panoramas
+  show the same place.
 
-Frames and units: images are ``(H, W)`` or ``(H, W, 3)`` uint8 numpy arrays of
-an unwrapped 360-degree cylinder. Column ``c`` looks at bearing
-``(W/2 - c) * 2 pi / W`` radians counter-clockwise from the robot's heading
-(:func:`column_to_bearing`): the centre column is straight ahead, column 0
-straight back. Bearings are radians in [-pi, pi). This module never sees
-the simulator; it takes arrays.
+``python -m perception.radial IMAGE [OTHER]`` prints an image's radial edges
+and view code, and with a second image the match score and verdict.
+Bearings are radians in [-pi, pi), robot frame, counter-clockwise. This
+module never sees the simulator; it takes arrays.
 """
 from __future__ import annotations
 
+import argparse
 import math
+import sys
 from typing import NamedTuple, Sequence
 
-import cv2
 import numpy as np
 
-TAU = 2.0 * math.pi
-
-#: Paper 002, Table 1: the 5x5 kernel of its edge-detector filter.
-TABLE1_KERNEL = np.array([[1, 1, 2, 1, 1],
-                          [1, 2, 3, 2, 1],
-                          [2, 3, 0, 3, 2],
-                          [1, 2, 3, 2, 1],
-                          [1, 1, 2, 1, 1]], dtype=float)
-
-
-class RadialConfig(NamedTuple):
-    """Edge and radial-line detection parameters (pixels, grey levels, radians)."""
-
-    canny_low: float = 20.0          # hysteresis thresholds on the normalised, smoothed image
-    canny_high: float = 50.0
-    verticality: float = 1.5         # keep an edge pixel when |d/dx| >= verticality * |d/dy|
-    min_length: float = 0.25         # minimal radial-line length as a fraction of the image height
-    pool: int = 1                    # columns pooled each side of a column in the histogram
-    min_separation: int = 3          # columns between two radial lines
-    pad: int = 8                     # columns wrapped round each side (the image is a cylinder)
-
-    def min_pixels(self, height: int) -> float:
-        """The minimal length in pixels for an image ``height`` rows tall."""
-        return self.min_length * height
-
-
-class RadialEdge(NamedTuple):
-    """One radial line (a vertical edge of the scene).
-
-    ``bearing`` radians (robot frame, CCW, [-pi, pi)); ``column`` its
-    fractional column; ``length`` edge pixels counted over the pooled
-    columns, as a fraction of the image height (near edges are long, far
-    ones short); ``top`` and ``bottom`` the first and last row holding its
-    edge pixels.
-    """
-
-    bearing: float
-    column: float
-    length: float
-    top: int
-    bottom: int
+from perception.angles import TAU, wrap_angle
+from perception.panorama import RadialConfig, RadialEdge, radial_edges, read_panorama
 
 
 class Signature(NamedTuple):
@@ -141,147 +78,8 @@ class Match(NamedTuple):
     matched: int
     rotation: float
 
-
-class EdgeEvent(NamedTuple):
-    """An event along a travel (paper 002, section 4.3).
-
-    ``frame``: index of the image where it is seen; ``kind``: ``"appear"``
-    (an edge exits from occlusion), ``"vanish"`` (an edge becomes occluded),
-    ``"opposite"`` (two edges pass through 180 degrees apart) or
-    ``"double-opposite"`` (two such pairs in the same frame); ``bearings``: the
-    edges' bearings in that frame (radians); ``tracks``: their track ids.
-    """
-
-    frame: int
-    kind: str
-    bearings: tuple[float, ...]
-    tracks: tuple[int, ...]
-
-
-# ---- frames ---------------------------------------------------------------------------
-
-def column_to_bearing(column, width: int):
-    """Bearing (radians CCW from straight ahead, wrapped to [-pi, pi)) of a (fractional)
-    column of a ``width``-column panorama: ``(W/2 - c) * 2 pi / W``."""
-    if width <= 0:
-        raise ValueError(f"image width must be positive, got {width}")
-    return wrap((width / 2.0 - np.asarray(column, dtype=float)) * (TAU / width))
-
-
-def bearing_to_column(bearing, width: int):
-    """The fractional column (0..W) looking at ``bearing`` radians."""
-    if width <= 0:
-        raise ValueError(f"image width must be positive, got {width}")
-    return (width / 2.0 - np.asarray(bearing, dtype=float) * (width / TAU)) % width
-
-
-def wrap(angle):
-    """Angle(s) wrapped into [-pi, pi)."""
-    return (np.asarray(angle, dtype=float) + math.pi) % TAU - math.pi
-
-
-# ---- edges ----------------------------------------------------------------------------
-
-def check_image(image: np.ndarray) -> np.ndarray:
-    """The image as a uint8 (H, W) or (H, W, 3) array, or a ValueError naming the problem."""
-    arr = np.asarray(image)
-    if arr.ndim not in (2, 3) or (arr.ndim == 3 and arr.shape[2] not in (1, 3)):
-        raise ValueError(f"expected an (H, W) or (H, W, 3) image, got shape {arr.shape}")
-    if arr.shape[0] < 5 or arr.shape[1] < 8:
-        raise ValueError(f"image too small for 5x5 smoothing: {arr.shape[:2]}")
-    if arr.dtype != np.uint8:
-        if np.issubdtype(arr.dtype, np.floating) and arr.size and np.nanmax(arr) <= 1.0:
-            arr = arr * 255.0
-        arr = np.clip(np.nan_to_num(arr), 0, 255).astype(np.uint8)
-    if arr.ndim == 3 and arr.shape[2] == 1:
-        arr = arr[:, :, 0]
-    return arr
-
-
-def normalise_brightness(image: np.ndarray, percentile: float = 99.0) -> np.ndarray:
-    """Scale intensities so their ``percentile`` maps to 255 (uint8 out): a global
-    gain in the illumination is undone, so edges do not depend on it."""
-    arr = image.astype(np.float32)
-    top = float(np.percentile(arr, percentile))
-    if top <= 0:
-        return image.copy()
-    return np.clip(arr * (255.0 / top), 0, 255).astype(np.uint8)
-
-
-def smooth(image: np.ndarray) -> np.ndarray:
-    """The image smoothed with paper 002's Table 1 kernel, normalised to sum 1."""
-    return cv2.filter2D(image, -1, (TABLE1_KERNEL / TABLE1_KERNEL.sum()).astype(np.float32),
-                        borderType=cv2.BORDER_REPLICATE)
-
-
-def edge_image(image: np.ndarray, config: RadialConfig = RadialConfig()) -> np.ndarray:
-    """Boolean (H, W) image of *vertical* edge pixels (section 4.2).
-
-    Brightness normalisation, Table 1 smoothing, Canny (all channels), then
-    only pixels whose horizontal gradient is at least ``verticality`` times
-    the vertical one. The image is padded by wrapping columns round, so an
-    edge on the seam (straight behind) is found like any other.
-    """
-    img = check_image(image)
-    pad = min(config.pad, img.shape[1] // 2)
-    wrapped = np.concatenate([img[:, -pad:], img, img[:, :pad]], axis=1) if pad else img
-    smoothed = smooth(normalise_brightness(wrapped))
-    edges = cv2.Canny(smoothed, config.canny_low, config.canny_high, L2gradient=True) > 0
-    grey = smoothed if smoothed.ndim == 2 else smoothed.astype(np.float32).max(axis=2)
-    grey = grey.astype(np.float32)
-    gx = np.abs(cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3))
-    gy = np.abs(cv2.Sobel(grey, cv2.CV_32F, 0, 1, ksize=3))
-    if smoothed.ndim == 3:   # the strongest channel's gradients
-        chans = smoothed.astype(np.float32)
-        gx = np.max([np.abs(cv2.Sobel(chans[:, :, i], cv2.CV_32F, 1, 0, ksize=3)) for i in range(3)], axis=0)
-        gy = np.max([np.abs(cv2.Sobel(chans[:, :, i], cv2.CV_32F, 0, 1, ksize=3)) for i in range(3)], axis=0)
-    vertical = edges & (gx >= config.verticality * gy)
-    return vertical[:, pad:pad + img.shape[1]] if pad else vertical
-
-
-def column_histogram(edges: np.ndarray) -> np.ndarray:
-    """Edge pixels per column: the unwrapped image's angular histogram."""
-    return np.asarray(edges, dtype=bool).sum(axis=0).astype(float)
-
-
-def radial_edges(image: np.ndarray, config: RadialConfig = RadialConfig()) -> tuple[RadialEdge, ...]:
-    """The radial lines of a panorama (section 4.2), by bearing, counter-clockwise from -pi.
-
-    A column is a radial line when its pooled histogram count (itself and
-    ``pool`` neighbours each side, wrapping round) reaches the minimal length
-    and is the largest within ``min_separation`` columns; its bearing is the
-    count-weighted mean column of the pool.
-    """
-    edges = edge_image(image, config)
-    return radial_edges_from_edges(edges, config)
-
-
-def radial_edges_from_edges(edges: np.ndarray, config: RadialConfig = RadialConfig()) -> tuple[RadialEdge, ...]:
-    """:func:`radial_edges` on an already computed boolean edge image."""
-    height, width = edges.shape
-    hist = column_histogram(edges)
-    offsets = np.arange(-config.pool, config.pool + 1)
-    pooled = sum(np.roll(hist, -o) for o in offsets)
-    threshold = config.min_pixels(height)
-    sep = max(1, int(config.min_separation))
-    neighbourhood = np.max([np.roll(pooled, -o) for o in range(-sep, sep + 1) if o != 0], axis=0)
-    # a strict maximum against the left side, >= against the right: one line per plateau
-    left = np.max([np.roll(pooled, o) for o in range(1, sep + 1)], axis=0)
-    peaks = np.flatnonzero((pooled >= threshold) & (pooled >= neighbourhood) & (pooled > left))
-    out = []
-    for c in peaks:
-        cols = (c + offsets) % width
-        weights = hist[cols]
-        centre = c + float(np.dot(offsets, weights) / max(weights.sum(), 1e-9))
-        rows = np.flatnonzero(edges[:, cols].any(axis=1))
-        out.append(RadialEdge(float(column_to_bearing(centre % width, width)), float(centre % width),
-                              float(pooled[c] / height), int(rows.min()), int(rows.max())))
-    return tuple(sorted(out, key=lambda e: e.bearing))
-
-
-def radial_bearings(image: np.ndarray, config: RadialConfig = RadialConfig()) -> np.ndarray:
-    """Bearings (radians, [-pi, pi), ascending) of the radial lines of a panorama."""
-    return np.array([e.bearing for e in radial_edges(image, config)])
+#: Match score at or above which two panoramas show the same place (the command line's verdict).
+SAME_PLACE_SCORE = 0.60
 
 
 # ---- signatures -----------------------------------------------------------------------
@@ -317,7 +115,7 @@ def signature(edges: Sequence[RadialEdge] | np.ndarray, harmonics: int = 8,
         spectrum = np.abs(np.exp(1j * np.outer(k, b)) @ weight) / total
     else:
         spectrum = np.zeros(harmonics)
-    anchor = float(wrap(b[0])) if len(b) else 0.0
+    anchor = float(wrap_angle(b[0])) if len(b) else 0.0
     return Signature(gaps, weight, spectrum, anchor)
 
 
@@ -357,7 +155,7 @@ def match(a: Signature, b: Signature, tolerance: float = math.radians(3.0),
     if len(rotations) == 0 or total <= 0:
         return Match(0.0, 0, 0.0)
     # circular distance of every edge pair under every candidate rotation: (R, na, nb)
-    diff = np.abs(wrap(ba[None, :, None] - bb[None, None, :] - rotations[:, None, None]))
+    diff = np.abs(wrap_angle(ba[None, :, None] - bb[None, None, :] - rotations[:, None, None]))
     close = (diff <= reach[None]) & compatible[None]
     # an upper bound first (each edge's best partner), exact greedy pairing on the best few
     w = np.where(close, pair_weight[None], 0.0)
@@ -369,9 +167,9 @@ def match(a: Signature, b: Signature, tolerance: float = math.radians(3.0),
         rows, cols = greedy_pairs(diff[r], close[r])
         got = float(pair_weight[rows, cols].sum())
         if got > best_weight:
-            offset = float(np.mean(wrap(ba[rows] - bb[cols] - rotations[r])))
+            offset = float(np.mean(wrap_angle(ba[rows] - bb[cols] - rotations[r])))
             best_weight = got
-            best = Match(2.0 * got / total, len(rows), float(wrap(rotations[r] + offset + a.anchor - b.anchor)))
+            best = Match(2.0 * got / total, len(rows), float(wrap_angle(rotations[r] + offset + a.anchor - b.anchor)))
     return best
 
 
@@ -395,131 +193,6 @@ def similarity(a: Signature, b: Signature, **options) -> float:
     return match(a, b, **options).score
 
 
-def spectrum_distance(a: Signature, b: Signature) -> float:
-    """Euclidean distance between the magnitude spectra (rotation invariant, 0..~2)."""
-    return float(np.linalg.norm(a.spectrum - b.spectrum))
-
-
-# ---- events along a travel ------------------------------------------------------------
-
-def opposite_pairs(bearings: Sequence[float], tolerance: float = math.radians(3.0)) -> list[tuple[int, int]]:
-    """Pairs (i < j) of edges whose bearings are 180 degrees apart within ``tolerance``."""
-    b = np.asarray(bearings, dtype=float)
-    if len(b) < 2:
-        return []
-    off = np.abs(wrap(b[:, None] - b[None, :] - math.pi))
-    i, j = np.nonzero(np.triu(off <= tolerance, k=1))
-    return list(zip(i.tolist(), j.tolist()))
-
-
-def frame_bearings(frame) -> tuple[np.ndarray, np.ndarray]:
-    """Bearings and lengths of one frame: a sequence of :class:`RadialEdge` or of
-    bearings (lengths then 1)."""
-    items = list(frame)
-    if items and isinstance(items[0], RadialEdge):
-        return (np.array([e.bearing for e in items], dtype=float),
-                np.array([e.length for e in items], dtype=float))
-    b = np.asarray(items, dtype=float).ravel()
-    return b, np.ones(len(b))
-
-
-def track_edges(frames: Sequence, tolerance: float = math.radians(4.0)) -> list[np.ndarray]:
-    """Track radial edges through a sequence of images.
-
-    ``frames``: per image, its :class:`RadialEdge` values or bearings (radians).
-    Edges of consecutive frames pair off one to one, nearest first, within
-    ``tolerance`` radians. Returns per frame an int array: the track id of
-    each of its edges (ids count up from 0 in order of appearance).
-    """
-    ids: list[np.ndarray] = []
-    next_id = 0
-    prev = np.zeros(0)
-    for k, frame in enumerate(frames):
-        cur, _ = frame_bearings(frame)
-        labels = -np.ones(len(cur), dtype=np.int64)
-        if k > 0 and len(cur) and len(prev):
-            dist = np.abs(wrap(cur[:, None] - prev[None, :]))
-            rows, cols = np.nonzero(dist <= tolerance)
-            taken_prev = set()
-            for i in np.argsort(dist[rows, cols], kind="stable"):
-                r, c = int(rows[i]), int(cols[i])
-                if labels[r] < 0 and c not in taken_prev:
-                    labels[r] = ids[-1][c]
-                    taken_prev.add(c)
-        for r in np.flatnonzero(labels < 0):
-            labels[r] = next_id
-            next_id += 1
-        ids.append(labels)
-        prev = cur
-    return ids
-
-
-def edge_events(frames: Sequence, tolerance: float = math.radians(4.0), min_frames: int = 3,
-                opposite_tolerance: float = math.radians(15.0), abeam: float = math.radians(25.0),
-                opposite_length: float = 0.5) -> list[EdgeEvent]:
-    """Events of a translation (paper 002, section 4.3).
-
-    ``frames``: per image along a straight travel, its :class:`RadialEdge`
-    values (or bearings), in the robot frame with the direction of travel at
-    bearing 0. Edges are tracked (:func:`track_edges`). Events:
-
-    * ``appear`` at the first frame of a track (an edge exits from
-      occlusion), ``vanish`` at the frame after its last (it became
-      occluded); tracks shorter than ``min_frames`` are detection flicker and
-      give neither; nothing appears in frame 0 or vanishes after the last.
-    * ``opposite``: two tracks whose bearing difference passes through 180
-      degrees between one frame and the next (changes sign about it, within
-      ``opposite_tolerance`` on both frames), both edges within ``abeam`` of
-      the robot's side (90 degrees) and at least ``opposite_length`` long:
-      the posts of a door or the corners of a corridor's mouth as the robot
-      passes between them. Edges far ahead and far behind along a corridor
-      are always nearly opposite and carry no event; the side condition
-      leaves them out.
-    * ``double-opposite``: two such pairs in the same frame.
-    """
-    if min_frames < 1:
-        raise ValueError(f"min_frames must be >= 1, got {min_frames}")
-    frames = list(frames)
-    ids = track_edges(frames, tolerance)
-    first: dict[int, int] = {}
-    last: dict[int, int] = {}
-    where: list[dict[int, float]] = []
-    strong: list[set[int]] = []
-    for k, (labels, frame) in enumerate(zip(ids, frames)):
-        b, lengths = frame_bearings(frame)
-        where.append({int(t): float(x) for t, x in zip(labels, b)})
-        side = np.abs(np.abs(wrap(b)) - math.pi / 2) <= abeam
-        strong.append({int(t) for t, ok in zip(labels, side & (lengths >= opposite_length)) if ok})
-        for t in labels:
-            first.setdefault(int(t), k)
-            last[int(t)] = k
-    events: list[EdgeEvent] = []
-    n = len(frames)
-    for t in first:
-        if last[t] - first[t] + 1 < min_frames:
-            continue
-        if first[t] > 0:
-            events.append(EdgeEvent(first[t], "appear", (where[first[t]][t],), (t,)))
-        if last[t] < n - 1:
-            events.append(EdgeEvent(last[t] + 1, "vanish", (where[last[t]][t],), (t,)))
-    for k in range(1, n):
-        crossing = []
-        common = sorted(strong[k - 1] & strong[k])
-        for i, ti in enumerate(common):
-            for tj in common[i + 1:]:
-                d0 = float(wrap(where[k - 1][tj] - where[k - 1][ti] - math.pi))
-                d1 = float(wrap(where[k][tj] - where[k][ti] - math.pi))
-                if abs(d0) <= opposite_tolerance and abs(d1) <= opposite_tolerance and \
-                        (d0 < 0.0 <= d1 or d0 > 0.0 >= d1):
-                    crossing.append((ti, tj))
-        for ti, tj in crossing:
-            events.append(EdgeEvent(k, "opposite", (where[k][ti], where[k][tj]), (ti, tj)))
-        if len(crossing) >= 2:
-            tracks = tuple(t for pair in crossing for t in pair)
-            events.append(EdgeEvent(k, "double-opposite", tuple(where[k][t] for t in tracks), tracks))
-    return sorted(events, key=lambda e: (e.frame, e.kind, e.tracks))
-
-
 # ---- classic-mode views -----------------------------------------------------------------
 
 def view_code(sig: Signature, long_edge: float = 0.9) -> str:
@@ -537,27 +210,6 @@ def view_code(sig: Signature, long_edge: float = 0.9) -> str:
 
 # ---- command line -------------------------------------------------------------------------
 
-#: Match score at or above which the command line calls two panoramas the same place.
-SAME_PLACE_SCORE = 0.60
-
-
-def read_panorama(path: str) -> np.ndarray:
-    """An image file as the RGB uint8 (H, W, 3) array this module expects (the simulator's
-    layout; OpenCV reads BGR), or a ValueError naming the file and what is wrong."""
-    try:
-        with open(path, "rb"):
-            pass
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot open ({exc.strerror or exc})") from None
-    bgr = cv2.imread(path, cv2.IMREAD_COLOR)
-    if bgr is None:
-        raise ValueError(f"{path}: not a readable image (OpenCV cannot decode it)")
-    try:
-        return check_image(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
-
-
 def main(argv: list[str] | None = None) -> int:
     """``python -m perception.radial IMAGE [OTHER]``: radial edges and view code of an unwrapped
     360-degree panorama (PNG etc.), and with a second image their signature match and verdict.
@@ -566,9 +218,6 @@ def main(argv: list[str] | None = None) -> int:
     each edge's bearing (degrees CCW from straight ahead, the centre column) and length
     (fraction of the image height). Returns 0, or 2 on bad input (``input error:`` on stderr).
     """
-    import argparse
-    import sys
-
     ap = argparse.ArgumentParser(prog="python -m perception.radial",
                                  description="Radial edges, view code and place match of unwrapped "
                                              "360-degree panoramas (paper 002).")

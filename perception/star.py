@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
@@ -49,8 +50,8 @@ class StarConfig(NamedTuple):
         180 - pair_angle_deg apart.
     pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
 
-    law_wall_m: float = 1.5
-    law_open_m: float = 2.0
+    law_wall_m: float = LAW_WALL_M
+    law_open_m: float = LAW_OPEN_M
     law_sample_m: tuple[float, float] = (0.3, 1.5)
     law_search_m: float = 3.0
     pair_angle_deg: float = 45.0

@@ -44,10 +44,14 @@ import math
 import sys
 from typing import NamedTuple, Sequence
 
+import cv2
 import numpy as np
 
+from perception.angles import TAU, wrap_angle
+
 from .appearance import Appearance
-from .geometry import TAU, Pose, as_segments
+from .geometry import Pose, as_segments
+from .worlds import load
 
 
 class CameraConfig(NamedTuple):
@@ -119,7 +123,7 @@ def cast_panorama(origin: Sequence[float], start: float, step: float, count: int
     x1, y1 = segs[:, 0] - ox, segs[:, 1] - oy
     x2, y2 = segs[:, 2] - ox, segs[:, 3] - oy
     a1 = np.arctan2(y1, x1)
-    span = (np.arctan2(y2, x2) - a1 + math.pi) % TAU - math.pi
+    span = wrap_angle(np.arctan2(y2, x2) - a1)
     lo = (np.where(span >= 0, a1, a1 + span) - start) % TAU
     k0 = np.floor(lo / step).astype(np.int64)
     k1 = np.floor((lo + np.abs(span)) / step).astype(np.int64) + 1
@@ -275,7 +279,6 @@ def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
 
 def write_png(path: str, image: np.ndarray) -> str:
     """Write an RGB (or grey) uint8 image as PNG; returns ``path``."""
-    import cv2
     arr = np.asarray(image)
     if arr.ndim == 3:
         arr = cv2.cvtColor(arr, cv2.COLOR_RGB2BGR)
@@ -285,7 +288,6 @@ def write_png(path: str, image: np.ndarray) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load
     ap = argparse.ArgumentParser(prog="python -m sim.camera", description="Write a panorama PNG.")
     ap.add_argument("world")
     ap.add_argument("out")

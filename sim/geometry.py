@@ -16,7 +16,7 @@ from typing import Iterable, NamedTuple, Sequence
 
 import numpy as np
 
-TAU = 2.0 * math.pi
+from perception.angles import TAU, wrap_angle
 
 
 class Pose(NamedTuple):
@@ -25,11 +25,6 @@ class Pose(NamedTuple):
     x: float
     y: float
     theta: float
-
-
-def wrap(angle):
-    """An angle (or array of angles) wrapped into [-pi, pi)."""
-    return (angle + math.pi) % TAU - math.pi
 
 
 def as_segments(segments: Iterable[Sequence[float]] | np.ndarray) -> np.ndarray:
@@ -185,7 +180,7 @@ def cast_fan(origin: Sequence[float], start: float, step: float, count: int,
     x1, y1 = segs[:, 0] - ox, segs[:, 1] - oy
     x2, y2 = segs[:, 2] - ox, segs[:, 3] - oy
     a1 = np.arctan2(y1, x1)
-    span = (np.arctan2(y2, x2) - a1 + math.pi) % TAU - math.pi     # signed, (-pi, pi]
+    span = wrap_angle(np.arctan2(y2, x2) - a1)     # signed, [-pi, pi)
     lo = np.where(span >= 0, a1, a1 + span)
     lo = (lo - start) % TAU
     width = np.abs(span)

@@ -9,14 +9,15 @@ fragment's axis:
   place along it meets a wall within ``BLOCK_RANGE``;
 - otherwise look along the axis from ``WINDOW[0]`` to ``WINDOW[1]`` metres
   past the start of wall support (the first axis point, within
-  ``SUPPORT_SEARCH`` m, with a wall within ``WALL_RANGE`` of the axis on
+  ``SUPPORT_SEARCH`` m, with a wall within ``LAW_WALL_M`` of the axis on
   either side; so a fragment leaving a round atrium is judged on the hallway
   it enters): a side *has a wall* when at least half the samples there see a
-  wall within ``WALL_RANGE`` = 1.5 m of the axis on that side;
+  wall within ``LAW_WALL_M`` = 1.5 m of the axis on that side (both numbers of
+  the band come from :mod:`perception.lawband`, shared with perception's star);
 - ``midline`` with walls on both sides, ``leftwall`` / ``rightwall`` with a
   wall on that side only, ``none`` with walls on neither side (open space);
 - a band against borderline widths: a wall-following law also needs the
-  other side clearly open (no wall within ``WIDE_RANGE`` = 2.0 m on at
+  other side clearly open (no wall within ``LAW_OPEN_M`` = 2.0 m on at
   least half the samples); a corridor with one wall within 1.5 m and the
   other within 2.0 m is ``midline``. (Without it a 3 m corridor, walls at
   1.5 m give or take the sensor's noise, read midline at one visit and
@@ -31,14 +32,12 @@ import math
 
 import numpy as np
 
+from perception.lawband import LAW_OPEN_M, LAW_WALL_M
+
 from .geometry import cast_rays
 
-#: Lateral reach of wall support: a wall within this distance of the fragment's axis.
-WALL_RANGE = 1.5
 #: A fragment is blocked when a robot-wide sweep along it meets a wall this close.
 BLOCK_RANGE = 1.5
-#: A side counts as open for a wall-following law only when its nearest wall is further than this.
-WIDE_RANGE = 2.0
 #: Axis window (metres past the start of wall support) over which the sides are judged.
 WINDOW = (0.0, 3.0)
 #: How far along the axis the start of wall support is looked for (then: open space).
@@ -59,9 +58,9 @@ def law_rule(left_wall: bool, right_wall: bool, blocked: bool,
              left_near: bool | None = None, right_near: bool | None = None) -> str:
     """The control law of a fragment from its wall support (see the module text).
 
-    ``left_wall`` / ``right_wall``: a wall within WALL_RANGE on that side;
-    ``left_near`` / ``right_near``: a wall within WIDE_RANGE (default: the
-    same as within WALL_RANGE, the rule without the band).
+    ``left_wall`` / ``right_wall``: a wall within LAW_WALL_M on that side;
+    ``left_near`` / ``right_near``: a wall within LAW_OPEN_M (default: the
+    same as within LAW_WALL_M, the rule without the band).
 
     >>> law_rule(True, False, False), law_rule(True, False, False, True, True)
     ('leftwall', 'midline')
@@ -91,15 +90,15 @@ def law_from_support(free_ahead: float, axis: np.ndarray, left: np.ndarray, righ
         return "deadend"
     axis, left, right = map(np.asarray, (axis, left, right))
     ok = (axis >= AXIS_START) & (axis <= free_ahead - SWEEP_HALF_WIDTH)
-    axis, lw, rw = axis[ok], left[ok] <= WALL_RANGE, right[ok] <= WALL_RANGE
+    axis, lw, rw = axis[ok], left[ok] <= LAW_WALL_M, right[ok] <= LAW_WALL_M
     support = np.flatnonzero((lw | rw) & (axis <= AXIS_START + SUPPORT_SEARCH))
     if len(support) == 0:
         return law_rule(False, False, False)
     s0 = axis[support[0]]
     win = (axis >= s0 + WINDOW[0]) & (axis <= s0 + WINDOW[1])
     return law_rule(bool(lw[win].mean() >= 0.5), bool(rw[win].mean() >= 0.5), False,
-                    bool((left[ok][win] <= WIDE_RANGE).mean() >= 0.5),
-                    bool((right[ok][win] <= WIDE_RANGE).mean() >= 0.5))
+                    bool((left[ok][win] <= LAW_OPEN_M).mean() >= 0.5),
+                    bool((right[ok][win] <= LAW_OPEN_M).mean() >= 0.5))
 
 
 def axis_samples() -> np.ndarray:

@@ -20,7 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import TAU, Pose, cast_fan
+from perception.angles import TAU
+
+from .geometry import Pose, cast_fan
+from .worlds import load
 
 
 class Scan:
@@ -101,7 +104,6 @@ class Lidar:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load
     args = sys.argv[1:] if argv is None else argv
     world = load(args[0] if args else "aces")
     scan = Lidar().scan(world, world.start)

@@ -22,7 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import Pose, wrap
+from perception.angles import wrap_angle
+
+from .geometry import Pose
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ class Odometry:
             dtheta += self.rng.normal(0.0, math.sqrt(var))
         x, y, th = self.pose
         mid = th + dtheta / 2                     # midpoint integration of an arc
-        self.pose = Pose(x + ds * math.cos(mid), y + ds * math.sin(mid), float(wrap(th + dtheta)))
+        self.pose = Pose(x + ds * math.cos(mid), y + ds * math.sin(mid), float(wrap_angle(th + dtheta)))
         self.distance += abs(ds)
         self.turned += abs(dtheta)
         return self.pose

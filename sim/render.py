@@ -19,9 +19,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
+from .control import travel, turn_to  # noqa: E402
 from .geometry import Pose  # noqa: E402
+from .laws import TRAVEL_LAWS  # noqa: E402
 from .lidar import Scan  # noqa: E402
+from .robot import Robot  # noqa: E402
+from .scanview import scan_law  # noqa: E402
 from .world import World  # noqa: E402
+from .worlds import load  # noqa: E402
 
 LAW_COLOURS = {"midline": "tab:green", "leftwall": "tab:blue", "rightwall": "tab:purple",
                "deadend": "tab:red", "none": "tab:gray"}
@@ -76,10 +81,6 @@ def render(world: World, path: str, trajectory: Sequence[Pose] = (), scan: Scan 
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .control import scan_law, travel, turn_to
-    from .laws import TRAVEL_LAWS
-    from .robot import Robot
-    from .worlds import load
     args = sys.argv[1:] if argv is None else argv
     if len(args) < 2:
         print("usage: python -m sim.render WORLD OUT.png [--travel N]", file=sys.stderr)

@@ -21,10 +21,13 @@ import sys
 import numpy as np
 import pymunk
 
-from .geometry import Pose, wrap
+from perception.angles import wrap_angle
+
+from .geometry import Pose
 from .lidar import Lidar, LidarConfig, Scan
 from .odometry import Odometry, OdometryConfig
 from .world import WALL_CATEGORY, World
+from .worlds import load
 
 ROBOT_CATEGORY = 0b10
 
@@ -74,7 +77,7 @@ class Robot:
     def pose(self) -> Pose:
         """Ground-truth pose: not for control."""
         x, y = self.body.position
-        return Pose(float(x), float(y), float(wrap(self.body.angle)))
+        return Pose(float(x), float(y), float(wrap_angle(self.body.angle)))
 
     @property
     def odom(self) -> Pose:
@@ -98,7 +101,7 @@ class Robot:
 
     def _sense(self, before: Pose) -> Scan:
         after = self.pose
-        dtheta = float(wrap(after.theta - before.theta))
+        dtheta = float(wrap_angle(after.theta - before.theta))
         mid = before.theta + dtheta / 2
         ds = (after.x - before.x) * math.cos(mid) + (after.y - before.y) * math.sin(mid)
         self.odometry.update(ds, dtheta)
@@ -148,7 +151,6 @@ def step_together(robots: list[Robot], commands: list[tuple[float, float]]) -> l
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load
     args = sys.argv[1:] if argv is None else argv
     robot = Robot(load(args[0] if args else "aces"), seed=0)
     for _ in range(50):

@@ -23,7 +23,8 @@ from typing import Iterable, NamedTuple, Sequence
 
 import numpy as np
 
-from .geometry import TAU
+from perception.angles import TAU, angle_diff
+
 from .laws import geometric_law
 
 
@@ -123,7 +124,7 @@ def clockwise_star(entries: Iterable[tuple[float, str, float]]) -> tuple[TrueDst
     heads = [h for h, _, _ in items]
 
     def index(h: float) -> int:
-        diffs = [abs((h - g + math.pi) % TAU - math.pi) for g in heads]
+        diffs = [angle_diff(h, g) for g in heads]
         return int(np.argmin(diffs))
 
     return tuple(TrueDstate(h, law, index(ph)) for h, law, ph in items)
@@ -131,11 +132,11 @@ def clockwise_star(entries: Iterable[tuple[float, str, float]]) -> tuple[TrueDst
 
 def star_index(star: Sequence[TrueDstate], heading: float) -> int:
     """The dstate of a star closest in heading."""
-    return int(np.argmin([abs((heading - d.heading + math.pi) % TAU - math.pi) for d in star]))
+    return int(np.argmin([angle_diff(heading, d.heading) for d in star]))
 
 
 def _among(h: float, pool: Sequence[float]) -> bool:
-    return any(abs((h - g + math.pi) % TAU - math.pi) < 1e-3 for g in pool)
+    return any(angle_diff(h, g) < 1e-3 for g in pool)
 
 
 def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],

@@ -19,6 +19,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import Sequence
 
+import cv2
 import numpy as np
 import pymunk
 
@@ -193,7 +194,6 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _farthest_free(free: np.ndarray, res: float, ox: float, oy: float) -> tuple[float, float, float]:
-    import cv2
     dist = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
     r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
     h = free.shape[0]

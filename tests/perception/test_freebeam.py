@@ -1,6 +1,6 @@
-"""Free-beam openings, node types and the steady-sum node detector (perception/freebeam.py)
-on scans ray-cast analytically against a few wall segments: corridors 2 m wide, arms 20 m
-long, a sensor range of 6 m (so corridor ends are out of range)."""
+"""Free-beam openings, node types (perception/openings.py) and the steady-sum node detector
+(perception/freebeam.py) on scans ray-cast analytically against a few wall segments:
+corridors 2 m wide, arms 20 m long, a sensor range of 6 m (so corridor ends are out of range)."""
 from __future__ import annotations
 
 import math
@@ -8,8 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from perception.freebeam import (DetectorConfig, FreeBeamConfig, FreeBeamNodeDetector, NodeType,
-                                 angle_between, detect_nodes, find_openings, free_runs)
+from perception.angles import angle_diff
+from perception.freebeam import DetectorConfig, FreeBeamNodeDetector, detect_nodes
+from perception.openings import FreeBeamConfig, NodeType, find_openings, free_runs
 from tests.perception.synthetic import segment_ranges
 
 MAX_RANGE = 6.0
@@ -51,7 +52,7 @@ def directions_deg(scan_openings):
 
 
 def close(a, b, tol_deg):
-    return math.degrees(angle_between(a, b)) <= tol_deg
+    return math.degrees(angle_diff(a, b)) <= tol_deg
 
 
 # --------------------------------------------------------------- one scan

@@ -5,10 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from perception.radial import (TABLE1_KERNEL, RadialConfig, bearing_to_column, column_to_bearing,
-                               edge_events, edge_image, image_signature, match, opposite_pairs,
-                               radial_bearings, radial_edges, signature, similarity, track_edges,
-                               view_code)
+from perception.angles import angle_diff
+from perception.panorama import (TABLE1_KERNEL, RadialConfig, column_to_bearing, edge_image, radial_bearings,
+                                 radial_edges)
+from perception.radial import image_signature, match, signature, similarity, view_code
+from perception.travel_events import edge_events, track_edges
 
 W, H = 720, 120
 STEP = 2 * math.pi / W
@@ -32,19 +33,13 @@ def corner_panorama(corners=(100, 250, 400, 610), heights=None, seed=0) -> np.nd
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def circular_error(a, b):
-    return np.abs((np.asarray(a) - np.asarray(b) + math.pi) % (2 * math.pi) - math.pi)
-
-
 def test_table1_kernel_is_the_papers():
     assert TABLE1_KERNEL.shape == (5, 5)
     assert TABLE1_KERNEL[2, 2] == 0 and TABLE1_KERNEL.sum() == 40
     assert np.array_equal(TABLE1_KERNEL, TABLE1_KERNEL.T) and np.array_equal(TABLE1_KERNEL, TABLE1_KERNEL[::-1])
 
 
-def test_column_bearing_round_trip():
-    cols = np.array([0.0, 1.5, 180.0, 360.0, 539.25, 719.0])
-    assert np.allclose(bearing_to_column(column_to_bearing(cols, W), W), cols)
+def test_column_bearings():
     assert column_to_bearing(360, W) == 0.0
     assert column_to_bearing(180, W) == pytest.approx(math.pi / 2)
 
@@ -56,14 +51,14 @@ def test_radial_edges_found_at_known_wall_corners():
     # a brightness step between columns c-1 and c lies at column c - 0.5
     expected = column_to_bearing(np.array(corners) - 0.5, W)
     for e in edges:
-        assert np.min(circular_error(e.bearing, expected)) <= math.radians(0.75)
+        assert np.min(angle_diff(e.bearing, expected)) <= math.radians(0.75)
         assert e.length >= 0.5 and e.top >= 15 and e.bottom <= 104
 
 
 def test_edge_on_the_seam_behind_is_found_once():
     edges = radial_bearings(corner_panorama((0, 200, 500)))
     assert len(edges) == 3
-    assert np.min(circular_error(edges, math.pi)) <= math.radians(0.75)
+    assert np.min(angle_diff(edges, math.pi)) <= math.radians(0.75)
 
 
 def test_short_vertical_edges_and_horizontal_edges_are_not_radial():
@@ -74,7 +69,7 @@ def test_short_vertical_edges_and_horizontal_edges_are_not_radial():
     img[10:110, 500:520] = 220        # a 100-row bar: two radial edges
     found = radial_bearings(img)
     assert len(found) == 2
-    assert np.all(circular_error(found[:, None], column_to_bearing(np.array([500, 520]) - 0.5, W)).min(axis=1)
+    assert np.all(angle_diff(found[:, None], column_to_bearing(np.array([500, 520]) - 0.5, W)).min(axis=1)
                   <= math.radians(0.75))
     # the minimal length scales with the image height (paper: 60 px of its image)
     assert RadialConfig().min_pixels(120) == 30.0 and RadialConfig().min_pixels(240) == 60.0
@@ -105,7 +100,7 @@ def test_signature_invariant_to_cyclic_shifts():
         m = match(sig, other)
         assert m.score == pytest.approx(1.0, abs=0.02)
         # rolling right by `shift` columns turns bearings clockwise: other = sig - shift * STEP
-        assert circular_error(m.rotation, shift * STEP) <= math.radians(0.5)
+        assert angle_diff(m.rotation, shift * STEP) <= math.radians(0.5)
         assert view_code(other) == view_code(sig)
 
 
@@ -138,11 +133,6 @@ def test_bad_images_raise():
         radial_edges(np.zeros((10,)))
     with pytest.raises(ValueError, match="too small"):
         radial_edges(np.zeros((3, 100), dtype=np.uint8))
-
-
-def test_opposite_pairs():
-    pairs = opposite_pairs([0.0, math.pi - 0.01, 1.0, 1.0 - math.pi, 2.0])
-    assert pairs == [(0, 1), (2, 3)]
 
 
 def test_tracks_follow_moving_edges():

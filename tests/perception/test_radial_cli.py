@@ -12,7 +12,8 @@ import cv2
 import numpy as np
 import pytest
 
-from perception.radial import SAME_PLACE_SCORE, image_signature, main, match, radial_edges, view_code
+from perception.panorama import radial_edges
+from perception.radial import SAME_PLACE_SCORE, image_signature, main, match, view_code
 from sim.camera import Camera
 from sim.worlds import load
 

@@ -6,8 +6,10 @@ import time
 import numpy as np
 import pytest
 
-from perception.radial import (column_to_bearing, edge_events, image_signature, radial_bearings,
-                               radial_edges, similarity)
+from perception.angles import angle_diff
+from perception.panorama import column_to_bearing, radial_bearings, radial_edges
+from perception.radial import image_signature, similarity
+from perception.travel_events import edge_events
 from sim.appearance import Appearance, surfaces_of
 from sim.camera import Camera, CameraConfig, cast_panorama, column_bearings, main, wall_rows
 from sim.geometry import Pose, cast_fan, polygon_edges, rectangle, regular_polygon, union_boundary
@@ -104,7 +106,7 @@ def test_brightness_changes_intensities_not_edges():
     edges = radial_bearings(base.image)
     for other in (dark, bright):
         found = radial_bearings(other.image)
-        near = np.min(np.abs((edges[:, None] - found[None, :] + math.pi) % (2 * math.pi) - math.pi), axis=1)
+        near = np.min(angle_diff(edges[:, None], found[None, :]), axis=1)
         assert np.mean(near <= math.radians(1.0)) >= 0.9
         assert abs(len(found) - len(edges)) <= max(2, len(edges) // 10)
 

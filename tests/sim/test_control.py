@@ -5,10 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from sim.control import (LEAVE_DISTANCE, PlaceCue, fit_walls, scan_law, scan_star, travel, turn_to)
+from sim.control import LEAVE_DISTANCE, travel, turn_to
 from sim.geometry import Pose, point_segment_distance
 from sim.laws import TRAVEL_LAWS, law_rule
+from sim.placecue import PlaceCue
 from sim.robot import Robot
+from sim.scanview import fit_walls, scan_law, scan_star
 from sim.worlds import load, network_world, side_room
 
 

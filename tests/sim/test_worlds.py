@@ -5,16 +5,12 @@ import os
 import numpy as np
 import pytest
 
-from sim.geometry import TAU
+from perception.angles import TAU, angle_diff
 from sim.laws import TERMINAL_LAWS, TRAVEL_LAWS, geometric_law
 from sim.truth import GroundTruth, TrueDstate, TruePlace, num_paths, num_segments
 from sim.worlds import BUILTIN, HERE, build, load
 
 NAMES = list(BUILTIN) + ["random-office:3:0", "random-office:4:1", "random-office:5:2"]
-
-
-def _circ(a, b):
-    return abs((a - b + math.pi) % TAU - math.pi)
 
 
 @pytest.fixture(scope="module", params=NAMES)
@@ -34,7 +30,7 @@ def test_stars_are_clockwise_with_symmetric_opposite_reverses(world):
         assert heads == sorted(heads, reverse=True), p     # clockwise: headings decrease
         for i, d in enumerate(p.star):
             assert d.reverse != i and p.star[d.reverse].reverse == i
-            assert _circ(p.star[d.reverse].heading, d.heading + math.pi) < 1e-6
+            assert angle_diff(p.star[d.reverse].heading, d.heading + math.pi) < 1e-6
             assert d.law in TRAVEL_LAWS + TERMINAL_LAWS
             # a fragment has at least one travelable direction
             assert d.law in TRAVEL_LAWS or p.star[d.reverse].law in TRAVEL_LAWS
@@ -51,8 +47,8 @@ def test_segments_are_free_straight_corridors_between_their_places(world):
     for a, da, b, db in truth.segments:
         pa, pb = truth.places[a], truth.places[b]
         h = math.atan2(pb.y - pa.y, pb.x - pa.x)
-        assert _circ(pa.star[da].heading, h) < 1e-6          # leaves a towards b
-        assert _circ(pb.star[db].heading, h) < 1e-6          # arrives facing along the travel
+        assert angle_diff(pa.star[da].heading, h) < 1e-6          # leaves a towards b
+        assert angle_diff(pb.star[db].heading, h) < 1e-6          # arrives facing along the travel
         assert pa.star[da].law in TRAVEL_LAWS                # leaving along a travelable dstate
         assert pb.star[pb.star[db].reverse].law in TRAVEL_LAWS   # came in through a travelable one
         for t in np.linspace(0, 1, 60):
