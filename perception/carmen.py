@@ -1,6 +1,6 @@
 """Reader for CARMEN laser logs (FLASER, ROBOTLASER1, ODOM lines; plain or gzip).
 
-Format (see /work/shared/data/README.md):
+Format (see ``../shared/data/README.md``, the shared folder beside the project root):
 ``FLASER n r1 .. rn x y theta odom_x odom_y odom_theta timestamp host logger_timestamp``.
 Beam i of n points at theta - 90deg + i*180deg/n for n = 180 or 360, and
 theta - 90deg + i*180deg/(n-1) for n = 181 or 361.  ROBOTLASER1 carries its own

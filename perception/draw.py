@@ -3,22 +3,22 @@ from __future__ import annotations
 
 import math
 
+import matplotlib
 import numpy as np
 
-from perception.gateways import GridFrame
-from perception.lpm import FREE, OCCUPIED, LocalPerceptualModel
-from perception.skeleton import SkeletonGraph
-from perception.star import Star
+matplotlib.use("Agg")   # headless: pictures are written to files
+import matplotlib.pyplot as plt  # noqa: E402
+
+from perception.gateways import GridFrame  # noqa: E402
+from perception.lpm import FREE, OCCUPIED, LocalPerceptualModel  # noqa: E402
+from perception.skeleton import SkeletonGraph  # noqa: E402
+from perception.star import Star  # noqa: E402
 
 
 def draw_lpm(lpm: LocalPerceptualModel, graph: SkeletonGraph | None, star: Star | None, path,
              title: str = "", robot_xy=None) -> None:
     """Save a PNG of the LPM with its skeleton (blue), gateways (green: opens a path fragment,
     orange: does not) and each dstate of the star as an arrow labelled 'index:law'."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     occ = lpm.occupancy()
     img = np.full(occ.shape, 0.7)
     img[occ == FREE] = 1.0

@@ -29,14 +29,21 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
+from perception.carmen import read_laser
+from perception.detector import DetectorConfig
+from perception.draw import draw_lpm
 from perception.gateways import GatewayConfig, GridFrame, plan_gateways
-from perception.lpm import FREE, OCCUPIED, UNKNOWN
+from perception.lpm import FREE, OCCUPIED, UNKNOWN, build_lpm
+from perception.runmap import build_run_map, draw_run_map
+from perception.segment import SegmentConfig, segment_run
 from perception.skeleton import build_skeleton_graph
 
 PLAN_RES = 0.05
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_ROOMS = Path("/work/shared/data/rooms")
-DEFAULT_LOGS = Path("/work/shared/data/logs")
+#: The shared data folder: ``../shared`` relative to the project root.
+SHARED = ROOT.parent / "shared"
+DEFAULT_ROOMS = SHARED / "data" / "rooms"
+DEFAULT_LOGS = SHARED / "data" / "logs"
 DEFAULT_TRUTH = ROOT / "tests" / "data" / "log_junctions.csv"
 LOG_FILES = {"intel": "intel-corrected.log.gz", "freiburg": "freiburg-079-corrected.log.gz",
              "csail": "csail-corrected.log.gz"}
@@ -191,9 +198,6 @@ def cluster_points(points, radius: float) -> list[list[tuple[float, float]]]:
 
 def evaluate_log(name: str, logs_dir: Path = DEFAULT_LOGS, truth_path: Path = DEFAULT_TRUTH,
                  out_dir: Path | None = None, radius: float = 1.5) -> dict:
-    from perception.carmen import read_laser
-    from perception.segment import segment_run
-
     records = read_laser(logs_dir / LOG_FILES[name])
     seg = segment_run(records)
     clusters = cluster_points([v.core_xy for v in seg.visits], radius)
@@ -214,18 +218,10 @@ def evaluate_log(name: str, logs_dir: Path = DEFAULT_LOGS, truth_path: Path = DE
 
 
 def _draw_log(name, records, seg, places, truth, out_dir: Path) -> None:
-    from perception.draw import draw_lpm
-    from perception.detector import DetectorConfig
-    from perception.gateways import GridFrame as _Frame
-    from perception.lpm import build_lpm
-    from perception.runmap import build_run_map, draw_run_map
-    from perception.skeleton import build_skeleton_graph as _graph
-
     out_dir.mkdir(parents=True, exist_ok=True)
     grid = build_run_map(records)
     draw_run_map(grid, records, out_dir / f"run_{name}.png", places=places,
                  truth=[t[:2] for t in truth], title=f"{name}: truth x (green), detected places o (red)")
-    from perception.segment import SegmentConfig
     cfg = DetectorConfig()
     gather = SegmentConfig().gather_m
     xy = np.array([r.pose[:2] for r in records])
@@ -237,7 +233,7 @@ def _draw_log(name, records, seg, places, truth, out_dir: Path) -> None:
             hi += 1
         near = range(lo, hi + 1)
         lpm = build_lpm([(records[i].scan, records[i].pose) for i in near], v.core_xy, cfg.lpm)
-        graph = _graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
+        graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
         draw_lpm(lpm, graph, v.star, out_dir / f"lpm_{name}_{k:02d}.png",
                  title=f"{name} visit {k}: {' '.join(v.star.laws)}")
 

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.gateways import GridFrame, _direction, _touches_unknown
+from perception.gateways import GridFrame, _touches_unknown
 from perception.skeleton import SkeletonGraph
 
 

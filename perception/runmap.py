@@ -6,9 +6,13 @@ trajectory and detected places together.
 """
 from __future__ import annotations
 
+import matplotlib
 import numpy as np
 
-from perception.lpm import LocalPerceptualModel, LpmConfig
+matplotlib.use("Agg")   # headless: pictures are written to files
+import matplotlib.pyplot as plt  # noqa: E402
+
+from perception.lpm import LocalPerceptualModel, LpmConfig  # noqa: E402
 
 
 def build_run_map(records, resolution_m: float = 0.1, margin_m: float = 8.0,
@@ -29,10 +33,6 @@ def build_run_map(records, resolution_m: float = 0.1, margin_m: float = 8.0,
 def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(), title: str = "",
                  tick_m: float = 2.0, view=None) -> None:
     """PNG of the run map with trajectory, optional detected places (dots) and truth points (x)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     occ = grid.occupancy()
     img = np.full(occ.shape, 0.75)
     img[occ == 1] = 1.0

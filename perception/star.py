@@ -35,6 +35,7 @@ import numpy as np
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
+from perception.places import find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
 MIDLINE, LEFTWALL, RIGHTWALL, DEADEND, NONE = "midline", "leftwall", "rightwall", "deadend", "none"
@@ -285,7 +286,6 @@ def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float
                  star_config: StarConfig = StarConfig()) -> Star | None:
     """The star of the place nearest `near_xy` (default: the LPM centre), or None if the LPM shows
     no place there (see perception.places.find_place_cores)."""
-    from perception.places import find_place_cores
     graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton_config)
     frame = GridFrame(lpm.origin, lpm.resolution)
     xy = near_xy if near_xy is not None else lpm.center

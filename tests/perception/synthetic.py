@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from perception.carmen import LaserRecord
 from perception.lpm import LocalPerceptualModel, LpmConfig, Pose, Scan
 
 WORLD_RES = 0.025
@@ -117,8 +118,6 @@ def two_tees():
 
 def drive(world: World, waypoints, step: float = 0.25, **scan_kw):
     """LaserRecord-like records along straight legs between waypoints (heading along each leg)."""
-    from perception.carmen import LaserRecord
-
     records = []
     for (x0, y0), (x1, y1) in zip(waypoints, waypoints[1:]):
         n = max(1, int(round(math.dist((x0, y0), (x1, y1)) / step)))

@@ -3,9 +3,11 @@ from pathlib import Path
 
 import pytest
 
-from perception.evaluate import Line, cluster_points, load_truth, match_lines
+from perception.evaluate import (Line, cluster_points, detected_lines, ground_truth_lines, load_truth, match_lines,
+                                 plan_occupancy)
 
-ROOMS = Path("/work/shared/data/rooms")
+#: The shared floor plans: ``../shared`` relative to the project root.
+ROOMS = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "rooms"
 
 
 def test_match_lines_needs_distance_and_direction():
@@ -32,7 +34,6 @@ def test_truth_fixture_has_eight_points_per_log():
 
 @pytest.mark.skipif(not ROOMS.exists(), reason="shared floor plans not available")
 def test_gateways_on_a_real_floor_plan():
-    from perception.evaluate import detected_lines, ground_truth_lines, plan_occupancy
     plan = ROOMS / "Freiburg52_scan.png"
     truth = ground_truth_lines(plan, ROOMS / "Freiburg52_scan_gt_segmentation.png")
     det = detected_lines(plan_occupancy(plan))

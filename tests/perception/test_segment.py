@@ -1,7 +1,7 @@
 import math
 
-from perception.detector import PlaceDetector
-from perception.segment import segment_run
+from perception.detector import PlaceDetector, star_from_scans
+from perception.segment import merge_turn_backs, segment_run
 from perception.star import TRAVELABLE
 from tests.perception import synthetic as syn
 
@@ -47,14 +47,12 @@ def test_turn_back_in_a_corridor_is_no_travel():
 
 
 def test_merged_visit_keeps_the_core_of_its_longest_part():
-    from perception.segment import merge_turn_backs
     raw = [(0, 0, (0.0, 0.0)), (2, 9, (1.0, 0.0)), (20, 22, (9.0, 0.0))]
     assert merge_turn_backs(raw, 1.5) == [(0, 9, (1.0, 0.0)), (20, 22, (9.0, 0.0))]
 
 
 def test_sparse_front_laser_still_sees_the_whole_junction():
     """A recorded log's case: 180-degree scans every 0.5 m, gathered over the approach and the stay."""
-    from perception.detector import star_from_scans
     world = syn.corridor_t()
     records = syn.drive(world, [(-5.0, 0.0), (0.0, 0.0), (0.0, -5.0)], step=0.5, n_beams=181, fov=math.pi)
     star = star_from_scans([(r.scan, r.pose) for r in records if math.hypot(r.pose.x, r.pose.y) <= 4.0],

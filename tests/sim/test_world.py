@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 
 from sim.geometry import Pose, cast_rays
+from sim.robot import Robot
 from sim.world import World, grid_walls, read_map_yaml
 from sim.worlds import load
 
-MAPS = "/work/shared/data/maps"
+#: The shared ROS maps: ``../shared`` relative to the project root.
+MAPS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data", "maps")
 DATA = os.path.join(os.path.dirname(__file__), "data")
 
 
@@ -68,7 +70,6 @@ def test_ros_map_brsu_lab_loads_as_a_closed_world():
 
 @pytest.mark.skipif(not os.path.exists(MAPS), reason="shared maps not present")
 def test_ros_map_willow_loads_and_a_robot_can_drive_in_it():
-    from sim.robot import Robot
     w = load(os.path.join(MAPS, "willow-2010-02-18-0.10.yaml"))
     assert w.is_free(w.start.x, w.start.y, 0.25)
     robot = Robot(w, seed=0)
