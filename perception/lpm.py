@@ -126,13 +126,6 @@ class LocalPerceptualModel:
         row = np.floor((xy[..., 1] - self.origin[1]) / res).astype(np.int64)
         return np.stack([row, col], axis=-1)
 
-    def cell_to_world(self, rc) -> np.ndarray:
-        """(..., 2) (row, col), possibly fractional -> (..., 2) metres at cell centres."""
-        rc = np.asarray(rc, dtype=float)
-        res = self.config.resolution_m
-        return np.stack([self.origin[0] + (rc[..., 1] + 0.5) * res,
-                         self.origin[1] + (rc[..., 0] + 0.5) * res], axis=-1)
-
     # ---- updates ----------------------------------------------------------
     def recenter(self, center_xy: tuple[float, float]) -> None:
         """Move the grid to a new centre, keeping the log-odds of cells that stay inside."""
@@ -194,20 +187,6 @@ class LocalPerceptualModel:
         self.log_odds[free_mask] += cfg.l_free
         self.log_odds[occ_mask] += cfg.l_occ
         np.clip(self.log_odds, cfg.l_min, cfg.l_max, out=self.log_odds)
-
-    def merge_from(self, other: "LocalPerceptualModel") -> None:
-        """Add another LPM's evidence (same resolution, same odometry frame) where the grids overlap."""
-        res = self.config.resolution_m
-        if abs(other.config.resolution_m - res) > 1e-12:
-            raise LpmError(f"cannot merge LPMs of {other.config.resolution_m} m and {res} m cells")
-        dc = int(round((other.origin[0] - self.origin[0]) / res))
-        dr = int(round((other.origin[1] - self.origin[1]) / res))
-        r0, r1 = max(0, dr), min(self.n, dr + other.n)
-        c0, c1 = max(0, dc), min(self.n, dc + other.n)
-        if r0 >= r1 or c0 >= c1:
-            return
-        self.log_odds[r0:r1, c0:c1] += other.log_odds[r0 - dr:r1 - dr, c0 - dc:c1 - dc]
-        np.clip(self.log_odds, self.config.l_min, self.config.l_max, out=self.log_odds)
 
     # ---- views ----------------------------------------------------------------
     def occupancy(self) -> np.ndarray:

@@ -128,15 +128,6 @@ class SkeletonGraph:
         window = (slice(max(0, r - k), r + k + 1), slice(max(0, c - k), c + k + 1))
         return int(self.frontier[window].sum()) >= max(3, int(0.3 / self.resolution))
 
-    def junctions(self) -> list[int]:
-        return [n for n in self.nodes if self.degree(n) >= 3]
-
-    def skeleton_mask(self) -> np.ndarray:
-        mask = np.zeros(self.free.shape, dtype=bool)
-        for e in self.edges.values():
-            mask[e.path[:, 0], e.path[:, 1]] = True
-        return mask
-
 
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 

@@ -269,14 +269,6 @@ def surface_lambert(walls: np.ndarray, surface: np.ndarray, light_azimuth: float
     return total / np.maximum(weight, 1e-12)
 
 
-def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
-    """Image rows (fractional, top edge of the image = 0) of the top and the bottom
-    of a wall at horizontal ``distance`` metres, before cutting at the border."""
-    f, h = config.focal, config.height / 2.0
-    return (h - f * (config.wall_height - config.camera_height) / distance,
-            h + f * config.camera_height / distance)
-
-
 def write_png(path: str, image: np.ndarray) -> str:
     """Write an RGB (or grey) uint8 image as PNG; returns ``path``."""
     arr = np.asarray(image)

@@ -2,9 +2,9 @@
 
 The walls beside the robot (:func:`fit_walls`: a line through the nearest
 return per 0.2 m bin along the axis, outliers dropped), the free distance of a
-robot-wide sweep (:func:`free_ahead`), the control law of the fragment leaving
-along a direction (:func:`scan_law`, by the rule :func:`sim.laws.law_rule` the
-ground truth uses) and the small-scale star at a place (:func:`scan_star`).
+robot-wide sweep (:func:`free_ahead`) and the control law of the fragment
+leaving along a direction (:func:`scan_law`, by the rule
+:func:`sim.laws.law_rule` the ground truth uses).
 The law followers (:mod:`sim.control`) and the stop test (:mod:`sim.placecue`)
 read the scan through these.
 """
@@ -15,11 +15,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.angles import TAU, wrap_angle
 from perception.lawband import LAW_WALL_M
 
-from .geometry import Pose
-from .laws import SWEEP_HALF_WIDTH, TRAVEL_LAWS, geometric_law
+from .laws import SWEEP_HALF_WIDTH, geometric_law
 from .lidar import Scan
 
 
@@ -113,27 +111,3 @@ def scan_law(scan: Scan, direction: float = 0.0) -> str:
     the ground truth (:func:`sim.laws.geometric_law`), made on the walls the
     scan shows (:meth:`Scan.walls`) instead of the world's."""
     return geometric_law(scan.walls(), 0.0, 0.0, direction)
-
-
-
-def scan_star(scan: Scan, odom: Pose, axis: float, directions: int = 4) -> tuple[tuple[float, str, int], ...]:
-    """The small-scale star a scan shows at a place, for worlds whose paths
-    meet at right angles (all built-in ones): for each of ``directions``
-    evenly spaced directions from the corridor ``axis`` (odometry frame), its
-    law by :func:`scan_law`; a fragment (a direction and its opposite) is in
-    the star when either direction is travelable. Returns ``(heading, law,
-    reverse)`` triples, heading in the odometry frame in [0, 2 pi), listed
-    clockwise like the ground truth (Beeson et al. 2005, section 4.3: a
-    fragment through the place gives two travelable dstates, one ending there
-    its outward dstate and an inward deadend/none). Not an LPM: perception's
-    detector is the real thing; this is the simulator's own stand-in."""
-    step = TAU / directions
-    heads = [float((axis + k * step) % TAU) for k in range(directions)]
-    laws = [scan_law(scan, float(wrap_angle(h - odom.theta))) for h in heads]
-    half = directions // 2
-    keep = [k for k in range(directions)
-            if laws[k] in TRAVEL_LAWS or laws[(k + half) % directions] in TRAVEL_LAWS]
-    order = sorted(keep, key=lambda k: -heads[k])
-    pos = {k: i for i, k in enumerate(order)}
-    return tuple((heads[k], laws[k], pos[(k + half) % directions]) for k in order)
-

@@ -11,7 +11,7 @@ from perception.panorama import column_to_bearing, radial_bearings, radial_edges
 from perception.radial import image_signature, similarity
 from perception.travel_events import edge_events
 from sim.appearance import Appearance, surfaces_of
-from sim.camera import Camera, CameraConfig, cast_panorama, column_bearings, main, wall_rows
+from sim.camera import Camera, CameraConfig, cast_panorama, column_bearings, main
 from sim.geometry import Pose, cast_fan, polygon_edges, rectangle, regular_polygon, union_boundary
 from sim.world import World
 from sim.worlds import load
@@ -39,6 +39,14 @@ def test_column_bearings_centre_ahead_left_positive():
     assert b[0] == pytest.approx(math.pi)
     # perception uses the same rule
     assert np.allclose(column_to_bearing(np.arange(1, 720), 720), b[1:])
+
+
+def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
+    """Image rows (fractional, top edge of the image = 0) of the top and the bottom of a wall
+    at horizontal ``distance`` metres, by the pinhole model: the expected geometry."""
+    f, h = config.focal, config.height / 2.0
+    return (h - f * (config.wall_height - config.camera_height) / distance,
+            h + f * config.camera_height / distance)
 
 
 def test_wall_straight_ahead_at_centre_column_with_right_apparent_height():

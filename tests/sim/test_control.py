@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from perception.angles import TAU, wrap_angle
 from sim.control import LEAVE_DISTANCE, travel, turn_to
 from sim.geometry import Pose, point_segment_distance
 from sim.laws import TRAVEL_LAWS, law_rule
 from sim.placecue import PlaceCue
 from sim.robot import Robot
-from sim.scanview import fit_walls, scan_law, scan_star
+from sim.scanview import fit_walls, scan_law
 from sim.worlds import load, network_world, side_room
 
 
@@ -69,6 +70,24 @@ def test_scan_law_at_each_true_place_is_the_true_law(name):
         robot = Robot(world, Pose(place.x, place.y, 0.3), seed=0)
         for d in place.star:
             assert scan_law(robot.scan, d.heading - 0.3) == d.law, (name, place.id, d)
+
+
+def scan_star(scan, odom: Pose, axis: float, directions: int = 4) -> tuple[tuple[float, str, int], ...]:
+    """The small-scale star a scan shows at a place of a world whose paths meet at right
+    angles, from :func:`scan_law` alone (the test's stand-in for perception's detector): for
+    each of ``directions`` evenly spaced directions from the corridor ``axis`` (odometry
+    frame), its law; a fragment (a direction and its opposite) is in the star when either
+    direction is travelable. ``(heading, law, reverse)`` triples, heading in [0, 2 pi),
+    clockwise like the ground truth (Beeson et al. 2005, section 4.3)."""
+    step = TAU / directions
+    heads = [float((axis + k * step) % TAU) for k in range(directions)]
+    laws = [scan_law(scan, float(wrap_angle(h - odom.theta))) for h in heads]
+    half = directions // 2
+    keep = [k for k in range(directions)
+            if laws[k] in TRAVEL_LAWS or laws[(k + half) % directions] in TRAVEL_LAWS]
+    order = sorted(keep, key=lambda k: -heads[k])
+    pos = {k: i for i, k in enumerate(order)}
+    return tuple((heads[k], laws[k], pos[(k + half) % directions]) for k in order)
 
 
 @pytest.mark.parametrize("name", ["aces", "aliased-office", "random-office:4:1"])
