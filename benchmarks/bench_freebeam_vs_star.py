@@ -84,8 +84,11 @@ import numpy as np  # noqa: E402
 
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.freebeam import DetectorConfig, FreeBeamNode, detect_nodes  # noqa: E402
+from perception.nodeview import SiftConfig, describe_node, match_nodes, view_along  # noqa: E402
 from perception.openings import FreeBeamConfig, NodeType, find_openings  # noqa: E402
 from perception.star import TRAVELABLE, Star  # noqa: E402
+from sim.camera import Camera  # noqa: E402
+from sim.worlds import load  # noqa: E402
 
 #: The five worlds of the issue's table.
 WORLDS = ("aces", "tmaze", "around-the-block", "aliased-office", "random-office:3:1")
@@ -340,7 +343,6 @@ def visit_views(world, run, rows: Sequence[VisitComparison], camera, fov: float 
                 config=None) -> list[tuple[int | None, object]]:
     """(true place, NodeDescription or None) per visit: views along the scan's openings,
     cut from the panorama rendered at the visit's true pose."""
-    from perception.nodeview import SiftConfig, describe_node, view_along
     config = SiftConfig() if config is None else config
     out: list[tuple[int | None, object]] = []
     for rec, row in zip(run.visits, rows):
@@ -361,8 +363,6 @@ def sift_match(world, run, rows: Sequence[VisitComparison], seed: int = 0, fov: 
                config=None) -> SiftResult:
     """SIFT node matching over every pair of described visits of one run (a fresh camera
     seeded ``seed``, so every call renders the same images)."""
-    from perception.nodeview import SiftConfig, match_nodes
-    from sim.camera import Camera
     config = SiftConfig() if config is None else config
     t0 = time.process_time()
     described = visit_views(world, run, rows, Camera(world, seed=seed), fov, config)
@@ -410,7 +410,6 @@ def sift_row(name: str, res: SiftResult) -> str:
 def explore(name: str, seed: int):
     """The world and one exploration run of it (no counting, silent)."""
     from bridge.explore import explore_world
-    from sim.worlds import load
     world = load(name)
     return world, explore_world(world, seed=seed, out=None, count=False)
 
@@ -468,7 +467,6 @@ def main(argv: list[str] | None = None) -> int:
             print(sift_row(name, res), flush=True)
         print(sift_row("**all**", pooled(results)))
         if args.sift_sweep:
-            from perception.nodeview import SiftConfig
             print("\n### SIFT variants (all worlds pooled)\n")
             print("| view width deg | contrast threshold | C_th | same-place pairs matched "
                   "| different-place pairs rejected | ... of them with as many views |\n"

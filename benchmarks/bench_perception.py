@@ -21,8 +21,17 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from perception.lpm import LocalPerceptualModel, Pose  # noqa: E402
-from perception.star import extract_star  # noqa: E402
+from perception.detector import star_from_scans  # noqa: E402
+from perception.draw import draw_lpm  # noqa: E402
+from perception.gateways import GridFrame  # noqa: E402
+from perception.lpm import LocalPerceptualModel, Pose, make_scan  # noqa: E402
+from perception.places import find_place_cores  # noqa: E402
+from perception.skeleton import build_skeleton_graph  # noqa: E402
+from perception.star import extract_star, star_at  # noqa: E402
+from sim import worlds  # noqa: E402
+from sim.lidar import Lidar  # noqa: E402
+from sim.robot import Pose as SimPose  # noqa: E402
+from tests.perception import synthetic as syn  # noqa: E402
 from tests.perception.synthetic import corridor_plus, corridor_t  # noqa: E402
 
 
@@ -37,13 +46,6 @@ def _median_ms(fn, repeat: int) -> float:
 
 def draw_synthetic(out_dir: Path) -> None:
     """One PNG per synthetic world: LPM, skeleton, gateways and star labels."""
-    from perception.draw import draw_lpm
-    from perception.gateways import GridFrame
-    from perception.places import find_place_cores
-    from perception.skeleton import build_skeleton_graph
-    from perception.star import star_at
-    from tests.perception import synthetic as syn
-
     out_dir.mkdir(parents=True, exist_ok=True)
     for name in ("corridor_t", "corridor_plus", "corridor_l", "corridor_dead_end", "corridor_with_door",
                  "corridor_with_alcove", "corridor_straight"):
@@ -65,12 +67,6 @@ def check_sim_worlds() -> tuple[int, int]:
     """Star at every true place of every built-in simulator world (four 360-degree scans near the
     place's centre) against the world's ground truth: same laws in the same clockwise order from
     the first true dstate, headings within 20 degrees. Imports sim/ (perception itself never does)."""
-    from perception.detector import star_from_scans
-    from perception.lpm import make_scan
-    from sim import worlds
-    from sim.lidar import Lidar
-    from sim.robot import Pose as SimPose
-
     lidar = Lidar()
     good = total = 0
     for name in worlds.names():
