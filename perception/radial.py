@@ -78,6 +78,7 @@ class Match(NamedTuple):
     matched: int
     rotation: float
 
+
 #: Match score at or above which two panoramas show the same place: the one definition, for the
 #: command line's verdict here and for the appearance facts of the bridge.
 SAME_PLACE_SCORE = 0.60
