@@ -37,12 +37,7 @@ from sim.lidar import Lidar  # noqa: E402
 from sim.robot import Robot  # noqa: E402
 from sim.scanview import scan_law  # noqa: E402
 from sim.worlds import load  # noqa: E402
-
-#: An ACES tour over all 12 segments in 15 travels: relative turns at each stop
-#: (0 ahead, -1 right, +1 left, 2 back) from the north-west corner facing east,
-#: round the ring, then down the middle and across it.
-ACES_TOUR = (0, 0, -1, 0, -1, 0, -1, 0, -1, -1, 0, 2, 1, 2, 0)
-ACES_TOUR_PLACES = (0, 1, 2, 5, 8, 7, 6, 3, 0, 1, 4, 7, 4, 3, 4, 5)
+from tests.sim.tours import ACES_TOUR, ACES_TOUR_PLACES  # noqa: E402
 
 
 class Clock:

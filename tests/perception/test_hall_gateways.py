@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from bridge.explore import star_config
 from perception.detector import star_from_scans
 from perception.lpm import Pose, make_scan
 from sim.geometry import Pose as SimPose
@@ -30,7 +31,6 @@ def _approach_scans():
 
 
 def test_hall_centre_reached_from_a_corridor_is_a_place() -> None:
-    from bridge.explore import star_config
     scans, here = _approach_scans()
     star = star_from_scans(scans, here, None, star_config())
     assert star is not None and star.is_place()

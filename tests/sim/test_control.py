@@ -13,6 +13,7 @@ from sim.placecue import PlaceCue
 from sim.robot import Robot
 from sim.scanview import fit_walls, scan_law
 from sim.worlds import load, network_world, side_room
+from tests.sim.tours import ACES_TOUR, ACES_TOUR_PLACES
 
 
 def corridor_world():
@@ -199,7 +200,6 @@ def test_place_cue_ignores_doors_but_sees_junctions():
 
 @pytest.mark.slow
 def test_aces_full_tour():
-    from benchmarks.bench_sim import ACES_TOUR, ACES_TOUR_PLACES
     world = load("aces")
     robot, seen = _tour(world, ACES_TOUR)
     assert tuple(pid for _, pid in seen) == ACES_TOUR_PLACES
