@@ -21,6 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from perception.angles import angle_diff  # noqa: E402
 from perception.detector import star_from_scans  # noqa: E402
 from perception.draw import draw_lpm  # noqa: E402
 from perception.gateways import GridFrame  # noqa: E402
@@ -83,7 +84,7 @@ def check_sim_worlds() -> tuple[int, int]:
             star = star_from_scans(pairs, (place.x, place.y), place.star[0].heading)
             truth_laws = tuple(d.law for d in place.star)
             ok = (star is not None and star.laws == truth_laws
-                  and all(abs(math.remainder(a.heading_rad - b.heading, 2 * math.pi)) < math.radians(20)
+                  and all(angle_diff(a.heading_rad, b.heading) < math.radians(20)
                           for a, b in zip(star.dstates, place.star)))
             total += 1
             good += ok

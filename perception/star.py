@@ -32,6 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.angles import TAU, angle_diff, wrap_angle
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
@@ -257,9 +258,9 @@ def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Ga
     start = arrival_heading if arrival_heading is not None else (raw[0][0] if raw else 0.0)
 
     if raw:
-        nearest = min(raw, key=lambda it: abs(math.remainder(it[0] - start, 2 * math.pi)))
+        nearest = min(raw, key=lambda it: angle_diff(it[0], start))
         start = nearest[0]
-    order = sorted(raw, key=lambda it: ((start - it[0]) % (2 * math.pi), it[5], it[3]))
+    order = sorted(raw, key=lambda it: ((start - it[0]) % TAU, it[5], it[3]))
     index_of = {(it[5], it[3]): k for k, it in enumerate(order)}
     dstates = []
     for it in order:
@@ -268,7 +269,7 @@ def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Ga
             rev = index_of[(partner[key], True)]
         else:
             rev = index_of[(key, not outward)]
-        dstates.append(StarDstate(float(math.remainder(heading, 2 * math.pi)), law, rev, g, outward, frag))
+        dstates.append(StarDstate(float(wrap_angle(heading)), law, rev, g, outward, frag))
     return Star(tuple(dstates), (float(center[0]), float(center[1])), tuple(gateways))
 
 

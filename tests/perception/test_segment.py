@@ -1,5 +1,6 @@
 import math
 
+from perception.angles import angle_diff
 from perception.detector import PlaceDetector, star_from_scans
 from perception.segment import merge_turn_backs, segment_run
 from perception.star import TRAVELABLE
@@ -32,8 +33,8 @@ def test_run_through_two_junctions_gives_two_visits_and_a_travel():
     a, b = seg.visits
     leave = a.star.dstates[travel.leave_dstate]
     arrive = b.star.dstates[travel.arrive_dstate]
-    assert leave.law in TRAVELABLE and abs(math.remainder(leave.heading_rad, 2 * math.pi)) < 0.3
-    assert abs(math.remainder(arrive.heading_rad, 2 * math.pi)) < 0.3
+    assert leave.law in TRAVELABLE and angle_diff(leave.heading_rad, 0.0) < 0.3
+    assert angle_diff(arrive.heading_rad, 0.0) < 0.3
     assert b.star.dstates[arrive.reverse_index].law in TRAVELABLE
     assert 3.0 < travel.length_m < 8.0
 

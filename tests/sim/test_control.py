@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from perception.angles import TAU, wrap_angle
+from perception.angles import TAU, angle_diff, wrap_angle
 from sim.control import LEAVE_DISTANCE, travel, turn_to
 from sim.geometry import Pose, point_segment_distance
 from sim.laws import TRAVEL_LAWS, law_rule
@@ -100,7 +100,7 @@ def test_scan_star_at_each_true_place_is_the_true_star(name):
         star = scan_star(robot.scan, robot.odom, 0.02)
         assert [law for _, law, _ in star] == [d.law for d in place.star], (name, place.id)
         assert [rev for _, _, rev in star] == [d.reverse for d in place.star]
-        assert all(abs(math.remainder(h - d.heading, 2 * math.pi)) < 0.05 for (h, _, _), d in zip(star, place.star))
+        assert all(angle_diff(h, d.heading) < 0.05 for (h, _, _), d in zip(star, place.star))
 
 
 def _nearest(world, pose):
@@ -184,7 +184,7 @@ def test_custom_stop_test_is_asked_only_after_leaving():
 def test_turn_to_reaches_the_heading():
     robot = Robot(corridor_world(), Pose(3.0, 0.0, 0.0), seed=0)
     turn_to(robot, math.pi / 2)
-    assert abs(math.remainder(robot.odom.theta - math.pi / 2, 2 * math.pi)) < 0.02
+    assert angle_diff(robot.odom.theta, math.pi / 2) < 0.02
 
 
 def test_place_cue_ignores_doors_but_sees_junctions():

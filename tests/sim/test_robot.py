@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from perception.angles import angle_diff, wrap_angle
 from sim.geometry import Pose, point_segment_distance, rectangle, union_boundary
 from sim.odometry import Odometry, OdometryConfig
 from sim.robot import Robot, step_together
@@ -34,7 +35,7 @@ def test_velocity_commands_are_followed_in_free_space():
     assert robot.pose.x == pytest.approx(3.5, abs=0.02)
     for _ in range(10):
         robot.step(0.0, math.pi / 2)
-    assert abs(math.remainder(robot.pose.theta - math.pi / 2, 2 * math.pi)) < 0.05
+    assert angle_diff(robot.pose.theta, math.pi / 2) < 0.05
 
 
 def _run(seed):
@@ -88,7 +89,7 @@ def test_odometry_drift_statistics_straight():
 def test_odometry_drift_statistics_turning_in_place():
     cfg = OdometryConfig(trans_noise=0.03, rot_noise=0.05, drift=0.02)
     ends = np.array([_drive(cfg, s, 40, 0.0, math.pi / 20).pose for s in range(400)])  # one full turn
-    err = np.array([math.remainder(th, 2 * math.pi) for th in ends[:, 2]])
+    err = wrap_angle(ends[:, 2])
     assert err.std() == pytest.approx(0.05 * math.sqrt(2 * math.pi), rel=0.15)
     assert np.allclose(ends[:, :2], 0.0)                    # no translation from turning
 
