@@ -19,6 +19,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import Sequence
 
+import cv2
 import numpy as np
 import pymunk
 
@@ -193,7 +194,6 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _farthest_free(free: np.ndarray, res: float, ox: float, oy: float) -> tuple[float, float, float]:
-    import cv2
     dist = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
     r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
     h = free.shape[0]
@@ -250,10 +250,10 @@ def read_map_yaml(path: str) -> dict:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if not args:
-        print("usage: python -m sim.world FILE.json|MAP.yaml|BUILTIN", file=sys.stderr)
+        print("usage: python -m sim.world FILE.json|MAP.yaml (built-in worlds: python -m sim.worlds NAME)",
+              file=sys.stderr)
         return 2
-    from .worlds import load
-    w = load(args[0])
+    w = World.load(args[0])
     xmin, ymin, xmax, ymax = w.bounds
     print(f"{w.name}: {len(w.walls)} walls, bounds x {xmin:.2f}..{xmax:.2f} y {ymin:.2f}..{ymax:.2f}, "
           f"start ({w.start.x:.2f}, {w.start.y:.2f}, {math.degrees(w.start.theta):.0f} deg)")

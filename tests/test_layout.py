@@ -16,7 +16,7 @@ BRIDGE_ORDER = ("facts", "abduce", "report", "synthetic", "merge", "agents", "re
 #: Top-level packages a package may import (besides itself).
 TOP_ALLOWED = {"perception": set(), "sim": {"perception"}, "bridge": {"sim", "perception"}}
 #: Packages whose modules import only at module level.
-NESTED_CHECKED = ("bridge",)
+NESTED_CHECKED = ("bridge", "perception", "sim")
 
 
 def _module_name(path: Path) -> str:

@@ -5,19 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from sim.control import (
-    LEAVE_DISTANCE,
-    PlaceCue,
-    fit_walls,
-    scan_law,
-    scan_star,
-    travel,
-    turn_to,
-)
+from perception.angles import TAU, angle_diff, wrap_angle
+from sim.control import LEAVE_DISTANCE, travel, turn_to
 from sim.geometry import Pose, point_segment_distance
 from sim.laws import TRAVEL_LAWS, law_rule
+from sim.placecue import PlaceCue
 from sim.robot import Robot
+from sim.scanview import fit_walls, scan_law
 from sim.worlds import load, network_world, side_room
+from tests.sim.tours import ACES_TOUR, ACES_TOUR_PLACES
 
 
 def corridor_world():
@@ -77,6 +73,24 @@ def test_scan_law_at_each_true_place_is_the_true_law(name):
             assert scan_law(robot.scan, d.heading - 0.3) == d.law, (name, place.id, d)
 
 
+def scan_star(scan, odom: Pose, axis: float, directions: int = 4) -> tuple[tuple[float, str, int], ...]:
+    """The small-scale star a scan shows at a place of a world whose paths meet at right
+    angles, from :func:`scan_law` alone (the test's stand-in for perception's detector): for
+    each of ``directions`` evenly spaced directions from the corridor ``axis`` (odometry
+    frame), its law; a fragment (a direction and its opposite) is in the star when either
+    direction is travelable. ``(heading, law, reverse)`` triples, heading in [0, 2 pi),
+    clockwise like the ground truth (Beeson et al. 2005, section 4.3)."""
+    step = TAU / directions
+    heads = [float((axis + k * step) % TAU) for k in range(directions)]
+    laws = [scan_law(scan, float(wrap_angle(h - odom.theta))) for h in heads]
+    half = directions // 2
+    keep = [k for k in range(directions)
+            if laws[k] in TRAVEL_LAWS or laws[(k + half) % directions] in TRAVEL_LAWS]
+    order = sorted(keep, key=lambda k: -heads[k])
+    pos = {k: i for i, k in enumerate(order)}
+    return tuple((heads[k], laws[k], pos[(k + half) % directions]) for k in order)
+
+
 @pytest.mark.parametrize("name", ["aces", "aliased-office", "random-office:4:1"])
 def test_scan_star_at_each_true_place_is_the_true_star(name):
     world = load(name)
@@ -86,7 +100,7 @@ def test_scan_star_at_each_true_place_is_the_true_star(name):
         star = scan_star(robot.scan, robot.odom, 0.02)
         assert [law for _, law, _ in star] == [d.law for d in place.star], (name, place.id)
         assert [rev for _, _, rev in star] == [d.reverse for d in place.star]
-        assert all(abs(math.remainder(h - d.heading, 2 * math.pi)) < 0.05 for (h, _, _), d in zip(star, place.star))
+        assert all(angle_diff(h, d.heading) < 0.05 for (h, _, _), d in zip(star, place.star))
 
 
 def _nearest(world, pose):
@@ -170,7 +184,7 @@ def test_custom_stop_test_is_asked_only_after_leaving():
 def test_turn_to_reaches_the_heading():
     robot = Robot(corridor_world(), Pose(3.0, 0.0, 0.0), seed=0)
     turn_to(robot, math.pi / 2)
-    assert abs(math.remainder(robot.odom.theta - math.pi / 2, 2 * math.pi)) < 0.02
+    assert angle_diff(robot.odom.theta, math.pi / 2) < 0.02
 
 
 def test_place_cue_ignores_doors_but_sees_junctions():
@@ -186,7 +200,6 @@ def test_place_cue_ignores_doors_but_sees_junctions():
 
 @pytest.mark.slow
 def test_aces_full_tour():
-    from benchmarks.bench_sim import ACES_TOUR, ACES_TOUR_PLACES
     world = load("aces")
     robot, seen = _tour(world, ACES_TOUR)
     assert tuple(pid for _, pid in seen) == ACES_TOUR_PLACES
