@@ -14,6 +14,7 @@ from bridge.agents.team.verification import eligible_auction
 from bridge.cli.common import load_world
 from bridge.cli.team import run_team
 from bridge.facts.validate import validate
+from perception.angles import angle_diff
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +46,7 @@ def test_travel4_facts_appear_and_validate(tmaze_pair) -> None:
 def test_frames_of_the_robots_are_unrelated(tmaze_pair) -> None:
     _, run = tmaze_pair
     a, b = (m.frame for m in run.members)
-    turn = abs((a[2] - b[2] + math.pi) % (2 * math.pi) - math.pi)
+    turn = angle_diff(a[2], b[2])
     assert turn > math.radians(10) and math.hypot(a[0] - b[0], a[1] - b[1]) > 1.0
     # The odometry pose at the start is the frame applied to the true pose, not the true pose.
     m = run.members[0]

@@ -10,7 +10,6 @@ is drawn from a generator seeded by the caller's ``seed``, in visit order.
 """
 from __future__ import annotations
 
-import math
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -24,6 +23,7 @@ from bridge.facts.appearance import (
 )
 from bridge.facts.schema import LooksDifferent, LooksSame, Observations
 from bridge.synthetic.graphworld import GraphWorld, Run, aces_grid
+from perception.angles import wrap_angle
 from perception.radial import Signature, image_signature
 from sim.camera import Camera
 
@@ -73,7 +73,7 @@ def visit_poses(run: Run, graph: GraphWorld, sim_world, mapping: Mapping[int, in
         p = places[mapping[g]]
         theta = graph.stars[g][run.offset_of[v]].heading
         dx, dy = (rng.normal(0.0, noise_xy, 2) if noise_xy > 0 else (0.0, 0.0))
-        poses.append((p.x + float(dx), p.y + float(dy), math.remainder(theta, 2 * math.pi)))
+        poses.append((p.x + float(dx), p.y + float(dy), wrap_angle(theta)))
     return poses
 
 
