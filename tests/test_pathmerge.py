@@ -8,23 +8,11 @@ from itertools import permutations
 import numpy as np
 import pytest
 
+from bridge.merge.bmm import BernoulliMixture, fit_bernoulli_mixture
 from bridge.merge.features import FEATURE_LENGTH, features_from_observations, traces, view_sequences
-from bridge.merge.pathmerge import (
-    BernoulliMixture,
-    HmmParams,
-    MergeParams,
-    ViewRef,
-    find_overlaps,
-    fit_bernoulli_mixture,
-    fit_views,
-    initial_log_probabilities,
-    lost_state,
-    merge_pair,
-    merge_paths,
-    similarity_matrix,
-    transition_log_matrix,
-    viterbi_align,
-)
+from bridge.merge.hmm import HmmParams, initial_log_probabilities, lost_state, transition_log_matrix, viterbi_align
+from bridge.merge.overlaps import find_overlaps, similarity_matrix
+from bridge.merge.pathmerge import MergeParams, ViewRef, fit_views, merge_pair, merge_paths
 from bridge.synthetic.graphworld import aces_grid, simulate
 from bridge.synthetic.gridoffice import office
 
