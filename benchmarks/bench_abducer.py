@@ -42,7 +42,8 @@ sys.path.insert(0, str(ROOT))
 
 from bridge.abduce.abducer import solve  # noqa: E402
 from bridge.facts.schema import Observations  # noqa: E402
-from bridge.synthetic.graphworld import GraphWorld, Run, Truth, simulate  # noqa: E402
+from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
+from bridge.synthetic.graphworld import GraphWorld, Truth  # noqa: E402
 from bridge.synthetic.gridoffice import office  # noqa: E402
 
 #: Benchmark offices: grid size -> (office seed, fact-noise seed). Office seeds

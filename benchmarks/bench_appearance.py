@@ -15,7 +15,7 @@ Tables printed:
    candidate maps, the preferred map, how many optimal maps, whether it is
    the true map, for local topology alone (A1-A6), with A7, and with
    appearance hard / soft (each with and without A7);
-2. two robots in unrelated frames (``bridge.synthetic.graphworld.simulate`` with
+2. two robots in unrelated frames (``bridge.synthetic.graphrun.simulate`` with
    ``frames_deg`` and ``schedule="round_robin"``): the same rows;
 3. the facts against the truth at several position-noise levels, and what
    a wrong ``looks_different`` does to hard and soft mode.
@@ -41,7 +41,8 @@ from bridge.facts.appearance import fact_accuracy  # noqa: E402
 from bridge.facts.schema import Observations  # noqa: E402
 from bridge.synthetic.appearance_runs import aces_place_map, run_appearance
 from bridge.synthetic.examples import ACES_ROUTE, examples  # noqa: E402
-from bridge.synthetic.graphworld import Run, aces_grid, simulate  # noqa: E402
+from bridge.synthetic.acesgrid import aces_grid  # noqa: E402
+from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
 from sim.worlds import load  # noqa: E402
 
 #: (row label, clingo constants)

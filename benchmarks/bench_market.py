@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from bridge.agents.auction import TeamRun, dispersed_starts, explore_graph  # noqa: E402
-from bridge.synthetic.graphworld import aces_grid  # noqa: E402
+from bridge.synthetic.acesgrid import aces_grid  # noqa: E402
 from bridge.synthetic.gridoffice import office  # noqa: E402
 
 ROBOTS = (1, 2, 3, 4)

@@ -4,7 +4,7 @@ the same multi-robot traces (issue 6, "Merging paths from view sequences").
 Each case is a grid office of :func:`bridge.synthetic.gridoffice.office` and 2 or 3
 robots that start at random places (unknown to each other, unrelated odometry
 frames) and random-walk a fixed number of travels (no immediate U-turn except
-at a dead end; all seeded). :func:`bridge.synthetic.graphworld.simulate` writes their
+at a dead end; all seeded). :func:`bridge.synthetic.graphrun.simulate` writes their
 traces into one fact file. Then:
 
 * ASP: :func:`bridge.abduce.abducer.solve` on the facts; ``map.place_of``.
@@ -58,7 +58,8 @@ sys.path.insert(0, str(ROOT))
 from bridge.abduce.abducer import solve  # noqa: E402
 from bridge.merge.features import view_sequences  # noqa: E402
 from bridge.merge.pathmerge import MergeParams, merge_paths  # noqa: E402
-from bridge.synthetic.graphworld import GraphWorld, Run, simulate  # noqa: E402
+from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
+from bridge.synthetic.graphworld import GraphWorld  # noqa: E402
 from bridge.synthetic.gridoffice import office  # noqa: E402
 
 

@@ -26,7 +26,8 @@ from bridge.facts.appearance import (
 from bridge.facts.schema import LooksDifferent, LooksSame, Observations, parse_file, parse_text
 from bridge.synthetic.appearance_runs import aces_place_map, run_appearance
 from bridge.synthetic.examples import ACES_ROUTE, examples
-from bridge.synthetic.graphworld import Run, aces_grid, simulate
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import Run, simulate
 from perception.radial import signature
 
 EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")

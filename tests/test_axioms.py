@@ -178,7 +178,7 @@ def _plus_tour(ends: int, turn_per_return: int) -> str:
     end and back, ``ends`` times; the odometry frame turns by
     ``turn_per_return`` degrees between successive visits of the crossing."""
     from bridge.synthetic.examples import t_world
-    from bridge.synthetic.graphworld import simulate
+    from bridge.synthetic.graphrun import simulate
     route = [0]
     for arm in range(ends):
         route += [1 + arm % 4, 0]

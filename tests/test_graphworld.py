@@ -7,17 +7,9 @@ import math
 import pytest
 
 from bridge.facts.schema import TRAVEL_LAWS, Observations, parse_text
-from bridge.synthetic.graphworld import (
-    GraphWorld,
-    Place,
-    aces_grid,
-    aces_routes,
-    corridor,
-    covering_routes,
-    multi_route_facts,
-    route_facts,
-    simulate,
-)
+from bridge.synthetic.acesgrid import aces_grid, aces_routes, covering_routes
+from bridge.synthetic.graphrun import multi_route_facts, route_facts, simulate
+from bridge.synthetic.graphworld import GraphWorld, Place, corridor
 
 
 def spec_violations(obs: Observations) -> list[str]:

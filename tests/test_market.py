@@ -17,7 +17,7 @@ from bridge.agents.auction import (
     sequential_auction,
     shortest_paths,
 )
-from bridge.synthetic.graphworld import aces_grid
+from bridge.synthetic.acesgrid import aces_grid
 from bridge.synthetic.gridoffice import office
 
 

@@ -13,7 +13,8 @@ from bridge.merge.features import FEATURE_LENGTH, features_from_observations, tr
 from bridge.merge.hmm import HmmParams, initial_log_probabilities, lost_state, transition_log_matrix, viterbi_align
 from bridge.merge.overlaps import find_overlaps, similarity_matrix
 from bridge.merge.pathmerge import MergeParams, ViewRef, fit_views, merge_pair, merge_paths
-from bridge.synthetic.graphworld import aces_grid, simulate
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
 
 FEATURES = 60

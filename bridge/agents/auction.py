@@ -12,7 +12,7 @@ each robot wins at most one target). Ties go to the robot given first, then
 to the target given first: the allocation is deterministic.
 
 :func:`explore_graph` runs a team over a pure graph world (places and
-corridors with lengths, e.g. :func:`bridge.synthetic.graphworld.aces_grid` or
+corridors with lengths, e.g. :func:`bridge.synthetic.acesgrid.aces_grid` or
 :func:`bridge.synthetic.gridoffice.office`), unit speed, until every corridor has been
 travelled, and reports the seed's two figures (paper 001, sec. 4, Fig. 7):
 the time spent, and the repeat coverage rate, which the paper defines as

@@ -29,7 +29,7 @@ Where the panoramas come from:
   size and signature as the visit arrives; it returns the facts whose later
   visit that is (they travel with it, as ``Observations.for_visit`` does).
 * :func:`bridge.synthetic.appearance_runs.run_appearance` renders, for a
-  :class:`~bridge.synthetic.graphworld.Run` on a synthetic
+  :class:`~bridge.synthetic.graphrun.Run` on a synthetic
   :class:`~bridge.synthetic.graphworld.GraphWorld`, one panorama per visit
   with :class:`sim.camera.Camera` in a simulator world drawn the same way
   (the true place of the visit, with position noise, facing the way the

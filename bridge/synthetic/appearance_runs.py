@@ -1,5 +1,5 @@
 """Panoramas at the visits of a synthetic run: appearance facts (A9) for a
-:class:`~bridge.synthetic.graphworld.Run` on a graph world, rendered by
+:class:`~bridge.synthetic.graphrun.Run` on a graph world, rendered by
 :class:`sim.camera.Camera` in a simulator world drawn the same way (the true
 place of the visit, with position noise, facing the way the robot arrived).
 
@@ -23,7 +23,9 @@ from bridge.facts.appearance import (
     with_appearance,
 )
 from bridge.facts.schema import LooksDifferent, LooksSame, Observations
-from bridge.synthetic.graphworld import GraphWorld, Run, aces_grid
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import Run
+from bridge.synthetic.graphworld import GraphWorld
 from perception.radial import Signature, image_signature
 from sim.camera import Camera
 

@@ -13,7 +13,9 @@ from pathlib import Path
 from typing import NamedTuple, Sequence
 
 from bridge.abduce.program import ASP_DIR
-from bridge.synthetic.graphworld import GraphWorld, Place, Run, aces_grid, corridor, simulate
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import Run, simulate
+from bridge.synthetic.graphworld import GraphWorld, Place, corridor
 
 EXAMPLES = ASP_DIR / "examples"
 

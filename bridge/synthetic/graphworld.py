@@ -1,4 +1,4 @@
-"""Synthetic topological worlds with geometry, and the LPM-mode facts a route produces.
+"""Synthetic topological worlds with geometry: places, corridors, stars and truth.
 
 A :class:`GraphWorld` is a set of places (x, y in metres) joined by corridors
 (straight segments with a true length in metres), independent of any
@@ -12,12 +12,9 @@ the way a local perceptual model would show it:
   travelable, the inward one (heading + 180 degrees) has law ``deadend``.
 
 Dstates of a star are kept in clockwise order (true headings, radians in the
-world frame, decreasing). :func:`simulate` walks routes through a world and
-writes the facts of SPEC section 1: at each visit the dstates are numbered
-clockwise starting from the arrival dstate (the one facing along the
-direction of travel), headings are integer degrees in the trace's drifting
-odometry frame, travel lengths integer centimetres. It also keeps the truth
-(true place and rotation of every visit) so a test can score a map.
+world frame, decreasing). :func:`bridge.synthetic.graphrun.simulate` walks
+routes through a world and writes their facts; :mod:`bridge.synthetic.acesgrid`
+draws the ACES floor and its covering routes.
 
 Why geometry rather than a hand-written star per place: headings (SPEC A7)
 and lengths (A6) must be mutually consistent for the abducer to use them, and
@@ -28,11 +25,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Iterator, NamedTuple, Sequence
+from typing import NamedTuple, Sequence
 
-import numpy as np
-
-from bridge.facts.schema import TRAVEL_LAWS, Dstate, Heading, Observations, Reverse, Travel, TravelLength
+from bridge.facts.schema import TRAVEL_LAWS
 
 #: Two corridors pair into one through fragment when the angle between them is
 #: within this many degrees of 180.
@@ -96,15 +91,15 @@ class Truth(NamedTuple):
     num_segments: int
 
 
-def _wrap(angle: float) -> float:
+def wrap_2pi(angle: float) -> float:
     """An angle in radians, wrapped into [0, 2 pi)."""
     wrapped = math.fmod(angle, TWO_PI)
     return wrapped + TWO_PI if wrapped < 0 else wrapped
 
 
-def _angle_between(a: float, b: float) -> float:
+def angle_between(a: float, b: float) -> float:
     """Unsigned angle between two directions, radians in [0, pi]."""
-    d = abs(_wrap(a - b))
+    d = abs(wrap_2pi(a - b))
     return min(d, TWO_PI - d)
 
 
@@ -155,7 +150,7 @@ class GraphWorld:
         for p, star in enumerate(self.stars):
             headings = [d.heading for d in star]
             for k in range(len(headings)):
-                gap = _wrap(headings[k] - headings[(k + 1) % len(headings)]) if len(headings) > 1 else TWO_PI
+                gap = wrap_2pi(headings[k] - headings[(k + 1) % len(headings)]) if len(headings) > 1 else TWO_PI
                 if math.degrees(gap) < MIN_SEPARATION_DEG:
                     raise ValueError(f"place {p}: dstates {k} and {(k + 1) % len(headings)} are only "
                                      f"{math.degrees(gap):.1f} deg apart (need {MIN_SEPARATION_DEG})")
@@ -173,12 +168,12 @@ class GraphWorld:
             if p in (c.a, c.b):
                 other, law = (c.b, c.law_a) if c.a == p else (c.a, c.law_b)
                 q, o = self.places[p], self.places[other]
-                ends.append((_wrap(math.atan2(o.y - q.y, o.x - q.x)), law, i))
+                ends.append((wrap_2pi(math.atan2(o.y - q.y, o.x - q.x)), law, i))
         tol = math.radians(PAIR_TOLERANCE_DEG)
         candidates = sorted(
-            (math.pi - _angle_between(ends[i][0], ends[j][0]), i, j)
+            (math.pi - angle_between(ends[i][0], ends[j][0]), i, j)
             for i in range(len(ends)) for j in range(i + 1, len(ends))
-            if math.pi - _angle_between(ends[i][0], ends[j][0]) <= tol)
+            if math.pi - angle_between(ends[i][0], ends[j][0]) <= tol)
         partner: dict[int, int] = {}
         for _, i, j in candidates:
             if i not in partner and j not in partner:
@@ -190,7 +185,7 @@ class GraphWorld:
                 raw.append((("out", i), h, law, c, ("out", partner[i])))
             else:
                 raw.append((("out", i), h, law, c, ("in", i)))
-                raw.append((("in", i), _wrap(h + math.pi), "deadend", None, ("out", i)))
+                raw.append((("in", i), wrap_2pi(h + math.pi), "deadend", None, ("out", i)))
         raw.sort(key=lambda r: (-r[1], r[0]))
         position = {r[0]: pos for pos, r in enumerate(raw)}
         return tuple(StarDstate(h, law, c, position[rev]) for _, h, law, c, rev in raw)
@@ -296,269 +291,3 @@ class GraphWorld:
         travelled = {(p, self.leave[(p, i)]) for i in used for p in (self.corridors[i].a, self.corridors[i].b)}
         with_segment = sum(1 for cls in classes if cls & travelled)
         return Truth(len(places), len(classes), with_segment, len(used))
-
-
-# --------------------------------------------------------------------- runs
-@dataclass(frozen=True)
-class Run:
-    """Facts of one or more traces through a world, with their ground truth.
-
-    ``place_of[v]`` is the true place of visit v, ``offset_of[v]`` the star
-    index (of :attr:`GraphWorld.stars`) of the visit's dstate 0, so dstate I
-    of v is star dstate ``(I + offset_of[v]) % K``. ``trace_of[v]`` is the
-    trace (robot) of visit v, ``frames_deg[t]`` the rotation of trace t's
-    odometry frame against the world frame.
-    """
-
-    obs: Observations
-    place_of: tuple[int, ...]
-    offset_of: tuple[int, ...]
-    trace_of: tuple[int, ...]
-    frames_deg: tuple[float, ...]
-    routes: tuple[tuple[int, ...], ...]
-
-    def first_visit(self) -> dict[int, int]:
-        """True place -> its first visit (the SPEC name of the place)."""
-        first: dict[int, int] = {}
-        for v, p in enumerate(self.place_of):
-            first.setdefault(p, v)
-        return first
-
-    def true_place_names(self) -> dict[int, int]:
-        """Visit -> the SPEC name of its true place (the place's first visit)."""
-        first = self.first_visit()
-        return {v: first[p] for v, p in enumerate(self.place_of)}
-
-    def true_rotations(self) -> dict[int, int]:
-        """Visit -> the SPEC rotation R against its place's first visit P: dstate
-        I of the visit is dstate (I + R) mod K of P."""
-        first = self.first_visit()
-        out: dict[int, int] = {}
-        for v, p in enumerate(self.place_of):
-            out[v] = (self.offset_of[v] - self.offset_of[first[p]]) % self.obs_star_sizes[v]
-        return out
-
-    @cached_property
-    def obs_star_sizes(self) -> tuple[int, ...]:
-        """Number of dstates of each visit."""
-        sizes = [0] * len(self.place_of)
-        for d in self.obs.dstates:
-            sizes[d.visit] += 1
-        return tuple(sizes)
-
-
-def simulate(world: GraphWorld, routes: Sequence[Sequence[int]], *,
-             start_headings: Sequence[float | None] | None = None,
-             frames_deg: Sequence[float] | None = None,
-             schedule: Sequence[int] | str = "sequential",
-             drift_deg_per_travel: float = 3.0, length_noise: float = 0.05,
-             heading_noise_deg: float = 1.0, seed: int = 0) -> Run:
-    """Walk ``routes`` (one per trace) through ``world`` and write their facts.
-
-    A route is the list of places visited in order; consecutive places must
-    be joined by a corridor. Traces get their own odometry frames: trace 0 the
-    world frame, later traces a random rotation (or ``frames_deg``).
-    ``start_headings[t]`` (radians, world frame) picks dstate 0 of the trace's
-    first visit as the dstate nearest to it; ``None`` means the direction of the
-    trace's first travel.
-
-    ``schedule`` orders the visits of all traces into one numbering:
-    ``"sequential"`` (trace after trace: a kidnap, or robots one after the
-    other), ``"round_robin"`` (concurrent robots taking turns; their travels
-    become ``travel/4``), or an explicit list of trace indices, one per visit.
-
-    Noise model, all drawn from ``numpy.random.default_rng(seed)``: the
-    heading drift of a trace is a Gaussian random walk with standard deviation
-    ``drift_deg_per_travel`` per travel; each heading also gets Gaussian noise
-    of ``heading_noise_deg``, clipped so that the clockwise order and distinct
-    integer headings survive rounding; each travel length is the true length
-    times ``1 + u`` with ``u`` uniform in [-length_noise, +length_noise].
-    """
-    routes = tuple(tuple(int(p) for p in r) for r in routes)
-    if not routes or any(len(r) == 0 for r in routes):
-        raise ValueError("need at least one route, each with at least one place")
-    for t, r in enumerate(routes):
-        for p in r:
-            if not 0 <= p < len(world.places):
-                raise ValueError(f"route {t}: place {p} does not exist")
-        for k in range(len(r) - 1):
-            world.corridor_between(r[k], r[k + 1])
-    if not 0 <= length_noise < 1:
-        raise ValueError(f"length_noise must be in [0, 1), got {length_noise}")
-    order = _schedule(routes, schedule)
-    rng = np.random.default_rng(seed)
-    if frames_deg is None:
-        frames = [0.0] + [float(rng.uniform(0.0, 360.0)) for _ in routes[1:]]
-    else:
-        if len(frames_deg) != len(routes):
-            raise ValueError("frames_deg needs one frame per route")
-        frames = [float(f) for f in frames_deg]
-    if start_headings is None:
-        start_headings = [None] * len(routes)
-    if len(start_headings) != len(routes):
-        raise ValueError("start_headings needs one entry per route")
-
-    obs = Observations()
-    place_of: list[int] = []
-    offset_of: list[int] = []
-    trace_of: list[int] = []
-    position = [0] * len(routes)        # index into the route of the next visit
-    drift = [0.0] * len(routes)         # accumulated heading drift, degrees
-    pending: list[tuple[int, int, int] | None] = [None] * len(routes)  # (visit, local dstate, arrival star idx)
-
-    for v, t in enumerate(order):
-        route, k = routes[t], position[t]
-        p = route[k]
-        star = world.stars[p]
-        size = len(star)
-        if k == 0:
-            aim = start_headings[t]
-            if aim is None:
-                aim = (_heading_towards(world, p, route[1]) if len(route) > 1 else star[0].heading)
-            offset = min(range(size), key=lambda i: (_angle_between(star[i].heading, aim), i))
-        else:
-            src_visit, src_dstate, arrival = pending[t]  # type: ignore[misc]
-            offset = arrival
-            obs.travels.append(Travel(src_visit, src_dstate, v, 0))
-        place_of.append(p)
-        offset_of.append(offset)
-        trace_of.append(t)
-        local = [star[(offset + i) % size] for i in range(size)]
-        for i, d in enumerate(local):
-            obs.dstates.append(Dstate(v, i, d.law))
-        for i, d in enumerate(local):
-            obs.reverses.append(Reverse(v, i, (d.reverse - offset) % size))
-        for i, deg in enumerate(_noisy_headings(local, frames[t] + drift[t], heading_noise_deg, rng)):
-            obs.headings.append(Heading(v, i, deg))
-        if k + 1 < len(route):
-            c = world.corridor_between(p, route[k + 1])
-            out = world.leave[(p, c)]
-            _, arrival = world.step[(p, out)]
-            pending[t] = (v, (out - offset) % size, arrival)
-            u = float(rng.uniform(-length_noise, length_noise)) if length_noise > 0 else 0.0
-            cm = max(1, int(round(world.corridors[c].length * 100.0 * (1.0 + u))))
-            obs.lengths.append(TravelLength(v, cm))
-            drift[t] += float(rng.normal(0.0, drift_deg_per_travel)) if drift_deg_per_travel > 0 else 0.0
-        position[t] += 1
-    obs.travels.sort()
-    return Run(obs, tuple(place_of), tuple(offset_of), tuple(trace_of), tuple(frames), routes)
-
-
-def _schedule(routes: tuple[tuple[int, ...], ...], schedule: Sequence[int] | str) -> list[int]:
-    """The trace of each visit, in numbering order."""
-    if schedule == "sequential":
-        return [t for t, r in enumerate(routes) for _ in r]
-    if schedule == "round_robin":
-        left = [len(r) for r in routes]
-        order: list[int] = []
-        while any(left):
-            for t in range(len(routes)):
-                if left[t]:
-                    order.append(t)
-                    left[t] -= 1
-        return order
-    if isinstance(schedule, str):
-        raise ValueError(f"schedule must be 'sequential', 'round_robin' or a list of trace indices, got {schedule!r}")
-    order = [int(t) for t in schedule]
-    for t, r in enumerate(routes):
-        if order.count(t) != len(r):
-            raise ValueError(f"schedule lists trace {t} {order.count(t)} times, its route has {len(r)} visits")
-    if len(order) != sum(len(r) for r in routes):
-        raise ValueError("schedule names a trace that does not exist")
-    return order
-
-
-def _heading_towards(world: GraphWorld, p: int, q: int) -> float:
-    """World heading (radians) of the corridor from ``p`` to ``q``."""
-    return world.stars[p][world.leave[(p, world.corridor_between(p, q))]].heading
-
-
-def _noisy_headings(local: Sequence[StarDstate], offset_deg: float, noise_deg: float,
-                    rng: np.random.Generator) -> list[int]:
-    """Integer headings (degrees 0..359) of a visit's dstates in its odometry frame.
-
-    Noise is clipped to less than half the smallest gap minus one degree, so
-    the rounded headings keep the clockwise order and stay distinct.
-    """
-    size = len(local)
-    true = [math.degrees(d.heading) + offset_deg for d in local]
-    if size > 1:
-        gaps = [math.degrees(_wrap(local[i].heading - local[(i + 1) % size].heading)) for i in range(size)]
-        clip = max(0.0, min(gaps) / 2.0 - 1.0)
-    else:
-        clip = 0.0
-    noise = rng.normal(0.0, noise_deg, size) if noise_deg > 0 else np.zeros(size)
-    return [int(round(a + float(np.clip(n, -clip, clip)))) % 360 for a, n in zip(true, noise)]
-
-
-def route_facts(world: GraphWorld, route: Sequence[int], *, start_heading: float | None = None,
-                drift_deg_per_travel: float = 3.0, length_noise: float = 0.05,
-                heading_noise_deg: float = 1.0, seed: int = 0) -> Observations:
-    """Facts of one trace along ``route`` (see :func:`simulate`)."""
-    return simulate(world, [route], start_headings=[start_heading],
-                    drift_deg_per_travel=drift_deg_per_travel, length_noise=length_noise,
-                    heading_noise_deg=heading_noise_deg, seed=seed).obs
-
-
-def multi_route_facts(world: GraphWorld, routes: Sequence[Sequence[int]], *,
-                      schedule: Sequence[int] | str = "sequential", **kwargs) -> Observations:
-    """Facts of several traces (robots or kidnaps) in one numbering (see :func:`simulate`)."""
-    return simulate(world, routes, schedule=schedule, **kwargs).obs
-
-
-# --------------------------------------------------------------------- ACES
-ACES_SPACING_M = 20.0
-
-
-def aces_grid(spacing: float = ACES_SPACING_M) -> GraphWorld:
-    """The perfectly symmetric ACES floor: a 3x3 grid of places ``3 * row + col``
-    at (col * spacing, row * spacing), all corridors midline and equally long.
-    Ground truth: 9 places, 6 paths, 12 segments."""
-    places = tuple(Place(col * spacing, row * spacing) for row in range(3) for col in range(3))
-    pairs = [(3 * r + c, 3 * r + c + 1) for r in range(3) for c in range(2)]
-    pairs += [(3 * r + c, 3 * (r + 1) + c) for r in range(2) for c in range(3)]
-    return GraphWorld(places, tuple(corridor(places, a, b) for a, b in pairs), name="aces")
-
-
-def covering_routes(world: GraphWorld, start: int, travels: int) -> Iterator[tuple[int, ...]]:
-    """Every walk of exactly ``travels`` travels from ``start`` that travels every
-    corridor at least once, in lexicographic order of place indices."""
-    total = len(world.corridors)
-    nbrs = [world.neighbours(p) for p in range(len(world.places))]
-    walk = [start]
-    count = [0] * total
-
-    def extend(left: int, uncovered: int) -> Iterator[tuple[int, ...]]:
-        if uncovered > left:
-            return
-        if left == 0:
-            yield tuple(walk)
-            return
-        here = walk[-1]
-        for q in nbrs[here]:
-            c = world.corridor_between(here, q)
-            count[c] += 1
-            walk.append(q)
-            yield from extend(left - 1, uncovered - (count[c] == 1))
-            walk.pop()
-            count[c] -= 1
-
-    yield from extend(travels, total)
-
-
-def aces_routes(start: int | None = None, travels: int = 14) -> list[tuple[int, ...]]:
-    """All ``travels``-travel ACES routes that travel all 12 corridors, from
-    ``start`` (a place 0..8) or, when ``None``, from every place in turn.
-
-    Note: a 14-travel covering route cannot start at a corner. The floor has
-    four odd-degree places (the edge midpoints 1, 3, 5, 7), so a walk from a
-    corner repeats at least 3 corridors (15 travels at least), while a walk
-    from an edge midpoint to another one repeats as few as 2 (14 travels:
-    580 routes from each midpoint, none from a corner or the centre).
-    """
-    world = aces_grid()
-    starts = range(len(world.places)) if start is None else [start]
-    for s in starts:
-        if not 0 <= s < len(world.places):
-            raise ValueError(f"ACES has places 0..8, not {s}")
-    return [r for s in starts for r in covering_routes(world, s, travels)]

@@ -9,7 +9,7 @@ place 0: travel an untravelled corridor of the current place if it has one,
 else go by the shortest known way (through travelled corridors, by length)
 to the nearest place with one. The run stops when every corridor has been
 travelled, so the true map is fully observed. Facts come from
-:func:`bridge.synthetic.graphworld.simulate` (headings drift by a Gaussian random walk
+:func:`bridge.synthetic.graphrun.simulate` (headings drift by a Gaussian random walk
 of 3 degrees per travel by default).
 
 Everything is drawn from ``numpy.random.default_rng(seed)``: the same
