@@ -22,9 +22,10 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.views import solve_views
 from bridge.report.pictures import draw_counts
 from bridge.synthetic.examples import ACES_ROUTE, examples
-from bridge.synthetic.viewgen import ACES_NAMES, aces_world, classic_exploration
+from bridge.synthetic.viewgen import ACES_NAMES, aces_world
+from bridge.synthetic.viewworld import classic_exploration
 
-#: Place index 3*row+col of bridge.synthetic.graphworld -> the compass names of viewgen.
+#: Place index 3*row+col of bridge.synthetic.acesgrid -> the compass names of viewgen.
 NAME_OF = {3 * y + x: name for (x, y), name in ACES_NAMES.items()}
 
 

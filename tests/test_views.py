@@ -19,15 +19,9 @@ from __future__ import annotations
 import clingo
 import pytest
 
-from bridge.synthetic.viewgen import (
-    ACES_ROUTE,
-    aces_exploration,
-    aces_world,
-    classic_exploration,
-    grid_view,
-    measure,
-    plan_turns,
-)
+from bridge.synthetic.viewgen import ACES_ROUTE, aces_exploration, aces_world, grid_view
+from bridge.synthetic.viewmeasure import measure
+from bridge.synthetic.viewworld import classic_exploration, plan_turns
 
 VIEWS_LP = "asp/views.lp"
 SWITCHES = [f"v{i}" for i in range(1, 10)]
@@ -281,7 +275,7 @@ def test_shown_atoms_of_the_round_trip() -> None:
 
 
 # ---------------------------------------------------------------------------
-# bridge/viewgen.py: the classic exploration of ACES.
+# bridge/synthetic/viewgen.py: the classic exploration of ACES.
 # ---------------------------------------------------------------------------
 
 def test_grid_views() -> None:
@@ -342,6 +336,6 @@ def test_full_aces_route_reaches_the_cap() -> None:
 
 
 def test_bad_route_is_refused() -> None:
-    from bridge.synthetic.viewgen import ViewWorldError
+    from bridge.synthetic.viewworld import ViewWorldError
     with pytest.raises(ViewWorldError):
         classic_exploration(aces_world(), ["sw", "c"], "n")

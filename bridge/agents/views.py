@@ -20,7 +20,7 @@ and the **action** between two steps (SPEC section 3):
   the views of ``bridge.synthetic.viewgen.aces_world``. The view never names a place or
   a heading: it is all the classic mode sees.
 * **Turns**: at every place, the last one included, the robot turns to every
-  dstate in the order :func:`bridge.synthetic.viewgen.plan_turns` gives (turn_right to
+  dstate in the order :func:`bridge.synthetic.viewworld.plan_turns` gives (turn_right to
   the next dstate clockwise, turn_left to the previous one, turn_around to the
   reverse, with a turn_around between the two directions of each fragment),
   physically turning to each dstate's heading, and writes one ``act`` and one
@@ -40,7 +40,7 @@ and the **action** between two steps (SPEC section 3):
   corridor of that star nearest the planned heading (:func:`aim`); without
   this the robot ran into the round atrium's wall on ACES.
 * **Counting**: after each travel and the turns at the place it reached (the
-  rows of the seed's table, as ``bridge.synthetic.viewgen.measure``), the candidate maps
+  rows of the seed's table, as ``bridge.synthetic.viewmeasure.measure``), the candidate maps
   of the view facts so far are counted with ``asp/views.lp``
   (:func:`bridge.abduce.views.solve_views`, ``v_display=0``), stopping at the
   cap.
@@ -76,7 +76,7 @@ from bridge.agents.navigation import next_departure
 from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
 from bridge.facts.schema import TRAVEL_LAWS, Act, Observations, View
 from bridge.facts.visit import ArrivingTravel, visit_facts
-from bridge.synthetic.viewgen import ViewPlace, plan_turns
+from bridge.synthetic.viewworld import ViewPlace, plan_turns
 from perception.angles import angle_diff
 from perception.detector import DetectorConfig, star_from_scans
 from perception.lpm import Pose, make_scan
@@ -113,7 +113,7 @@ def view_of(star, i: int, tol_deg: float = VIEW_TOL_DEG) -> str:
 
 
 def view_place(star, name: str = "here"):
-    """The star as a :class:`bridge.synthetic.viewgen.ViewPlace`: dstates ``"0".."k-1"``
+    """The star as a :class:`bridge.synthetic.viewworld.ViewPlace`: dstates ``"0".."k-1"``
     in the star's clockwise order, their views, and the reverse partners."""
     k = len(star.dstates)
     reverse = {str(i): str(d.reverse_index) for i, d in enumerate(star.dstates)
