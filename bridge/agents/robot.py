@@ -224,56 +224,74 @@ class SimRobotAgent:
         self.buffer = []
         self.core = None
         self.star = None
-        detector = PlaceDetector()
-
-        def stop(scan, odom) -> bool:
-            pscan = make_scan(scan.ranges, scan.angles, scan.max_range)
-            pose = Pose(odom.x, odom.y, odom.theta)
-            self.buffer.append((pscan, pose))
-            state = detector.update(pscan, pose)
-            if state.entered:
-                # Only the entry counts: in open space the detector can stay
-                # "in place" for many metres, and a stop test that keeps
-                # saying yes would never let the travel arm.
-                self.core = state.core_xy
-                return True
-            if free_ahead(scan) < WALL_AHEAD_M:
-                # A wall across the way (a dead end, a corner): the robot's own
-                # scan says the travel is over; the LPM decides what is here.
-                self.core = (odom.x, odom.y)
-                self.walled = True
-                return True
-            return False
-
+        self._detector = PlaceDetector()
         length, axis = 0.0, heading
         for _ in range(max_stops):
             self.walled = False
-            result = travel(self.robot, law, stop, axis=axis)
+            result = travel(self.robot, law, self._stop, axis=axis)
             length += result.distance
             axis = self._motion_heading(result.axis)
-            if result.reason == "blocked" and length < START_BLOCKED_M:
-                raise BlockedAtStart(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
-                                     f"blocked after {length:.1f} m")
-            if result.reason != "stop":
-                raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
-                                   f"ended {result.reason} after {length:.1f} m")
-            o = self.robot.odom
-            if self.core is not None and _off_axis(self.core, (o.x, o.y), axis) <= OFF_AXIS_M:
-                on_axis = (o.x, o.y)
-                self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
-                self._record()
-                self._trim()
-                self._recentre()
-                star = star_from_scans(self.buffer, self.core, axis, star_config())
-                if star is not None and star.is_place() and not self._open_ahead(star, axis):
-                    self.star = star
-                    return length, axis
-                if self.walled:
-                    raise ExploreError("the travel ran into a wall where perception sees no "
-                                       "place (an open hall's far wall?)")
-                self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+            _check_travel(result, law, heading, length)
+            if self._arrived(axis):
+                return length, axis
             turn_to(self.robot, axis)
-            detector = PlaceDetector()
+            self._detector = PlaceDetector()
             self.core = None
         raise ExploreError(f"no place found after {max_stops} stops along heading "
                            f"{math.degrees(heading):.0f} deg")
+
+    def _stop(self, scan, odom) -> bool:
+        """The stop test of a travel (called by :func:`sim.control.travel`
+        after every step): keep the scan for the approach, and stop where the
+        detector sees the robot enter a place or a wall blocks the way."""
+        pscan = make_scan(scan.ranges, scan.angles, scan.max_range)
+        pose = Pose(odom.x, odom.y, odom.theta)
+        self.buffer.append((pscan, pose))
+        state = self._detector.update(pscan, pose)
+        if state.entered:
+            # Only the entry counts: in open space the detector can stay
+            # "in place" for many metres, and a stop test that keeps
+            # saying yes would never let the travel arm.
+            self.core = state.core_xy
+            return True
+        if free_ahead(scan) < WALL_AHEAD_M:
+            # A wall across the way (a dead end, a corner): the robot's own
+            # scan says the travel is over; the LPM decides what is here.
+            self.core = (odom.x, odom.y)
+            self.walled = True
+            return True
+        return False
+
+    def _arrived(self, axis: float) -> bool:
+        """After a stop: when the place core lies on the travel's axis, go into
+        the neighbourhood and read its star; True (the star kept) when it is
+        a place the travel ends at, False (back on the way) when it is not."""
+        o = self.robot.odom
+        if self.core is None or _off_axis(self.core, (o.x, o.y), axis) > OFF_AXIS_M:
+            return False
+        on_axis = (o.x, o.y)
+        self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
+        self._record()
+        self._trim()
+        self._recentre()
+        star = star_from_scans(self.buffer, self.core, axis, star_config())
+        if star is not None and star.is_place() and not self._open_ahead(star, axis):
+            self.star = star
+            return True
+        if self.walled:
+            raise ExploreError("the travel ran into a wall where perception sees no "
+                               "place (an open hall's far wall?)")
+        self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+        return False
+
+
+def _check_travel(result, law: str, heading: float, length: float) -> None:
+    """ExploreError unless a travel by ``law`` (started at ``heading``, now
+    ``length`` m long) ended at a stop; BlockedAtStart when it was blocked
+    within START_BLOCKED_M."""
+    if result.reason == "blocked" and length < START_BLOCKED_M:
+        raise BlockedAtStart(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                             f"blocked after {length:.1f} m")
+    if result.reason != "stop":
+        raise ExploreError(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
+                           f"ended {result.reason} after {length:.1f} m")

@@ -65,7 +65,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any, NamedTuple, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
@@ -232,32 +232,56 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     dstate of a visit gets the same view)."""
     if views not in VIEW_SOURCES:
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
-
-    agent = SimRobotAgent(world, seed)
-    camera = Camera(world, seed=seed) if views == "camera" else None
-    camera_view = ""
-    abducer = IncrementalAbducer()
-    steer = Exploration(robot=agent.robot)
-    run = ViewsExploration(steering=steer)
-    left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
-    arrival_heading: float | None = None
-
-    here_scans: list = []     # (Scan, Pose) taken at the place centre while turning
-
-    def face(star, i: int, visit: int, visit_xy: tuple[float, float]) -> None:
-        turn_to(agent.robot, star.dstates[i].heading_rad)
-        s, o = agent.robot.scan, agent.robot.odom
-        here_scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
-        t = len(run.steps)
-        view = camera_view if camera is not None else view_of(star, i)
-        run.steps.append(StepRecord(t, visit, i, view,
-                                    _true_node(world, agent.robot, visit_xy)))
-        run.obs.views.append(View(t, view))
-
+    explorer = _ClassicExplorer(world, seed, cap=cap, count_lpm=count_lpm, views=views)
     for v in range(max_travels + 1):
-        star = agent.perceive(arrival_heading)
+        here = explorer.arrive(v)
+        leave = explorer.departure(v, here.result, max_travels)
+        explorer.turn_through(v, here, leave)
+        explorer.count_views(v, here.result, count, out)
+        if leave is None or not explorer.travel(v, here.star, leave):
+            break
+    return explorer.run
+
+
+class _Here(NamedTuple):
+    """A visit as the classic exploration arrives: the star perceived, the
+    dstate faced, the steering abducer's result after it, and the robot's
+    true position on arrival (scoring only)."""
+
+    star: Any
+    facing: int
+    result: Any
+    xy: tuple[float, float]
+
+
+class _ClassicExplorer:
+    """The state of :func:`explore_views_world` between its steps: the robot,
+    the optional camera and the view it gave at this place, the steering
+    (LPM-mode) abducer and its exploration, the view facts so far (``run``),
+    the travel being done (from visit, dstate, length m) and its arrival
+    heading, and the scans taken at the place centre while turning."""
+
+    def __init__(self, world, seed: int, *, cap: int, count_lpm: bool, views: str) -> None:
+        self.world = world
+        self.cap, self.count_lpm = cap, count_lpm
+        self.agent = SimRobotAgent(world, seed)
+        self.camera = Camera(world, seed=seed) if views == "camera" else None
+        self.camera_view = ""
+        self.abducer = IncrementalAbducer()
+        self.steer = Exploration(robot=self.agent.robot)
+        self.run = ViewsExploration(steering=self.steer)
+        self.left: tuple[int, int, float] | None = None
+        self.arrival_heading: float | None = None
+        self.here_scans: list = []
+
+    def arrive(self, v: int) -> _Here:
+        """Perceive visit ``v``, the dstate it faces (the arrival dstate, or at
+        the start the one nearest the odometry heading), and add its facts
+        to the steering abducer."""
+        agent, left = self.agent, self.left
+        star = agent.perceive(self.arrival_heading)
         arriving = None if left is None else ArrivingTravel(
-            left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
+            left[0], left[1], arrival_dstate(star, self.arrival_heading), left[2])  # type: ignore[arg-type]
         facts = visit_facts(v, star, arriving)
         if arriving is not None:
             facing = facts.travels[0].arrival
@@ -266,40 +290,64 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
             facing = min(range(len(star.dstates)),
                          key=lambda i: (angle_diff(star.dstates[i].heading_rad, theta), i))
         pose = agent.robot.pose
-        steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
-                                        len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(abducer, facts, count=count_lpm, cap=cap, out=None)
-        steer.obs.extend(facts)
-        steer.add_result(result)
-        run.lpm_counts.append(result.candidates)
-        run.lpm_capped.append(result.capped)
+        self.steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
+                                             len(agent.robot.trajectory) - 1, list(agent.buffer)))
+        result, facts, _ = add_visit_online(self.abducer, facts, count=self.count_lpm, cap=self.cap,
+                                            out=None)
+        self.steer.obs.extend(facts)
+        self.steer.add_result(result)
+        self.run.lpm_counts.append(result.candidates)
+        self.run.lpm_capped.append(result.capped)
+        return _Here(star, facing, result, (pose.x, pose.y))
 
+    def departure(self, v: int, result, max_travels: int) -> int | None:
+        """The dstate of visit ``v`` to leave along, as the steering map picks
+        it; None (with the stop reason) when the exploration ends here."""
         topo = result.map
-        leave: int | None = None
         if topo is None:
-            run.stopped = f"the steering (LPM) map explains no map at visit {v}"
-        else:
-            plan = next_departure(topo, topo.place_of[v])
-            if plan is None:
-                run.stopped = "the steering map has no travelable dstate without a segment"
-            elif v == max_travels:
-                run.stopped = f"stopped after {max_travels} travels"
-            else:
-                leave = topo.visit_dstate(v, plan[0])
+            self.run.stopped = f"the steering (LPM) map explains no map at visit {v}"
+            return None
+        plan = next_departure(topo, topo.place_of[v])
+        if plan is None:
+            self.run.stopped = "the steering map has no travelable dstate without a segment"
+            return None
+        if v == max_travels:
+            self.run.stopped = f"stopped after {max_travels} travels"
+            return None
+        return topo.visit_dstate(v, plan[0])
 
-        visit_xy = (pose.x, pose.y)
-        agent.goto(star.center)
-        if camera is not None:
+    def turn_through(self, v: int, here: _Here, leave: int | None) -> None:
+        """At the place centre, face every dstate of the star (the turn plan
+        ending at ``leave``), writing a view per step and an act per turn."""
+        agent = self.agent
+        agent.goto(here.star.center)
+        if self.camera is not None:
             at = agent.robot.pose
-            camera_view = view_code(panorama_signature(camera, (at.x, at.y, at.theta)))
-        here_scans.clear()
-        face(star, facing, v, visit_xy)
-        for action, nxt in turn_plan(star, facing, leave):
-            run.obs.acts.append(Act(len(run.steps) - 1, action))
-            face(star, nxt, v, visit_xy)
+            self.camera_view = view_code(panorama_signature(self.camera, (at.x, at.y, at.theta)))
+        self.here_scans.clear()
+        self.face(here.star, here.facing, v, here.xy)
+        for action, nxt in turn_plan(here.star, here.facing, leave):
+            self.run.obs.acts.append(Act(len(self.run.steps) - 1, action))
+            self.face(here.star, nxt, v, here.xy)
 
+    def face(self, star, i: int, visit: int, visit_xy: tuple[float, float]) -> None:
+        """Turn to dstate ``i`` of the star, keep the scan taken there, and
+        write the step's view."""
+        robot, run = self.agent.robot, self.run
+        turn_to(robot, star.dstates[i].heading_rad)
+        s, o = robot.scan, robot.odom
+        self.here_scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+        t = len(run.steps)
+        view = self.camera_view if self.camera is not None else view_of(star, i)
+        run.steps.append(StepRecord(t, visit, i, view, _true_node(self.world, robot, visit_xy)))
+        run.obs.views.append(View(t, view))
+
+    def count_views(self, v: int, result, count: bool, out: TextIO | None) -> None:
+        """Count the view-mode candidate maps after visit ``v``'s turns (when
+        ``count``) and print a progress line to ``out``."""
+        run = self.run
         if count:
-            res = solve_views(run.obs, count=True, cap=cap, consts={"v_display": 0})
+            res = solve_views(run.obs, count=True, cap=self.cap, consts={"v_display": 0})
             run.counts.append(res.candidates)
             run.capped.append(res.capped)
         else:
@@ -307,27 +355,34 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
             run.counts.append(None)
             run.capped.append(False)
         if out:
-            if res is None:
-                n = "not counted"
-            elif res.dstate_of is None:
-                n = "0 (no map explains the views)"
-            else:
-                n = f"{res.candidates}{'+' if res.capped else ''}"
-            lpm = result.candidates
-            extra = "" if res is None or res.dstate_of is None else \
-                f"{res.num_places} places, {res.num_dstates} dstates, "
-            print(f"travel {v:3d}: step {len(run.steps) - 1:3d}, {extra}candidates {n}"
-                  + (f" (local topology: {lpm}{'+' if result.capped else ''})"
-                     if lpm is not None else ""), file=out, flush=True)
-        if leave is None:
-            break
+            print(_progress_line(v, len(run.steps) - 1, res, result), file=out, flush=True)
+
+    def travel(self, v: int, star, leave: int) -> bool:
+        """Leave visit ``v`` along dstate ``leave`` (its heading re-read at the
+        centre, :func:`aim`); False (with the stop reason) when the travel fails."""
         d = star.dstates[leave]
-        heading = aim(here_scans, d.heading_rad)
+        heading = aim(self.here_scans, d.heading_rad)
         try:
-            length, arrival_heading = agent.leave(heading, d.law)
+            length, self.arrival_heading = self.agent.leave(heading, d.law)
         except ExploreError as exc:
-            run.stopped = f"after visit {v}: {exc}"
-            break
-        run.obs.acts.append(Act(len(run.steps) - 1, "travel"))
-        left = (v, leave, length)
-    return run
+            self.run.stopped = f"after visit {v}: {exc}"
+            return False
+        self.run.obs.acts.append(Act(len(self.run.steps) - 1, "travel"))
+        self.left = (v, leave, length)
+        return True
+
+
+def _progress_line(v: int, step: int, res, result) -> str:
+    """The line printed after visit ``v``: the view-mode count ``res`` (None:
+    not counted) and the steering map's count of ``result``."""
+    if res is None:
+        n = "not counted"
+    elif res.dstate_of is None:
+        n = "0 (no map explains the views)"
+    else:
+        n = f"{res.candidates}{'+' if res.capped else ''}"
+    lpm = result.candidates
+    extra = "" if res is None or res.dstate_of is None else \
+        f"{res.num_places} places, {res.num_dstates} dstates, "
+    return (f"travel {v:3d}: step {step:3d}, {extra}candidates {n}"
+            + (f" (local topology: {lpm}{'+' if result.capped else ''})" if lpm is not None else ""))
