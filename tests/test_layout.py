@@ -1,6 +1,7 @@
 """The layout of the README holds: every module imports on its own, imports
-only what its place in the data flow allows, at module level, and no import
-cycle exists among the project's modules."""
+only what its place in the data flow allows, at module level, no import
+cycle exists among the project's modules, and bridge/'s modules and
+functions stay small."""
 from __future__ import annotations
 
 import ast
@@ -17,6 +18,10 @@ BRIDGE_ORDER = ("facts", "abduce", "report", "synthetic", "merge", "agents", "re
 TOP_ALLOWED = {"perception": set(), "sim": {"perception"}, "bridge": {"sim", "perception"}}
 #: Packages whose modules import only at module level.
 NESTED_CHECKED = ("bridge",)
+#: Packages held to the size rule (modules and functions at most this many lines).
+SIZE_CHECKED = ("bridge",)
+MAX_MODULE_LINES = 400
+MAX_FUNCTION_LINES = 60
 
 
 def _module_name(path: Path) -> str:
@@ -150,3 +155,25 @@ def test_every_module_imports_on_its_own() -> None:
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == ""
+
+
+def _sized(top: str) -> list[tuple[str, Path]]:
+    return [(m, p) for m, p in MODULES.items() if m.split(".")[0] == top]
+
+
+def test_no_long_module() -> None:
+    long = [f"{p.relative_to(ROOT)}: {n} lines" for top in SIZE_CHECKED for _, p in _sized(top)
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_MODULE_LINES]
+    assert long == [], f"modules over {MAX_MODULE_LINES} lines: " + "; ".join(long)
+
+
+def test_no_long_function() -> None:
+    long = []
+    for top in SIZE_CHECKED:
+        for _, p in _sized(top):
+            for node in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
+                if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    n = node.end_lineno - node.lineno + 1
+                    if n > MAX_FUNCTION_LINES:
+                        long.append(f"{p.relative_to(ROOT)}:{node.lineno} {node.name}: {n} lines")
+    assert long == [], f"functions over {MAX_FUNCTION_LINES} lines: " + "; ".join(long)
