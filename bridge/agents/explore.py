@@ -28,9 +28,9 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import STOP_DONE, next_departure
-from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
+from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
-from bridge.facts.visit import ArrivingTravel, visit_facts
+from bridge.facts.visit import visit_facts
 
 
 @dataclass
@@ -84,9 +84,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
         star = agent.perceive(arrival_heading)
-        arriving = None if left is None else ArrivingTravel(
-            left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
-        facts = visit_facts(v, star, arriving)
+        facts = visit_facts(v, star, arriving_travel(star, left, arrival_heading))
         pose = agent.robot.pose
         if eyes is not None:
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)

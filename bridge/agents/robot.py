@@ -8,6 +8,7 @@ from typing import Sequence
 import numpy as np
 
 from bridge.facts.schema import TRAVEL_LAWS
+from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
 from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
 from perception.lpm import Pose, make_scan
@@ -68,6 +69,16 @@ def arrival_dstate(star, heading: float) -> int:
     if not ok:
         raise ExploreError("the perceived star has no dstate the robot can have arrived on")
     return min(ok, key=lambda i: (angle_diff(star.dstates[i].heading_rad, heading), i))
+
+
+def arriving_travel(star, left: tuple[int, int, float] | None,
+                    heading: float | None) -> ArrivingTravel | None:
+    """The travel that ended at ``star``: left from (visit, dstate, length m)
+    ``left``, arrived on the dstate :func:`arrival_dstate` picks for the
+    arrival ``heading``; None for a start visit (``left`` None)."""
+    if left is None:
+        return None
+    return ArrivingTravel(left[0], left[1], arrival_dstate(star, heading), left[2])  # type: ignore[arg-type]
 
 
 def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:

@@ -73,9 +73,9 @@ from bridge.abduce.views import solve_views
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
 from bridge.agents.navigation import next_departure
-from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
+from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import TRAVEL_LAWS, Act, Observations, View
-from bridge.facts.visit import ArrivingTravel, visit_facts
+from bridge.facts.visit import visit_facts
 from bridge.synthetic.viewworld import ViewPlace, plan_turns
 from perception.angles import angle_diff
 from perception.detector import DetectorConfig, star_from_scans
@@ -280,10 +280,8 @@ class _ClassicExplorer:
         to the steering abducer."""
         agent, left = self.agent, self.left
         star = agent.perceive(self.arrival_heading)
-        arriving = None if left is None else ArrivingTravel(
-            left[0], left[1], arrival_dstate(star, self.arrival_heading), left[2])  # type: ignore[arg-type]
-        facts = visit_facts(v, star, arriving)
-        if arriving is not None:
+        facts = visit_facts(v, star, arriving_travel(star, left, self.arrival_heading))
+        if left is not None:
             facing = facts.travels[0].arrival
         else:
             theta = agent.robot.odom.theta

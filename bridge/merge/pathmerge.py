@@ -78,8 +78,8 @@ class PairMerge(NamedTuple):
 class MergeParams(NamedTuple):
     """Everything a merge is configured by. ``components`` is the number of
     BMM components; ``None`` means one per kind of view found by
-    :func:`view_kinds` with a radius of ``kind_radius`` times the mean number
-    of 1 bits per view (capped at ``max_components``)."""
+    :func:`bridge.merge.bmm.view_kinds` with a radius of ``kind_radius``
+    times the mean number of 1 bits per view (capped at ``max_components``)."""
 
     hmm: HmmParams = HmmParams()
     overlap: OverlapParams = OverlapParams()

@@ -23,7 +23,7 @@ from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import STOP_DONE, first_step, known_segment, map_graph, unexplored
-from bridge.agents.robot import ExploreError, arrival_dstate
+from bridge.agents.robot import ExploreError, arriving_travel
 from bridge.agents.team.members import (
     FRAME_SHIFT_M,
     FRAME_TURN,
@@ -37,7 +37,7 @@ from bridge.agents.team.members import (
 )
 from bridge.agents.team.scoring import kidnap_destination, segment_lookup, true_departure
 from bridge.agents.team.verification import Check, eligible_auction, verification_targets
-from bridge.facts.visit import ArrivingTravel, visit_facts
+from bridge.facts.visit import visit_facts
 
 
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
@@ -164,11 +164,7 @@ class Team:
         """Turn ``arrival`` into the next visit: its facts (and appearance facts)
         to the abducer, its truth recorded for scoring; the new preferred map."""
         run, v, star = self.run, self.visits, arrival.star
-        arriving = None
-        if arrival.travel is not None:
-            src, left_along, length = arrival.travel
-            arriving = ArrivingTravel(src, left_along, arrival_dstate(star, arrival.heading), length)
-        facts = visit_facts(v, star, arriving)
+        facts = visit_facts(v, star, arriving_travel(star, arrival.travel, arrival.heading))
         if self.eyes is not None:
             self.eyes.look(v, len(star.dstates), arrival.true_pose, facts)
         self._record_truth(arrival, now)
