@@ -18,7 +18,8 @@ from typing import Sequence
 import numpy as np
 
 from bridge.facts.schema import Dstate, Heading, Observations, Reverse, Travel, TravelLength
-from bridge.synthetic.graphworld import GraphWorld, StarDstate, angle_between, wrap_2pi
+from bridge.synthetic.graphworld import GraphWorld, StarDstate, wrap_2pi
+from perception.angles import angle_diff
 
 
 @dataclass(frozen=True)
@@ -186,7 +187,7 @@ class _Walk:
         star = self.world.stars[p]
         if aim is None:
             aim = (_heading_towards(self.world, p, route[1]) if len(route) > 1 else star[0].heading)
-        return min(range(len(star)), key=lambda i: (angle_between(star[i].heading, aim), i))
+        return min(range(len(star)), key=lambda i: (angle_diff(star[i].heading, aim), i))
 
     def _arrive(self, v: int, t: int) -> int:
         """End trace ``t``'s travel at visit ``v``; the arrival dstate's star index."""

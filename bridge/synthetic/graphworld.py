@@ -28,6 +28,7 @@ from functools import cached_property
 from typing import NamedTuple, Sequence
 
 from bridge.facts.schema import TRAVEL_LAWS
+from perception.angles import angle_diff
 
 #: Two corridors pair into one through fragment when the angle between them is
 #: within this many degrees of 180.
@@ -95,12 +96,6 @@ def wrap_2pi(angle: float) -> float:
     """An angle in radians, wrapped into [0, 2 pi)."""
     wrapped = math.fmod(angle, TWO_PI)
     return wrapped + TWO_PI if wrapped < 0 else wrapped
-
-
-def angle_between(a: float, b: float) -> float:
-    """Unsigned angle between two directions, radians in [0, pi]."""
-    d = abs(wrap_2pi(a - b))
-    return min(d, TWO_PI - d)
 
 
 def corridor(places: Sequence[Place], a: int, b: int, length: float | None = None,
@@ -171,9 +166,9 @@ class GraphWorld:
                 ends.append((wrap_2pi(math.atan2(o.y - q.y, o.x - q.x)), law, i))
         tol = math.radians(PAIR_TOLERANCE_DEG)
         candidates = sorted(
-            (math.pi - angle_between(ends[i][0], ends[j][0]), i, j)
+            (math.pi - angle_diff(ends[i][0], ends[j][0]), i, j)
             for i in range(len(ends)) for j in range(i + 1, len(ends))
-            if math.pi - angle_between(ends[i][0], ends[j][0]) <= tol)
+            if math.pi - angle_diff(ends[i][0], ends[j][0]) <= tol)
         partner: dict[int, int] = {}
         for _, i, j in candidates:
             if i not in partner and j not in partner:
