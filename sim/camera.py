@@ -50,7 +50,7 @@ import numpy as np
 from perception.angles import TAU, wrap_angle
 
 from .appearance import Appearance
-from .geometry import Pose, as_segments
+from .geometry import Pose, as_segments, beam_crossings
 from .worlds import load
 
 
@@ -130,15 +130,7 @@ def cast_panorama(origin: Sequence[float], start: float, step: float, count: int
     n = np.maximum(k1 - k0 + 1, 0)
     idx = np.repeat(np.arange(len(segs)), n)
     k = (np.repeat(k0, n) + np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) % count
-    ang = start + k * step
-    dx, dy = np.cos(ang), np.sin(ang)
-    px, py = x1[idx], y1[idx]
-    ex, ey = x2[idx] - px, y2[idx] - py
-    den = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (px * ey - py * ex) / den
-        u = (px * dy - py * dx) / den
-    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    ok, t, u = beam_crossings(start + k * step, x1[idx], y1[idx], x2[idx], y2[idx], max_range)
     k, idx, t, u = k[ok], idx[ok], t[ok], u[ok]
     if len(k) == 0:
         return ranges, which, where

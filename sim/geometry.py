@@ -204,17 +204,25 @@ def cast_fan(origin: Sequence[float], start: float, step: float, count: int,
     k, idx = k[keep], idx[keep]
     if len(k) == 0:
         return ranges
-    ang = start + k * step
-    dx, dy = np.cos(ang), np.sin(ang)
-    px, py = x1[idx], y1[idx]
-    ex, ey = x2[idx] - px, y2[idx] - py
-    den = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (px * ey - py * ex) / den
-        u = (px * dy - py * dx) / den
-    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    ok, t, _ = beam_crossings(start + k * step, x1[idx], y1[idx], x2[idx], y2[idx], max_range)
     np.minimum.at(ranges, k[ok], t[ok])
     return ranges
+
+
+def beam_crossings(ang: np.ndarray, x1: np.ndarray, y1: np.ndarray, x2: np.ndarray, y2: np.ndarray,
+                   max_range: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where beams from the origin at angles ``ang`` (radians) cross the
+    segments (x1, y1)-(x2, y2) (metres, one segment per beam): which beams hit
+    within ``max_range``, the range ``t`` along each beam and the position
+    ``u`` (0..1) along each segment."""
+    dx, dy = np.cos(ang), np.sin(ang)
+    ex, ey = x2 - x1, y2 - y1
+    den = dx * ey - dy * ex
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (x1 * ey - y1 * ex) / den
+        u = (x1 * dy - y1 * dx) / den
+    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    return ok, t, u
 
 
 class SegmentIndex:
