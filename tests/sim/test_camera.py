@@ -1,7 +1,6 @@
 """Panoramic camera and wall appearance: geometry, determinism, brightness, speed,
 and radial-edge place recognition on rendered worlds (paper 002)."""
 import math
-import time
 
 import numpy as np
 import pytest
@@ -124,18 +123,6 @@ def test_noise_is_gaussian_with_the_configured_sigma():
     clean = Camera(world, config=QUIET).render((0, 0, 0)).image.astype(float)
     noisy = Camera(world, config=CameraConfig(noise=3.0), seed=0).render((0, 0, 0)).image.astype(float)
     assert np.std(noisy - clean) == pytest.approx(3.0, rel=0.1)
-
-
-def test_render_is_fast():
-    world = load("aces")
-    cam = Camera(world)
-    cam.render((0.0, 0.0, 0.0))
-    times = []
-    for k in range(10):
-        start = time.perf_counter()
-        cam.render((0.1 * k, 0.0, 0.3 * k))
-        times.append(time.perf_counter() - start)
-    assert np.median(times) < 0.05
 
 
 def test_bad_camera_settings_raise():

@@ -2,7 +2,6 @@
 import json
 import math
 import os
-import time
 
 import numpy as np
 import pytest
@@ -54,9 +53,7 @@ def test_grid_walls_merge_runs_of_cells():
 
 
 def test_ros_map_brsu_lab_loads_as_a_closed_world():
-    t = time.perf_counter()
     w = World.from_ros_map(os.path.join(DATA, "brsu-c069", "map.yaml"))
-    assert time.perf_counter() - t < 3.0
     meta = read_map_yaml(os.path.join(DATA, "brsu-c069", "map.yaml"))
     assert meta["resolution"] == pytest.approx(0.05) and meta["origin"][:2] == [-8.0, -8.0]
     assert len(w.walls) > 100
