@@ -1,4 +1,4 @@
-"""Free-beam nodes against the LPM star on a simulated run (benchmarks/bench_freebeam_vs_star.py).
+"""Free-beam nodes against the LPM star on a simulated run (bridge/report/freebeam_vs_star.py).
 
 One exploration of ``tmaze`` (a T junction and three dead ends): at every
 visit the free-beam node of the scan nearest the place centre has the star's
@@ -12,21 +12,23 @@ import math
 
 import pytest
 
-from benchmarks.bench_freebeam_vs_star import (
+from bridge.agents.explore import explore_world
+from bridge.report.freebeam_vs_star import (
     SUMMARY_HEADER,
     Settings,
     compare_run,
-    explore,
     paired_directions,
     type_of_count,
     world_table,
 )
+from sim.worlds import load
 
 
 @pytest.fixture(scope="module")
 def tmaze():
     """The tmaze world, one run of it (seed 0) and its per-visit comparison."""
-    world, run = explore("tmaze", 0)
+    world = load("tmaze")
+    run = explore_world(world, seed=0, out=None, count=False)
     return world, run, compare_run(world, run, Settings())
 
 
