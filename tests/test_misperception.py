@@ -340,3 +340,10 @@ def test_solve_prints_one_line_per_misperceived_item(tmp_path: Path) -> None:
     lines = [x for x in on.stdout.splitlines() if "misperceived" in x]
     assert lines == ["  misperceived: visit 2 was left along its dstate 3, not the one read  "
                      "[misperceived(2,departure(3))]"]
+
+
+def test_explore_refuses_misperception_where_it_is_not_wired(tmp_path: Path) -> None:
+    proc = subprocess.run([sys.executable, "-m", "bridge", "explore", "--world", "aces", "--out",
+                           str(tmp_path), "--robots", "2", "--misperception", "on"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "one robot in lpm mode only" in proc.stderr

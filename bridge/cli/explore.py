@@ -24,6 +24,9 @@ def run_explore(args: argparse.Namespace) -> int:
     if args.robots < 1:
         print(f"input error: --robots {args.robots}: at least one robot explores", file=sys.stderr)
         return 2
+    if getattr(args, "misperception", "off") == "on" and (args.robots > 1 or args.mode == "views"):
+        print("input error: --misperception on: one robot in lpm mode only", file=sys.stderr)
+        return 2
     if args.robots > 1:
         return run_team(args)
     if args.mode == "views":
