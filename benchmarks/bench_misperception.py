@@ -49,9 +49,14 @@ def row(name: str, obs: Observations) -> str:
     def size(r) -> str:
         m = r.map
         return "none" if m is None else f"{m.num_places}/{m.num_paths}/{m.num_segments}"
-    same = (off.map is not None and on.map is not None and off.map.key() == on.map.key())
+    same = "no"
+    if off.map is not None and on.map is not None:
+        if off.map.key() == on.map.key():
+            same = "yes"
+        elif not off.unique and on.cost[1:] == off.cost and not on.map.misperceived:
+            same = "another of the optimal maps"   # the preferred map is not unique
     wrong = 0 if on.map is None else len(on.map.misperceived)
-    return (f"| {name} | {len(obs.visits())} | {size(off)} | {size(on)} | {'yes' if same else 'no'} "
+    return (f"| {name} | {len(obs.visits())} | {size(off)} | {size(on)} | {same} "
             f"| {'yes' if off.unique else 'no'} / {'yes' if on.unique else 'no'} | {wrong} "
             f"| {s_off} / {s_on} | {statistics.median(t_off):.3f} / {max(t_off):.3f} "
             f"| {statistics.median(t_on):.3f} / {max(t_on):.3f} |")
