@@ -15,6 +15,7 @@ the robot faces on arrival; headings are true world headings (no drift).
 """
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -206,6 +207,7 @@ def test_misread_dstates_are_only_near_ones() -> None:
 
 # ------------------------------------------------------- switch off / on, examples
 
+@functools.lru_cache(maxsize=1)
 def _entry_without_misperception() -> str:
     """An entry file like ssh.lp without misperception.lp (the SPEC's encoding)."""
     text = (ASP_DIR / "ssh.lp").read_text()
