@@ -48,6 +48,7 @@ import numpy as np
 
 from .appearance import Appearance
 from .geometry import TAU, Pose, as_segments
+from .worldfile import output_png_problem
 
 
 class CameraConfig(NamedTuple):
@@ -284,8 +285,26 @@ def write_png(path: str, image: np.ndarray) -> str:
     return path
 
 
+#: Largest panorama side (pixels) the command line renders.
+MAX_SIDE_PX = 4096
+
+
+def _bad_camera_args(args: argparse.Namespace) -> str | None:
+    """What is wrong with the command line's numbers, or None."""
+    for key in ("width", "height"):
+        if not 1 <= getattr(args, key) <= MAX_SIDE_PX:
+            return f"--{key} {getattr(args, key)}: a panorama side is 1..{MAX_SIDE_PX} pixels"
+    for key in ("noise", "brightness"):
+        value = getattr(args, key)
+        if not (math.isfinite(value) and value >= 0):
+            return f"--{key} {value}: not a finite number >= 0"
+    if args.pose is not None and not all(map(math.isfinite, args.pose)):
+        return f"--pose {' '.join(map(str, args.pose))}: not finite numbers"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load
+    from .worlds import load_or_report
     ap = argparse.ArgumentParser(prog="python -m sim.camera", description="Write a panorama PNG.")
     ap.add_argument("world")
     ap.add_argument("out")
@@ -298,7 +317,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--width", type=int, default=DEFAULTS["width"])
     ap.add_argument("--height", type=int, default=DEFAULTS["height"])
     args = ap.parse_args(argv)
-    world = load(args.world)
+    problem = _bad_camera_args(args) or output_png_problem(args.out)
+    if problem:
+        ap.error(problem)
+    world = load_or_report(args.world)
+    if world is None:
+        return 2
     pose = world.start
     if args.pose is not None:
         pose = Pose(*args.pose)

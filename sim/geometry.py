@@ -230,23 +230,31 @@ class SegmentIndex:
     cell, so a robot driving around costs one dictionary look-up per scan.
     """
 
+    #: A segment spanning more grid cells than this is kept in a list of long
+    #: segments that every query returns, so that building the index costs at
+    #: most this many cells per segment, whatever its coordinates.
+    MAX_CELLS_PER_SEGMENT = 4096
+
     def __init__(self, segments: np.ndarray, cell: float = 4.0):
         self.segments = as_segments(segments)
         self.cell = float(cell)
         self._cache: dict[tuple[int, int, float], np.ndarray] = {}
+        self._long = np.zeros(0, dtype=np.int64)
         if len(self.segments) == 0:
             self._cells: dict[tuple[int, int], np.ndarray] = {}
             return
         s = self.segments
-        cx0 = np.floor(np.minimum(s[:, 0], s[:, 2]) / cell).astype(int)
-        cx1 = np.floor(np.maximum(s[:, 0], s[:, 2]) / cell).astype(int)
-        cy0 = np.floor(np.minimum(s[:, 1], s[:, 3]) / cell).astype(int)
-        cy1 = np.floor(np.maximum(s[:, 1], s[:, 3]) / cell).astype(int)
+        with np.errstate(invalid="ignore", over="ignore"):
+            lo = np.floor(np.minimum(s[:, :2], s[:, 2:]) / cell)
+            hi = np.floor(np.maximum(s[:, :2], s[:, 2:]) / cell)
+            span = (hi - lo + 1).prod(axis=1)
+        small = np.isfinite(span) & (span <= self.MAX_CELLS_PER_SEGMENT)
+        self._long = np.flatnonzero(~small)
         cells: dict[tuple[int, int], list[int]] = {}
-        for i in range(len(s)):
-            for gx in range(cx0[i], cx1[i] + 1):
-                for gy in range(cy0[i], cy1[i] + 1):
-                    cells.setdefault((gx, gy), []).append(i)
+        for i in np.flatnonzero(small):
+            for gx in range(int(lo[i, 0]), int(hi[i, 0]) + 1):
+                for gy in range(int(lo[i, 1]), int(hi[i, 1]) + 1):
+                    cells.setdefault((gx, gy), []).append(int(i))
         self._cells = {k: np.array(v, dtype=np.int64) for k, v in cells.items()}
 
     def near(self, x: float, y: float, radius: float) -> np.ndarray:
@@ -260,8 +268,8 @@ class SegmentIndex:
             hit = np.arange(len(self.segments))
         else:
             parts = [v for (cx, cy), v in self._cells.items()
-                     if abs(cx - gx) <= reach and abs(cy - gy) <= reach]
-            hit = np.unique(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
+                     if abs(cx - gx) <= reach and abs(cy - gy) <= reach] + [self._long]
+            hit = np.unique(np.concatenate(parts))
         if len(self._cache) > 4096:
             self._cache.clear()
         self._cache[key] = hit

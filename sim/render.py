@@ -22,6 +22,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from .geometry import Pose  # noqa: E402
 from .lidar import Scan  # noqa: E402
 from .world import World  # noqa: E402
+from .worldfile import output_png_problem  # noqa: E402
 
 LAW_COLOURS = {"midline": "tab:green", "leftwall": "tab:blue", "rightwall": "tab:purple",
                "deadend": "tab:red", "none": "tab:gray"}
@@ -79,13 +80,26 @@ def main(argv: list[str] | None = None) -> int:
     from .control import scan_law, travel, turn_to
     from .laws import TRAVEL_LAWS
     from .robot import Robot
-    from .worlds import load
+    from .worlds import load_or_report
     args = sys.argv[1:] if argv is None else argv
+    usage = "usage: python -m sim.render WORLD OUT.png [--travel N]"
     if len(args) < 2:
-        print("usage: python -m sim.render WORLD OUT.png [--travel N]", file=sys.stderr)
+        print(usage, file=sys.stderr)
         return 2
-    world = load(args[0])
-    travels = int(args[args.index("--travel") + 1]) if "--travel" in args else 0
+    try:
+        travels = int(args[args.index("--travel") + 1]) if "--travel" in args else 0
+    except (IndexError, ValueError):
+        travels = -1
+    if travels < 0:
+        print(f"error: --travel takes a number of travels >= 0; {usage}", file=sys.stderr)
+        return 2
+    problem = output_png_problem(args[1])
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    world = load_or_report(args[0])
+    if world is None:
+        return 2
     if not travels:
         render(world, args[1])
         print(f"wrote {args[1]}")

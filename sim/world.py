@@ -19,12 +19,15 @@ import sys
 from dataclasses import dataclass, field
 from typing import Sequence
 
+import cv2
 import numpy as np
 import pymunk
 
 from .geometry import (Pose, SegmentIndex, as_segments, cast_rays, point_segment_distance,
                        polygon_edges, union_boundary)
+from .mapfile import read_map_image, read_map_yaml, read_pgm  # noqa: F401 (re-exported)
 from .truth import GroundTruth
+from .worldfile import WorldFileError, check_walls, check_world_dict
 
 FORMAT = "ssh-sim-world/1"
 #: Collision category of walls (robots collide with walls, not with each other).
@@ -101,20 +104,25 @@ class World:
 
     @classmethod
     def from_dict(cls, data: dict, name: str | None = None) -> "World":
-        walls: list = [list(map(float, s)) for s in data.get("walls", [])]
-        for chain in data.get("polylines", []):
+        """A world from a world document (``sim/README.md``); ValueError naming
+        the key when the document is not one (:func:`sim.worldfile.check_world_dict`)."""
+        check_world_dict(data)
+        walls: list = [list(map(float, s)) for s in data.get("walls") or []]
+        for chain in data.get("polylines") or []:
             pts = np.asarray(chain, dtype=float)
             walls.extend(np.concatenate([pts[:-1], pts[1:]], axis=1).tolist())
-        for poly in data.get("polygons", []):
+        for poly in data.get("polygons") or []:
             walls.extend(polygon_edges(np.asarray(poly, dtype=float)).tolist())
         if data.get("free"):
             walls.extend(union_boundary([np.asarray(p, dtype=float) for p in data["free"]]).tolist())
+        segments = as_segments(walls)
+        check_walls(segments)
         truth = GroundTruth.from_dict(data["truth"]) if data.get("truth") else None
         start = data.get("start", [0.0, 0.0, 0.0])
         if len(start) == 2:
             start = [*start, 0.0]
-        return cls(name or data.get("name", "world"), as_segments(walls), Pose(*start), truth,
-                   dict(data.get("meta", {})))
+        return cls(name or data.get("name", "world"), segments, Pose(*start), truth,
+                   dict(data.get("meta") or {}))
 
     def save(self, path: str) -> None:
         with open(path, "w") as fh:
@@ -123,11 +131,25 @@ class World:
 
     @classmethod
     def load(cls, path: str) -> "World":
-        """A world from a JSON world file or a ROS map_server YAML."""
+        """A world from a JSON world file or a ROS map_server YAML; a file that is
+        not one raises :class:`WorldFileError` naming it (and the line, for JSON
+        syntax errors and YAML values)."""
         if path.endswith((".yaml", ".yml")):
             return cls.from_ros_map(path)
-        with open(path) as fh:
-            return cls.from_dict(json.load(fh), name=None)
+        try:
+            with open(path, encoding="utf-8") as fh:
+                data = json.load(fh)
+        except json.JSONDecodeError as exc:
+            raise WorldFileError(f"{path}:{exc.lineno}: not JSON ({exc.msg})") from None
+        except UnicodeDecodeError as exc:
+            raise WorldFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+        except (OSError, RecursionError) as exc:
+            what = exc.strerror if isinstance(exc, OSError) and exc.strerror else "nested too deeply"
+            raise WorldFileError(f"{path}: cannot read a world ({what})") from None
+        try:
+            return cls.from_dict(data, name=None)
+        except ValueError as exc:
+            raise WorldFileError(f"{path}: {exc}") from None
 
     @classmethod
     def from_ros_map(cls, yaml_path: str, start: Sequence[float] | None = None,
@@ -145,14 +167,20 @@ class World:
         """
         meta = read_map_yaml(yaml_path)
         image = os.path.join(os.path.dirname(os.path.abspath(yaml_path)), str(meta["image"]))
-        pix = read_pgm(image).astype(float)
+        pix = read_map_image(image).astype(float)
         prob = pix / 255.0 if int(meta.get("negate", 0)) else (255.0 - pix) / 255.0
         occupied = prob > float(meta.get("occupied_thresh", 0.65))
         free = prob < float(meta.get("free_thresh", 0.196))
         res = float(meta["resolution"])
         ox, oy = float(meta["origin"][0]), float(meta["origin"][1])
         walls = grid_walls(~free if unknown_is_wall else occupied, res, ox, oy)
+        try:
+            check_walls(walls)
+        except ValueError as exc:
+            raise WorldFileError(f"{yaml_path}: {exc} (resolution {res:g}, origin {ox:g}, {oy:g})") from None
         if start is None:
+            if not free.any():
+                raise WorldFileError(f"{image}: the map has no free cell to start in")
             start = _farthest_free(free, res, ox, oy)
         name = os.path.splitext(os.path.basename(image))[0]
         if name == "map":
@@ -193,58 +221,10 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _farthest_free(free: np.ndarray, res: float, ox: float, oy: float) -> tuple[float, float, float]:
-    import cv2
     dist = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
     r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
     h = free.shape[0]
     return (ox + (c + 0.5) * res, oy + (h - 1 - r + 0.5) * res, 0.0)
-
-
-def read_pgm(path: str) -> np.ndarray:
-    """An 8-bit greyscale PGM (P5 binary or P2 text) as a uint8 array."""
-    with open(path, "rb") as fh:
-        data = fh.read()
-    tokens: list[bytes] = []
-    pos = 0
-    while len(tokens) < 4:
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        if data[pos:pos + 1] == b"#":
-            pos = data.index(b"\n", pos) + 1
-            continue
-        end = pos
-        while not data[end:end + 1].isspace():
-            end += 1
-        tokens.append(data[pos:end])
-        pos = end
-    magic, w, h, maxval = tokens[0], int(tokens[1]), int(tokens[2]), int(tokens[3])
-    if magic == b"P5":
-        arr = np.frombuffer(data, dtype=np.uint8 if maxval < 256 else ">u2", count=w * h, offset=pos + 1)
-    elif magic == b"P2":
-        arr = np.array(data[pos:].split()[: w * h], dtype=int)
-    else:
-        raise ValueError(f"{path}: not a greyscale PGM ({magic!r})")
-    arr = arr.reshape(h, w).astype(float)
-    return np.round(arr * (255.0 / maxval)).astype(np.uint8) if maxval != 255 else arr.astype(np.uint8)
-
-
-def read_map_yaml(path: str) -> dict:
-    """The flat ``key: value`` YAML of a ROS map_server map (no PyYAML needed)."""
-    out: dict = {}
-    with open(path) as fh:
-        for line in fh:
-            line = line.split("#", 1)[0].strip()
-            if not line or ":" not in line:
-                continue
-            key, value = (t.strip() for t in line.split(":", 1))
-            if value.startswith("[") and value.endswith("]"):
-                out[key] = [float(v) for v in value[1:-1].split(",") if v.strip()]
-            else:
-                try:
-                    out[key] = float(value) if any(ch in value for ch in ".eE") else int(value)
-                except ValueError:
-                    out[key] = value.strip("'\"")
-    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -252,8 +232,10 @@ def main(argv: list[str] | None = None) -> int:
     if not args:
         print("usage: python -m sim.world FILE.json|MAP.yaml|BUILTIN", file=sys.stderr)
         return 2
-    from .worlds import load
-    w = load(args[0])
+    from .worlds import load_or_report
+    w = load_or_report(args[0])
+    if w is None:
+        return 2
     xmin, ymin, xmax, ymax = w.bounds
     print(f"{w.name}: {len(w.walls)} walls, bounds x {xmin:.2f}..{xmax:.2f} y {ymin:.2f}..{ymax:.2f}, "
           f"start ({w.start.x:.2f}, {w.start.y:.2f}, {math.degrees(w.start.theta):.0f} deg)")

@@ -39,6 +39,7 @@ import numpy as np
 from .geometry import Pose, rectangle, regular_polygon, union_boundary
 from .truth import truth_from_graph
 from .world import World
+from .worldfile import WorldFileError, check_explorable
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "worlds")
 
@@ -264,27 +265,70 @@ BUILTIN = {"aces": aces, "tmaze": tmaze, "around-the-block": around_the_block,
            "aliased-office": aliased_office}
 
 
+#: Lattice sizes a ``random-office:SIZE:SEED`` name may ask for (the union of
+#: free space grows with the fourth power of the size: 16 takes seconds).
+RANDOM_OFFICE_SIZES = range(2, 17)
+
+
+class NoSuchWorld(KeyError):
+    """A world name that is no built-in world, random office or file."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
 def build(name: str) -> World:
     """Build a built-in world from code (``load`` reads the stored JSON instead)."""
     if name.startswith("random-office"):
-        parts = name.split(":")
-        size = int(parts[1]) if len(parts) > 1 else 3
-        seed = int(parts[2]) if len(parts) > 2 else 0
-        return random_office(size, seed)
+        return random_office(*random_office_args(name))
     return BUILTIN[name]()
 
 
+def random_office_args(name: str) -> tuple[int, int]:
+    """(size, seed) of a ``random-office[:SIZE[:SEED]]`` name (defaults 3 and 0)."""
+    parts = name.split(":")
+    if parts[0] != "random-office" or len(parts) > 3:
+        raise NoSuchWorld(f"no such world: {name!r} (random offices are named random-office:SIZE:SEED)")
+    try:
+        size = int(parts[1]) if len(parts) > 1 else 3
+        seed = int(parts[2]) if len(parts) > 2 else 0
+    except ValueError:
+        raise NoSuchWorld(f"no such world: {name!r} (SIZE and SEED of random-office:SIZE:SEED "
+                          "are integers)") from None
+    if size not in RANDOM_OFFICE_SIZES:
+        raise NoSuchWorld(f"no such world: {name!r} (SIZE is {RANDOM_OFFICE_SIZES.start}.."
+                          f"{RANDOM_OFFICE_SIZES.stop - 1})")
+    return size, seed
+
+
 def load(name: str) -> World:
-    """A world by built-in name, JSON world file path or ROS map YAML path."""
+    """A world by built-in name, JSON world file path or ROS map YAML path, checked
+    to be explorable (:func:`sim.worldfile.check_explorable`). An unknown name
+    raises :class:`NoSuchWorld`; a bad file :class:`WorldFileError` naming it."""
     if name in BUILTIN:
         path = os.path.join(HERE, f"{name}.json")
-        return World.load(path) if os.path.exists(path) else build(name)
-    if name.startswith("random-office"):
-        return build(name)
-    if os.path.exists(name):
-        return World.load(name)
-    raise KeyError(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, random-office:SIZE:SEED, "
-                   "or a .json / .yaml file)")
+        world = World.load(path) if os.path.exists(path) else build(name)
+    elif name.startswith("random-office"):
+        world = build(name)
+    elif os.path.exists(name):
+        world = World.load(name)
+    else:
+        raise NoSuchWorld(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, "
+                          "random-office:SIZE:SEED, or a .json / .yaml file)")
+    try:
+        check_explorable(world)
+    except ValueError as exc:
+        raise WorldFileError(f"{name}: cannot be explored: {exc}") from None
+    return world
+
+
+def load_or_report(name: str) -> World | None:
+    """:func:`load`, or None after printing its one-line error (for the mains)."""
+    try:
+        return load(name)
+    except (NoSuchWorld, WorldFileError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
 
 
 def names() -> list[str]:
@@ -300,7 +344,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"wrote {os.path.join(HERE, name + '.json')}")
         return 0
     for name in (args or list(BUILTIN) + ["random-office:3:0"]):
-        w = load(name)
+        w = load_or_report(name)
+        if w is None:
+            return 2
+        if w.truth is None:
+            print(f"{w.name}: {len(w.walls)} walls, no ground truth")
+            continue
         t = w.truth
         print(f"{w.name}: {len(w.walls)} walls, {len(t.places)} places, {t.num_paths()} paths, "
               f"{t.num_segments()} segments, {sum(len(p.star) for p in t.places)} dstates")
