@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import gzip
 import math
+import zlib
 from pathlib import Path
 from typing import Iterator, NamedTuple
 
@@ -53,59 +54,127 @@ def _max_range_for(ranges: np.ndarray) -> float:
     return DEFAULT_MAX_RANGE_M
 
 
+GZIP_MAGIC = b"\x1f\x8b"
+#: Largest magnitude of a pose coordinate, angle or scan parameter: 10,000 km
+#: (any map frame on Earth, UTM included); beyond it a number is corrupt.
+MAX_COORD_M = 1.0e7
+#: Fields of a FLASER line after its ranges: x y theta odom_x odom_y odom_theta,
+#: then optionally timestamp, host and logger timestamp (6 to 9 fields).
+FLASER_TAIL = range(6, 10)
+
+
 def _open(path: Path):
-    if path.suffix == ".gz":
+    """The log as text lines; gzip is told by its magic bytes, not the suffix."""
+    with open(path, "rb") as fh:
+        gzipped = fh.read(2) == GZIP_MAGIC
+    if gzipped:
         return gzip.open(path, "rt", encoding="ascii", errors="replace")
     return open(path, "rt", encoding="ascii", errors="replace")
 
 
 def read_carmen(path) -> Iterator[LaserRecord | OdomRecord]:
-    """Yield LaserRecord for FLASER/ROBOTLASER1 lines and OdomRecord for ODOM lines, in order."""
+    """Yield LaserRecord for FLASER/ROBOTLASER1 lines and OdomRecord for ODOM lines, in order.
+
+    A line that is not a well-formed message (a field that is not a finite
+    number, a beam count other than the ranges the line carries, a negative
+    range) and a gzip stream that is truncated or corrupt raise
+    :class:`CarmenFormatError` naming the file and line."""
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"CARMEN log not found: {path}")
+    if path.is_dir():
+        raise CarmenFormatError(f"{path}: is a folder, not a CARMEN log")
+    lineno = 0
     with _open(path) as fh:
-        for lineno, line in enumerate(fh, 1):
-            parts = line.split()
-            if not parts or parts[0].startswith("#"):
-                continue
-            try:
-                if parts[0] == "FLASER":
-                    yield _parse_flaser(parts)
-                elif parts[0] == "ROBOTLASER1":
-                    yield _parse_robotlaser(parts)
-                elif parts[0] == "ODOM":
-                    yield OdomRecord(Pose(float(parts[1]), float(parts[2]), float(parts[3])), float(parts[7]))
-            except (IndexError, ValueError) as exc:
-                raise CarmenFormatError(f"{path}:{lineno}: bad {parts[0]} line ({exc})") from None
+        try:
+            for lineno, line in enumerate(fh, 1):
+                record = _parse_line(path, lineno, line)
+                if record is not None:
+                    yield record
+        except (EOFError, OSError, zlib.error) as exc:
+            raise CarmenFormatError(f"{path}:{lineno + 1}: the gzip stream is truncated or corrupt "
+                                    f"({exc})") from None
+
+
+def _parse_line(path: Path, lineno: int, line: str) -> LaserRecord | OdomRecord | None:
+    parts = line.split()
+    if not parts or parts[0].startswith("#"):
+        return None
+    try:
+        if parts[0] == "FLASER":
+            return _parse_flaser(parts)
+        if parts[0] == "ROBOTLASER1":
+            return _parse_robotlaser(parts)
+        if parts[0] == "ODOM":
+            x, y, th = _finite(parts[1:4], "pose")
+            return OdomRecord(Pose(x, y, th), _finite(parts[7:8], "timestamp", math.inf)[0])
+    except (IndexError, ValueError) as exc:
+        raise CarmenFormatError(f"{path}:{lineno}: bad {parts[0]} line ({exc})") from None
+    return None
+
+
+def _finite(fields, what: str, limit: float = MAX_COORD_M) -> list[float]:
+    """Fields as finite floats of magnitude at most ``limit`` (ValueError naming
+    ``what`` otherwise)."""
+    values = [float(v) for v in fields]
+    if not values:
+        raise ValueError(f"no {what}")
+    if not all(math.isfinite(v) for v in values):
+        raise ValueError(f"{what} {' '.join(fields)} is not finite")
+    if max(abs(v) for v in values) > limit:
+        raise ValueError(f"{what} {' '.join(fields)} lies beyond {limit:g} (m or rad)")
+    return values
+
+
+def _ranges(fields, n: int) -> np.ndarray:
+    """n ranges in metres: numbers >= 0 (inf is no return), never NaN or negative."""
+    ranges = np.array(fields, dtype=float)
+    if ranges.size != n:
+        raise ValueError(f"expected {n} ranges, found {ranges.size}")
+    if np.isnan(ranges).any():
+        raise ValueError(f"range {int(np.flatnonzero(np.isnan(ranges))[0])} is not a number")
+    if (ranges < 0).any():
+        i = int(np.flatnonzero(ranges < 0)[0])
+        raise ValueError(f"range {i} is negative ({ranges[i]:g} m)")
+    return ranges
+
+
+def _beam_count(field: str) -> int:
+    n = int(field)
+    if n <= 0:
+        raise ValueError(f"beam count {n}")
+    return n
 
 
 def _parse_flaser(parts) -> LaserRecord:
-    n = int(parts[1])
-    if n <= 0:
-        raise ValueError(f"beam count {n}")
-    ranges = np.array(parts[2:2 + n], dtype=float)
-    if ranges.size != n:
-        raise ValueError(f"expected {n} ranges, found {ranges.size}")
+    n = _beam_count(parts[1])
     rest = parts[2 + n:]
-    x, y, th, ox, oy, oth = (float(v) for v in rest[:6])
-    ts = float(rest[6]) if len(rest) > 6 else 0.0
+    if len(rest) not in FLASER_TAIL:
+        raise ValueError(f"the line claims {n} beams but has {max(len(rest), 0)} fields after them "
+                         "(6 to 9: pose, odometry pose, timestamp, host, logger timestamp)")
+    ranges = _ranges(parts[2:2 + n], n)
+    x, y, th, ox, oy, oth = _finite(rest[:6], "pose")
+    ts = _finite(rest[6:7], "timestamp", math.inf)[0] if len(rest) > 6 else 0.0
     return LaserRecord(Scan(ranges, flaser_angles(n), _max_range_for(ranges)), Pose(x, y, th), Pose(ox, oy, oth), ts)
 
 
 def _parse_robotlaser(parts) -> LaserRecord:
     # ROBOTLASER1 type start_angle fov ang_res max_range accuracy remission_mode n r1..rn
     #   n_rem rem1..  laser_x y theta robot_x y theta tv rv fwd side turn timestamp host ts
-    start, fov, res, max_range = (float(v) for v in parts[2:6])
-    n = int(parts[8])
-    ranges = np.array(parts[9:9 + n], dtype=float)
-    if ranges.size != n:
-        raise ValueError(f"expected {n} ranges, found {ranges.size}")
+    start, fov, res, max_range = _finite(parts[2:6], "scan parameters")
+    if max_range <= 0:
+        raise ValueError(f"max range {max_range:g}")
+    n = _beam_count(parts[8])
+    ranges = _ranges(parts[9:9 + n], n)
     k = 9 + n
     n_rem = int(parts[k])
+    if n_rem < 0:
+        raise ValueError(f"remission count {n_rem}")
     k += 1 + n_rem
-    lx, ly, lth, rx, ry, rth = (float(v) for v in parts[k:k + 6])
-    ts = float(parts[k + 11]) if len(parts) > k + 11 else 0.0
+    if len(parts) < k + 6:
+        raise ValueError("too few fields remain for the poses")
+    lx, ly, lth, rx, ry, rth = _finite(parts[k:k + 6], "pose")
+    ts = _finite(parts[k + 11:k + 12], "timestamp", math.inf)[0] if len(parts) > k + 11 else 0.0
     angles = start + np.arange(n) * res
     return LaserRecord(Scan(ranges, angles, max_range), Pose(lx, ly, lth), Pose(rx, ry, rth), ts)
 

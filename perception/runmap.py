@@ -11,19 +11,39 @@ import numpy as np
 from perception.lpm import LocalPerceptualModel, LpmConfig
 
 
+#: Largest side (cells) of the run map: a log whose poses span more than
+#: MAX_SIDE_CELLS * resolution gets coarser cells, so that no pose far away
+#: (a corrupt line, a log in a global frame) makes the picture allocate more
+#: than MAX_SIDE_CELLS**2 cells (2000**2 float32: 16 MB).
+MAX_SIDE_CELLS = 2000
+
+
 def build_run_map(records, resolution_m: float = 0.1, margin_m: float = 8.0,
                   max_free_m: float = 10.0) -> LocalPerceptualModel:
-    """One square occupancy grid that covers every laser pose of `records` plus a margin."""
+    """One square occupancy grid that covers every laser pose of `records` plus a
+    margin, with cells of `resolution_m` or coarser (at most MAX_SIDE_CELLS a side)."""
     poses = np.array([r.pose[:2] for r in records])
     lo = poses.min(axis=0) - margin_m
     hi = poses.max(axis=0) + margin_m
     size = float(max(hi - lo))
+    resolution_m = max(resolution_m, size / MAX_SIDE_CELLS)
     cfg = LpmConfig(size_m=size, resolution_m=resolution_m, no_return_free_m=max_free_m)
     grid = LocalPerceptualModel(tuple((lo + hi) / 2), cfg)
     for r in records:
         ranges = np.minimum(r.scan.ranges, np.where(r.scan.ranges > max_free_m, np.inf, r.scan.ranges))
         grid.update(r.scan._replace(ranges=ranges), r.pose)
     return grid
+
+
+#: Most grid ticks along one axis of the picture.
+MAX_TICKS = 60
+
+
+def tick_spacing(span_m: float, tick_m: float) -> float:
+    """``tick_m``, times 5 as often as needed for at most MAX_TICKS ticks over ``span_m``."""
+    while span_m / tick_m > MAX_TICKS:
+        tick_m *= 5.0
+    return tick_m
 
 
 def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(), title: str = "",
@@ -52,6 +72,7 @@ def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(),
         ext = view
         ax.set_xlim(view[0], view[1])
         ax.set_ylim(view[2], view[3])
+    tick_m = tick_spacing(max(ext[1] - ext[0], ext[3] - ext[2]), tick_m)
     ax.set_xticks(np.arange(np.ceil(ext[0] / tick_m) * tick_m, ext[1], tick_m))
     ax.set_yticks(np.arange(np.ceil(ext[2] / tick_m) * tick_m, ext[3], tick_m))
     ax.tick_params(labelsize=6)

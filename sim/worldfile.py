@@ -91,12 +91,29 @@ def check_world_dict(data: Any) -> None:
     for key, min_len in (("polylines", 2), ("polygons", 3), ("free", 3)):
         for i, chain in enumerate(_list(_present(data, key), key)):
             _points(chain, f"{key}[{i}]", min_len)
+            if key == "free":
+                check_convex(np.asarray(chain, dtype=float), f"free[{i}]")
     if "start" in data:
         _numbers(data["start"], "start", (2, 3))
     if data.get("meta") is not None and not isinstance(data["meta"], dict):
         raise ValueError(f"meta: expected an object, got {type(data['meta']).__name__}")
     if data.get("truth") is not None:
         check_truth_dict(data["truth"])
+
+
+def check_convex(poly: np.ndarray, where: str) -> None:
+    """Raise ValueError unless ``poly`` is a convex polygon with edges of positive
+    length and a positive area (free space is a union of convex pieces: another
+    outline would give wrong walls without an error)."""
+    edges = np.roll(poly, -1, axis=0) - poly
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    if lengths.min() < 1e-6:
+        raise ValueError(f"{where}: two consecutive corners coincide")
+    cross = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
+    scale = 1e-9 * float(lengths.max()) ** 2
+    if not (np.all(cross >= -scale) or np.all(cross <= scale)) or abs(float(cross.sum())) <= scale:
+        raise ValueError(f"{where}: not a convex polygon of positive area (free space is a union "
+                         "of convex pieces)")
 
 
 def _present(data: dict, key: str) -> Any:
