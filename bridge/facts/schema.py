@@ -20,6 +20,8 @@ from typing import NamedTuple
 
 import clingo
 
+from bridge.facts.syntax import FactFileError, check_fact_text, clingo_message, read_fact_text
+
 #: Control laws along which a robot can travel away from a place.
 TRAVEL_LAWS: frozenset[str] = frozenset({"midline", "leftwall", "rightwall"})
 #: Control laws of fragments that end at the place: no travel along them.
@@ -265,19 +267,20 @@ class Observations:
         )
 
 
-class FactFileError(ValueError):
-    """A fact file that clingo cannot read."""
-
-
 def parse_text(text: str, origin: str = "<facts>") -> Observations:
-    """Read facts from ASP text; comments and any other predicates are allowed."""
+    """Read facts from ASP text: facts of any predicate, ``#const``, ``#show`` and
+    comments (:mod:`bridge.facts.syntax` rejects anything else, and integers
+    clingo would wrap, naming ``origin`` and the line)."""
+    check_fact_text(text, origin)
     obs = Observations()
-    ctl = clingo.Control(["--warn=none"])
+    messages: list[str] = []
+    ctl = clingo.Control(["--warn=none"], logger=lambda _code, msg: messages.append(msg),
+                         message_limit=1)
     try:
         ctl.add("base", [], text)
         ctl.ground([("base", [])])
-    except RuntimeError as exc:
-        raise FactFileError(f"{origin}: not a readable fact file ({exc})") from None
+    except RuntimeError:
+        raise FactFileError(clingo_message(messages, origin, "not a readable fact file")) from None
     for atom in ctl.symbolic_atoms:
         obs.add_symbol(atom.symbol)
     _sort(obs)
@@ -286,12 +289,7 @@ def parse_text(text: str, origin: str = "<facts>") -> Observations:
 
 def parse_file(path: str) -> Observations:
     """Read the facts of a file (see :func:`parse_text`)."""
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except OSError as exc:
-        raise FactFileError(f"{path}: cannot read ({exc.strerror})") from None
-    return parse_text(text, origin=path)
+    return parse_text(read_fact_text(path), origin=path)
 
 
 def _sort(obs: Observations) -> None:

@@ -28,6 +28,9 @@ Rules checked, LPM mode (SPEC section 1):
   way the robot came in) is travelable; ``travel/3`` from the last visit; at
   most one travel leaves and at most one arrives at any visit;
 * travel_length: positive, one per visit, only for a visit a travel leaves;
+* bounds (:mod:`bridge.facts.range_checks`): visits and steps 0..100000,
+  dstate indices 0..359, lengths at most 10^7 cm, so that the encoding's
+  products stay within clingo's 32-bit integers;
 * heading: in 0..359, one per dstate of an existing dstate, for all dstates of
   a visit or for none, pairwise different within a visit, and in clockwise
   order when K >= 3 (see :func:`clockwise_violation` for the precise rule).
@@ -45,6 +48,7 @@ import clingo
 from bridge.facts.appearance import appearance_errors  # the A9 extension's facts
 from bridge.facts.errors import InputError, InvalidFacts
 from bridge.facts.findings import MALFORMED_GROUP, MIXED_GROUP, Found, Stars, unique, written
+from bridge.facts.range_checks import range_errors
 from bridge.facts.schema import SIGNATURES, Observations
 from bridge.facts.star_checks import dstate_errors, heading_errors, reverse_errors, visit_numbering_errors
 from bridge.facts.travel_checks import length_errors, travel_errors
@@ -68,6 +72,7 @@ def validate(obs: Observations) -> list[InputError]:
     found += heading_errors(unique(obs.headings), stars)
     found += view_errors(unique(obs.views))
     found += act_errors(unique(obs.acts), unique(obs.views))
+    found += range_errors(obs)
     found.sort(key=lambda f: f.key)
     return [f.error for f in found] + appearance_errors(obs)
 
