@@ -28,6 +28,7 @@ class OnlineRun:
     counts: list[int | None] = field(default_factory=list)
     capped: list[bool] = field(default_factory=list)
     cuts: list[int] = field(default_factory=list)
+    interrupted: str = ""            # why a signal stopped the run early, or ""
 
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
@@ -80,9 +81,12 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
 
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
                   consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
-                  on_step: Callable[[int, Result], None] | None = None) -> OnlineRun:
+                  on_step: Callable[[int, Result], None] | None = None,
+                  stop: Callable[[], str] | None = None) -> OnlineRun:
     """Add each visit's facts in turn; after each, the preferred map and (when
-    ``count``) the candidate count. A visit no map explains starts a new trace."""
+    ``count``) the candidate count. A visit no map explains starts a new trace.
+    ``stop``, asked after each visit, returns why to stop early (a signal) or
+    "": the run then ends there, with ``interrupted`` set."""
     abducer = IncrementalAbducer(consts)
     run = OnlineRun()
     for part in visits:
@@ -97,4 +101,8 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         run.result = result
         if on_step:
             on_step(v, result)
+        why = stop() if stop is not None else ""
+        if why:
+            run.interrupted = f"{why} after visit {v}"
+            break
     return run

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, field
-from typing import TextIO
+from typing import Callable, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
@@ -55,6 +55,7 @@ class Exploration:
     counts: list[int | None] = field(default_factory=list)
     capped: list[bool] = field(default_factory=list)
     stopped: str = ""
+    interrupted: str = ""                             # why a signal stopped it early, or ""
     robot: object = None                              # the sim Robot (trajectories)
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
 
@@ -67,12 +68,14 @@ class Exploration:
 
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
-                  appearance: str = "off") -> Exploration:
+                  appearance: str = "off", stop: Callable[[], str] | None = None) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
 
     ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
     renders a panorama at each visit and the abducer uses "looks the same"
-    as a constraint or as a preference (A9)."""
+    as a constraint or as a preference (A9). ``stop``, asked after each
+    visit is abduced, returns why to stop early (a signal), or ""; the run
+    then ends there with ``interrupted`` set."""
     consts = appearance_consts(appearance)
     agent = SimRobotAgent(world, seed)
     eyes = Eyes(world, seed) if consts else None
@@ -99,6 +102,10 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         topo = result.map
         if topo is None:
             run.stopped = f"no map explains visit {v}"
+            break
+        why = stop() if stop is not None else ""
+        if why:
+            run.interrupted = run.stopped = f"{why} after visit {v}"
             break
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:

@@ -8,6 +8,7 @@ from typing import Sequence
 from bridge.facts.errors import describe_errors
 from bridge.facts.schema import Observations, parse_file
 from bridge.facts.validate import validate
+from bridge.report.outputs import out_folder_problem
 from sim.worlds import load
 
 #: Exit codes of SPEC section 5: a map, no map explains the observations, input error.
@@ -26,6 +27,32 @@ def parse_consts(pairs: Sequence[str]) -> dict[str, int]:
         except ValueError:
             raise ValueError(f"-c {pair!r}: {value!r} is not an integer") from None
     return out
+
+
+#: Seeds the simulator's random generators take (numpy: 0..2^32-1).
+MAX_SEED = 2**32 - 1
+#: Most travels one exploration may be asked for.
+MAX_TRAVELS = 100_000
+#: Most robots of a team.
+MAX_ROBOTS = 64
+
+
+def run_args_problem(args) -> str | None:
+    """What is wrong with a run's numeric flags and output folder, or None:
+    checked before any run starts, so that no run is lost to a bad flag."""
+    seed = getattr(args, "seed", 0)
+    if not 0 <= seed <= MAX_SEED:
+        return f"--seed {seed}: a seed is 0..{MAX_SEED}"
+    travels = getattr(args, "max_travels", 0)
+    if not 0 <= travels <= MAX_TRAVELS:
+        return f"--max-travels {travels}: 0..{MAX_TRAVELS} travels (0: only the start visit)"
+    robots = getattr(args, "robots", 1)
+    if not 1 <= robots <= MAX_ROBOTS:
+        return f"--robots {robots}: a team has 1..{MAX_ROBOTS} robots"
+    if getattr(args, "count_cap", 1) < 1:
+        return "--count-cap must be at least 1"
+    out = getattr(args, "out", None)
+    return out_folder_problem(out) if out is not None else None
 
 
 def load_checked(path: str) -> Observations:

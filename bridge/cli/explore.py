@@ -9,12 +9,14 @@ import time
 
 from bridge.abduce.online import OnlineRun
 from bridge.agents.explore import explore_world
+from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
 from bridge.cli.common import load_world_or_report
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
 from bridge.report.layout import relax
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
 from bridge.report.world_pictures import draw_lpms, draw_patchwork, draw_world
@@ -32,10 +34,12 @@ def run_explore(args: argparse.Namespace) -> int:
     if world is None:
         return 2
     start = time.perf_counter()
+    appearance = getattr(args, "appearance", "off")
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
     try:
-        run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"))
+        with StopRequest() as stop:
+            run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
+                                cap=args.count_cap, appearance=appearance, stop=stop.reason)
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
@@ -44,21 +48,35 @@ def run_explore(args: argparse.Namespace) -> int:
                        counts=run.counts, capped=run.capped)
     if online.result is None or online.result.map is None:
         print("no map: nothing to write", file=sys.stderr)
-        return 1
-    os.makedirs(args.out, exist_ok=True)
-    data = write_outputs(online, args.out, truth=truth_counts(world),
-                         title=f"{args.world}: preferred map, relaxed layout")
-    layout = relax(online.result.map, run.obs)
-    draw_world(world, run, os.path.join(args.out, "world.png"))
-    draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
-    draw_lpms(run, online.result.map, args.out, star_config())
+        return EXIT_INTERRUPTED if run.interrupted else 1
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, world, run, online, appearance_consts(appearance))
     t = data["truth"]
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
                                     f"{t['num_segments']} segments)")
     print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
+    """Every output of the run, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(online, folder.staging, truth=truth_counts(world),
+                             title=f"{args.world}: preferred map, relaxed layout",
+                             constants=consts, interrupted=run.interrupted)
+        layout = relax(online.result.map, run.obs)
+        draw_world(world, run, os.path.join(folder.staging, "world.png"))
+        draw_patchwork(run, online.result.map, layout, os.path.join(folder.staging, "patchwork.png"),
+                       star_config())
+        draw_lpms(run, online.result.map, folder.staging, star_config())
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
 
 
 def register(sub) -> None:

@@ -11,8 +11,9 @@ import sys
 from typing import Sequence
 
 from bridge.cli import explore, pathmerge, replay
-from bridge.cli.common import EXIT_INPUT
+from bridge.cli.common import EXIT_INPUT, run_args_problem
 from bridge.cli.explore import run_explore
+from bridge.cli.interrupt import EXIT_INTERRUPTED
 from bridge.cli.solve import cmd_solve
 
 
@@ -45,7 +46,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if getattr(args, "count_cap", 1) < 1:
-        print("input error: --count-cap must be at least 1", file=sys.stderr)
+    problem = run_args_problem(args)
+    if problem:
+        print(f"input error: {problem}", file=sys.stderr)
         return EXIT_INPUT
-    return args.run(args)
+    try:
+        return args.run(args)
+    except KeyboardInterrupt:          # a second Ctrl-C: stop at once, without a traceback
+        print("interrupted: stopped at once, nothing written", file=sys.stderr)
+        return EXIT_INTERRUPTED

@@ -8,10 +8,11 @@ import sys
 import time
 
 from bridge.abduce.online import abduce_online
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
 from bridge.replay.replay import draw_run, segmentation_facts
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from perception.carmen import CarmenFormatError, read_laser
 from perception.segment import segment_run
@@ -42,13 +43,31 @@ def run_replay(args: argparse.Namespace) -> int:
     if not seg.visits:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
         return 1
-    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap)
-    data = write_outputs(run, args.out, truth=None,
-                         title=f"{os.path.basename(args.log)}: preferred map, relaxed layout")
-    draw_run(records, seg, run, args.out)
+    with StopRequest() as stop:
+        run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap,
+                            stop=stop.reason)
+    if run.result is None or run.result.map is None:
+        print("no map: nothing to write", file=sys.stderr)
+        return EXIT_INTERRUPTED if run.interrupted else 1
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, records, seg, run)
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, records, seg, run) -> dict:
+    """Every output of the replay, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(run, folder.staging, truth=None, interrupted=run.interrupted,
+                             title=f"{os.path.basename(args.log)}: preferred map, relaxed layout")
+        draw_run(records, seg, run, folder.staging)
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
 
 
 def register(sub) -> None:

@@ -10,6 +10,7 @@ from bridge.abduce.abducer import earliest_failure, solve
 from bridge.abduce.views import print_solution
 from bridge.cli.common import EXIT_INPUT, EXIT_MAP, EXIT_NO_MAP, load_checked, parse_consts
 from bridge.facts.schema import FactFileError
+from bridge.facts.syntax import declared_consts, read_fact_text
 from bridge.report.summary import describe_map
 
 
@@ -17,7 +18,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
     """Validate, solve, print the preferred map and whether it is unique."""
     try:
         obs = load_checked(args.facts)
-        consts = parse_consts(args.const)
+        # the constants the file records (a run's facts.lp), then -c on top
+        consts = {**declared_consts(read_fact_text(args.facts)), **parse_consts(args.const)}
     except (FactFileError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -8,12 +8,13 @@ import sys
 import time as wallclock
 
 from bridge.abduce.online import OnlineRun
+from bridge.agents.eyes import appearance_consts
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.members import TeamError
 from bridge.agents.team.pictures import draw_trajectories
 from bridge.agents.team.scoring import appearance_report, score
 from bridge.cli.common import load_world
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
 
@@ -63,9 +64,16 @@ def run_team(args: argparse.Namespace) -> int:
     result.candidates, result.capped = run.abducer.count(args.count_cap)
     online = OnlineRun(obs=run.obs, result=result, counts=[r.candidates for r in run.results],
                        capped=[r.capped for r in run.results], cuts=list(run.cuts))
-    data = write_outputs(online, args.out, truth=truth_counts(world),
-                         title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout")
-    draw_trajectories(world, run, os.path.join(args.out, "trajectories.png"))
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(online, folder.staging, truth=truth_counts(world),
+                             title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
+                             constants=appearance_consts(appearance))
+        draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
     s = score(world, run, start)
     for m in run.members:
         print(f"robot {m.index}: start at true place {m.start_place}, {m.travels} travels, "

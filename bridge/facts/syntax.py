@@ -122,3 +122,18 @@ def _term_problem(node: ast.AST) -> str | None:
                 if problem:
                     return problem
     return None
+
+
+def declared_consts(text: str) -> dict[str, int]:
+    """The integer ``#const NAME=V.`` definitions of a fact file (a run records the
+    constants it used this way, see :mod:`bridge.report.outputs`), in file order."""
+    found: dict[str, int] = {}
+
+    def collect(stmt: ast.AST) -> None:
+        if stmt.ast_type == ast.ASTType.Definition and stmt.value.ast_type == ast.ASTType.SymbolicTerm:
+            sym = stmt.value.symbol
+            if sym.type == clingo.SymbolType.Number:
+                found[stmt.name] = sym.number
+
+    ast.parse_string(text, collect, logger=lambda _code, _msg: None, message_limit=1)
+    return found

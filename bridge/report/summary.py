@@ -27,10 +27,12 @@ def describe_map(topo: TopoMap) -> str:
 
 def summary_line(data: dict[str, Any], verdict: str = "") -> str:
     """One line on a map.json dictionary: sizes, ``verdict`` (e.g. against the
-    truth), uniqueness and the candidate count (``+`` when the cap was hit)."""
+    truth), uniqueness and the candidate count (``+`` when the cap was hit),
+    after ``INTERRUPTED (why):`` when a signal stopped the run early."""
     count = data["candidates"]
     more = "+" if data.get("candidates_capped") else ""
-    return (f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
+    stopped = f"INTERRUPTED ({data['interrupted']}): " if data.get("interrupted") else ""
+    return (f"{stopped}preferred map: {data['num_places']} places, {data['num_paths']} paths, "
             f"{data['num_segments']} segments{verdict}; "
             + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
             + f"; {count}{more} candidate maps")
