@@ -61,7 +61,7 @@ def places(tmp: Path) -> dict[str, str]:
 def command_line(draw, where: dict[str, str]) -> list[str]:
     command = draw(st.sampled_from(["solve", "explore", "explore", "replay"]))
     argv = [command]
-    path = st.sampled_from(sorted(where)).map(where.get)
+    path = st.sampled_from(["out", "out", "afile", "adir", "proc"]).map(where.get)
     if command == "solve":
         argv.append(draw(st.sampled_from(["facts", "facts", "facts", "missing", "adir"]).map(where.get)))
         flags = {"--count": None, "--count-cap": INTS,

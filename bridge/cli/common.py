@@ -71,7 +71,8 @@ def load_world(name: str):
     try:
         return load(name)
     except (FileNotFoundError, KeyError, ValueError) as exc:
-        raise ValueError(f"--world {name!r}: {exc}") from None
+        text = str(exc)        # a file's error names the file already
+        raise ValueError(text if text.startswith(name) else f"--world {name!r}: {text}") from None
 
 
 def load_world_or_report(name: str):

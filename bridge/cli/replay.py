@@ -23,7 +23,8 @@ def run_replay(args: argparse.Namespace) -> int:
     try:
         records = read_laser(args.log)
     except (OSError, CarmenFormatError, ValueError) as exc:
-        print(f"input error: {args.log}: {exc}", file=sys.stderr)
+        text = str(exc)        # the reader's errors name the file already
+        print(f"input error: {text if args.log in text else f'{args.log}: {text}'}", file=sys.stderr)
         return 2
     if not records:
         print(f"input error: {args.log}: no FLASER/ROBOTLASER1 lines", file=sys.stderr)
