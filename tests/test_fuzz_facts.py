@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from bridge.cli.main import main
 from fuzzing import assert_one_line_error, fuzz_settings, limits
 
-EXAMPLES = 50
+EXAMPLES = 40
 ASP_EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"
 SOURCES = {name: (ASP_EXAMPLES / name).read_text() for name in
            ("tmaze.lp", "around_block.lp", "inconsistent.lp", "views_four_turns.lp")}

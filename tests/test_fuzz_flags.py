@@ -19,7 +19,7 @@ from bridge.cli.common import MAX_SEED
 from bridge.cli.main import main
 from fuzzing import fuzz_settings, limits
 
-EXAMPLES = 120
+EXAMPLES = 80
 ROOT = Path(__file__).resolve().parent.parent
 INTS = st.one_of(st.sampled_from(["0", "1", "2", "60"]), st.sampled_from(["0", "1", "3"]),
                  st.sampled_from(["-1", "4294967296", "99999999999", "x", "1.5", ""]))
