@@ -14,6 +14,7 @@ from bridge.agents.team.members import TeamError
 from bridge.agents.team.pictures import draw_trajectories
 from bridge.agents.team.scoring import appearance_report, score
 from bridge.cli.common import load_world
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
@@ -50,9 +51,10 @@ def run_team(args: argparse.Namespace) -> int:
         print(f"exploring {args.world} with {args.robots} robots ({start} start, seed {args.seed}); "
               "one line per visit:")
         appearance = getattr(args, "appearance", None) or "off"
-        run = explore_team(world, args.robots, seed=args.seed, start=start,
-                           max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                           appearance=appearance)
+        with StopRequest() as stop:
+            run = explore_team(world, args.robots, seed=args.seed, start=start,
+                               max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
+                               appearance=appearance, stop=stop.reason)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -60,20 +62,12 @@ def run_team(args: argparse.Namespace) -> int:
     result = run.result
     if result is None or result.map is None:
         print("no map: nothing to write", file=sys.stderr)
-        return 1
+        return EXIT_INTERRUPTED if run.interrupted else 1
     result.candidates, result.capped = run.abducer.count(args.count_cap)
     online = OnlineRun(obs=run.obs, result=result, counts=[r.candidates for r in run.results],
                        capped=[r.capped for r in run.results], cuts=list(run.cuts))
-    folder = OutputFolder(args.out)
-    try:
-        data = write_outputs(online, folder.staging, truth=truth_counts(world),
-                             title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
-                             constants=appearance_consts(appearance))
-        draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
-    except BaseException:
-        folder.discard()
-        raise
-    folder.commit()
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, world, run, online, appearance_consts(appearance))
     s = score(world, run, start)
     for m in run.members:
         print(f"robot {m.index}: start at true place {m.start_place}, {m.travels} travels, "
@@ -93,4 +87,19 @@ def run_team(args: argparse.Namespace) -> int:
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
+    """Every output of the team run, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(online, folder.staging, truth=truth_counts(world),
+                             title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
+                             constants=consts, interrupted=run.interrupted)
+        draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data

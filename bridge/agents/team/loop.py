@@ -12,7 +12,7 @@ from __future__ import annotations
 import heapq
 import math
 import sys
-from typing import TextIO
+from typing import Callable, TextIO
 
 import numpy as np
 
@@ -43,7 +43,7 @@ from bridge.facts.visit import ArrivingTravel, visit_facts
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
                  max_travels: int = 80, kidnap: tuple[int, int] | None = None,
                  verify: bool = True, cap: int = 100_000, appearance: str = "off",
-                 out: TextIO | None = sys.stdout) -> TeamRun:
+                 out: TextIO | None = sys.stdout, stop: Callable[[], str] | None = None) -> TeamRun:
     """Explore ``world`` with ``robots`` robots sharing one abducer.
 
     ``kidnap=(robot, n)``: that robot is moved without notice once, on its
@@ -60,7 +60,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
 
     ``appearance``: "off", or "hard" / "soft": one panoramic camera renders at
     every arrival's true pose and the abducer gets looks_same /
-    looks_different facts (A9) between visits of every robot."""
+    looks_different facts (A9) between visits of every robot. ``stop``, asked
+    after each visit is abduced, returns why to stop early (a signal) or ""."""
     team = Team(world, robots, seed=seed, start=start, kidnap=kidnap, cap=cap,
                 appearance=appearance, out=out)
     run = team.run
@@ -69,6 +70,10 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         topo = team.make_visit(arrival, now).map
         if topo is None:
             run.stopped = f"no map explains visit {team.visits - 1}"
+            break
+        why = stop() if stop is not None else ""
+        if why:
+            run.interrupted = run.stopped = f"{why} after visit {team.visits - 1}"
             break
         todo = unexplored(topo)
         checks = verification_targets(topo, run.obs, run.members) if verify and not todo else []

@@ -112,6 +112,7 @@ class TeamRun:
     cuts: list[int] = field(default_factory=list)           # visits where a trace was split
     kidnap_visit: int | None = None                          # visit made right after the kidnap
     stopped: str = ""
+    interrupted: str = ""                 # why a signal stopped the run early, or ""
     end_time: float = 0.0
     cover_time: float | None = None                          # all true segments travelled
     cover_travels: int | None = None
