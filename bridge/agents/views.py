@@ -65,7 +65,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any, Callable, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
@@ -169,6 +169,7 @@ class ViewsExploration:
     lpm_capped: list[bool] = field(default_factory=list)
     steering: Any = None
     stopped: str = ""
+    interrupted: str = ""                 # why a signal stopped the run early, or ""
 
     @property
     def travels(self) -> int:
@@ -219,8 +220,8 @@ def _true_node(world, robot, visit_xy: tuple[float, float]) -> tuple[int, int] |
 
 def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                         cap: int = DEFAULT_CAP, count: bool = True, count_lpm: bool = True,
-                        views: str = "laser",
-                        out: TextIO | None = sys.stdout) -> ViewsExploration:
+                        views: str = "laser", out: TextIO | None = sys.stdout,
+                        stop: Callable[[], str] | None = None) -> ViewsExploration:
     """Explore ``world`` the classic way: turn to every dstate at each place,
     then travel along the dstate the steering (LPM-mode) map picks; write
     view/act facts and count the view-mode candidate maps after each travel.
@@ -229,7 +230,8 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     open), or ``camera``: a panorama rendered at the place centre (the
     robot's true pose there), its radial-edge view code
     (:func:`perception.radial.view_code`, rotation invariant, so every
-    dstate of a visit gets the same view)."""
+    dstate of a visit gets the same view). ``stop``, asked after each visit,
+    returns why to stop early (a signal) or ""."""
     if views not in VIEW_SOURCES:
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
 
@@ -320,6 +322,10 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                   + (f" (local topology: {lpm}{'+' if result.capped else ''})"
                      if lpm is not None else ""), file=out, flush=True)
         if leave is None:
+            break
+        why = stop() if stop is not None else ""
+        if why:
+            run.interrupted = run.stopped = f"{why} after visit {v}"
             break
         d = star.dstates[leave]
         heading = aim(here_scans, d.heading_rad)

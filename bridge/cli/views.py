@@ -10,7 +10,9 @@ import time
 from bridge.abduce.views import consistent, preferred_view_map
 from bridge.agents.views import explore_views_world
 from bridge.cli.common import load_world_or_report
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.report.mapjson import write_map_json
+from bridge.report.outputs import OutputFolder
 from bridge.report.pictures import draw_counts
 from bridge.report.truth import truth_counts
 from bridge.report.viewmap import views_map_json
@@ -31,32 +33,23 @@ def run_views(args: argparse.Namespace) -> int:
     views = getattr(args, "views", None) or "laser"
     print(f"exploring {args.world} the classic way ({views} views, seed {args.seed}); "
           f"one line per travel, counted after the turns at the place reached:")
-    run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
-                              cap=args.count_cap, views=views)
+    with StopRequest() as stop:
+        run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
+                                  cap=args.count_cap, views=views, stop=stop.reason)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
-    os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "facts.lp"), "w", encoding="utf-8") as handle:
-        handle.write(f"% classic view facts: python -m bridge explore --world {args.world} "
-                     f"--mode views --views {views} --seed {args.seed}\n")
-        handle.write(run.obs.to_text())
     vm = preferred_view_map(run.obs)
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, world, run, vm, views)
     if vm is None:
         print("no map explains the views: wrote facts.lp only", file=sys.stderr)
-        return 1
-    truth = truth_counts(world)
-    data = views_map_json(run, vm, truth)
-    write_map_json(os.path.join(args.out, "map.json"), data)
-    draw_counts({"views (classic)": run.counts, "local topology (LPM)": run.lpm_counts},
-                os.path.join(args.out, "counts.png"),
-                capped={"views (classic)": run.capped, "local topology (LPM)": run.lpm_capped},
-                title=f"{args.world}: candidate maps after each travel")
-    draw_world(world, run.steering, os.path.join(args.out, "world.png"))
+        return EXIT_INTERRUPTED if run.interrupted else 1
     t = data["truth"]
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
                                     f"{t['num_segments']} segments; not the true map)")
     more = "+ (cap reached: a lower bound)" if data["candidates_capped"] else ""
-    print(f"preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "
+    stopped = f"INTERRUPTED ({run.interrupted}): " if run.interrupted else ""
+    print(f"{stopped}preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "
           f"dstates, {data['num_paths']} paths, {data['num_segments']} segments{verdict}; "
           + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
           + f"; {data['candidates']}{more} candidate maps")
@@ -71,4 +64,32 @@ def run_views(args: argparse.Namespace) -> int:
         print(f"steering (local topology) map: {steer.num_places} places, {steer.num_paths} paths, "
               f"{steer.num_segments} segments; {run.lpm_counts[-1]} candidate maps")
     print(f"wrote {args.out}/: facts.lp map.json counts.png world.png")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, world, run, vm, views: str) -> dict | None:
+    """facts.lp and, when a view map exists, map.json, counts.png and world.png:
+    staged, then renamed into ``args.out``; returns map.json (None without a map)."""
+    folder = OutputFolder(args.out)
+    try:
+        with open(os.path.join(folder.staging, "facts.lp"), "w", encoding="utf-8") as handle:
+            handle.write(f"% classic view facts: python -m bridge explore --world {args.world} "
+                         f"--mode views --views {views} --seed {args.seed}\n")
+            if run.interrupted:
+                handle.write(f"% interrupted: {run.interrupted}\n")
+            handle.write(run.obs.to_text())
+        data = None
+        if vm is not None:
+            data = views_map_json(run, vm, truth_counts(world))
+            data["interrupted"] = run.interrupted or None
+            write_map_json(os.path.join(folder.staging, "map.json"), data)
+            draw_counts({"views (classic)": run.counts, "local topology (LPM)": run.lpm_counts},
+                        os.path.join(folder.staging, "counts.png"),
+                        capped={"views (classic)": run.capped, "local topology (LPM)": run.lpm_capped},
+                        title=f"{args.world}: candidate maps after each travel")
+            draw_world(world, run.steering, os.path.join(folder.staging, "world.png"))
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
