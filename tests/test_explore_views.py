@@ -70,7 +70,8 @@ def test_views_mode_end_to_end_on_tmaze(tmp_path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert "travel   0: step" in proc.stdout and "a candidate map" in proc.stdout
     data = json.loads((out / "map.json").read_text())
-    assert list(data) == SPEC_KEYS
+    # SPEC section 6 keys in order, then the extension keys (docs/SPEC-extensions.md E6)
+    assert list(data) == SPEC_KEYS + ["interrupted"] and data["interrupted"] is None
     # The T maze's views tell its four places apart: the true map, unique.
     assert (data["num_places"], data["num_paths"], data["num_segments"]) == (4, 2, 3)
     assert data["truth"]["correct"] is True and data["unique"] is True
