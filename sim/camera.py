@@ -44,11 +44,15 @@ import math
 import sys
 from typing import NamedTuple, Sequence
 
+import cv2
 import numpy as np
 
+from perception.angles import TAU, wrap_angle
+
 from .appearance import Appearance
-from .geometry import TAU, Pose, as_segments
+from .geometry import Pose, as_segments
 from .worldfile import output_png_problem
+from .worlds import load_or_report
 
 
 class CameraConfig(NamedTuple):
@@ -120,7 +124,7 @@ def cast_panorama(origin: Sequence[float], start: float, step: float, count: int
     x1, y1 = segs[:, 0] - ox, segs[:, 1] - oy
     x2, y2 = segs[:, 2] - ox, segs[:, 3] - oy
     a1 = np.arctan2(y1, x1)
-    span = (np.arctan2(y2, x2) - a1 + math.pi) % TAU - math.pi
+    span = wrap_angle(np.arctan2(y2, x2) - a1)
     lo = (np.where(span >= 0, a1, a1 + span) - start) % TAU
     k0 = np.floor(lo / step).astype(np.int64)
     k1 = np.floor((lo + np.abs(span)) / step).astype(np.int64) + 1
@@ -266,17 +270,8 @@ def surface_lambert(walls: np.ndarray, surface: np.ndarray, light_azimuth: float
     return total / np.maximum(weight, 1e-12)
 
 
-def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
-    """Image rows (fractional, top edge of the image = 0) of the top and the bottom
-    of a wall at horizontal ``distance`` metres, before cutting at the border."""
-    f, h = config.focal, config.height / 2.0
-    return (h - f * (config.wall_height - config.camera_height) / distance,
-            h + f * config.camera_height / distance)
-
-
 def write_png(path: str, image: np.ndarray) -> str:
     """Write an RGB (or grey) uint8 image as PNG; returns ``path``."""
-    import cv2
     arr = np.asarray(image)
     if arr.ndim == 3:
         arr = cv2.cvtColor(arr, cv2.COLOR_RGB2BGR)
@@ -304,7 +299,6 @@ def _bad_camera_args(args: argparse.Namespace) -> str | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load_or_report
     ap = argparse.ArgumentParser(prog="python -m sim.camera", description="Write a panorama PNG.")
     ap.add_argument("world")
     ap.add_argument("out")

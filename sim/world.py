@@ -230,11 +230,13 @@ def _farthest_free(free: np.ndarray, res: float, ox: float, oy: float) -> tuple[
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if not args:
-        print("usage: python -m sim.world FILE.json|MAP.yaml|BUILTIN", file=sys.stderr)
+        print("usage: python -m sim.world FILE.json|MAP.yaml (built-in worlds: python -m sim.worlds NAME)",
+              file=sys.stderr)
         return 2
-    from .worlds import load_or_report
-    w = load_or_report(args[0])
-    if w is None:
+    try:
+        w = World.load(args[0])
+    except WorldFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 2
     xmin, ymin, xmax, ymax = w.bounds
     print(f"{w.name}: {len(w.walls)} walls, bounds x {xmin:.2f}..{xmax:.2f} y {ymin:.2f}..{ymax:.2f}, "
