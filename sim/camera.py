@@ -51,7 +51,8 @@ from perception.angles import TAU, wrap_angle
 
 from .appearance import Appearance
 from .geometry import Pose, as_segments, beam_crossings
-from .worlds import load
+from .worldfile import output_png_problem
+from .worlds import load_or_report
 
 
 class CameraConfig(NamedTuple):
@@ -271,6 +272,24 @@ def write_png(path: str, image: np.ndarray) -> str:
     return path
 
 
+#: Largest panorama side (pixels) the command line renders.
+MAX_SIDE_PX = 4096
+
+
+def _bad_camera_args(args: argparse.Namespace) -> str | None:
+    """What is wrong with the command line's numbers, or None."""
+    for key in ("width", "height"):
+        if not 1 <= getattr(args, key) <= MAX_SIDE_PX:
+            return f"--{key} {getattr(args, key)}: a panorama side is 1..{MAX_SIDE_PX} pixels"
+    for key in ("noise", "brightness"):
+        value = getattr(args, key)
+        if not (math.isfinite(value) and value >= 0):
+            return f"--{key} {value}: not a finite number >= 0"
+    if args.pose is not None and not all(map(math.isfinite, args.pose)):
+        return f"--pose {' '.join(map(str, args.pose))}: not finite numbers"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sim.camera", description="Write a panorama PNG.")
     ap.add_argument("world")
@@ -284,7 +303,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--width", type=int, default=DEFAULTS["width"])
     ap.add_argument("--height", type=int, default=DEFAULTS["height"])
     args = ap.parse_args(argv)
-    world = load(args.world)
+    problem = _bad_camera_args(args) or output_png_problem(args.out)
+    if problem:
+        ap.error(problem)
+    world = load_or_report(args.world)
+    if world is None:
+        return 2
     pose = world.start
     if args.pose is not None:
         pose = Pose(*args.pose)
