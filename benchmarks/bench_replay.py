@@ -1,0 +1,111 @@
+"""Replay every shared laser log against its hand-drawn truth (issue 11).
+
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N]
+
+Per log: scans, visits, travels, trace splits (traces - 1: travels perception
+could not tie to dstates plus the abducer's cuts), places / paths / segments
+of the preferred map, place recall, same-place precision and recall over
+visit pairs, segment precision and recall, exact partition, the online
+step's median and maximum time, and the whole replay's time. Truths:
+tests/data/truth/<log>.truth.json (docs/log-truth.md). Same defaults for every log.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from bridge.online import abduce_online  # noqa: E402
+from bridge.replay import segmentation_facts  # noqa: E402
+from bridge.validate import describe_errors, validate  # noqa: E402
+from perception.carmen import read_laser  # noqa: E402
+from perception.logtruth import carry_to_reference, load_truth, place_of_visit, score_map  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
+
+LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
+TRUTH_DIR = ROOT / "tests" / "data" / "truth"
+LOGS = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz", "csail-corrected.log.gz",
+        "intel-raw-odometry.clf.gz")
+
+
+def truth_name(log: str) -> str:
+    return log.split(".")[0] + ".truth.json"
+
+
+def visit_record(seg, records, v: int) -> int:
+    """The record of visit v where the robot stood nearest the visit's place centre."""
+    visit = seg.visits[v]
+    cx, cy = visit.core_xy
+    return min(range(visit.first, visit.last + 1),
+               key=lambda i: (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2)
+
+
+def fmt(x) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def bench(log: str, cap: int) -> list[str]:
+    start = time.perf_counter()
+    records = read_laser(LOGS_DIR / log)
+    truth = load_truth(TRUTH_DIR / truth_name(log))
+    seg = segment_run(records)
+    obs, _ = segmentation_facts(seg)
+    errors = validate(obs)
+    if errors:
+        return [log, str(len(records)), str(len(seg.visits)), "exit 2: " + describe_errors(errors).splitlines()[0]]
+    steps: list[float] = []
+    last = [time.perf_counter()]
+
+    def on_step(_v, _r) -> None:
+        now = time.perf_counter()
+        steps.append(now - last[0])
+        last[0] = now
+    last[0] = time.perf_counter()
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=None, on_step=on_step)
+    elapsed = time.perf_counter() - start
+    idx = [visit_record(seg, records, v) for v in range(len(seg.visits))]
+    if truth.reference_log:
+        ref = read_laser(LOGS_DIR / truth.reference_log)
+        poses = carry_to_reference(records, ref, idx)
+        trajectory = [p[:2] for p in carry_to_reference(records, ref, range(len(records)))]
+    else:
+        poses = [records[i].pose for i in idx]
+        trajectory = [r.pose[:2] for r in records]
+    truth_of = place_of_visit(truth, poses)
+    topo = run.result.map
+    map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
+    segs = [(s.place, s.to_place) for s in topo.undirected_segments()]
+    s = score_map(truth, truth_of, map_of, segs, trajectory)
+    splits = len(seg.visits) - 1 - len(run.obs.travels)
+    return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(run.obs.travels)), str(splits),
+            f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
+            f"{s.visits_at_no_place}", fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
+            fmt(s.segment_precision), fmt(s.segment_recall), "yes" if s.exact else "no",
+            f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{elapsed:.0f}"]
+
+
+HEAD = ["log", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
+        "visits at no place", "place recall", "same P", "same R", "seg P", "seg R", "exact",
+        "step median/max s", "time s"]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("logs", nargs="*", default=list(LOGS))
+    ap.add_argument("--count-cap", type=int, default=1000)
+    args = ap.parse_args(argv)
+    print("| " + " | ".join(HEAD) + " |")
+    print("|" + "---|" * len(HEAD))
+    for log in args.logs:
+        print("| " + " | ".join(bench(os.path.basename(log), args.count_cap)) + " |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
