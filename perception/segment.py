@@ -11,9 +11,14 @@
    approach see what lies behind the robot in the place).  Its star is read
    off that LPM, numbered from the arrival heading; a visit whose star turns
    out to be a plain corridor is dropped.
-4. The dstate left along and the one arrived on are the travelable ones
-   nearest the direction of motion on leaving / arriving; the travel length
-   is the path length between the two neighbourhoods.
+   Its star is made a valid observation (perception.startidy: an outward
+   ``none`` is midline, two fragments in one direction are one).
+4. The dstate left along and the one arrived on are the usable ones nearest
+   the direction of motion on leaving / arriving, within tie_tolerance_deg;
+   a visit with none there is a misread place and is dropped (said in the
+   notes), so that every travel is tied to a dstate at both ends and the log
+   stays one trace. The travel length is the path length between the two
+   neighbourhoods.
 """
 from __future__ import annotations
 
@@ -23,14 +28,29 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
-from perception.star import TRAVELABLE, Star
+from perception.lpm import LpmConfig
+from perception.star import Star
+from perception.startidy import dstate_near, tidy_star
 
 
 class SegmentConfig(NamedTuple):
+    """detector: reads each visit's star (5 cm LPM); detect: finds the place neighbourhoods
+    along the run (a 10 cm LPM analysed every half metre: the scan-by-scan search is what
+    costs, and a place neighbourhood is metres wide).
+    same_place_m: consecutive visits whose centres are this close are one visit.
+    gather_m: the scans within this of a visit's centre, around its stay, make its LPM.
+    motion_window_m: the stretch of trajectory that gives the direction of leaving / arriving.
+    tie_tolerance_deg: a travel leaves along (arrives on) a dstate at most this far from
+        the direction of motion, or the visit is dropped as a misread place.
+    min_separation_deg: two fragments of a star pointing closer than this: one is dropped."""
+
     detector: DetectorConfig = DetectorConfig()
+    detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
     same_place_m: float = 1.5
     gather_m: float = 4.0
     motion_window_m: float = 0.8
+    tie_tolerance_deg: float = 60.0
+    min_separation_deg: float = 15.0
 
 
 class Visit(NamedTuple):
@@ -55,6 +75,7 @@ class Travel(NamedTuple):
 class Segmentation(NamedTuple):
     visits: tuple[Visit, ...]
     travels: tuple[Travel, ...]
+    notes: tuple[str, ...] = ()  # what perception repaired or dropped, one line each
 
 
 def _path_length(xy: np.ndarray, i: int, j: int) -> float:
@@ -75,22 +96,6 @@ def _motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> f
     if math.hypot(*d) < 1e-6:
         return None
     return math.atan2(float(d[1]), float(d[0]))
-
-
-def nearest_dstate(star: Star, heading: float | None, arriving: bool) -> int | None:
-    """Travelable dstate nearest a heading; on arrival, one whose reverse is travelable
-    (the robot came in through that reverse) may be non-travelable itself."""
-    if heading is None:
-        return None
-    best = None
-    for i, d in enumerate(star.dstates):
-        ok = star.dstates[d.reverse_index].law in TRAVELABLE if arriving else d.law in TRAVELABLE
-        if not ok:
-            continue
-        diff = abs(math.remainder(d.heading_rad - heading, 2 * math.pi))
-        if best is None or diff < best[0]:
-            best = (diff, i)
-    return None if best is None else best[1]
 
 
 def raw_visits(records, config: DetectorConfig = DetectorConfig()) -> list[tuple[int, int, tuple[float, float]]]:
@@ -130,13 +135,13 @@ def merge_turn_backs(raw, same_place_m: float):
     return [(f, l, c) for f, l, c, _ in merged]
 
 
-def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentation:
-    """Visits and travels of a recorded run (records: perception.carmen.LaserRecord list)."""
-    xy = np.array([r.pose[:2] for r in records], dtype=float)
-    spans = merge_turn_backs(raw_visits(records, config.detector), config.same_place_m)
+def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: list[str]):
+    """(first, last, centre, star) of each span whose star, read from every scan of the
+    stay and of the approach and departure within gather_m, is a place; consecutive
+    ones at one place (centres within same_place_m) are one visit."""
+    tol = math.radians(config.min_separation_deg)
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
-        # the scans of this stay, and of the approach and departure while within gather_m
         lo, hi = first, last
         while lo > 0 and math.dist(xy[lo - 1], core) <= config.gather_m:
             lo -= 1
@@ -146,23 +151,67 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
                                config.detector)
-        if star is None or not star.is_place():
+        if star is None:
+            continue
+        star, fixes = tidy_star(star, tol)
+        notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
+        if not star.is_place():
             continue
         if visits and math.dist(visits[-1][2], star.center) < config.same_place_m:
             f0, _, c0, s0 = visits[-1]
             visits[-1] = (f0, last, c0, s0)
             continue
         visits.append((first, last, star.center, star))
+    return visits
+
+
+def _untied_visit(visits, xy: np.ndarray, config: SegmentConfig) -> tuple[int, str] | None:
+    """The first visit that a travel cannot be tied to: no usable dstate within
+    tie_tolerance_deg of the direction the robot left (or arrived) in."""
+    tol = math.radians(config.tie_tolerance_deg)
+    for k, (first, last, _, star) in enumerate(visits):
+        if k > 0 and dstate_near(star.dstates, _motion_heading(xy, first, False, config.motion_window_m),
+                                 tol, True) is None:
+            return k, "no dstate to arrive on"
+        if k + 1 < len(visits) and dstate_near(star.dstates, _motion_heading(xy, last, True, config.motion_window_m),
+                                               tol, False) is None:
+            return k, "no dstate to leave along"
+    return None
+
+
+def _join_same_place(visits, same_place_m: float):
+    """Consecutive visits at one place (a visit between them was dropped) are one visit."""
+    out: list[tuple[int, int, tuple[float, float], Star]] = []
+    for v in visits:
+        if out and math.dist(out[-1][2], v[2]) < same_place_m:
+            out[-1] = (out[-1][0], v[1], out[-1][2], out[-1][3])
+        else:
+            out.append(v)
+    return out
+
+
+def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentation:
+    """Visits and travels of a recorded run (records: perception.carmen.LaserRecord list).
+    Every travel between consecutive visits is tied to a dstate at both ends: a visit
+    whose star offers none in the direction of motion is dropped (a misread place) and
+    said in ``notes``, as are the repairs of perception.startidy."""
+    xy = np.array([r.pose[:2] for r in records], dtype=float)
+    notes: list[str] = []
+    spans = merge_turn_backs(raw_visits(records, config.detect), config.same_place_m)
+    visits = _read_visits(records, xy, spans, config, notes)
+    while (bad := _untied_visit(visits, xy, config)) is not None:
+        k, why = bad
+        first, last, core, _ = visits[k]
+        notes.append(f"scans {first}-{last}: place at ({core[0]:.1f}, {core[1]:.1f}) dropped ({why})")
+        visits = _join_same_place(visits[:k] + visits[k + 1:], config.same_place_m)
+    tol = math.radians(config.tie_tolerance_deg)
     out_visits = []
-    travels = []
     for k, (first, last, core, star) in enumerate(visits):
-        arrive = nearest_dstate(star, _motion_heading(xy, first, False, config.motion_window_m), True) if k else None
-        leave = (nearest_dstate(star, _motion_heading(xy, last, True, config.motion_window_m), False)
+        arrive = (dstate_near(star.dstates, _motion_heading(xy, first, False, config.motion_window_m), tol, True)
+                  if k else None)
+        leave = (dstate_near(star.dstates, _motion_heading(xy, last, True, config.motion_window_m), tol, False)
                  if k + 1 < len(visits) else None)
         out_visits.append(Visit(first, last, core, star, arrive, leave))
-    for k in range(len(out_visits) - 1):
-        a, b = out_visits[k], out_visits[k + 1]
-        if a.leave_dstate is None or b.arrive_dstate is None:
-            continue
-        travels.append(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, _path_length(xy, a.last, b.first)))
-    return Segmentation(tuple(out_visits), tuple(travels))
+    travels = tuple(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, _path_length(xy, a.last, b.first))
+                    for k, (a, b) in enumerate(zip(out_visits, out_visits[1:])))
+    return Segmentation(tuple(out_visits), travels, tuple(notes))

@@ -1,0 +1,79 @@
+"""Make a star read off a real laser's LPM a valid SPEC section 1 observation.
+
+Two repairs, each said in a note (the caller prints them):
+
+- An outward dstate (leaving through a gateway that opens a path fragment)
+  whose walls lie too far from its axis for midline or wall following gets law
+  ``none`` from perception.star; but a fragment that leaves through a gateway
+  is a path the robot can take (on a recorded log it often just did): it
+  becomes ``midline``. Inward dstates keep ``none`` / ``deadend``.
+- Two dstates that point the same way (within ``min_separation_rad``) cannot
+  both be fragments of one place: SPEC section 1's clockwise order needs
+  distinct headings, and a real place has no two paths leaving in one
+  direction. The fragment that ends here (the one with an inward dstate) is
+  dropped, both its dstates; of two through fragments, the later one.
+"""
+from __future__ import annotations
+
+import math
+
+from perception.star import MIDLINE, NONE, TRAVELABLE, Star, StarDstate
+
+
+def _close(a: float, b: float, tol: float) -> bool:
+    return abs(math.remainder(a - b, 2 * math.pi)) < tol
+
+
+def _drop_fragments(star: Star, drop: set[int]) -> Star:
+    """The star without the dstates of fragments ``drop``, renumbered in the same order."""
+    keep = [i for i, d in enumerate(star.dstates) if d.fragment not in drop]
+    new_index = {old: new for new, old in enumerate(keep)}
+    frag_ids = {f: k for k, f in enumerate(sorted({star.dstates[i].fragment for i in keep}))}
+    dstates = tuple(star.dstates[i]._replace(reverse_index=new_index[star.dstates[i].reverse_index],
+                                             fragment=frag_ids[star.dstates[i].fragment]) for i in keep)
+    return star._replace(dstates=dstates)
+
+
+def _clashing_fragment(star: Star, tol: float) -> int | None:
+    """A fragment to drop because one of its dstates points where another fragment's does."""
+    ds = star.dstates
+    for i in range(len(ds)):
+        for j in range(i + 1, len(ds)):
+            a, b = ds[i], ds[j]
+            if a.fragment == b.fragment or not _close(a.heading_rad, b.heading_rad, tol):
+                continue
+            ends_here = [d.fragment for d in (a, b)
+                         if not all(e.outward for e in ds if e.fragment == d.fragment)]
+            return ends_here[0] if ends_here else max(a.fragment, b.fragment)
+    return None
+
+
+def tidy_star(star: Star, min_separation_rad: float) -> tuple[Star, list[str]]:
+    """The star with outward ``none`` laws made ``midline`` and clashing fragments dropped,
+    and a note per repair."""
+    notes: list[str] = []
+    relabelled = tuple(d._replace(law=MIDLINE) if d.outward and d.law == NONE else d for d in star.dstates)
+    if relabelled != star.dstates:
+        notes.append(f"{sum(a != b for a, b in zip(relabelled, star.dstates))} outward dstate(s) "
+                     "with law none taken as midline")
+    star = star._replace(dstates=relabelled)
+    while (frag := _clashing_fragment(star, min_separation_rad)) is not None:
+        heading = next(d.heading_rad for d in star.dstates if d.fragment == frag)
+        notes.append(f"dropped a path fragment at {math.degrees(heading) % 360:.0f} deg: another "
+                     "fragment points the same way")
+        star = _drop_fragments(star, {frag})
+    return star, notes
+
+
+def dstate_near(dstates: tuple[StarDstate, ...], heading: float | None, tol: float, arriving: bool) -> int | None:
+    """The dstate nearest ``heading`` within ``tol`` that a travel can use: leaving, a
+    travelable one; arriving, one whose reverse is travelable (the robot came in through it)."""
+    if heading is None:
+        return None
+    best = None
+    for i, d in enumerate(dstates):
+        law = dstates[d.reverse_index].law if arriving else d.law
+        diff = abs(math.remainder(d.heading_rad - heading, 2 * math.pi))
+        if law in TRAVELABLE and diff <= tol and (best is None or diff < best[0]):
+            best = (diff, i)
+    return None if best is None else best[1]
