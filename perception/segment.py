@@ -30,7 +30,7 @@ import numpy as np
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
 from perception.star import Star
-from perception.startidy import dstate_near, tidy_star
+from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
 
 class SegmentConfig(NamedTuple):
@@ -165,6 +165,25 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     return visits
 
 
+def _repair_ties(visits, xy: np.ndarray, config: SegmentConfig, notes: list[str]):
+    """Each visit's star with a usable dstate where the robot arrived and left, when a
+    repair can give one (perception.startidy.with_travel_dstate), said in the notes."""
+    tol = math.radians(config.tie_tolerance_deg)
+    out = []
+    for k, (first, last, core, star) in enumerate(visits):
+        ends = [(_motion_heading(xy, first, False, config.motion_window_m), True)] if k > 0 else []
+        if k + 1 < len(visits):
+            ends.append((_motion_heading(xy, last, True, config.motion_window_m), False))
+        for heading, arriving in ends:
+            if heading is None:
+                continue
+            star, note = with_travel_dstate(star, heading, tol, arriving)
+            if note:
+                notes.append(f"scans {first}-{last}: {note}")
+        out.append((first, last, core, star))
+    return out
+
+
 def _untied_visit(visits, xy: np.ndarray, config: SegmentConfig) -> tuple[int, str] | None:
     """The first visit that a travel cannot be tied to: no usable dstate within
     tie_tolerance_deg of the direction the robot left (or arrived) in."""
@@ -198,7 +217,7 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     notes: list[str] = []
     spans = merge_turn_backs(raw_visits(records, config.detect), config.same_place_m)
-    visits = _read_visits(records, xy, spans, config, notes)
+    visits = _repair_ties(_read_visits(records, xy, spans, config, notes), xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
         k, why = bad
         first, last, core, _ = visits[k]

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 
+from perception.gateways import Gateway
 from perception.star import MIDLINE, NONE, TRAVELABLE, Star, StarDstate
 
 
@@ -77,3 +78,44 @@ def dstate_near(dstates: tuple[StarDstate, ...], heading: float | None, tol: flo
         if law in TRAVELABLE and diff <= tol and (best is None or diff < best[0]):
             best = (diff, i)
     return None if best is None else best[1]
+
+
+def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]]) -> Star:
+    """A star from (heading, law, outward, fragment, reverse position in items), numbered
+    clockwise from the dstate nearest the old dstate 0's heading."""
+    start = star.dstates[0].heading_rad if star.dstates else items[0][0]
+    order = sorted(range(len(items)), key=lambda k: ((start - items[k][0]) % (2 * math.pi), k))
+    pos = {old: new for new, old in enumerate(order)}
+    gw = {d.fragment: d.gateway for d in star.dstates}
+    dstates = []
+    for k in order:
+        heading, law, outward, frag, rev = items[k]
+        gateway = gw.get(frag) or Gateway(star.center, (star.center, star.center), heading, 0.0, True, -1, -1)
+        dstates.append(StarDstate(math.remainder(heading, 2 * math.pi), law, pos[rev], gateway, outward, frag))
+    return star._replace(dstates=tuple(dstates))
+
+
+def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool) -> tuple[Star, str | None]:
+    """The star repaired so that a travel along ``heading`` (leaving) or arriving facing
+    ``heading`` has a usable dstate within ``tol``: the robot's own motion shows a path
+    fragment there. A fragment said to end here (inward dstate on the robot's line) is a
+    through fragment instead; a fragment seen nowhere on that line is added as one that
+    ends here. Returns the star unchanged and None when it needs no repair or when a
+    repair would put two dstates in one direction."""
+    out_heading = heading + math.pi if arriving else heading  # the way the fragment leaves
+    if dstate_near(star.dstates, heading, tol, arriving) is not None:
+        return star, None
+    items = [(d.heading_rad, d.law, d.outward, d.fragment, d.reverse_index) for d in star.dstates]
+    for k, d in enumerate(star.dstates):
+        if not d.outward and _close(d.heading_rad, out_heading, tol):
+            items[k] = (d.heading_rad, MIDLINE, True, d.fragment, d.reverse_index)
+            return _renumbered(star, items), (f"the fragment at {math.degrees(d.heading_rad) % 360:.0f} deg "
+                                              "goes through: the robot drove along it")
+    if any(_close(d.heading_rad, out_heading, tol) or _close(d.heading_rad, out_heading + math.pi, tol)
+           for d in star.dstates):
+        return star, None
+    frag = 1 + max((d.fragment for d in star.dstates), default=-1)
+    n = len(items)
+    items += [(out_heading, MIDLINE, True, frag, n + 1), (out_heading + math.pi, NONE, False, frag, n)]
+    return _renumbered(star, items), (f"added a path fragment at {math.degrees(out_heading) % 360:.0f} deg: "
+                                      "the robot drove along it")

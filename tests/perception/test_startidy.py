@@ -3,7 +3,7 @@ import math
 
 from perception.gateways import Gateway
 from perception.star import Star, StarDstate
-from perception.startidy import dstate_near, tidy_star
+from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
 GW = Gateway((0.0, 0.0), ((0.0, -1.0), (0.0, 1.0)), 0.0, 2.0, True, 0, 0)
 
@@ -46,3 +46,27 @@ def test_a_travel_is_tied_only_within_the_tolerance_and_only_to_usable_dstates()
     assert dstate_near(s.dstates, math.radians(260), tol, arriving=True) == 3  # came in through 90
     assert dstate_near(s.dstates, math.radians(135), math.radians(30), arriving=False) is None
     assert dstate_near(s.dstates, None, tol, arriving=False) is None
+
+
+def test_a_fragment_said_to_end_here_goes_through_when_the_robot_drove_on():
+    # L corner read as two ending fragments: out 180 / in 0, out 90 / in 270; the robot drives on east
+    s = star((180, "midline", 3, True, 0), (90, "midline", 2, True, 1), (270, "deadend", 1, False, 1),
+             (0, "deadend", 0, False, 0))
+    fixed, note = with_travel_dstate(s, math.radians(5), math.radians(60), arriving=False)
+    assert note and "goes through" in note
+    k = dstate_near(fixed.dstates, math.radians(5), math.radians(60), arriving=False)
+    assert k is not None and fixed.dstates[k].law == "midline" and fixed.dstates[k].outward
+
+
+def test_a_fragment_seen_nowhere_is_added_where_the_robot_came_in():
+    # a dead end read without the corridor the robot came along from the south (heading north)
+    s = star((0, "midline", 1, True, 0), (180, "deadend", 0, False, 0))
+    fixed, note = with_travel_dstate(s, math.radians(90), math.radians(60), arriving=True)
+    assert note and "added" in note and len(fixed.dstates) == 4
+    headings = [round(math.degrees(d.heading_rad)) % 360 for d in fixed.dstates]
+    assert headings == [0, 270, 180, 90]  # clockwise, from the old dstate 0
+    j = dstate_near(fixed.dstates, math.radians(90), math.radians(60), arriving=True)
+    assert fixed.dstates[j].law == "none" and fixed.dstates[fixed.dstates[j].reverse_index].law == "midline"
+    assert all(fixed.dstates[d.reverse_index].reverse_index == i for i, d in enumerate(fixed.dstates))
+    # nothing to repair when a usable dstate is there; no repair that would clash
+    assert with_travel_dstate(s, 0.0, math.radians(60), arriving=False) == (s, None)
