@@ -12,6 +12,7 @@ tests/data/truth/<log>.truth.json (docs/log-truth.md). Same defaults for every l
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import sys
@@ -50,7 +51,7 @@ def fmt(x) -> str:
     return "-" if x is None else f"{x:.2f}"
 
 
-def bench(log: str, cap: int) -> list[str]:
+def bench(log: str, cap: int, details: bool = False) -> list[str]:
     start = time.perf_counter()
     records = read_laser(LOGS_DIR / log)
     truth = load_truth(TRUTH_DIR / truth_name(log))
@@ -82,6 +83,12 @@ def bench(log: str, cap: int) -> list[str]:
     map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
     segs = [(s.place, s.to_place) for s in topo.undirected_segments()]
     s = score_map(truth, truth_of, map_of, segs, trajectory)
+    if details:
+        for v, visit in enumerate(seg.visits):
+            laws = " ".join(f"{d.law[:3]}{round(math.degrees(d.heading_rad)) % 360}" for d in visit.star.dstates)
+            print(f"  visit {v} scans {visit.first}-{visit.last} at ({poses[v][0]:.1f}, {poses[v][1]:.1f}) "
+                  f"truth {truth_of[v]} map {map_of[v]} | {laws}", file=sys.stderr)
+        print("  cuts at visits", run.cuts, file=sys.stderr)
     splits = len(seg.visits) - 1 - len(run.obs.travels)
     return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(run.obs.travels)), str(splits),
             f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
@@ -99,11 +106,12 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("logs", nargs="*", default=list(LOGS))
     ap.add_argument("--count-cap", type=int, default=1000)
+    ap.add_argument("--details", action="store_true", help="each visit's truth, map place and star (stderr)")
     args = ap.parse_args(argv)
     print("| " + " | ".join(HEAD) + " |")
     print("|" + "---|" * len(HEAD))
     for log in args.logs:
-        print("| " + " | ".join(bench(os.path.basename(log), args.count_cap)) + " |", flush=True)
+        print("| " + " | ".join(bench(os.path.basename(log), args.count_cap, args.details)) + " |", flush=True)
     return 0
 
 

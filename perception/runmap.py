@@ -6,6 +6,8 @@ trajectory and detected places together.
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from perception.lpm import LocalPerceptualModel, LpmConfig
@@ -60,3 +62,79 @@ def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(),
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+class TruthOverlay(NamedTuple):
+    """Truth places (x, y, radius) and segments (pairs of place indices) to draw over a run."""
+
+    places: tuple[tuple[float, float, float], ...]
+    segments: tuple[tuple[int, int], ...]
+
+
+def draw_replay_map(grid: LocalPerceptualModel, records, path, visit_xy, place_of_visit,
+                    segments=(), misperceived=(), truth: TruthOverlay | None = None,
+                    title: str = "") -> None:
+    """PNG of a replayed map on the log's own map: each visit a dot coloured (and
+    numbered) by its place in the preferred map, the map's segments as lines between
+    place centres (the mean of their visits), misperceived visits ringed in red, and
+    the truth places (crosses, radius circles) and segments (dashed) when given.
+
+    visit_xy: each visit's (x, y); place_of_visit: each visit's map place (None: no place);
+    segments: pairs of map places; misperceived: visit numbers the map judged misread."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    occ = grid.occupancy()
+    img = np.full(occ.shape, 0.85)
+    img[occ == 1] = 1.0
+    img[occ == 2] = 0.3
+    res = grid.resolution
+    ext = (grid.origin[0], grid.origin[0] + grid.n * res, grid.origin[1], grid.origin[1] + grid.n * res)
+    poses = np.array([r.pose[:2] for r in records])
+    lo, hi = poses.min(axis=0) - 3.0, poses.max(axis=0) + 3.0
+    fig, ax = plt.subplots(figsize=(11, 11 * (hi[1] - lo[1]) / (hi[0] - lo[0]) + 0.6), dpi=100)
+    ax.imshow(img, origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1, interpolation="nearest")
+    ax.plot(poses[:, 0], poses[:, 1], "-", color="tab:blue", lw=0.5, alpha=0.35)
+    if truth is not None:
+        _draw_truth(ax, truth)
+    centres = place_centres(visit_xy, place_of_visit)
+    for p, q in segments:
+        if p in centres and q in centres:
+            ax.plot([centres[p][0], centres[q][0]], [centres[p][1], centres[q][1]], "-", color="tab:orange", lw=2)
+    cmap = plt.get_cmap("tab20")
+    for v, ((x, y), p) in enumerate(zip(visit_xy, place_of_visit)):
+        colour = "black" if p is None else cmap(p % 20)
+        ax.plot(x, y, "o", color=colour, ms=7, mec="black", mew=0.5)
+        if v in misperceived:
+            ax.plot(x, y, "o", mfc="none", mec="red", ms=14, mew=2)
+    for p, (x, y) in centres.items():
+        ax.annotate(f"P{p}", (x, y), fontsize=8, xytext=(5, 5), textcoords="offset points")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.tick_params(labelsize=7)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def place_centres(visit_xy, place_of_visit) -> dict[int, tuple[float, float]]:
+    """Each map place's centre: the mean position of its visits."""
+    groups: dict[int, list] = {}
+    for xy, p in zip(visit_xy, place_of_visit):
+        if p is not None:
+            groups.setdefault(p, []).append(xy)
+    return {p: tuple(np.mean(np.array(xys, dtype=float), axis=0)) for p, xys in sorted(groups.items())}
+
+
+def _draw_truth(ax, truth: TruthOverlay) -> None:
+    import matplotlib.pyplot as plt
+    for a, b in truth.segments:
+        (xa, ya, _), (xb, yb, _) = truth.places[a], truth.places[b]
+        ax.plot([xa, xb], [ya, yb], "--", color="tab:green", lw=1, alpha=0.8)
+    for i, (x, y, r) in enumerate(truth.places):
+        ax.add_patch(plt.Circle((x, y), r, fill=False, color="tab:green", lw=0.8, alpha=0.8))
+        ax.plot(x, y, "x", color="tab:green", ms=8, mew=1.5)
+        ax.annotate(f"T{i}", (x, y), color="tab:green", fontsize=7, xytext=(-12, -10), textcoords="offset points")

@@ -151,7 +151,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
                                config.detector)
-        if star is None:
+        if star is None or not star.is_place():
             continue
         star, fixes = tidy_star(star, tol)
         notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)

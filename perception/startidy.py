@@ -1,12 +1,16 @@
 """Make a star read off a real laser's LPM a valid SPEC section 1 observation.
 
-Two repairs, each said in a note (the caller prints them):
+Repairs, each said in a note (the caller prints them):
 
-- An outward dstate (leaving through a gateway that opens a path fragment)
-  whose walls lie too far from its axis for midline or wall following gets law
-  ``none`` from perception.star; but a fragment that leaves through a gateway
-  is a path the robot can take (on a recorded log it often just did): it
-  becomes ``midline``. Inward dstates keep ``none`` / ``deadend``.
+- Laws are coarsened: every outward dstate (leaving through a gateway that
+  opens a path fragment) is ``midline`` and every inward one ``deadend``. On
+  a real laser log the finer laws are not a property of the place but of the
+  pass: whether a wall was seen within 1.5 m of the axis (midline, wall
+  following or ``none``), whether the far wall of an ending fragment was
+  seen (``deadend`` or ``none``) depend on where the robot drove, the glass
+  and the people; the abducer needs the same star on every pass. A fragment
+  that leaves through a gateway is a path the robot can take (on a recorded
+  log it often just did).
 - Two dstates that point the same way (within ``min_separation_rad``) cannot
   both be fragments of one place: SPEC section 1's clockwise order needs
   distinct headings, and a real place has no two paths leaving in one
@@ -18,7 +22,7 @@ from __future__ import annotations
 import math
 
 from perception.gateways import Gateway
-from perception.star import MIDLINE, NONE, TRAVELABLE, Star, StarDstate
+from perception.star import DEADEND, MIDLINE, TRAVELABLE, Star, StarDstate
 
 
 def _close(a: float, b: float, tol: float) -> bool:
@@ -50,14 +54,10 @@ def _clashing_fragment(star: Star, tol: float) -> int | None:
 
 
 def tidy_star(star: Star, min_separation_rad: float) -> tuple[Star, list[str]]:
-    """The star with outward ``none`` laws made ``midline`` and clashing fragments dropped,
-    and a note per repair."""
+    """The star with coarse laws (outward midline, inward deadend) and clashing fragments
+    dropped, and a note per fragment dropped."""
     notes: list[str] = []
-    relabelled = tuple(d._replace(law=MIDLINE) if d.outward and d.law == NONE else d for d in star.dstates)
-    if relabelled != star.dstates:
-        notes.append(f"{sum(a != b for a, b in zip(relabelled, star.dstates))} outward dstate(s) "
-                     "with law none taken as midline")
-    star = star._replace(dstates=relabelled)
+    star = star._replace(dstates=tuple(d._replace(law=MIDLINE if d.outward else DEADEND) for d in star.dstates))
     while (frag := _clashing_fragment(star, min_separation_rad)) is not None:
         heading = next(d.heading_rad for d in star.dstates if d.fragment == frag)
         notes.append(f"dropped a path fragment at {math.degrees(heading) % 360:.0f} deg: another "
@@ -116,6 +116,6 @@ def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool) -
         return star, None
     frag = 1 + max((d.fragment for d in star.dstates), default=-1)
     n = len(items)
-    items += [(out_heading, MIDLINE, True, frag, n + 1), (out_heading + math.pi, NONE, False, frag, n)]
+    items += [(out_heading, MIDLINE, True, frag, n + 1), (out_heading + math.pi, DEADEND, False, frag, n)]
     return _renumbered(star, items), (f"added a path fragment at {math.degrees(out_heading) % 360:.0f} deg: "
                                       "the robot drove along it")

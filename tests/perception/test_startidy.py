@@ -14,10 +14,11 @@ def star(*ds) -> Star:
                 (0.0, 0.0), (GW,))
 
 
-def test_outward_none_is_midline_and_inward_none_stays():
-    s = star((90, "none", 1, True, 0), (270, "none", 0, False, 0))
+def test_laws_are_coarse_outward_midline_inward_deadend():
+    s = star((90, "none", 1, True, 0), (270, "none", 0, False, 0), (200, "leftwall", 3, True, 1),
+             (20, "rightwall", 2, True, 1))
     tidy, notes = tidy_star(s, math.radians(15))
-    assert tidy.laws == ("midline", "none") and len(notes) == 1
+    assert tidy.laws == ("midline", "deadend", "midline", "midline") and notes == []
 
 
 def test_a_fragment_ending_here_in_the_direction_of_another_is_dropped():
@@ -34,7 +35,7 @@ def test_well_separated_fragments_are_kept_unchanged():
     s = star((180, "midline", 2, True, 0), (90, "midline", 3, True, 1), (0, "midline", 0, True, 0),
              (270, "deadend", 1, False, 1))
     tidy, notes = tidy_star(s, math.radians(15))
-    assert tidy == s and notes == []
+    assert tidy == s and notes == []  # already coarse: unchanged
 
 
 def test_a_travel_is_tied_only_within_the_tolerance_and_only_to_usable_dstates():
@@ -66,7 +67,7 @@ def test_a_fragment_seen_nowhere_is_added_where_the_robot_came_in():
     headings = [round(math.degrees(d.heading_rad)) % 360 for d in fixed.dstates]
     assert headings == [0, 270, 180, 90]  # clockwise, from the old dstate 0
     j = dstate_near(fixed.dstates, math.radians(90), math.radians(60), arriving=True)
-    assert fixed.dstates[j].law == "none" and fixed.dstates[fixed.dstates[j].reverse_index].law == "midline"
+    assert fixed.dstates[j].law == "deadend" and fixed.dstates[fixed.dstates[j].reverse_index].law == "midline"
     assert all(fixed.dstates[d.reverse_index].reverse_index == i for i, d in enumerate(fixed.dstates))
     # nothing to repair when a usable dstate is there; no repair that would clash
     assert with_travel_dstate(s, 0.0, math.radians(60), arriving=False) == (s, None)
