@@ -5,17 +5,44 @@ perception segments the run into visits (place neighbourhoods, each with the
 star read off an LPM of the scans gathered there) and travels (the dstate
 left along, the one arrived on, the odometric length); this module writes
 those as SPEC facts, abduces the map online, and writes the same outputs as
-``explore`` (no ground truth: map.json's ``truth`` is null). A travel the
-segmentation could not tie to a dstate at either end cannot be a fact: the
-visit after it starts a new trace, and the replay says so.
+``explore`` (map.json's ``truth`` is filled only with ``--truth``, see
+:mod:`bridge.replay.truth`). Perception ties every travel to a dstate at both
+ends (perception.segment); a travel that still is not tied cannot be a fact:
+the visit after it starts a new trace, and the replay says so.
 """
 from __future__ import annotations
 
 import os
+import re
+import time
+from typing import Callable, NamedTuple
 
+from bridge.abduce.online import OnlineRun, abduce_online
+from bridge.facts.errors import describe_errors
 from bridge.facts.schema import TRAVEL_LAWS, Observations, Travel, TravelLength
+from bridge.facts.validate import validate
 from bridge.facts.visit import length_cm, star_facts
-from perception.runmap import build_run_map, draw_run_map
+from bridge.replay.truth import ReplayTruth, visit_record
+from perception.logtruth import LogTruth
+from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
+from perception.segment import segment_run
+
+
+class PerceptionError(ValueError):
+    """Perception produced facts that break SPEC section 1 (the message lists them)."""
+
+
+class Replay(NamedTuple):
+    """A replayed log: perception's segmentation, the facts, the online run, the
+    notes (what perception repaired or dropped, travels left out) and each online
+    step's time (s)."""
+
+    seg: object
+    obs: Observations
+    run: OnlineRun
+    notes: list[str]
+    step_s: list[float]
+    segment_s: float
 
 
 def segmentation_facts(seg) -> tuple[Observations, list[str]]:
@@ -38,9 +65,56 @@ def segmentation_facts(seg) -> tuple[Observations, list[str]]:
     return obs, notes
 
 
-def draw_run(records, seg, run, folder: str) -> None:
-    """run.png: the log's scans as a map, with the visits' place centres."""
-    grid = build_run_map(records)
-    places = [v.core_xy for v in seg.visits]
-    draw_run_map(grid, records, os.path.join(folder, "run.png"), places=places,
-                 title=f"{len(seg.visits)} visits")
+def replay_records(records, *, cap: int, out=None,
+                   progress: Callable[[str], None] | None = None) -> Replay:
+    """Segment a log's records, check the facts (PerceptionError when they break SPEC
+    section 1) and abduce the map online, timing each step."""
+    start = time.perf_counter()
+    seg = segment_run(records)
+    segment_s = time.perf_counter() - start
+    obs, notes = segmentation_facts(seg)
+    errors = validate(obs)
+    if errors:
+        raise PerceptionError(describe_errors(errors))
+    if progress:
+        progress(f"{len(seg.visits)} visits, {len(obs.travels)} travels ({segment_s:.1f} s); abducing online:")
+    steps: list[float] = []
+    last = [time.perf_counter()]
+
+    def on_step(_v, _result) -> None:
+        now = time.perf_counter()
+        steps.append(now - last[0])
+        last[0] = now
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step)
+    return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s)
+
+
+def misperceived_visits(result) -> set[int]:
+    """Visits the preferred map judged misperceived (SPEC section 7), from the
+    result's ``misperceived`` items when it has any: each item's first integer."""
+    out: set[int] = set()
+    for item in getattr(result, "misperceived", None) or ():
+        found = re.search(r"-?\d+", str(item.get("visit", "") if isinstance(item, dict) else item))
+        if found:
+            out.add(int(found.group()))
+    return out
+
+
+def draw_run(records, rep: Replay, folder: str, truth: LogTruth | None = None,
+             scored: ReplayTruth | None = None) -> None:
+    """run.png: the map on the log: visits coloured by their place in the preferred map,
+    segments between place centres, misperceived visits ringed, the truth when its
+    places are in the log's frame."""
+    topo = rep.run.result.map
+    xy = [records[visit_record(rep.seg, records, v)].pose[:2] for v in range(len(rep.seg.visits))]
+    place_of = [topo.place_of.get(v) for v in range(len(xy))]
+    segments = [(s.place, s.to_place) for s in topo.undirected_segments()]
+    overlay = None
+    if truth is not None and scored is not None and scored.in_log_frame:
+        overlay = TruthOverlay(tuple((p.x, p.y, p.radius_m) for p in truth.places), tuple(sorted(truth.segments)))
+    wrong = misperceived_visits(rep.run.result)
+    title = (f"{len(xy)} visits, {topo.num_places} places (colour, P), {topo.num_segments} segments"
+             + (f", {len(wrong)} misperceived (red rings)" if wrong else "")
+             + ("; truth: green T" if overlay else "; truth not drawn (not in this log's frame)" if truth else ""))
+    draw_replay_map(build_run_map(records), records, os.path.join(folder, "run.png"), xy, place_of, segments,
+                    misperceived=wrong, truth=overlay, title=title)

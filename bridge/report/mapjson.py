@@ -6,12 +6,18 @@ import json
 from typing import Any
 
 from bridge.abduce.topomap import Result
-from bridge.report.truth import TruthCounts
+from bridge.report.truth import TruthCounts, partition_is_true
 
 
 def map_json(result: Result, *, visits: int, travels: int,
-             truth: TruthCounts | None = None) -> dict[str, Any]:
-    """The SPEC section 6 dictionary for a solved result."""
+             truth: TruthCounts | None = None,
+             visit_poses: list[tuple[float, float, float]] | None = None,
+             place_of_visit: list[int | None] | None = None) -> dict[str, Any]:
+    """The SPEC section 6 dictionary for a solved result. ``visit_poses`` (m, m, rad)
+    fills ``visit_poses``; ``place_of_visit`` (each visit's true place) fills
+    ``truth.place_of_visit`` and makes ``truth.correct`` also require the true
+    partition of the visits (a ``truth.num_paths`` of None is not compared: a log's
+    hand-drawn truth has no paths)."""
     topo = result.map
     if topo is None:
         raise ValueError("no map to write: the observations have no consistent map")
@@ -29,13 +35,19 @@ def map_json(result: Result, *, visits: int, travels: int,
         "candidates_capped": result.capped,
         "visits": visits,
         "travels": travels,
-        "truth": None,
     }
+    if visit_poses is not None:
+        out["visit_poses"] = [[round(float(x), 3), round(float(y), 3), round(float(th), 4)]
+                              for x, y, th in visit_poses]
+    out["truth"] = None
     if truth is not None:
+        sizes = (topo.num_places, topo.num_paths, topo.num_segments)
         out["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
                         "num_segments": truth.num_segments,
-                        "correct": (topo.num_places, topo.num_paths, topo.num_segments)
-                        == tuple(truth)}
+                        "correct": all(t is None or s == t for s, t in zip(sizes, truth))}
+        if place_of_visit is not None:
+            out["truth"]["place_of_visit"] = list(place_of_visit)
+            out["truth"]["correct"] = out["truth"]["correct"] and partition_is_true(topo, list(place_of_visit))
     return out
 
 

@@ -7,10 +7,11 @@ from bridge.abduce.topomap import TopoMap
 
 
 class TruthCounts(NamedTuple):
-    """Ground-truth size of a world's explored part, to score a map against."""
+    """Ground-truth size of a world's explored part, to score a map against
+    (num_paths None: the truth does not know it, as for a log's hand-drawn truth)."""
 
     num_places: int
-    num_paths: int
+    num_paths: int | None
     num_segments: int
 
 

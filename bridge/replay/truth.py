@@ -1,0 +1,82 @@
+"""A replayed map against a log's hand-drawn topological truth (issue 11).
+
+The truth (``--truth FILE``, format in docs/log-truth.md) lists place centres
+in the log's frame; :mod:`perception.logtruth` does the pure scoring. This
+module ties it to a replay: each visit's pose (where the robot stood nearest
+the visit's place centre), a drifting log's poses carried into its corrected
+log's frame (the corrected log is looked for beside the replayed one), the
+truth counts of map.json, and the score line replay prints.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import NamedTuple
+
+from bridge.abduce.topomap import TopoMap
+from bridge.report.truth import TruthCounts
+from perception.angles import wrap_angle
+from perception.carmen import read_laser
+from perception.logtruth import (LogTruth, MapScore, carry_to_reference, place_of_visit, route_places,
+                                 route_segments, score_map)
+
+
+class ReplayTruth(NamedTuple):
+    """The truth side of a replay: visits' true places, the truth's counts and the scores."""
+
+    place_of_visit: list[int | None]
+    counts: TruthCounts
+    score: MapScore
+    in_log_frame: bool  # the truth's places are in the replayed log's frame (drawable on run.png)
+
+
+def visit_record(seg, records, v: int) -> int:
+    """The record of visit v where the robot stood nearest the visit's place centre."""
+    visit = seg.visits[v]
+    cx, cy = visit.core_xy
+    return min(range(visit.first, visit.last + 1),
+               key=lambda i: (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2)
+
+
+def visit_poses(seg, records) -> list[tuple[float, float, float]]:
+    """Each visit's pose (m, m, rad) in the log's frame."""
+    poses = [records[visit_record(seg, records, v)].pose for v in range(len(seg.visits))]
+    return [(p.x, p.y, float(wrap_angle(p.theta))) for p in poses]
+
+
+def _truth_frame(truth: LogTruth, records, log_path: str, indices):
+    """Poses of ``records[indices]`` and of the whole trajectory in the truth's frame."""
+    if truth.reference_log is None:
+        return [tuple(records[i].pose) for i in indices], [r.pose[:2] for r in records]
+    ref_path = Path(log_path).parent / truth.reference_log
+    reference = read_laser(ref_path)
+    poses = carry_to_reference(records, reference, indices)
+    trajectory = [p[:2] for p in carry_to_reference(records, reference, range(len(records)))]
+    return poses, trajectory
+
+
+def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) -> ReplayTruth:
+    """Score the preferred map of a replay against ``truth``. Raises OSError or
+    ValueError when a drifting log's reference log is missing or shares no scan."""
+    poses, trajectory = _truth_frame(truth, records, log_path,
+                                     [visit_record(seg, records, v) for v in range(len(seg.visits))])
+    truth_of = place_of_visit(truth, poses)
+    map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
+    segments = [(s.place, s.to_place) for s in topo.undirected_segments()]
+    score = score_map(truth, truth_of, map_of, segments, trajectory)
+    met = set(route_places(truth, trajectory)) | {t for t in truth_of if t is not None}
+    counts = TruthCounts(len(met), None, len(route_segments(truth, trajectory)))
+    return ReplayTruth(truth_of, counts, score, truth.reference_log is None)
+
+
+def _ratio(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def score_line(rt: ReplayTruth) -> str:
+    """One line on the replay's scores against the truth."""
+    s = rt.score
+    return (f"truth: {rt.counts.num_places} true places met, {rt.counts.num_segments} true segments driven; "
+            f"{s.visits_at_no_place} of {s.visits} visits at no true place; place recall {_ratio(s.place_recall)}, "
+            f"same-place precision {_ratio(s.same_precision)} recall {_ratio(s.same_recall)}, "
+            f"segment precision {_ratio(s.segment_precision)} recall {_ratio(s.segment_recall)}; "
+            f"exact partition {'yes' if s.exact else 'no'}")
