@@ -4,7 +4,8 @@
 
 Per log: scans, visits, travels, trace splits (traces - 1: travels perception
 could not tie to dstates plus the abducer's cuts), places / paths / segments
-of the preferred map, place recall, same-place precision and recall over
+of the preferred map, pass recall (passes of the route through truth places
+that perception made a visit of), place recall, same-place precision and recall over
 visit pairs, segment precision and recall, exact partition, star agreement
 (of the visit pairs at one true place, the share whose perceived stars agree:
 same laws and reverses under a rotation, one heading offset within 30
@@ -112,14 +113,14 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     steps = rep.step_s or [0.0]
     return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(rep.run.obs.travels)), str(splits),
             f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
-            f"{s.visits_at_no_place}", fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
+            f"{s.visits_at_no_place}", fmt(scored.pass_recall), fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
             fmt(s.segment_precision), fmt(s.segment_recall), "yes" if s.exact else "no",
             fmt(star_agreement(seg, scored.place_of_visit)),
             f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", f"{elapsed:.0f}"]
 
 
 HEAD = ["log", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
-        "visits at no place", "place recall", "same P", "same R", "seg P", "seg R", "exact", "star agreement",
+        "visits at no place", "pass recall", "place recall", "same P", "same R", "seg P", "seg R", "exact", "star agreement",
         "step median/max s", "perception s", "time s"]
 
 

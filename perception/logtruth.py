@@ -133,6 +133,30 @@ def route_segments(truth: LogTruth, trajectory_xy) -> frozenset[tuple[int, int]]
     return frozenset(pairs & truth.segments)
 
 
+def route_passes(truth: LogTruth, trajectory_xy) -> list[tuple[int, int, int]]:
+    """Each pass of the route through a truth place: (place, first index, last index) of
+    the stretch of poses within the place's radius (a stretch that leaves the radius
+    only to come back, at no other place between, is one pass)."""
+    passes: list[list[int]] = []
+    for i, place in enumerate(place_of_visit(truth, trajectory_xy)):
+        if place is None:
+            continue
+        if passes and passes[-1][0] == place:
+            passes[-1][2] = i
+        else:
+            passes.append([place, i, i])
+    return [(p, a, b) for p, a, b in passes]
+
+
+def pass_recall(passes: Sequence[tuple[int, int, int]], visit_spans: Sequence[tuple[int, int]],
+                truth_of: Sequence[int | None]) -> float | None:
+    """Share of the route's passes through truth places that perception made a visit of:
+    a visit at that true place whose records (first, last) overlap the pass."""
+    seen = sum(any(t == place and f <= last and l >= first for (f, l), t in zip(visit_spans, truth_of))
+               for place, first, last in passes)
+    return _ratio(seen, len(passes))
+
+
 def _ratio(num: int, den: int) -> float | None:
     return None if den == 0 else num / den
 

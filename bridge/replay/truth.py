@@ -16,8 +16,8 @@ from bridge.abduce.topomap import TopoMap
 from bridge.report.truth import TruthCounts
 from perception.angles import wrap_angle
 from perception.carmen import read_laser
-from perception.logtruth import (LogTruth, MapScore, carry_to_reference, place_of_visit, route_places,
-                                 route_segments, score_map)
+from perception.logtruth import (LogTruth, MapScore, carry_to_reference, pass_recall, place_of_visit,
+                                 route_passes, route_places, route_segments, score_map)
 
 
 class ReplayTruth(NamedTuple):
@@ -26,6 +26,7 @@ class ReplayTruth(NamedTuple):
     place_of_visit: list[int | None]
     counts: TruthCounts
     score: MapScore
+    pass_recall: float | None  # passes of the route through truth places that got a visit
     in_log_frame: bool  # the truth's places are in the replayed log's frame (drawable on run.png)
 
 
@@ -65,7 +66,9 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
     score = score_map(truth, truth_of, map_of, segments, trajectory)
     met = set(route_places(truth, trajectory)) | {t for t in truth_of if t is not None}
     counts = TruthCounts(len(met), None, len(route_segments(truth, trajectory)))
-    return ReplayTruth(truth_of, counts, score, truth.reference_log is None)
+    spans = [(v.first, v.last) for v in seg.visits]
+    passes = pass_recall(route_passes(truth, trajectory), spans, truth_of)
+    return ReplayTruth(truth_of, counts, score, passes, truth.reference_log is None)
 
 
 def _ratio(x: float | None) -> str:
@@ -76,7 +79,8 @@ def score_line(rt: ReplayTruth) -> str:
     """One line on the replay's scores against the truth."""
     s = rt.score
     return (f"truth: {rt.counts.num_places} true places met, {rt.counts.num_segments} true segments driven; "
-            f"{s.visits_at_no_place} of {s.visits} visits at no true place; place recall {_ratio(s.place_recall)}, "
+            f"{s.visits_at_no_place} of {s.visits} visits at no true place; pass recall {_ratio(rt.pass_recall)}, "
+            f"place recall {_ratio(s.place_recall)}, "
             f"same-place precision {_ratio(s.same_precision)} recall {_ratio(s.same_recall)}, "
             f"segment precision {_ratio(s.segment_precision)} recall {_ratio(s.segment_recall)}; "
             f"exact partition {'yes' if s.exact else 'no'}")

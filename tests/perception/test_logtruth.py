@@ -12,8 +12,8 @@ import pytest
 from perception.carmen import LaserRecord
 from perception.lpm import Pose, Scan
 from perception.logtruth import (LogTruth, TruthFormatError, TruthPlace, carry_to_reference, load_truth,
-                                 map_place_truth, place_of_visit, route_places, route_segments, scan_anchors,
-                                 score_map)
+                                 map_place_truth, pass_recall, place_of_visit, route_passes, route_places,
+                                 route_segments, scan_anchors, score_map)
 
 TRUTH_DIR = Path(__file__).resolve().parents[1] / "data" / "truth"
 
@@ -34,6 +34,18 @@ def test_route_places_and_segments_come_from_the_trajectory():
     assert route_places(L, ROUTE) == [0, 1, 2, 1]
     assert route_segments(L, ROUTE) == {(0, 1), (1, 2)}
     assert route_segments(L, [(0, 0), (5, 0)]) == frozenset()
+
+
+def test_passes_through_places_and_the_share_perception_made_visits_of():
+    passes = route_passes(L, ROUTE)
+    assert [p for p, _, _ in passes] == [0, 1, 2, 1]
+    (a0, a1), (b0, b1) = passes[0][1:], passes[1][1:]
+    assert a0 == 0 and a1 < b0 <= b1
+    # visits of the first two passes only, and one at the wrong place over the third
+    spans = [(a0, a1), (b0, b1), passes[2][1:]]
+    assert pass_recall(passes, spans, [0, 1, 0]) == 0.5
+    assert pass_recall(passes, spans + [passes[3][1:]], [0, 1, 2, 1]) == 1.0
+    assert pass_recall([], [], []) is None
 
 
 def test_the_true_map_scores_one_everywhere_and_is_exact():
