@@ -114,7 +114,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(rep.run.obs.travels)), str(splits),
             f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
             f"{s.visits_at_no_place}", fmt(scored.pass_recall), fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
-            fmt(s.segment_precision), fmt(s.segment_recall), "yes" if s.exact else "no",
+            fmt(s.segment_precision), fmt(s.segment_recall), "yes" if scored.exact else "no",
             fmt(star_agreement(seg, scored.place_of_visit)),
             f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", f"{elapsed:.0f}"]
 

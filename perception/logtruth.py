@@ -12,8 +12,8 @@ a map's grouping of visits into places and its segments:
 - segment precision / recall: a map segment is right when its two places
   stand for two different truth places joined by a truth segment; recall is
   over the truth segments the route drove along;
-- exact: every visit has a true place and the map groups the visits exactly
-  as the truth does (every pair agrees), SPEC section 6's partition.
+(whether the map groups the visits exactly as the truth does, SPEC section 6's
+partition, is the shared check bridge.report.truth.partition_is_true, not here).
 
 A log whose poses drift (raw odometry) has no places of its own: its truth
 names the truth of the corrected log of the same run, and its poses are
@@ -65,7 +65,6 @@ class MapScore(NamedTuple):
     same_recall: float | None
     segment_precision: float | None
     segment_recall: float | None
-    exact: bool
 
 
 def load_truth(path) -> LogTruth:
@@ -208,10 +207,9 @@ def score_map(truth: LogTruth, truth_of: Sequence[int | None], map_of: Sequence[
             hit.add((min(a, b), max(a, b)))
     driven = route_segments(truth, trajectory_xy) | hit
     nulls = sum(t is None for t in truth_of)
-    exact = nulls == 0 and None not in map_of and both == map_same == truth_same
     return MapScore(len(truth_of), nulls, len(visited), _ratio(len(got & visited), len(visited)),
                     _ratio(both, map_same), _ratio(both, truth_same),
-                    _ratio(right, len(map_segments)), _ratio(len(hit & driven), len(driven)), exact)
+                    _ratio(right, len(map_segments)), _ratio(len(hit & driven), len(driven)))
 
 
 def scan_anchors(records, reference_records) -> list[tuple[int, int]]:

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from bridge.abduce.topomap import TopoMap
-from bridge.report.truth import TruthCounts
+from bridge.report.truth import TruthCounts, partition_is_true
 from perception.angles import wrap_angle
 from perception.carmen import read_laser
 from perception.logtruth import (LogTruth, MapScore, carry_to_reference, pass_recall, place_of_visit,
@@ -27,6 +27,7 @@ class ReplayTruth(NamedTuple):
     counts: TruthCounts
     score: MapScore
     pass_recall: float | None  # passes of the route through truth places that got a visit
+    exact: bool  # the map groups the visits as the truth does (the shared partition check)
     in_log_frame: bool  # the truth's places are in the replayed log's frame (drawable on run.png)
 
 
@@ -68,7 +69,8 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
     counts = TruthCounts(len(met), None, len(route_segments(truth, trajectory)))
     spans = [(v.first, v.last) for v in seg.visits]
     passes = pass_recall(route_passes(truth, trajectory), spans, truth_of)
-    return ReplayTruth(truth_of, counts, score, passes, truth.reference_log is None)
+    return ReplayTruth(truth_of, counts, score, passes, partition_is_true(topo, truth_of),
+                       truth.reference_log is None)
 
 
 def _ratio(x: float | None) -> str:
@@ -83,4 +85,4 @@ def score_line(rt: ReplayTruth) -> str:
             f"place recall {_ratio(s.place_recall)}, "
             f"same-place precision {_ratio(s.same_precision)} recall {_ratio(s.same_recall)}, "
             f"segment precision {_ratio(s.segment_precision)} recall {_ratio(s.segment_recall)}; "
-            f"exact partition {'yes' if s.exact else 'no'}")
+            f"exact partition {'yes' if rt.exact else 'no'}")

@@ -48,17 +48,17 @@ def test_passes_through_places_and_the_share_perception_made_visits_of():
     assert pass_recall([], [], []) is None
 
 
-def test_the_true_map_scores_one_everywhere_and_is_exact():
+def test_the_true_map_scores_one_everywhere():
     truth_of = place_of_visit(L, POSES)
     s = score_map(L, truth_of, [7, 8, 9, 8], [(7, 8), (8, 9)], ROUTE)
     assert (s.place_recall, s.same_precision, s.same_recall, s.segment_precision, s.segment_recall) == (1, 1, 1, 1, 1)
-    assert s.exact and s.visits_at_no_place == 0 and s.places_visited == 3
+    assert s.visits_at_no_place == 0 and s.places_visited == 3
 
 
 def test_a_split_place_loses_same_place_recall_not_precision():
     # the map gives B's two visits two places: the one true same pair is missed
     s = score_map(L, [0, 1, 2, 1], [0, 1, 2, 3], [(0, 1), (1, 2), (2, 3)], ROUTE)
-    assert s.same_precision is None and s.same_recall == 0.0 and not s.exact
+    assert s.same_precision is None and s.same_recall == 0.0
     # segments: 0-1 is A-B, 1-2 is B-C, 2-3 is C-B again: three right, both truth segments hit
     assert s.segment_precision == 1.0 and s.segment_recall == 1.0
 
@@ -66,13 +66,13 @@ def test_a_split_place_loses_same_place_recall_not_precision():
 def test_a_merged_place_loses_same_place_precision():
     # A and B's first visit grouped as one place: 3 same pairs claimed, 1 true
     s = score_map(L, [0, 1, 2, 1], [0, 0, 2, 0], [(0, 2)], ROUTE)
-    assert s.same_precision == pytest.approx(1 / 3) and s.same_recall == 1.0 and not s.exact
+    assert s.same_precision == pytest.approx(1 / 3) and s.same_recall == 1.0
     assert s.place_recall == 1.0
 
 
-def test_a_visit_at_no_true_place_breaks_exactness_and_a_wrong_segment_counts():
+def test_a_visit_at_no_true_place_and_a_wrong_segment_count():
     s = score_map(L, [0, None, 2, 1], [0, 1, 2, 3], [(0, 1), (0, 2)], ROUTE)
-    assert not s.exact and s.visits_at_no_place == 1
+    assert s.visits_at_no_place == 1
     # map place 1 stands for no true place; 0-2 is A-C, no truth segment: no segment right
     assert s.segment_precision == 0.0 and s.segment_recall == 0.0
     assert s.place_recall == 1.0  # A, B, C each still have a visit
