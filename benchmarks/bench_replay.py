@@ -29,6 +29,7 @@ sys.path.insert(0, str(ROOT))
 
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
+from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
@@ -53,9 +54,9 @@ def same_star(a, b, tol_deg: float = 30.0) -> bool:
         pairs = [(a.dstates[i], b.dstates[(i + r) % k]) for i in range(k)]
         if any(x.law != y.law or (x.reverse_index + r) % k != y.reverse_index for x, y in pairs):
             continue
-        offs = [math.remainder(y.heading_rad - x.heading_rad, 2 * math.pi) for x, y in pairs]
+        offs = [wrap_angle(y.heading_rad - x.heading_rad) for x, y in pairs]
         mean = math.atan2(sum(math.sin(o) for o in offs), sum(math.cos(o) for o in offs))
-        if all(abs(math.remainder(o - mean, 2 * math.pi)) <= math.radians(tol_deg) for o in offs):
+        if all(angle_diff(o, mean) <= math.radians(tol_deg) for o in offs):
             return True
     return False
 

@@ -29,6 +29,8 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
+from perception.angles import wrap_angle
+
 PLACE_KINDS = ("junction", "turn", "end", "room", "hall")
 
 
@@ -246,10 +248,10 @@ def _relative(a, b) -> tuple[float, float, float]:
     """Pose b in the frame of pose a."""
     dx, dy = b[0] - a[0], b[1] - a[1]
     c, s = math.cos(a[2]), math.sin(a[2])
-    return (c * dx + s * dy, -s * dx + c * dy, math.remainder(b[2] - a[2], 2 * math.pi))
+    return (c * dx + s * dy, -s * dx + c * dy, float(wrap_angle(b[2] - a[2])))
 
 
 def _compose(a, rel) -> tuple[float, float, float]:
     c, s = math.cos(a[2]), math.sin(a[2])
     return (a[0] + c * rel[0] - s * rel[1], a[1] + s * rel[0] + c * rel[1],
-            math.remainder(a[2] + rel[2], 2 * math.pi))
+            float(wrap_angle(a[2] + rel[2])))

@@ -8,9 +8,13 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import matplotlib
 import numpy as np
 
-from perception.lpm import LocalPerceptualModel, LpmConfig
+matplotlib.use("Agg")   # headless: pictures are written to files
+import matplotlib.pyplot as plt  # noqa: E402
+
+from perception.lpm import LocalPerceptualModel, LpmConfig  # noqa: E402
 
 
 def build_run_map(records, resolution_m: float = 0.1, margin_m: float = 8.0,
@@ -31,10 +35,6 @@ def build_run_map(records, resolution_m: float = 0.1, margin_m: float = 8.0,
 def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(), title: str = "",
                  tick_m: float = 2.0, view=None) -> None:
     """PNG of the run map with trajectory, optional detected places (dots) and truth points (x)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     occ = grid.occupancy()
     img = np.full(occ.shape, 0.75)
     img[occ == 1] = 1.0
@@ -81,10 +81,6 @@ def draw_replay_map(grid: LocalPerceptualModel, records, path, visit_xy, place_o
 
     visit_xy: each visit's (x, y); place_of_visit: each visit's map place (None: no place);
     segments: pairs of map places; misperceived: visit numbers the map judged misread."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     occ = grid.occupancy()
     img = np.full(occ.shape, 0.85)
     img[occ == 1] = 1.0
@@ -130,7 +126,6 @@ def place_centres(visit_xy, place_of_visit) -> dict[int, tuple[float, float]]:
 
 
 def _draw_truth(ax, truth: TruthOverlay) -> None:
-    import matplotlib.pyplot as plt
     for a, b in truth.segments:
         (xa, ya, _), (xb, yb, _) = truth.places[a], truth.places[b]
         ax.plot([xa, xb], [ya, yb], "--", color="tab:green", lw=1, alpha=0.8)

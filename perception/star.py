@@ -32,8 +32,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.angles import TAU, angle_diff, wrap_angle
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
+from perception.places import find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
 MIDLINE, LEFTWALL, RIGHTWALL, DEADEND, NONE = "midline", "leftwall", "rightwall", "deadend", "none"
@@ -49,8 +52,8 @@ class StarConfig(NamedTuple):
         180 - pair_angle_deg apart.
     pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
 
-    law_wall_m: float = 1.5
-    law_open_m: float = 2.0
+    law_wall_m: float = LAW_WALL_M
+    law_open_m: float = LAW_OPEN_M
     law_sample_m: tuple[float, float] = (0.3, 1.5)
     law_search_m: float = 3.0
     pair_angle_deg: float = 45.0
@@ -255,9 +258,9 @@ def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Ga
     start = arrival_heading if arrival_heading is not None else (raw[0][0] if raw else 0.0)
 
     if raw:
-        nearest = min(raw, key=lambda it: abs(math.remainder(it[0] - start, 2 * math.pi)))
+        nearest = min(raw, key=lambda it: angle_diff(it[0], start))
         start = nearest[0]
-    order = sorted(raw, key=lambda it: ((start - it[0]) % (2 * math.pi), it[5], it[3]))
+    order = sorted(raw, key=lambda it: ((start - it[0]) % TAU, it[5], it[3]))
     index_of = {(it[5], it[3]): k for k, it in enumerate(order)}
     dstates = []
     for it in order:
@@ -266,7 +269,7 @@ def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Ga
             rev = index_of[(partner[key], True)]
         else:
             rev = index_of[(key, not outward)]
-        dstates.append(StarDstate(float(math.remainder(heading, 2 * math.pi)), law, rev, g, outward, frag))
+        dstates.append(StarDstate(float(wrap_angle(heading)), law, rev, g, outward, frag))
     return Star(tuple(dstates), (float(center[0]), float(center[1])), tuple(gateways))
 
 
@@ -284,7 +287,6 @@ def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float
                  star_config: StarConfig = StarConfig()) -> Star | None:
     """The star of the place nearest `near_xy` (default: the LPM centre), or None if the LPM shows
     no place there (see perception.places.find_place_cores)."""
-    from perception.places import find_place_cores
     graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton_config)
     frame = GridFrame(lpm.origin, lpm.resolution)
     xy = near_xy if near_xy is not None else lpm.center

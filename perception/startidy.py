@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import math
 
+from perception.angles import angle_diff, wrap_angle
 from perception.gateways import Gateway
 from perception.star import DEADEND, MIDLINE, TRAVELABLE, Star, StarDstate
 
 
 def _close(a: float, b: float, tol: float) -> bool:
-    return abs(math.remainder(a - b, 2 * math.pi)) < tol
+    return angle_diff(a, b) < tol
 
 
 def _drop_fragments(star: Star, drop: set[int]) -> Star:
@@ -74,7 +75,7 @@ def dstate_near(dstates: tuple[StarDstate, ...], heading: float | None, tol: flo
     best = None
     for i, d in enumerate(dstates):
         law = dstates[d.reverse_index].law if arriving else d.law
-        diff = abs(math.remainder(d.heading_rad - heading, 2 * math.pi))
+        diff = angle_diff(d.heading_rad, heading)
         if law in TRAVELABLE and diff <= tol and (best is None or diff < best[0]):
             best = (diff, i)
     return None if best is None else best[1]
@@ -91,7 +92,7 @@ def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]]) -> S
     for k in order:
         heading, law, outward, frag, rev = items[k]
         gateway = gw.get(frag) or Gateway(star.center, (star.center, star.center), heading, 0.0, True, -1, -1)
-        dstates.append(StarDstate(math.remainder(heading, 2 * math.pi), law, pos[rev], gateway, outward, frag))
+        dstates.append(StarDstate(float(wrap_angle(heading)), law, pos[rev], gateway, outward, frag))
     return star._replace(dstates=tuple(dstates))
 
 

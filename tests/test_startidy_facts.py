@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from bridge.facts.schema import Travel
 from bridge.facts.validate import validate
 from bridge.facts.visit import star_facts
+from perception.angles import angle_diff
 from perception.star import Star
 from perception.startidy import _renumbered, dstate_near, tidy_star, with_travel_dstate
 
@@ -42,5 +43,5 @@ def test_tidied_and_repaired_stars_are_valid_spec_observations(frags, arrive, le
         obs.travels.append(Travel(0, i, 1, j))
     assert validate(obs) == []
     headings = [d.heading_rad for d in star.dstates]
-    assert all(abs(math.remainder(a - b, 2 * math.pi)) >= math.radians(15) - 1e-9
+    assert all(angle_diff(a, b) >= math.radians(15) - 1e-9
                for k, a in enumerate(headings) for b in headings[k + 1:])

@@ -11,8 +11,9 @@ from bridge.facts.schema import TRAVEL_LAWS
 from perception.angles import angle_diff, wrap_angle
 from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
 from perception.lpm import Pose, make_scan
-from sim.control import free_ahead, travel, turn_to
+from sim.control import travel, turn_to
 from sim.robot import Robot
+from sim.scanview import free_ahead
 
 #: Metres of approach (odometric path) whose scans go into a place's LPM.
 APPROACH_M = 4.0

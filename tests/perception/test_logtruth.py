@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from perception.angles import angle_diff
 from perception.carmen import LaserRecord
 from perception.lpm import Pose, Scan
 from perception.logtruth import (LogTruth, TruthFormatError, TruthPlace, carry_to_reference, load_truth,
@@ -135,6 +136,6 @@ def test_poses_are_carried_into_the_reference_frame_through_shared_scans():
     got = carry_to_reference(raw, ref, [0, 2, 3])
     for (x, y, th), want in zip(got, [(0.5, 0, 0), (2.5, 0.2, 0.3), ref_poses[3]]):
         assert (x, y) == pytest.approx(want[:2], abs=1e-9)
-        assert math.remainder(th - want[2], 2 * math.pi) == pytest.approx(0, abs=1e-9)
+        assert angle_diff(th, want[2]) == pytest.approx(0, abs=1e-9)
     with pytest.raises(ValueError, match="share no scan"):
         carry_to_reference(raw[:1], ref, [0])

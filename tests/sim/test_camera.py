@@ -6,31 +6,13 @@ import time
 import numpy as np
 import pytest
 
-from perception.radial import (
-    column_to_bearing,
-    edge_events,
-    image_signature,
-    radial_bearings,
-    radial_edges,
-    similarity,
-)
+from perception.angles import angle_diff
+from perception.panorama import column_to_bearing, radial_bearings, radial_edges
+from perception.radial import image_signature, similarity
+from perception.travel_events import edge_events
 from sim.appearance import Appearance, surfaces_of
-from sim.camera import (
-    Camera,
-    CameraConfig,
-    cast_panorama,
-    column_bearings,
-    main,
-    wall_rows,
-)
-from sim.geometry import (
-    Pose,
-    cast_fan,
-    polygon_edges,
-    rectangle,
-    regular_polygon,
-    union_boundary,
-)
+from sim.camera import Camera, CameraConfig, cast_panorama, column_bearings, main
+from sim.geometry import Pose, cast_fan, polygon_edges, rectangle, regular_polygon, union_boundary
 from sim.world import World
 from sim.worlds import load
 
@@ -57,6 +39,14 @@ def test_column_bearings_centre_ahead_left_positive():
     assert b[0] == pytest.approx(math.pi)
     # perception uses the same rule
     assert np.allclose(column_to_bearing(np.arange(1, 720), 720), b[1:])
+
+
+def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
+    """Image rows (fractional, top edge of the image = 0) of the top and the bottom of a wall
+    at horizontal ``distance`` metres, by the pinhole model: the expected geometry."""
+    f, h = config.focal, config.height / 2.0
+    return (h - f * (config.wall_height - config.camera_height) / distance,
+            h + f * config.camera_height / distance)
 
 
 def test_wall_straight_ahead_at_centre_column_with_right_apparent_height():
@@ -124,7 +114,7 @@ def test_brightness_changes_intensities_not_edges():
     edges = radial_bearings(base.image)
     for other in (dark, bright):
         found = radial_bearings(other.image)
-        near = np.min(np.abs((edges[:, None] - found[None, :] + math.pi) % (2 * math.pi) - math.pi), axis=1)
+        near = np.min(angle_diff(edges[:, None], found[None, :]), axis=1)
         assert np.mean(near <= math.radians(1.0)) >= 0.9
         assert abs(len(found) - len(edges)) <= max(2, len(edges) // 10)
 
