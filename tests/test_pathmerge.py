@@ -8,24 +8,19 @@ from itertools import permutations
 import numpy as np
 import pytest
 
+from bridge.merge.bmm import BernoulliMixture, fit_bernoulli_mixture
 from bridge.merge.features import FEATURE_LENGTH, features_from_observations, traces, view_sequences
-from bridge.merge.pathmerge import (
-    BernoulliMixture,
+from bridge.merge.hmm import (
     HmmParams,
-    MergeParams,
-    ViewRef,
-    find_overlaps,
-    fit_bernoulli_mixture,
-    fit_views,
     initial_log_probabilities,
     lost_state,
-    merge_pair,
-    merge_paths,
-    similarity_matrix,
     transition_log_matrix,
     viterbi_align,
 )
-from bridge.synthetic.graphworld import aces_grid, simulate
+from bridge.merge.overlaps import find_overlaps, similarity_matrix
+from bridge.merge.pathmerge import MergeParams, ViewRef, fit_views, merge_pair, merge_paths
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
 
 FEATURES = 60

@@ -1,5 +1,5 @@
 """Panoramas at the visits of a synthetic run: appearance facts (A9) for a
-:class:`~bridge.synthetic.graphworld.Run` on a graph world, rendered by
+:class:`~bridge.synthetic.graphrun.Run` on a graph world, rendered by
 :class:`sim.camera.Camera` in a simulator world drawn the same way (the true
 place of the visit, with position noise, facing the way the robot arrived).
 
@@ -10,7 +10,6 @@ is drawn from a generator seeded by the caller's ``seed``, in visit order.
 """
 from __future__ import annotations
 
-import math
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -23,7 +22,10 @@ from bridge.facts.appearance import (
     with_appearance,
 )
 from bridge.facts.schema import LooksDifferent, LooksSame, Observations
-from bridge.synthetic.graphworld import GraphWorld, Run, aces_grid
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import Run
+from bridge.synthetic.graphworld import GraphWorld
+from perception.angles import wrap_angle
 from perception.radial import Signature, image_signature
 from sim.camera import Camera
 
@@ -73,7 +75,7 @@ def visit_poses(run: Run, graph: GraphWorld, sim_world, mapping: Mapping[int, in
         p = places[mapping[g]]
         theta = graph.stars[g][run.offset_of[v]].heading
         dx, dy = (rng.normal(0.0, noise_xy, 2) if noise_xy > 0 else (0.0, 0.0))
-        poses.append((p.x + float(dx), p.y + float(dy), math.remainder(theta, 2 * math.pi)))
+        poses.append((p.x + float(dx), p.y + float(dy), wrap_angle(theta)))
     return poses
 
 
