@@ -1,0 +1,143 @@
+"""Replay every shared laser log against its hand-drawn truth (issue 11).
+
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N]
+
+Per log: scans, visits, travels, trace splits (traces - 1: travels perception
+could not tie to dstates plus the abducer's cuts), places / paths / segments
+of the preferred map, pass recall (passes of the route through truth places
+that perception made a visit of), place recall, same-place precision and recall over
+visit pairs, segment precision and recall, exact partition, star agreement
+(of the visit pairs at one true place, the share whose perceived stars agree:
+same laws and reverses under a rotation, one heading offset within 30
+degrees; perception alone, before the abducer), the online
+step's median and maximum time, perception's time and the whole replay's
+time (reading the log, perception, abduction; not the pictures). Truths:
+tests/data/truth/<log>.truth.json (docs/log-truth.md). Same defaults for every log.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
+from bridge.replay.truth import score_replay, visit_record  # noqa: E402
+from perception.angles import angle_diff, wrap_angle  # noqa: E402
+from perception.carmen import read_laser  # noqa: E402
+from perception.logtruth import load_truth  # noqa: E402
+from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
+
+LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
+TRUTH_DIR = ROOT / "tests" / "data" / "truth"
+LOGS = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz", "csail-corrected.log.gz",
+        "intel-raw-odometry.clf.gz")
+
+
+def truth_name(log: str) -> str:
+    return log.split(".")[0] + ".truth.json"
+
+
+def same_star(a, b, tol_deg: float = 30.0) -> bool:
+    """Two stars agree: same size, and under some rotation the same laws, the same
+    reverse pairs and one common heading offset (within tol_deg for every dstate)."""
+    k = len(a.dstates)
+    if k != len(b.dstates):
+        return False
+    for r in range(k):
+        pairs = [(a.dstates[i], b.dstates[(i + r) % k]) for i in range(k)]
+        if any(x.law != y.law or (x.reverse_index + r) % k != y.reverse_index for x, y in pairs):
+            continue
+        offs = [wrap_angle(y.heading_rad - x.heading_rad) for x, y in pairs]
+        mean = math.atan2(sum(math.sin(o) for o in offs), sum(math.cos(o) for o in offs))
+        if all(angle_diff(o, mean) <= math.radians(tol_deg) for o in offs):
+            return True
+    return False
+
+
+def star_agreement(seg, truth_of) -> float | None:
+    """Of the pairs of visits at one true place, the share whose stars agree (perception alone)."""
+    pairs = agree = 0
+    for i in range(len(truth_of)):
+        for j in range(i + 1, len(truth_of)):
+            if truth_of[i] is not None and truth_of[i] == truth_of[j]:
+                pairs += 1
+                agree += same_star(seg.visits[i].star, seg.visits[j].star)
+    return agree / pairs if pairs else None
+
+
+def fmt(x) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log: bool) -> None:
+    """run_<log>.png: the replayed map on the log's own map (with the truth when in its frame)."""
+    os.makedirs(folder, exist_ok=True)
+    overlay = TruthOverlay(tuple((p.x, p.y, p.radius_m) for p in truth.places), tuple(sorted(truth.segments)))
+    xy = [records[visit_record(seg, records, v)].pose[:2] for v in range(len(seg.visits))]
+    draw_replay_map(build_run_map(records), records, os.path.join(folder, f"run_{log.split('.')[0]}.png"),
+                    xy, map_of, segs, truth=overlay if frame_is_log else None,
+                    title=f"{log}: {len(seg.visits)} visits, {len(set(map_of))} places (colour, P), "
+                          + ("truth places T (green)" if frame_is_log else "truth not drawn: drifting frame"))
+
+
+def bench(log: str, cap: int, details: bool = False, pictures: str | None = None) -> list[str]:
+    start = time.perf_counter()
+    path = LOGS_DIR / log
+    records = read_laser(path)
+    truth = load_truth(TRUTH_DIR / truth_name(log))
+    try:
+        rep = replay_records(records, cap=cap)
+    except PerceptionError as exc:
+        return [log.split(".")[0], str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
+    elapsed = time.perf_counter() - start
+    topo = rep.run.result.map
+    scored = score_replay(truth, rep.seg, records, str(path), topo)
+    s, seg = scored.score, rep.seg
+    map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
+    if pictures:
+        draw(pictures, log, records, truth, seg, map_of, [(x.place, x.to_place) for x in topo.undirected_segments()],
+             scored.in_log_frame)
+    if details:
+        for v, visit in enumerate(seg.visits):
+            laws = " ".join(f"{d.law[:3]}{round(math.degrees(d.heading_rad)) % 360}" for d in visit.star.dstates)
+            print(f"  visit {v} scans {visit.first}-{visit.last} truth {scored.place_of_visit[v]} "
+                  f"map {map_of[v]} | {laws}", file=sys.stderr)
+        print("  cuts at visits", rep.run.cuts, file=sys.stderr)
+    splits = len(seg.visits) - 1 - len(rep.run.obs.travels)
+    steps = rep.step_s or [0.0]
+    return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(rep.run.obs.travels)), str(splits),
+            f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
+            f"{s.visits_at_no_place}", fmt(scored.pass_recall), fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
+            fmt(s.segment_precision), fmt(s.segment_recall), "yes" if scored.exact else "no",
+            fmt(star_agreement(seg, scored.place_of_visit)),
+            f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", f"{elapsed:.0f}"]
+
+
+HEAD = ["log", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
+        "visits at no place", "pass recall", "place recall", "same P", "same R", "seg P", "seg R", "exact", "star agreement",
+        "step median/max s", "perception s", "time s"]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("logs", nargs="*", default=list(LOGS))
+    ap.add_argument("--count-cap", type=int, default=1000)
+    ap.add_argument("--pictures", metavar="DIR", help="write run_<log>.png there")
+    ap.add_argument("--details", action="store_true", help="each visit's truth, map place and star (stderr)")
+    args = ap.parse_args(argv)
+    print("| " + " | ".join(HEAD) + " |")
+    print("|" + "---|" * len(HEAD))
+    for log in args.logs:
+        print("| " + " | ".join(bench(os.path.basename(log), args.count_cap, args.details, args.pictures)) + " |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
