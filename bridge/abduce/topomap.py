@@ -154,6 +154,11 @@ class Result:
     def satisfiable(self) -> bool:
         return self.map is not None
 
+    @property
+    def misperceived(self) -> tuple[Misperceived, ...]:
+        """What the preferred map judged wrong (SPEC section 7)."""
+        return () if self.map is None else self.map.misperceived
+
 
 class Decoder:
     """Turns models into TopoMaps, knowing the stars of the visits seen."""
