@@ -1,6 +1,6 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N]
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
 
 Per log: scans, visits, travels, trace splits (traces - 1: travels perception
 could not tie to dstates plus the abducer's cuts), places / paths / segments
@@ -87,13 +87,14 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
                           + ("truth places T (green)" if frame_is_log else "truth not drawn: drifting frame"))
 
 
-def bench(log: str, cap: int, details: bool = False, pictures: str | None = None) -> list[str]:
+def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
+          misperception: bool = True) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     try:
-        rep = replay_records(records, cap=cap)
+        rep = replay_records(records, cap=cap, misperception=misperception)
     except PerceptionError as exc:
         return [log.split(".")[0], str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -131,11 +132,15 @@ def main(argv=None) -> int:
     ap.add_argument("--count-cap", type=int, default=1000)
     ap.add_argument("--pictures", metavar="DIR", help="write run_<log>.png there")
     ap.add_argument("--details", action="store_true", help="each visit's truth, map place and star (stderr)")
+    ap.add_argument("--misperception", choices=["on", "off"], default="on",
+                    help="the abducer's misperception (asp/misperception.lp), as replay's flag")
     args = ap.parse_args(argv)
     print("| " + " | ".join(HEAD) + " |")
     print("|" + "---|" * len(HEAD))
     for log in args.logs:
-        print("| " + " | ".join(bench(os.path.basename(log), args.count_cap, args.details, args.pictures)) + " |", flush=True)
+        row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
+                    args.misperception == "on")
+        print("| " + " | ".join(row) + " |", flush=True)
     return 0
 
 
