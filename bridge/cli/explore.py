@@ -54,7 +54,10 @@ def run_explore(args: argparse.Namespace) -> int:
         print("no map: nothing to write", file=sys.stderr)
         return EXIT_INTERRUPTED if run.interrupted else 1
     with StopRequest("finishing the output folder first"):
-        data = _write(args, world, run, online, appearance_consts(appearance))
+        consts = appearance_consts(appearance)
+        if getattr(args, "misperception", "off") == "on":
+            consts = {**(consts or {}), "misperception": 1}
+        data = _write(args, world, run, online, consts)
     t = data["truth"]
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "

@@ -96,6 +96,7 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     try:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
+                             constants={"misperception": 1 if args.misperception == "on" else 0},
                              title=f"{os.path.basename(args.log)}: preferred map, relaxed layout",
                              visit_poses=visit_poses(rep.seg, records),
                              place_of_visit=scored.place_of_visit if scored else None)
