@@ -44,13 +44,8 @@ def draw_lpm(lpm: LocalPerceptualModel, graph: SkeletonGraph | None, star: Star 
         ax.plot(cx, cy, "*", color="tab:red", ms=10)
         for i, d in enumerate(star.dstates):
             base = d.gateway.point if d.outward else star.center
-            length = 0.9
-            dx, dy = length * math.cos(d.heading_rad), length * math.sin(d.heading_rad)
-            colour = "tab:red" if d.outward else "tab:purple"
-            ax.annotate("", xy=(base[0] + dx, base[1] + dy), xytext=base,
-                        arrowprops=dict(arrowstyle="->", color=colour, lw=1.5))
-            ax.text(base[0] + 1.25 * dx, base[1] + 1.25 * dy, f"{i}:{d.law}", color=colour, fontsize=7,
-                    ha="center", va="center")
+            _dstate_arrow(ax, base, d.heading_rad, f"{i}:{d.law}", "tab:red" if d.outward else "tab:purple")
+    _legend(ax, star is not None, graph is not None)
     if robot_xy is not None:
         ax.plot(*robot_xy, "s", color="tab:cyan", ms=5)
     ax.set_xlim(ext[0], ext[1])
@@ -58,5 +53,34 @@ def draw_lpm(lpm: LocalPerceptualModel, graph: SkeletonGraph | None, star: Star 
     ax.set_title(title, fontsize=8)
     ax.tick_params(labelsize=6)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Software": None})
     plt.close(fig)
+
+
+def _dstate_arrow(ax, base, heading: float, label: str, colour: str, length: float = 0.9) -> None:
+    """An arrow from ``base`` along ``heading`` with its label just beyond the
+    tip, anchored on the side facing the arrow, so text and arrow never overlap."""
+    c, s = math.cos(heading), math.sin(heading)
+    tip = (base[0] + length * c, base[1] + length * s)
+    ax.annotate("", xy=tip, xytext=base, arrowprops=dict(arrowstyle="->", color=colour, lw=1.5))
+    ha = "left" if c > 0.3 else "right" if c < -0.3 else "center"
+    va = "bottom" if s > 0.3 else "top" if s < -0.3 else "center"
+    ax.text(tip[0] + 0.15 * c, tip[1] + 0.15 * s, label, color=colour, fontsize=7, ha=ha, va=va,
+            bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+
+
+def _legend(ax, with_star: bool, with_skeleton: bool) -> None:
+    """What the colours mean."""
+    from matplotlib.lines import Line2D
+    items = []
+    if with_skeleton:
+        items.append(Line2D([], [], color="tab:blue", lw=1, label="skeleton (medial axis)"))
+    if with_star:
+        items += [Line2D([], [], color="tab:green", lw=2, label="gateway opening a path fragment"),
+                  Line2D([], [], color="tab:orange", lw=2, label="gateway opening none"),
+                  Line2D([], [], color="tab:red", marker=">", lw=1.5, label="outward dstate i:law"),
+                  Line2D([], [], color="tab:purple", marker=">", lw=1.5,
+                         label="inward dstate i:law (fragment ends here)"),
+                  Line2D([], [], color="tab:red", marker="*", lw=0, ms=9, label="place centre")]
+    if items:
+        ax.legend(handles=items, loc="lower right", fontsize=6, framealpha=0.85)
