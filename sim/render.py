@@ -40,7 +40,7 @@ def render(world: World, path: str, trajectory: Sequence[Pose] = (), scan: Scan 
     if truth and world.truth is not None:
         for p in world.truth.places:
             ax.plot(p.x, p.y, "o", color="tab:orange", ms=6, zorder=3)
-            ax.annotate(str(p.id), (p.x, p.y), textcoords="offset points", xytext=(5, 5), fontsize=8)
+            ax.annotate(f"T{p.id}", (p.x, p.y), textcoords="offset points", xytext=(5, 5), fontsize=8)
             for d in p.star:
                 L = 1.6
                 ax.annotate("", xy=(p.x + L * math.cos(d.heading), p.y + L * math.sin(d.heading)),
@@ -62,17 +62,28 @@ def render(world: World, path: str, trajectory: Sequence[Pose] = (), scan: Scan 
         wy = scan_pose.y + s * pts[:, 0] + c * pts[:, 1]
         ax.plot(wx, wy, ".", color="tab:red", ms=2, label="scan")
         ax.plot(scan_pose.x, scan_pose.y, "s", color="tab:red", ms=6)
-    if len(trajectory) or scan is not None:
-        ax.legend(loc="upper right", fontsize=8)
+    if truth and world.truth is not None:
+        _truth_legend_entries(ax)
+    if len(trajectory) or scan is not None or (truth and world.truth is not None):
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85)
     pad = 1.0
     ax.set_xlim(xmin - pad, xmax + pad)
     ax.set_ylim(ymin - pad, ymax + pad)
     ax.set_aspect("equal")
     ax.set_title(title or world.name)
     fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")     # the legend sits outside the axes
     plt.close(fig)
     return path
+
+
+def _truth_legend_entries(ax) -> None:
+    """Legend entries for the ground truth: true places (labelled T<id>, the
+    world's own numbering, not the map's P<first visit>) and the arrow colour
+    of each control law."""
+    ax.plot([], [], "o", color="tab:orange", ms=6, label="true place T<id> (ground truth)")
+    for law, colour in LAW_COLOURS.items():
+        ax.plot([], [], "-", color=colour, lw=1.2, label=f"dstate: {law}")
 
 
 def main(argv: list[str] | None = None) -> int:
