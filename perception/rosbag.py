@@ -33,6 +33,7 @@ from typing import Iterable, NamedTuple
 
 import numpy as np
 
+from perception.angles import wrap_angle
 from perception.carmen import LaserRecord
 from perception.lpm import LpmError, Pose, make_scan
 
@@ -103,7 +104,7 @@ def compose(base: Pose, mount: Mount) -> Pose:
     """The laser's pose in the odometry frame, for the base at ``base``."""
     c, s = math.cos(base.theta), math.sin(base.theta)
     return Pose(base.x + c * mount.x - s * mount.y, base.y + s * mount.x + c * mount.y,
-                math.atan2(math.sin(base.theta + mount.yaw), math.cos(base.theta + mount.yaw)))
+                base.theta if mount.yaw == 0 else float(wrap_angle(base.theta + mount.yaw)))
 
 
 class _Series(NamedTuple):
@@ -124,10 +125,10 @@ class _Series(NamedTuple):
             return Pose(float(self.x[j]), float(self.y[j]), float(self.theta[j]))
         i = j - 1
         w = (stamp - t[i]) / (t[j] - t[i])
-        turn = math.atan2(math.sin(self.theta[j] - self.theta[i]), math.cos(self.theta[j] - self.theta[i]))
+        turn = wrap_angle(self.theta[j] - self.theta[i])
         th = self.theta[i] + w * turn
         return Pose(float(self.x[i] + w * (self.x[j] - self.x[i])),
-                    float(self.y[i] + w * (self.y[j] - self.y[i])), math.atan2(math.sin(th), math.cos(th)))
+                    float(self.y[i] + w * (self.y[j] - self.y[i])), float(wrap_angle(th)))
 
 
 def _series(samples: list[tuple[float, float, float, float]]) -> _Series:

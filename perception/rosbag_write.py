@@ -18,6 +18,7 @@ from typing import Sequence
 
 import numpy as np
 
+from perception.angles import wrap_angle
 from perception.carmen import LaserRecord
 from perception.lpm import Pose
 from perception.rosbag import Mount
@@ -30,7 +31,7 @@ def base_pose(laser: Pose, mount: Mount) -> Pose:
     th = laser.theta - mount.yaw
     c, s = math.cos(th), math.sin(th)
     return Pose(laser.x - c * mount.x + s * mount.y, laser.y - s * mount.x - c * mount.y,
-                math.atan2(math.sin(th), math.cos(th)))
+                laser.theta if mount.yaw == 0 else float(wrap_angle(th)))
 
 
 def _quaternion(yaw: float, upside_down: bool = False) -> tuple[float, float, float, float]:
