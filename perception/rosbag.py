@@ -27,11 +27,15 @@ cannot be placed then. ``laser_mount`` states the mount by hand instead.
 """
 from __future__ import annotations
 
+import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Iterable, NamedTuple
 
 import numpy as np
+from rosbags.highlevel import AnyReader, AnyReaderError
+from rosbags.typesys import Stores, get_typestore
 
 from perception.angles import wrap_angle
 from perception.carmen import LaserRecord
@@ -219,8 +223,6 @@ def choose_topics(topics: dict[str, str], bag: str, scan_topic: str | None = Non
 
 def _open(path: Path):
     """An open AnyReader (ROS 1 or ROS 2, with the standard message types as fallback)."""
-    from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.typesys import Stores, get_typestore
     if not path.exists():
         raise BagError(f"{path}: no such bag")
     try:
@@ -357,8 +359,6 @@ def describe(choice: BagChoice, records: Iterable[LaserRecord]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m perception.rosbag BAG [--scan-topic T] [--odom-topic T|tf]``: what the bag gives."""
-    import argparse
-    import sys
     parser = argparse.ArgumentParser(prog="python -m perception.rosbag",
                                      description="Read a ROS 1 / ROS 2 bag's LaserScan and odometry as "
                                                  "perception records and say what was read.")

@@ -17,6 +17,10 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+from rosbags.rosbag1 import Writer as Writer1
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer as Writer2
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from perception.angles import wrap_angle
 from perception.carmen import LaserRecord
@@ -91,13 +95,10 @@ def _odometry(types, ros1: bool, seconds: float, pose: Pose, odom_frame: str, ba
 
 def _writer(path: Path, storage: str):
     """(writer, typestore, serialize, ros1) for the bag at ``path``."""
-    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
     if path.suffix == ".bag":
-        from rosbags.rosbag1 import Writer as Writer1
         store = get_typestore(Stores.ROS1_NOETIC)
         store.register(get_types_from_msg(TF_MSG, "tf2_msgs/msg/TFMessage"))
         return Writer1(path), store, store.serialize_ros1, True
-    from rosbags.rosbag2 import StoragePlugin, Writer as Writer2
     plugin = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}[storage]
     store = get_typestore(Stores.ROS2_HUMBLE)
     return Writer2(path, version=9, storage_plugin=plugin), store, store.serialize_cdr, False

@@ -10,12 +10,12 @@ import networkx as nx
 import pytest
 import yaml
 
-from bridge.abducer import solve
+from bridge.abduce.abducer import solve
 from bridge.export import write_graphml, write_tmap2
 from bridge.export.common import place_positions
-from bridge.layout import relax
-from bridge.report import map_json
-from bridge.schema import parse_file
+from bridge.report.layout import relax
+from bridge.report.mapjson import map_json
+from bridge.facts.schema import parse_file
 
 ROOT = Path(__file__).resolve().parent.parent
 

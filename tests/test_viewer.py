@@ -10,12 +10,12 @@ from pathlib import Path
 import matplotlib
 import pytest
 
-from bridge.abducer import solve
+from bridge.abduce.abducer import solve
 from bridge.export import Underlay, ViewerInputs, write_viewer
 from bridge.export.viewer import page_data
-from bridge.layout import relax
-from bridge.report import map_json
-from bridge.schema import parse_file
+from bridge.report.layout import relax
+from bridge.report.mapjson import map_json
+from bridge.facts.schema import parse_file
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
