@@ -13,7 +13,9 @@ from bridge.agents.robot import ExploreError, star_config
 from bridge.cli.common import load_world_or_report
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
-from bridge.report.layout import relax
+from bridge.export.underlay import world_underlay
+from bridge.report.exports import PageExtras
+from bridge.report.layout import Layout
 from bridge.report.outputs import write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
@@ -46,18 +48,25 @@ def run_explore(args: argparse.Namespace) -> int:
         print("no map: nothing to write", file=sys.stderr)
         return 1
     os.makedirs(args.out, exist_ok=True)
+
+    def pictures(layout: Layout) -> PageExtras:
+        draw_world(world, run, os.path.join(args.out, "world.png"))
+        draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
+        draw_lpms(run, online.result.map, args.out, star_config())
+        under = world_underlay(world.walls, run.robot.odom_trajectory,
+                               "the world's walls and the robot's odometry path (drift included)")
+        return PageExtras(under, "world.png", "the world with its true places T<id> and the robot's true path")
+
     data = write_outputs(online, args.out, truth=truth_counts(world),
-                         title=f"{args.world}: preferred map, relaxed layout")
-    layout = relax(online.result.map, run.obs)
-    draw_world(world, run, os.path.join(args.out, "world.png"))
-    draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
-    draw_lpms(run, online.result.map, args.out, star_config())
+                         title=f"{args.world}: preferred map, relaxed layout",
+                         centres={rec.visit: rec.center for rec in run.visits}, pictures=pictures)
     t = data["truth"]
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
                                     f"{t['num_segments']} segments)")
     print(summary_line(data, verdict))
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png "
+          f"map.tmap2.yaml map.graphml index.html (open index.html in a browser)")
     return 0
 
 

@@ -10,24 +10,26 @@ import time
 from bridge.abduce.online import abduce_online
 from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
+from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.replay.replay import draw_run, segmentation_facts
+from bridge.export.underlay import log_underlay
+from bridge.report.exports import PageExtras
+from bridge.report.layout import Layout
 from bridge.report.outputs import write_outputs
 from bridge.report.summary import summary_line
-from perception.carmen import CarmenFormatError, read_laser
+from perception.runmap import build_run_map
 from perception.segment import segment_run
 
 
 def run_replay(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
-        records = read_laser(args.log)
-    except (OSError, CarmenFormatError, ValueError) as exc:
-        print(f"input error: {args.log}: {exc}", file=sys.stderr)
+        mount = parse_mount(args.laser_mount) if args.laser_mount else None
+        records, what = read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
         return 2
-    if not records:
-        print(f"input error: {args.log}: no FLASER/ROBOTLASER1 lines", file=sys.stderr)
-        return 2
-    print(f"{args.log}: {len(records)} scans; segmenting into visits and travels ...", flush=True)
+    print(f"{what}; segmenting into visits and travels ...", flush=True)
     seg = segment_run(records)
     obs, notes = segmentation_facts(seg)
     for note in notes:
@@ -43,17 +45,43 @@ def run_replay(args: argparse.Namespace) -> int:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
         return 1
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap)
+
+    def pictures(layout: Layout) -> PageExtras:
+        draw_run(records, seg, run, args.out)
+        under = log_underlay(build_run_map(records), [r.pose[:2] for r in records],
+                             "the log's scans as an occupancy grid, and the laser's path")
+        return PageExtras(under)
+
     data = write_outputs(run, args.out, truth=None,
-                         title=f"{os.path.basename(args.log)}: preferred map, relaxed layout")
-    draw_run(records, seg, run, args.out)
+                         title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
+                         centres={v: visit.core_xy for v, visit in enumerate(seg.visits)}, pictures=pictures)
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png map.tmap2.yaml map.graphml "
+          f"index.html (open index.html in a browser)")
     return 0
 
 
 def register(sub) -> None:
-    p = sub.add_parser("replay", help="the pipeline over a recorded CARMEN log")
-    p.add_argument("log", help="CARMEN log (.log, .clf, optionally .gz)")
+    p = sub.add_parser(
+        "replay", help="the pipeline over a recorded CARMEN log or ROS bag",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Replay a recorded run through perception and the online abducer.\n\n"
+                    "Reads: a CARMEN log (FLASER / ROBOTLASER1 lines, .log or .clf, optionally .gz) or a\n"
+                    "ROS bag (ROS 1 .bag; ROS 2 bag directory, .db3 or .mcap) with sensor_msgs/LaserScan\n"
+                    "and nav_msgs/Odometry (or tf odom -> base_link).\n"
+                    "Writes into --out: facts.lp, map.json, map.png, counts.png, run.png, map.tmap2.yaml,\n"
+                    "map.graphml and index.html (the map viewer: open it in a browser).",
+        epilog="example:\n  ssh-abducer replay ../shared/data/logs/intel-corrected.log.gz --out out/intel\n"
+               "  ssh-abducer replay run.bag --scan-topic /front/scan --odom-topic /odom --out out/run")
+    p.add_argument("log", metavar="LOG_OR_BAG", help="CARMEN log or ROS bag")
     p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--scan-topic", default=None,
+                   help="bags: the LaserScan topic (default: the bag's only one, or /scan)")
+    p.add_argument("--odom-topic", default=None,
+                   help="bags: the Odometry topic, or 'tf' for tf odom -> base_link "
+                        "(default: the only Odometry topic, or /odom; tf when there is none)")
+    p.add_argument("--laser-mount", default=None, metavar="X,Y,YAW[,flip]",
+                   help="bags: where the laser sits on the robot (m, m, degrees; flip = upside down) "
+                        "when the bag's tf does not say")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_replay)

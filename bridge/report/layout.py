@@ -11,6 +11,13 @@ all travels with the first place fixed at the origin (numpy.linalg.lstsq), so
 the strain of inconsistent measurements is spread over the whole map.
 Travels without a length count as 1 m; places reached by no measurement stay
 where their component's first place is.
+
+With ``anchors`` (the measured centre of each visit, metres, in its trace's
+odometry frame) every connected part of the layout is moved so that its first
+place sits where that place was measured (turned by its trace's frame): the
+layout is then in the first trace's odometry frame, so it lines up with the
+robot's path, a log's occupancy or a simulated world, and the parts a replay
+could not join by travels no longer pile up at the origin.
 """
 from __future__ import annotations
 
@@ -35,8 +42,9 @@ def _circular_mean(angles: list[float]) -> float:
     return math.atan2(sum(math.sin(a) for a in angles), sum(math.cos(a) for a in angles))
 
 
-def relax(topo: TopoMap, obs: Observations) -> Layout:
-    """Least-squares positions of the map's places."""
+def relax(topo: TopoMap, obs: Observations,
+          anchors: dict[int, tuple[float, float]] | None = None) -> Layout:
+    """Least-squares positions of the map's places (see the module docstring for ``anchors``)."""
     heading = {(h.visit, h.index): math.radians(h.degrees) for h in obs.headings}
     start = obs.trace_starts()
     visits = obs.visits()
@@ -59,7 +67,7 @@ def relax(topo: TopoMap, obs: Observations) -> Layout:
     places = topo.places
     index = {p: i for i, p in enumerate(places)}
     lengths = {x.visit: x.cm / 100.0 for x in obs.lengths}
-    rows, rhs_x, rhs_y = [], [], []
+    rows, rhs_x, rhs_y, links = [], [], [], []
     for t in obs.travels:
         if t.visit not in topo.place_of or t.to_visit not in topo.place_of:
             continue
@@ -74,6 +82,7 @@ def relax(topo: TopoMap, obs: Observations) -> Layout:
         row = np.zeros(len(places))
         row[b], row[a] = 1.0, -1.0
         rows.append(row)
+        links.append((a, b))
         rhs_x.append(dist * math.cos(ang))
         rhs_y.append(dist * math.sin(ang))
     anchor = np.zeros(len(places))
@@ -85,4 +94,41 @@ def relax(topo: TopoMap, obs: Observations) -> Layout:
     xs = np.linalg.lstsq(matrix, bx, rcond=None)[0] if places else np.zeros(0)
     ys = np.linalg.lstsq(matrix, by, rcond=None)[0] if places else np.zeros(0)
     positions = {p: (float(xs[i]), float(ys[i])) for p, i in index.items()}
+    if anchors:
+        positions = _anchored(positions, places, links, anchors, offset)
     return Layout(positions, frames, offset)
+
+
+def _components(n: int, links: list[tuple[int, int]]) -> list[int]:
+    """The component (its smallest member) of each of n nodes joined by ``links``."""
+    root = list(range(n))
+
+    def find(i: int) -> int:
+        while root[i] != i:
+            root[i] = root[root[i]]
+            i = root[i]
+        return i
+
+    for a, b in links:
+        ra, rb = find(a), find(b)
+        root[max(ra, rb)] = min(ra, rb)
+    return [find(i) for i in range(n)]
+
+
+def _anchored(positions: dict[int, tuple[float, float]], places: list[int],
+              links: list[tuple[int, int]], anchors: dict[int, tuple[float, float]],
+              offset: dict[int, float]) -> dict[int, tuple[float, float]]:
+    """Each connected part moved so that its first place sits at its measured centre."""
+    part = _components(len(places), links)
+    shift: dict[int, tuple[float, float]] = {}
+    for i, p in enumerate(places):
+        if part[i] == i and p in anchors:
+            turn = offset.get(p, 0.0)
+            ax, ay = anchors[p]
+            gx, gy = ax * math.cos(turn) - ay * math.sin(turn), ax * math.sin(turn) + ay * math.cos(turn)
+            shift[i] = (gx - positions[p][0], gy - positions[p][1])
+    out = {}
+    for i, p in enumerate(places):
+        dx, dy = shift.get(part[i], (0.0, 0.0))
+        out[p] = (positions[p][0] + dx, positions[p][1] + dy)
+    return out

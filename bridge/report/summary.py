@@ -33,4 +33,5 @@ def summary_line(data: dict[str, Any], verdict: str = "") -> str:
     return (f"preferred map: {data['num_places']} places, {data['num_paths']} paths, "
             f"{data['num_segments']} segments{verdict}; "
             + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
-            + f"; {count}{more} candidate maps")
+            + ("; candidate maps not counted" if count is None else
+               f"; {count}{more} candidate map{'' if count == 1 and not more else 's'}"))
