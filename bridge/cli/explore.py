@@ -71,7 +71,17 @@ def run_explore(args: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("explore", help="explore a simulated world online")
+    p = sub.add_parser(
+        "explore", help="explore a simulated world online",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Drive the simulated robot through a world by its control laws; every fact comes\n"
+                    "from perception on its scans and odometry, the map from the online abducer.\n\n"
+                    "Reads: a world (built-in name: aces, tmaze, around-the-block, aliased-office,\n"
+                    "random-office:SIZE:SEED; a JSON world file; or a ROS map_server .yaml).\n"
+                    "Writes into --out: facts.lp, map.json, map.png, counts.png, world.png, patchwork.png,\n"
+                    "lpm_<place>.png, map.tmap2.yaml, map.graphml and index.html (the map viewer).",
+        epilog="example:\n  ssh-abducer explore --world aces --out out/aces\n"
+               "  ssh-abducer explore --world aces --robots 3 --appearance soft --out out/team")
     p.add_argument("--world", required=True, help="built-in world (aces, tmaze, ...), JSON file or ROS .yaml")
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--mode", choices=["lpm", "views"], default="lpm")

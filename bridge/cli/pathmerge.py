@@ -74,7 +74,13 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("pathmerge", help="merge a fact file's traces by path merging and "
-                                         "compare with the ASP abducer")
+                                         "compare with the ASP abducer",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description="Path merging (HMM over view sequences, the seed's Algorithm 4.1) on the\n"
+                                   "traces of a fact file, against the abducer's map.\n\n"
+                                   "Reads: a fact file with two or more traces. Writes: nothing; prints the places\n"
+                                   "of each method and how far they agree on the cross-trace visit pairs.",
+                       epilog="example:\n  ssh-abducer pathmerge asp/examples/two_robots.lp")
     p.add_argument("facts", help="fact file (SPEC section 1) with two or more traces")
     p.add_argument("--both-directions", action="store_true",
                    help="also align each sequence against the reversed reference (an extension)")
