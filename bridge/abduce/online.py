@@ -14,6 +14,7 @@ from typing import Callable, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import DEFAULT_CAP
+from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result
 from bridge.facts.schema import Observations
 
@@ -69,12 +70,12 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     if out:
         topo = result.map
         if topo is None:
-            print(f"step {v:3d}: no map explains the observations", file=out)
+            step_line(out, f"step {v:3d}: no map explains the observations")
         else:
             more = "+" if capped else ""
-            print(f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
-                  f"{topo.num_segments} segments, candidates {n}{more}"
-                  + ("" if result.unique else " (preferred map not unique)"), file=out, flush=True)
+            step_line(out, f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
+                           f"{topo.num_segments} segments, candidates {n}{more}"
+                           + ("" if result.unique else " (preferred map not unique)"))
     return result, part, split
 
 

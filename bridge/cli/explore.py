@@ -7,6 +7,7 @@ import os
 import sys
 import time
 
+from bridge.abduce.progress import console, finish
 from bridge.abduce.online import OnlineRun
 from bridge.agents.explore import explore_world
 from bridge.agents.robot import ExploreError, star_config
@@ -35,12 +36,15 @@ def run_explore(args: argparse.Namespace) -> int:
         return 2
     start = time.perf_counter()
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
+    out = console(args.max_travels + 1, "visits")
     try:
         run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"))
+                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"), out=out)
     except ExploreError as exc:
+        finish(out)
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
+    finish(out)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
                        counts=run.counts, capped=run.capped)

@@ -7,6 +7,7 @@ import os
 import sys
 import time
 
+from bridge.abduce.progress import console, finish
 from bridge.abduce.online import abduce_online
 from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
@@ -44,7 +45,11 @@ def run_replay(args: argparse.Namespace) -> int:
     if not seg.visits:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
         return 1
-    run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap)
+    out = console(len(obs.visits()), "visits")
+    try:
+        run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap, out=out)
+    finally:
+        finish(out)
 
     def pictures(layout: Layout) -> PageExtras:
         draw_run(records, seg, run, args.out)

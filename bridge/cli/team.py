@@ -7,6 +7,7 @@ import os
 import sys
 import time as wallclock
 
+from bridge.abduce.progress import console, finish
 from bridge.abduce.online import OnlineRun
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.members import TeamError
@@ -49,9 +50,13 @@ def run_team(args: argparse.Namespace) -> int:
         print(f"exploring {args.world} with {args.robots} robots ({start} start, seed {args.seed}); "
               "one line per visit:")
         appearance = getattr(args, "appearance", None) or "off"
-        run = explore_team(world, args.robots, seed=args.seed, start=start,
-                           max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                           appearance=appearance)
+        out = console(None, "team visits")
+        try:
+            run = explore_team(world, args.robots, seed=args.seed, start=start,
+                               max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
+                               appearance=appearance, out=out)
+        finally:
+            finish(out)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2

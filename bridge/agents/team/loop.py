@@ -18,6 +18,7 @@ import numpy as np
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
+from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.explore import VisitRecord
@@ -283,8 +284,7 @@ def progress(out: TextIO, v: int, robot: int, now: float, result: Result, split:
     topo = result.map
     head = f"visit {v:3d} (robot {robot}, {now:6.1f} s): "
     if topo is None:
-        print(head + "no map explains the observations", file=out, flush=True)
+        step_line(out, head + "no map explains the observations")
         return
-    print(head + f"{topo.num_places} places, {topo.num_paths} paths, {topo.num_segments} segments, "
-          f"{len(unexplored(topo))} unexplored" + ("" if result.unique else " (preferred map not unique)"),
-          file=out, flush=True)
+    step_line(out, head + f"{topo.num_places} places, {topo.num_paths} paths, {topo.num_segments} segments, "
+                   f"{len(unexplored(topo))} unexplored" + ("" if result.unique else " (preferred map not unique)"))
