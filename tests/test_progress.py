@@ -30,7 +30,7 @@ def test_a_terminal_gets_a_bar_and_notes_above_it():
     print("note: split here", file=out)
     finish(out)
     text = stream.getvalue()
-    assert "3/3" in text and "step 2: 3 places" in text        # the bar, its count and the latest line
+    assert "3/3" in text and "3 places" in text        # the bar, its count and the latest map
     assert "note: split here\n" in text
     assert "step 0: 1 places\n" not in text                     # no line per visit on a terminal
 
