@@ -60,6 +60,10 @@ def run_replay(args: argparse.Namespace) -> int:
     data = write_outputs(run, args.out, truth=None,
                          title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
                          centres={v: visit.core_xy for v, visit in enumerate(seg.visits)}, pictures=pictures)
+    if run.cuts:
+        print(f"travels: {len(obs.travels)} read off the log, {len(obs.travels) - len(run.obs.travels)} dropped "
+              f"where the trace was split (visits {', '.join(map(str, run.cuts))}), "
+              f"{len(run.obs.travels)} in facts.lp and map.json")
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png map.tmap2.yaml map.graphml "
           f"index.html (open index.html in a browser)")
