@@ -57,6 +57,8 @@ def test_a_bag_of_a_simulated_run_replays_to_the_runs_map(tmp_path, recorded_run
     assert (tmp_path / "out" / "facts.lp").read_text() == direct.to_text()
     for name in ("map.tmap2.yaml", "map.graphml", "index.html"):
         assert (tmp_path / "out" / name).stat().st_size > 0
+    # every place of the replayed map has its LPM picture, for the viewer's panel
+    assert {f"lpm_{p['id']}.png" for p in replayed["places"]} <= {f.name for f in (tmp_path / "out").iterdir()}
 
 
 def test_same_map_tells_different_maps_apart(recorded_run):

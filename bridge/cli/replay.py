@@ -12,6 +12,7 @@ from bridge.abduce.online import abduce_online
 from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
 from bridge.replay.inputs import ReplayInput, parse_mount, read_input
+from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import draw_run, segmentation_facts
 from bridge.export.underlay import log_underlay
 from bridge.report.exports import PageExtras
@@ -53,6 +54,7 @@ def run_replay(args: argparse.Namespace) -> int:
 
     def pictures(layout: Layout) -> PageExtras:
         draw_run(records, seg, run, args.out)
+        draw_replay_lpms(records, seg, run.result.map, args.out)
         under = log_underlay(build_run_map(records), [r.pose[:2] for r in records],
                              "the log's scans as an occupancy grid, and the laser's path")
         return PageExtras(under)
@@ -65,7 +67,7 @@ def run_replay(args: argparse.Namespace) -> int:
               f"where the trace was split (visits {', '.join(map(str, run.cuts))}), "
               f"{len(run.obs.travels)} in facts.lp and map.json")
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png map.tmap2.yaml map.graphml "
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png map.tmap2.yaml map.graphml "
           f"index.html (open index.html in a browser)")
     return 0
 
@@ -78,7 +80,8 @@ def register(sub) -> None:
                     "Reads: a CARMEN log (FLASER / ROBOTLASER1 lines, .log or .clf, optionally .gz) or a\n"
                     "ROS bag (ROS 1 .bag; ROS 2 bag directory, .db3 or .mcap) with sensor_msgs/LaserScan\n"
                     "and nav_msgs/Odometry (or tf odom -> base_link).\n"
-                    "Writes into --out: facts.lp, map.json, map.png, counts.png, run.png, map.tmap2.yaml,\n"
+                    "Writes into --out: facts.lp, map.json, map.png, counts.png, run.png, lpm_<place>.png,\n"
+                    "map.tmap2.yaml, "
                     "map.graphml and index.html (the map viewer: open it in a browser).",
         epilog="example:\n  ssh-abducer replay ../shared/data/logs/intel-corrected.log.gz --out out/intel\n"
                "  ssh-abducer replay run.bag --scan-topic /front/scan --odom-topic /odom --out out/run")

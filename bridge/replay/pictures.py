@@ -1,0 +1,41 @@
+"""lpm_<place>.png for a replay: each place's LPM (its first visit), with the
+skeleton, gateways and the star the segmentation read, as explore draws them,
+so that the map viewer of a replay shows a picture for every place."""
+from __future__ import annotations
+
+import math
+import os
+
+from bridge.abduce.topomap import TopoMap
+from perception.draw import draw_lpm
+from perception.lpm import build_lpm
+from perception.segment import SegmentConfig
+from perception.skeleton import build_skeleton_graph
+
+
+def visit_scans(records, visit, gather_m: float):
+    """(scan, pose) of the visit's stay and of its approach and departure
+    while within ``gather_m`` of its place centre (the segmentation's rule)."""
+    core = visit.core_xy
+
+    def near(i: int) -> bool:
+        return math.dist(records[i].pose[:2], core) <= gather_m
+
+    lo, hi = visit.first, visit.last
+    while lo > 0 and near(lo - 1):
+        lo -= 1
+    while hi + 1 < len(records) and near(hi + 1):
+        hi += 1
+    return [(records[i].scan, records[i].pose) for i in range(lo, hi + 1) if near(i)]
+
+
+def draw_replay_lpms(records, seg, topo: TopoMap, folder: str,
+                     config: SegmentConfig = SegmentConfig()) -> None:
+    """lpm_<place>.png for every place of ``topo`` (named by its first visit)."""
+    for v, visit in enumerate(seg.visits):
+        if topo.place_of.get(v) != v:
+            continue
+        lpm = build_lpm(visit_scans(records, visit, config.gather_m), visit.core_xy, config.detector.lpm)
+        graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.detector.skeleton)
+        draw_lpm(lpm, graph, visit.star, os.path.join(folder, f"lpm_{v}.png"),
+                 title=f"place {v}: " + " ".join(d.law for d in visit.star.dstates))
