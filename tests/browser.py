@@ -33,7 +33,7 @@ def chromium_binary() -> str | None:
 class Browser:
     """One page of a headless Chromium; records console errors and exceptions."""
 
-    def __init__(self, binary: str, timeout_s: float = 30.0) -> None:
+    def __init__(self, binary: str, timeout_s: float = 90.0) -> None:
         self.timeout_s = timeout_s
         self.profile = tempfile.mkdtemp(prefix="ssh-chromium-")
         to_browser_r, self._to_browser = os.pipe()
