@@ -6,6 +6,11 @@ through perception's log segmentation and the online abducer, and compare
 the same segments between those places; the stars up to rotation).
 
     PYTHONPATH=. python benchmarks/bench_bag_replay.py [--worlds tmaze around-the-block aces]
+    PYTHONPATH=. python benchmarks/bench_bag_replay.py --carmen ../shared/data/logs/intel-corrected.log.gz
+
+``--carmen LOG`` instead writes a CARMEN log as a ROS 1 bag and compares the
+facts of the two replays (they must be the same: LaserScan keeps ranges as
+float32, everything else at full precision).
 """
 from __future__ import annotations
 
@@ -21,6 +26,7 @@ from bridge.abduce.online import abduce_online  # noqa: E402
 from bridge.agents.explore import explore_world  # noqa: E402
 from bridge.replay.replay import segmentation_facts  # noqa: E402
 from bridge.report.mapjson import map_json  # noqa: E402
+from perception.carmen import read_laser  # noqa: E402
 from perception.rosbag import read_bag  # noqa: E402
 from perception.rosbag_write import write_bag  # noqa: E402
 from perception.segment import segment_run  # noqa: E402
@@ -54,10 +60,29 @@ def one(world: str, folder: Path) -> str:
             f"{'yes' if stars(explored) == stars(replayed) else 'no'} | {t1 - t0:.0f} / {t2 - t1:.0f} |")
 
 
+def carmen_against_bag(log: str, folder: Path) -> str:
+    """Facts of a CARMEN log's replay and of its bag's replay: the same?"""
+    t0 = time.perf_counter()
+    records = read_laser(log)
+    direct, _ = segmentation_facts(segment_run(records))
+    t1 = time.perf_counter()
+    got, _ = read_bag(write_bag(records, folder / "log.bag"))
+    via_bag, _ = segmentation_facts(segment_run(got))
+    t2 = time.perf_counter()
+    same = direct.to_text() == via_bag.to_text()
+    return (f"{log}: {len(records)} scans, {len(direct.visits())} visits, {len(direct.travels)} travels; "
+            f"facts from the bag {'identical' if same else 'DIFFERENT'} ({t1 - t0:.0f} s / {t2 - t1:.0f} s)")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", nargs="+", default=["tmaze", "around-the-block", "aces"])
+    parser.add_argument("--carmen", default=None, help="a CARMEN log: compare its replay with its bag's")
     args = parser.parse_args()
+    if args.carmen:
+        with tempfile.TemporaryDirectory() as tmp:
+            print(carmen_against_bag(args.carmen, Path(tmp)))
+        return 0
     print("| world | scans in the bag | explored: places/paths/segments | bag replayed | same map | "
           "same stars | explore / replay s |")
     print("|---|---:|---|---|---|---|---|")
