@@ -44,10 +44,14 @@ import math
 import sys
 from typing import NamedTuple, Sequence
 
+import cv2
 import numpy as np
 
+from perception.angles import TAU, wrap_angle
+
 from .appearance import Appearance
-from .geometry import TAU, Pose, as_segments
+from .geometry import Pose, as_segments, beam_crossings
+from .worlds import load
 
 
 class CameraConfig(NamedTuple):
@@ -119,22 +123,14 @@ def cast_panorama(origin: Sequence[float], start: float, step: float, count: int
     x1, y1 = segs[:, 0] - ox, segs[:, 1] - oy
     x2, y2 = segs[:, 2] - ox, segs[:, 3] - oy
     a1 = np.arctan2(y1, x1)
-    span = (np.arctan2(y2, x2) - a1 + math.pi) % TAU - math.pi
+    span = wrap_angle(np.arctan2(y2, x2) - a1)
     lo = (np.where(span >= 0, a1, a1 + span) - start) % TAU
     k0 = np.floor(lo / step).astype(np.int64)
     k1 = np.floor((lo + np.abs(span)) / step).astype(np.int64) + 1
     n = np.maximum(k1 - k0 + 1, 0)
     idx = np.repeat(np.arange(len(segs)), n)
     k = (np.repeat(k0, n) + np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) % count
-    ang = start + k * step
-    dx, dy = np.cos(ang), np.sin(ang)
-    px, py = x1[idx], y1[idx]
-    ex, ey = x2[idx] - px, y2[idx] - py
-    den = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (px * ey - py * ex) / den
-        u = (px * dy - py * dx) / den
-    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    ok, t, u = beam_crossings(start + k * step, x1[idx], y1[idx], x2[idx], y2[idx], max_range)
     k, idx, t, u = k[ok], idx[ok], t[ok], u[ok]
     if len(k) == 0:
         return ranges, which, where
@@ -265,17 +261,8 @@ def surface_lambert(walls: np.ndarray, surface: np.ndarray, light_azimuth: float
     return total / np.maximum(weight, 1e-12)
 
 
-def wall_rows(config: CameraConfig, distance: float) -> tuple[float, float]:
-    """Image rows (fractional, top edge of the image = 0) of the top and the bottom
-    of a wall at horizontal ``distance`` metres, before cutting at the border."""
-    f, h = config.focal, config.height / 2.0
-    return (h - f * (config.wall_height - config.camera_height) / distance,
-            h + f * config.camera_height / distance)
-
-
 def write_png(path: str, image: np.ndarray) -> str:
     """Write an RGB (or grey) uint8 image as PNG; returns ``path``."""
-    import cv2
     arr = np.asarray(image)
     if arr.ndim == 3:
         arr = cv2.cvtColor(arr, cv2.COLOR_RGB2BGR)
@@ -285,7 +272,6 @@ def write_png(path: str, image: np.ndarray) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .worlds import load
     ap = argparse.ArgumentParser(prog="python -m sim.camera", description="Write a panorama PNG.")
     ap.add_argument("world")
     ap.add_argument("out")
