@@ -30,6 +30,16 @@ def _parse_kidnap(text: str | None) -> tuple[int, int] | None:
         raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2), got {text!r}") from None
 
 
+def _explore_with_progress(world, args: argparse.Namespace, start: str, kidnap, appearance: str):
+    """explore_team, with a progress bar on a terminal (one line per visit otherwise)."""
+    out = console(None, "team visits")
+    try:
+        return explore_team(world, args.robots, seed=args.seed, start=start, max_travels=args.max_travels,
+                            kidnap=kidnap, cap=args.count_cap, appearance=appearance, out=out)
+    finally:
+        finish(out)
+
+
 def run_team(args: argparse.Namespace) -> int:
     """``python -m bridge explore --robots N`` (N > 1, or any N routed here):
     explore with a team, write facts.lp, map.json, map.png and trajectories.png
@@ -50,13 +60,7 @@ def run_team(args: argparse.Namespace) -> int:
         print(f"exploring {args.world} with {args.robots} robots ({start} start, seed {args.seed}); "
               "one line per visit:")
         appearance = getattr(args, "appearance", None) or "off"
-        out = console(None, "team visits")
-        try:
-            run = explore_team(world, args.robots, seed=args.seed, start=start,
-                               max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                               appearance=appearance, out=out)
-        finally:
-            finish(out)
+        run = _explore_with_progress(world, args, start, kidnap, appearance)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -89,5 +93,6 @@ def run_team(args: argparse.Namespace) -> int:
     print(summary_line(data, verdict))
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png map.tmap2.yaml "
+          f"map.graphml index.html")
     return 0
