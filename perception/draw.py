@@ -8,6 +8,7 @@ import numpy as np
 
 matplotlib.use("Agg")   # headless: pictures are written to files
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from perception.gateways import GridFrame  # noqa: E402
 from perception.lpm import FREE, OCCUPIED, LocalPerceptualModel  # noqa: E402
@@ -71,7 +72,6 @@ def _dstate_arrow(ax, base, heading: float, label: str, colour: str, length: flo
 
 def _legend(ax, with_star: bool, with_skeleton: bool) -> None:
     """What the colours mean."""
-    from matplotlib.lines import Line2D
     items = []
     if with_skeleton:
         items.append(Line2D([], [], color="tab:blue", lw=1, label="skeleton (medial axis)"))
