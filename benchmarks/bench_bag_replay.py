@@ -22,6 +22,8 @@ from pathlib import Path
 
 sys.path.append(str(Path(__file__).resolve().parent.parent / "tests"))
 
+from tqdm import tqdm  # noqa: E402
+
 from bridge.abduce.online import abduce_online  # noqa: E402
 from bridge.agents.explore import explore_world  # noqa: E402
 from bridge.replay.replay import segmentation_facts  # noqa: E402
@@ -87,8 +89,8 @@ def main() -> int:
           "same stars | explore / replay s |")
     print("|---|---:|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
-        for world in args.worlds:
-            print(one(world, Path(tmp)), flush=True)
+        for world in tqdm(args.worlds, desc="worlds", file=sys.stderr, disable=None):
+            tqdm.write(one(world, Path(tmp)), file=sys.stdout)
     return 0
 
 

@@ -30,6 +30,8 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
+from tqdm import tqdm
+
 WORLDS = ("aces", "random-office:3:11")
 QUICK_WORLDS = ("tmaze", "around-the-block")
 
@@ -90,7 +92,9 @@ def main(argv: list[str] | None = None) -> int:
             for n in args.robots for seed in args.seeds for a in args.appearance]
     began = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        results = list(pool.map(one, jobs))
+        # a progress bar on a terminal (tqdm is silent when stderr is not one)
+        results = list(tqdm(pool.map(one, jobs), total=len(jobs), desc="team runs", unit="run",
+                            file=sys.stderr, disable=None))
     print("| world | robots | start | seed | appearance | cover s | cover tr | end s | repeat % (places) | "
           "repeat % (segs) | map (truth) | map vs truth | wrong facts | lost | stop | wall s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
