@@ -284,11 +284,42 @@ def _mount(raw: _Raw, bag: str, laser_mount: Mount | None) -> tuple[str, Mount]:
     return laser, mount_of(transform, bag, laser)
 
 
+def decimal_ranges(ranges32: np.ndarray, max_digits: int = 9) -> np.ndarray:
+    """float32 ranges as the float64 of their shortest decimal (at most
+    ``max_digits`` after the point) that is the same float32: what a driver that
+    measured 2.35 m wrote, not 2.3499999046. (Ranges quantised to centimetres,
+    as in CARMEN logs, often end exactly on an LPM cell boundary; the float32
+    rounding would move them across it.)"""
+    exact = ranges32.astype(np.float64)
+    out = exact.copy()
+    done = ~np.isfinite(exact)
+    for digits in range(max_digits + 1):
+        candidate = np.round(exact, digits)
+        hit = ~done & (candidate.astype(np.float32) == ranges32)
+        out[hit] = candidate[hit]
+        done |= hit
+    return out
+
+
+def decimal_degrees(angle32: float, max_digits: int = 6) -> float:
+    """A float32 angle (radians) as the radians of its shortest decimal number
+    of degrees (at most ``max_digits`` after the point) that is the same
+    float32: a driver's 0.25-degree increment, not 0.25 degrees plus noise.
+    An angle no such decimal matches stays as it is."""
+    target = np.float32(angle32)
+    degrees = math.degrees(float(target))
+    for digits in range(max_digits + 1):
+        candidate = round(degrees, digits)
+        if np.float32(math.radians(candidate)) == target:
+            return math.radians(candidate)
+    return float(target)
+
+
 def scan_of(msg, mount: Mount, bag: str):
     """A perception Scan of a LaserScan message, beam angles relative to the laser heading."""
     n = len(msg.ranges)
-    ranges = np.asarray(msg.ranges, dtype=float)
-    angles = float(msg.angle_min) + np.arange(n) * float(msg.angle_increment)
+    ranges = decimal_ranges(np.asarray(msg.ranges, dtype=np.float32))
+    angles = decimal_degrees(msg.angle_min) + np.arange(n) * decimal_degrees(msg.angle_increment)
     if msg.range_min > 0:
         ranges = np.where(ranges < msg.range_min, np.inf, ranges)
     if mount.upside_down:
@@ -302,7 +333,7 @@ def scan_of(msg, mount: Mount, bag: str):
 def read_bag(path, *, scan_topic: str | None = None, odom_topic: str | None = None,
              odom_frame: str = "odom", base_frame: str | None = None,
              laser_mount: Mount | None = None) -> tuple[list[LaserRecord], BagChoice]:
-    """The laser records of a bag, in time order, and what was chosen to read them.
+    """The laser records of a bag, in the bag's order, and what was chosen to read them.
 
     ``odom_topic="tf"`` takes the base poses from tf ``odom_frame`` ->
     ``base_frame`` (default base_link); scans before the first or after the
@@ -324,7 +355,7 @@ def read_bag(path, *, scan_topic: str | None = None, odom_topic: str | None = No
     laser, mount = _mount(raw, bag, laser_mount)
     series = _series(raw.odom)
     records, outside = [], 0
-    for stamp, msg in sorted(raw.scans, key=lambda s: s[0]):
+    for stamp, msg in raw.scans:           # in the bag's (receive) order
         base = series.at(stamp)
         if base is None:
             outside += 1

@@ -124,8 +124,10 @@ def write_bag(records: Sequence[LaserRecord], path, *, storage: str = "sqlite3",
             mounted = _transform(types, ros1, first, base_frame, laser_frame, (mount.x, mount.y, mount_z),
                                  _quaternion(mount.yaw, mount.upside_down))
             writer.write(static, int(round(first * 1e9)), serialize(types[tf_type](transforms=[mounted]), tf_type))
+        t_ns = 0
         for seq, rec in enumerate(records):
-            t_ns = int(round(rec.timestamp * 1e9))
+            # the bag's (receive) time never runs backwards; the header keeps the record's stamp
+            t_ns = max(t_ns + 1, int(round(rec.timestamp * 1e9)))
             base = base_pose(rec.pose, mount)
             if odom_topic:
                 msg = _odometry(types, ros1, rec.timestamp, base, odom_frame, base_frame, seq)

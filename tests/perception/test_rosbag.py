@@ -39,10 +39,14 @@ def sim_records():
 
 def assert_same_scans(source, got, odom_too=True):
     assert len(got) == len(source)
+    decimal = all(np.array_equal(np.round(r.scan.ranges, 2), r.scan.ranges, equal_nan=True) for r in source)
     for a, b in zip(source, got):
-        # LaserScan ranges are float32: the source's values as float32, exactly
-        assert np.array_equal(b.scan.ranges, a.scan.ranges.astype(np.float32).astype(float))
-        np.testing.assert_allclose(b.scan.angles, a.scan.angles, atol=1e-6)
+        # LaserScan ranges are float32; read back as their shortest decimal:
+        # the very values of a log written in centimetres, else the same float32
+        if decimal:
+            assert np.array_equal(b.scan.ranges, a.scan.ranges)
+        assert np.array_equal(b.scan.ranges.astype(np.float32), a.scan.ranges.astype(np.float32))
+        np.testing.assert_allclose(b.scan.angles, a.scan.angles, atol=1e-12)   # whole-degree beams
         assert b.scan.max_range == np.float32(a.scan.max_range)
         np.testing.assert_allclose(b.pose, a.pose, atol=1e-9)
         if odom_too:
@@ -95,7 +99,7 @@ def test_an_upside_down_laser_read_as_upright_would_be_mirrored(tmp_path, sim_re
     right, _ = read_bag(bag)
     wrong, _ = read_bag(bag, laser_mount=Mount())          # told, wrongly, that it is upright
     src = sim_records[-1].scan
-    assert np.array_equal(right[-1].scan.ranges, src.ranges.astype(np.float32).astype(float))
+    assert np.array_equal(right[-1].scan.ranges.astype(np.float32), src.ranges.astype(np.float32))
     ok = np.isfinite(src.ranges) & np.isfinite(wrong[-1].scan.ranges)
     assert np.median(np.abs(wrong[-1].scan.ranges[ok] - src.ranges[ok])) > 0.2
 
@@ -174,6 +178,29 @@ def test_not_a_bag_and_missing_bag(tmp_path, capsys):
         read_bag(tmp_path / "nope.db3")
     assert main([str(junk)]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_float32_ranges_read_back_as_their_shortest_decimal():
+    """2.35 m stored as float32 is 2.3499999 m; the reader gives 2.35 back (a log in
+    centimetres has many beam ends exactly on LPM cell boundaries)."""
+    from perception.rosbag import decimal_degrees, decimal_ranges
+    src = np.array([2.35, 81.83, 0.05, 12.345678, np.inf, 1 / 3])
+    got = decimal_ranges(src.astype(np.float32))
+    assert np.array_equal(got[:5], src[:5])
+    assert np.float32(got[5]) == np.float32(1 / 3) and got[5] != 1 / 3     # no short decimal: the float32
+    assert decimal_degrees(np.float32(math.pi / 180)) == math.radians(1.0)
+    assert decimal_degrees(np.float32(math.radians(0.25))) == math.radians(0.25)
+    assert decimal_degrees(np.float32(-math.pi / 2)) == math.radians(-90)
+
+
+def test_the_bag_keeps_the_logs_order_when_stamps_run_backwards(tmp_path, carmen_records):
+    """Real logs have stamps out of order now and then (Intel: 8 times); the
+    bag's receive time runs forward, and the reader keeps its order."""
+    swapped = list(carmen_records[:6])
+    swapped[2], swapped[3] = swapped[3], swapped[2]
+    got, _ = read_bag(write_bag(swapped, tmp_path / "order.bag"))
+    assert [r.timestamp for r in got] == pytest.approx([r.timestamp for r in swapped])
+    np.testing.assert_allclose([r.pose for r in got], [r.pose for r in swapped], atol=1e-9)
 
 
 def test_scans_outside_the_odometry_span_are_left_out(tmp_path, carmen_records):
