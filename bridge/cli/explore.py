@@ -7,17 +7,19 @@ import os
 import sys
 import time
 
-from bridge.abduce.progress import console, finish
 from bridge.abduce.online import OnlineRun
+from bridge.abduce.progress import console, finish
 from bridge.agents.explore import explore_world
+from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
 from bridge.cli.common import load_world_or_report
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
 from bridge.export.underlay import world_underlay
 from bridge.report.exports import PageExtras
 from bridge.report.layout import Layout
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
 from bridge.report.world_pictures import draw_lpms, draw_patchwork, draw_world
@@ -35,35 +37,26 @@ def run_explore(args: argparse.Namespace) -> int:
     if world is None:
         return 2
     start = time.perf_counter()
+    appearance = getattr(args, "appearance", "off")
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
     out = console(args.max_travels + 1, "visits")
     try:
-        run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"), out=out)
+        with StopRequest() as stop:
+            run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
+                                cap=args.count_cap, appearance=appearance, stop=stop.reason, out=out)
     except ExploreError as exc:
-        finish(out)
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
-    finish(out)
+    finally:
+        finish(out)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
                        counts=run.counts, capped=run.capped)
     if online.result is None or online.result.map is None:
         print("no map: nothing to write", file=sys.stderr)
-        return 1
-    os.makedirs(args.out, exist_ok=True)
-
-    def pictures(layout: Layout) -> PageExtras:
-        draw_world(world, run, os.path.join(args.out, "world.png"))
-        draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
-        draw_lpms(run, online.result.map, args.out, star_config())
-        under = world_underlay(world.walls, run.robot.odom_trajectory,
-                               "the world's walls and the robot's odometry path (drift included)")
-        return PageExtras(under, "world.png", "the world with its true places T<id> and the robot's true path")
-
-    data = write_outputs(online, args.out, truth=truth_counts(world),
-                         title=f"{args.world}: preferred map, relaxed layout",
-                         centres={rec.visit: rec.center for rec in run.visits}, pictures=pictures)
+        return EXIT_INTERRUPTED if run.interrupted else 1
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, world, run, online, appearance_consts(appearance))
     t = data["truth"]
     verdict = "" if t is None else (" = the true map" if t["correct"] else
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
@@ -71,7 +64,34 @@ def run_explore(args: argparse.Namespace) -> int:
     print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png "
           f"map.tmap2.yaml map.graphml index.html (open index.html in a browser)")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
+    """Every output of the run, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(online, folder.staging, truth=truth_counts(world),
+                             title=f"{args.world}: preferred map, relaxed layout",
+                             constants=consts, interrupted=run.interrupted,
+                             centres={rec.visit: rec.center for rec in run.visits},
+                             pictures=lambda layout, into: _pictures(world, run, online, layout, into))
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
+
+
+def _pictures(world, run, online: OnlineRun, layout: Layout, folder: str) -> PageExtras:
+    """world.png, patchwork.png and lpm_*.png into ``folder``; what the viewer
+    draws under the map (the walls and the odometry path) and beside it."""
+    draw_world(world, run, os.path.join(folder, "world.png"))
+    draw_patchwork(run, online.result.map, layout, os.path.join(folder, "patchwork.png"), star_config())
+    draw_lpms(run, online.result.map, folder, star_config())
+    under = world_underlay(world.walls, run.robot.odom_trajectory,
+                           "the world's walls and the robot's odometry path (drift included)")
+    return PageExtras(under, "world.png", "the world with its true places T<id> and the robot's true path")
 
 
 def register(sub) -> None:

@@ -1,5 +1,6 @@
-"""``python -m bridge replay LOG --out DIR``: replay a recorded laser log
-through perception and the online abducer, with the outputs of ``explore``."""
+"""``python -m bridge replay LOG_OR_BAG --out DIR``: replay a recorded laser
+log (CARMEN) or ROS bag through perception and the online abducer, with the
+outputs of ``explore``."""
 from __future__ import annotations
 
 import argparse
@@ -7,17 +8,17 @@ import os
 import sys
 import time
 
-from bridge.abduce.progress import console, finish
 from bridge.abduce.online import abduce_online
+from bridge.abduce.progress import console, finish
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.facts.errors import describe_errors
 from bridge.facts.validate import validate
+from bridge.export.underlay import log_underlay
 from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import draw_run, segmentation_facts
-from bridge.export.underlay import log_underlay
 from bridge.report.exports import PageExtras
-from bridge.report.layout import Layout
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from perception.runmap import build_run_map
 from perception.segment import segment_run
@@ -47,29 +48,49 @@ def run_replay(args: argparse.Namespace) -> int:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
         return 1
     out = console(len(obs.visits()), "visits")
-    try:
-        run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap, out=out)
-    finally:
-        finish(out)
-
-    def pictures(layout: Layout) -> PageExtras:
-        draw_run(records, seg, run, args.out)
-        draw_replay_lpms(records, seg, run.result.map, args.out)
-        under = log_underlay(build_run_map(records), [r.pose[:2] for r in records],
-                             "the log's scans as an occupancy grid, and the laser's path")
-        return PageExtras(under)
-
-    data = write_outputs(run, args.out, truth=None,
-                         title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
-                         centres={v: visit.core_xy for v, visit in enumerate(seg.visits)}, pictures=pictures)
+    with StopRequest() as stop:
+        try:
+            run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap,
+                                stop=stop.reason, out=out)
+        finally:
+            finish(out)
+    if run.result is None or run.result.map is None:
+        print("no map: nothing to write", file=sys.stderr)
+        return EXIT_INTERRUPTED if run.interrupted else 1
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, records, seg, run)
     if run.cuts:
         print(f"travels: {len(obs.travels)} read off the log, {len(obs.travels) - len(run.obs.travels)} dropped "
               f"where the trace was split (visits {', '.join(map(str, run.cuts))}), "
               f"{len(run.obs.travels)} in facts.lp and map.json")
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png map.tmap2.yaml map.graphml "
-          f"index.html (open index.html in a browser)")
-    return 0
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png map.tmap2.yaml "
+          f"map.graphml index.html (open index.html in a browser)")
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, records, seg, run) -> dict:
+    """Every output of the replay, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        data = write_outputs(run, folder.staging, truth=None, interrupted=run.interrupted,
+                             title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
+                             centres={v: visit.core_xy for v, visit in enumerate(seg.visits)},
+                             pictures=lambda layout, into: _pictures(records, seg, run, into))
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
+
+
+def _pictures(records, seg, run, folder: str) -> PageExtras:
+    """run.png and lpm_*.png into ``folder``; the log's occupancy and path for
+    the viewer to draw under the map."""
+    draw_run(records, seg, run, folder)
+    draw_replay_lpms(records, seg, run.result.map, folder)
+    return PageExtras(log_underlay(build_run_map(records), [r.pose[:2] for r in records],
+                                   "the log's scans as an occupancy grid, and the laser's path"))
 
 
 def register(sub) -> None:

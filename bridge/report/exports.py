@@ -34,9 +34,7 @@ def write_exports(folder: str, data: Mapping[str, Any], positions: Mapping[int, 
                   counts: Sequence[int | None], capped: Sequence[bool], title: str, summary: str,
                   extras: PageExtras | None = None) -> None:
     """map.tmap2.yaml, map.graphml and index.html in ``folder``."""
-    name = os.path.basename(os.path.normpath(folder)) or "ssh_map"
-    write_tmap2(os.path.join(folder, "map.tmap2.yaml"), data, positions,
-                name="".join(c if c.isalnum() else "_" for c in name))
+    write_tmap2(os.path.join(folder, "map.tmap2.yaml"), data, positions, name="ssh_map")
     write_graphml(os.path.join(folder, "map.graphml"), data, positions)
     extras = extras or PageExtras()
     lpms = {p["id"]: png for p in data["places"]
