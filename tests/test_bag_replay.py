@@ -54,7 +54,8 @@ def test_a_bag_of_a_simulated_run_replays_to_the_runs_map(tmp_path, recorded_run
     assert same_map(replayed, explored), (replayed["places"], explored["places"])
     # the same facts as replaying the recorded scans without a bag
     direct, _ = segmentation_facts(segment_run(records))
-    assert (tmp_path / "out" / "facts.lp").read_text() == direct.to_text()
+    written = (tmp_path / "out" / "facts.lp").read_text().splitlines(keepends=True)
+    assert "".join(line for line in written if not line.startswith("%")) == direct.to_text()
     for name in ("map.tmap2.yaml", "map.graphml", "index.html"):
         assert (tmp_path / "out" / name).stat().st_size > 0
     # every place of the replayed map has its LPM picture, for the viewer's panel
