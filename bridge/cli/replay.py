@@ -1,82 +1,117 @@
-"""``python -m bridge replay LOG_OR_BAG --out DIR``: replay a recorded laser
-log (CARMEN) or ROS bag through perception and the online abducer, with the
-outputs of ``explore``."""
+"""``python -m bridge replay LOG_OR_BAG --out DIR [--truth FILE]``: replay a
+recorded laser log (CARMEN) or ROS bag through perception and the online
+abducer, with the outputs of ``explore``; with ``--truth``, score the map
+against the log's hand-drawn topological truth."""
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import time
 
-from bridge.abduce.online import abduce_online
 from bridge.abduce.progress import console, finish
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
-from bridge.facts.errors import describe_errors
-from bridge.facts.validate import validate
 from bridge.export.underlay import log_underlay
 from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.replay.pictures import draw_replay_lpms
-from bridge.replay.replay import draw_run, segmentation_facts
+from bridge.replay.replay import PerceptionError, draw_run, misperceived_visits, replay_records
+from bridge.replay.truth import score_line, score_replay, visit_poses
 from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
+from perception.logtruth import TruthFormatError, load_truth
 from perception.runmap import build_run_map
-from perception.segment import segment_run
+
+MAX_NOTES_SHOWN = 12
+
+
+def _inputs(args: argparse.Namespace):
+    """The log's records and the truth (None without --truth); exit code 2 on bad input."""
+    try:
+        mount = parse_mount(args.laser_mount) if args.laser_mount else None
+        records, what = read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+    except ValueError as exc:           # the readers' errors name the file already
+        print(f"input error: {exc}", file=sys.stderr)
+        return None, None, 2
+    print(f"{what}; segmenting into visits and travels ...", flush=True)
+    truth = None
+    if args.truth:
+        try:
+            truth = load_truth(args.truth)
+        except TruthFormatError as exc:
+            print(f"input error: {exc}", file=sys.stderr)
+            return None, None, 2
+    return records, truth, 0
+
+
+def _say_notes(notes: list[str], folder: str) -> None:
+    """Perception's repairs and drops: all in DIR/perception-notes.txt, the first few printed."""
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "perception-notes.txt"), "w", encoding="utf-8") as handle:
+        handle.write("".join(n + "\n" for n in notes))
+    for note in notes[:MAX_NOTES_SHOWN]:
+        print("perception: " + note)
+    if len(notes) > MAX_NOTES_SHOWN:
+        print(f"perception: ... {len(notes) - MAX_NOTES_SHOWN} more in {folder}/perception-notes.txt")
 
 
 def run_replay(args: argparse.Namespace) -> int:
     start = time.perf_counter()
+    records, truth, code = _inputs(args)
+    if code:
+        return code
+    out = console(None, "visits")
     try:
-        mount = parse_mount(args.laser_mount) if args.laser_mount else None
-        records, what = read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+        with StopRequest() as stop:
+            rep = replay_records(records, cap=args.count_cap, out=out, stop=stop.reason,
+                                 progress=lambda line: print(line, file=out, flush=True))
+    except PerceptionError as exc:
+        finish(out)
+        print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
         return 2
-    print(f"{what}; segmenting into visits and travels ...", flush=True)
-    seg = segment_run(records)
-    obs, notes = segmentation_facts(seg)
-    for note in notes:
-        print("note: " + note)
-    errors = validate(obs)
-    if errors:
-        print("perception produced facts that break SPEC section 1:\n" + describe_errors(errors),
-              file=sys.stderr)
-        return 2
-    print(f"{len(seg.visits)} visits, {len(obs.travels)} travels "
-          f"({time.perf_counter() - start:.1f} s); abducing online:")
-    if not seg.visits:
+    finish(out)
+    _say_notes(rep.notes, args.out)
+    if rep.run.result is None or rep.run.result.map is None:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
-        return 1
-    out = console(len(obs.visits()), "visits")
-    with StopRequest() as stop:
+        return EXIT_INTERRUPTED if rep.run.interrupted else 1
+    scored = None
+    if truth is not None:
         try:
-            run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=args.count_cap,
-                                stop=stop.reason, out=out)
-        finally:
-            finish(out)
-    if run.result is None or run.result.map is None:
-        print("no map: nothing to write", file=sys.stderr)
-        return EXIT_INTERRUPTED if run.interrupted else 1
+            scored = score_replay(truth, rep.seg, records, args.log, rep.run.result.map)
+        except (OSError, ValueError) as exc:
+            print(f"input error: {args.truth}: cannot score {args.log} against it ({exc})", file=sys.stderr)
+            return 2
     with StopRequest("finishing the output folder first"):
-        data = _write(args, records, seg, run)
-    if run.cuts:
-        print(f"travels: {len(obs.travels)} read off the log, {len(obs.travels) - len(run.obs.travels)} dropped "
-              f"where the trace was split (visits {', '.join(map(str, run.cuts))}), "
-              f"{len(run.obs.travels)} in facts.lp and map.json")
+        data = _write(args, records, rep, truth, scored)
+    for v in sorted(misperceived_visits(rep.run.result)):
+        print(f"misperceived: visit {v}")
+    splits = len(rep.run.obs.visits()) - 1 - len(rep.run.obs.travels)
+    print(f"{splits} trace splits; online step median {statistics.median(rep.step_s or [0]):.2f} s, "
+          f"max {max(rep.step_s or [0]):.2f} s")
+    if len(rep.obs.travels) != len(rep.run.obs.travels):
+        print(f"travels: {len(rep.obs.travels)} read off the log, "
+              f"{len(rep.obs.travels) - len(rep.run.obs.travels)} dropped where the trace was split, "
+              f"{len(rep.run.obs.travels)} in facts.lp and map.json")
+    if scored:
+        print(score_line(scored))
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png map.tmap2.yaml "
-          f"map.graphml index.html (open index.html in a browser)")
-    return EXIT_INTERRUPTED if run.interrupted else 0
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png perception-notes.txt "
+          f"map.tmap2.yaml map.graphml index.html (open index.html in a browser)")
+    return EXIT_INTERRUPTED if rep.run.interrupted else 0
 
 
-def _write(args: argparse.Namespace, records, seg, run) -> dict:
+def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     """Every output of the replay, staged and then renamed into ``args.out``."""
     folder = OutputFolder(args.out)
     try:
-        data = write_outputs(run, folder.staging, truth=None, interrupted=run.interrupted,
+        data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
+                             interrupted=rep.run.interrupted,
                              title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
-                             centres={v: visit.core_xy for v, visit in enumerate(seg.visits)},
-                             pictures=lambda layout, into: _pictures(records, seg, run, into))
+                             visit_poses=visit_poses(rep.seg, records),
+                             place_of_visit=scored.place_of_visit if scored else None,
+                             centres={v: visit.core_xy for v, visit in enumerate(rep.seg.visits)},
+                             pictures=lambda layout, into: _pictures(records, rep, truth, scored, into))
     except BaseException:
         folder.discard()
         raise
@@ -84,11 +119,11 @@ def _write(args: argparse.Namespace, records, seg, run) -> dict:
     return data
 
 
-def _pictures(records, seg, run, folder: str) -> PageExtras:
+def _pictures(records, rep, truth, scored, folder: str) -> PageExtras:
     """run.png and lpm_*.png into ``folder``; the log's occupancy and path for
     the viewer to draw under the map."""
-    draw_run(records, seg, run, folder)
-    draw_replay_lpms(records, seg, run.result.map, folder)
+    draw_run(records, rep, folder, truth, scored)
+    draw_replay_lpms(records, rep.seg, rep.run.result.map, folder)
     return PageExtras(log_underlay(build_run_map(records), [r.pose[:2] for r in records],
                                    "the log's scans as an occupancy grid, and the laser's path"))
 
@@ -103,11 +138,13 @@ def register(sub) -> None:
                     "and nav_msgs/Odometry (or tf odom -> base_link).\n"
                     "Writes into --out: facts.lp, map.json, map.png, counts.png, run.png, lpm_<place>.png,\n"
                     "map.tmap2.yaml, "
-                    "map.graphml and index.html (the map viewer: open it in a browser).",
+                    "map.graphml, index.html (the map viewer: open it in a browser), perception-notes.txt.\n"
+                    "With --truth FILE (docs/log-truth.md) the map is scored against the log's truth.",
         epilog="example:\n  ssh-abducer replay ../shared/data/logs/intel-corrected.log.gz --out out/intel\n"
                "  ssh-abducer replay run.bag --scan-topic /front/scan --odom-topic /odom --out out/run")
     p.add_argument("log", metavar="LOG_OR_BAG", help="CARMEN log or ROS bag")
     p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--truth", metavar="FILE", help="topological truth of the log (docs/log-truth.md)")
     p.add_argument("--scan-topic", default=None,
                    help="bags: the LaserScan topic (default: the bag's only one, or /scan)")
     p.add_argument("--odom-topic", default=None,

@@ -102,12 +102,15 @@ def constants_header(constants: dict[str, int] | None, interrupted: str = "") ->
 
 def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = None,
                   title: str = "", constants: dict[str, int] | None = None,
-                  interrupted: str = "", centres: dict[int, tuple[float, float]] | None = None,
+                  interrupted: str = "", visit_poses: list[tuple[float, float, float]] | None = None,
+                  place_of_visit: list[int | None] | None = None,
+                  centres: dict[int, tuple[float, float]] | None = None,
                   pictures: Callable[[Layout, str], PageExtras | None] | None = None) -> dict:
     """facts.lp, map.json, map.png, counts.png and the exports in ``folder``;
     returns map.json. ``constants``: those the run set (the encoding's
     defaults otherwise); ``interrupted``: why the run stopped early (a
-    signal), or empty; ``centres``: each visit's measured place centre (its
+    signal), or empty; ``visit_poses`` and ``place_of_visit``: see
+    :func:`map_json`; ``centres``: each visit's measured place centre (its
     trace's frame), to put the layout in that frame; ``pictures(layout,
     folder)``: the run's own pictures, drawn into ``folder`` before the viewer
     page that embeds them."""
@@ -118,7 +121,7 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
         handle.write(constants_header(constants, interrupted) + run.obs.to_text())
     data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
-                    truth=truth)
+                    truth=truth, visit_poses=visit_poses, place_of_visit=place_of_visit)
     data["constants"] = {**DEFAULT_CONSTS, **(constants or {})}
     data["interrupted"] = interrupted or None
     write_map_json(os.path.join(folder, "map.json"), data)
