@@ -39,11 +39,11 @@ def _reached(*args, **kwargs):
 
 @pytest.fixture
 def no_runs(monkeypatch):
-    """Replace the explorations and the log segmentation by :func:`_reached`."""
+    """Replace the explorations and the log replay (segmentation and abduction) by :func:`_reached`."""
     monkeypatch.setattr(explore_cli, "explore_world", _reached)
     monkeypatch.setattr(team_cli, "explore_team", _reached)
     monkeypatch.setattr(views_cli, "explore_views_world", _reached)
-    monkeypatch.setattr(replay_cli, "segment_run", _reached)
+    monkeypatch.setattr(replay_cli, "replay_records", _reached)
 
 
 def places(tmp: Path) -> dict[str, str]:
