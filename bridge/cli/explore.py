@@ -8,6 +8,7 @@ import sys
 import time
 
 from bridge.abduce.online import OnlineRun
+from bridge.abduce.progress import console, finish
 from bridge.agents.explore import explore_world
 from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
@@ -15,7 +16,9 @@ from bridge.cli.common import load_world_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
-from bridge.report.layout import relax
+from bridge.export.underlay import world_underlay
+from bridge.report.exports import PageExtras
+from bridge.report.layout import Layout
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts
@@ -39,14 +42,17 @@ def run_explore(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     appearance = getattr(args, "appearance", "off")
     print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
+    out = console(args.max_travels + 1, "visits")
     try:
         with StopRequest() as stop:
             run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                                cap=args.count_cap, appearance=appearance, stop=stop.reason,
+                                cap=args.count_cap, appearance=appearance, stop=stop.reason, out=out,
                                 misperception=getattr(args, "misperception", "off") == "on")
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
+    finally:
+        finish(out)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
                        counts=run.counts, capped=run.capped)
@@ -63,7 +69,8 @@ def run_explore(args: argparse.Namespace) -> int:
                                     f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
                                     f"{t['num_segments']} segments)")
     print(summary_line(data, verdict))
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png "
+          f"map.tmap2.yaml map.graphml index.html (open index.html in a browser)")
     return EXIT_INTERRUPTED if run.interrupted else 0
 
 
@@ -73,12 +80,9 @@ def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> d
     try:
         data = write_outputs(online, folder.staging, truth=truth_counts(world),
                              title=f"{args.world}: preferred map, relaxed layout",
-                             constants=consts, interrupted=run.interrupted)
-        layout = relax(online.result.map, run.obs)
-        draw_world(world, run, os.path.join(folder.staging, "world.png"))
-        draw_patchwork(run, online.result.map, layout, os.path.join(folder.staging, "patchwork.png"),
-                       star_config())
-        draw_lpms(run, online.result.map, folder.staging, star_config())
+                             constants=consts, interrupted=run.interrupted,
+                             centres={rec.visit: rec.center for rec in run.visits},
+                             pictures=lambda layout, into: _pictures(world, run, online, layout, into))
     except BaseException:
         folder.discard()
         raise
@@ -86,8 +90,29 @@ def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> d
     return data
 
 
+def _pictures(world, run, online: OnlineRun, layout: Layout, folder: str) -> PageExtras:
+    """world.png, patchwork.png and lpm_*.png into ``folder``; what the viewer
+    draws under the map (the walls and the odometry path) and beside it."""
+    draw_world(world, run, os.path.join(folder, "world.png"))
+    draw_patchwork(run, online.result.map, layout, os.path.join(folder, "patchwork.png"), star_config())
+    draw_lpms(run, online.result.map, folder, star_config())
+    under = world_underlay(world.walls, run.robot.odom_trajectory,
+                           "the world's walls and the robot's odometry path (drift included)")
+    return PageExtras(under, "world.png", "the world with its true places T<id> and the robot's true path")
+
+
 def register(sub) -> None:
-    p = sub.add_parser("explore", help="explore a simulated world online")
+    p = sub.add_parser(
+        "explore", help="explore a simulated world online",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Drive the simulated robot through a world by its control laws; every fact comes\n"
+                    "from perception on its scans and odometry, the map from the online abducer.\n\n"
+                    "Reads: a world (built-in name: aces, tmaze, around-the-block, aliased-office,\n"
+                    "random-office:SIZE:SEED; a JSON world file; or a ROS map_server .yaml).\n"
+                    "Writes into --out: facts.lp, map.json, map.png, counts.png, world.png, patchwork.png,\n"
+                    "lpm_<place>.png, map.tmap2.yaml, map.graphml and index.html (the map viewer).",
+        epilog="example:\n  ssh-abducer explore --world aces --out out/aces\n"
+               "  ssh-abducer explore --world aces --robots 3 --appearance soft --out out/team")
     p.add_argument("--world", required=True, help="built-in world (aces, tmaze, ...), JSON file or ROS .yaml")
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--mode", choices=["lpm", "views"], default="lpm")

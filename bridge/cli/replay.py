@@ -1,6 +1,7 @@
-"""``python -m bridge replay LOG --out DIR [--truth FILE]``: replay a recorded laser
-log through perception and the online abducer, with the outputs of ``explore``;
-with ``--truth``, score the map against the log's hand-drawn topological truth."""
+"""``python -m bridge replay LOG_OR_BAG --out DIR [--truth FILE]``: replay a
+recorded laser log (CARMEN) or ROS bag through perception and the online
+abducer, with the outputs of ``explore``; with ``--truth``, score the map
+against the log's hand-drawn topological truth."""
 from __future__ import annotations
 
 import argparse
@@ -9,13 +10,18 @@ import statistics
 import sys
 import time
 
+from bridge.abduce.progress import console, finish
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
+from bridge.export.underlay import log_underlay
+from bridge.replay.inputs import ReplayInput, parse_mount, read_input
+from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import PerceptionError, draw_run, replay_records
 from bridge.replay.truth import score_line, score_replay, visit_poses
+from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import misperceived_lines, summary_line
-from perception.carmen import CarmenFormatError, read_laser
 from perception.logtruth import TruthFormatError, load_truth
+from perception.runmap import build_run_map
 
 MAX_NOTES_SHOWN = 12
 
@@ -23,14 +29,12 @@ MAX_NOTES_SHOWN = 12
 def _inputs(args: argparse.Namespace):
     """The log's records and the truth (None without --truth); exit code 2 on bad input."""
     try:
-        records = read_laser(args.log)
-    except (OSError, CarmenFormatError, ValueError) as exc:
-        text = str(exc)        # the reader's errors name the file already
-        print(f"input error: {text if args.log in text else f'{args.log}: {text}'}", file=sys.stderr)
+        mount = parse_mount(args.laser_mount) if args.laser_mount else None
+        records, what = read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+    except ValueError as exc:           # the readers' errors name the file already
+        print(f"input error: {exc}", file=sys.stderr)
         return None, None, 2
-    if not records:
-        print(f"input error: {args.log}: no FLASER/ROBOTLASER1 lines", file=sys.stderr)
-        return None, None, 2
+    print(f"{what}; segmenting into visits and travels ...", flush=True)
     truth = None
     if args.truth:
         try:
@@ -57,14 +61,17 @@ def run_replay(args: argparse.Namespace) -> int:
     records, truth, code = _inputs(args)
     if code:
         return code
-    print(f"{args.log}: {len(records)} scans; segmenting into visits and travels ...", flush=True)
+    out = console(None, "visits")
     try:
         with StopRequest() as stop:
-            rep = replay_records(records, cap=args.count_cap, out=sys.stdout, progress=print,
-                                 stop=stop.reason, misperception=args.misperception == "on")
+            rep = replay_records(records, cap=args.count_cap, out=out, stop=stop.reason,
+                                 progress=lambda line: print(line, file=out, flush=True),
+                                 misperception=args.misperception == "on")
     except PerceptionError as exc:
+        finish(out)
         print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
         return 2
+    finish(out)
     _say_notes(rep.notes, args.out)
     if rep.run.result is None or rep.run.result.map is None:
         print("no place neighbourhood found in the log: no map", file=sys.stderr)
@@ -83,10 +90,15 @@ def run_replay(args: argparse.Namespace) -> int:
     splits = len(rep.run.obs.visits()) - 1 - len(rep.run.obs.travels)
     print(f"{splits} trace splits; online step median {statistics.median(rep.step_s or [0]):.2f} s, "
           f"max {max(rep.step_s or [0]):.2f} s")
+    if len(rep.obs.travels) != len(rep.run.obs.travels):
+        print(f"travels: {len(rep.obs.travels)} read off the log, "
+              f"{len(rep.obs.travels) - len(rep.run.obs.travels)} dropped where the trace was split, "
+              f"{len(rep.run.obs.travels)} in facts.lp and map.json")
     if scored:
         print(score_line(scored))
     print(f"{summary_line(data)} ({time.perf_counter() - start:.1f} s)")
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png perception-notes.txt")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png run.png lpm_*.png perception-notes.txt "
+          f"map.tmap2.yaml map.graphml index.html (open index.html in a browser)")
     return EXIT_INTERRUPTED if rep.run.interrupted else 0
 
 
@@ -97,10 +109,11 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
                              constants={"misperception": 1 if args.misperception == "on" else 0},
-                             title=f"{os.path.basename(args.log)}: preferred map, relaxed layout",
+                             title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
                              visit_poses=visit_poses(rep.seg, records),
-                             place_of_visit=scored.place_of_visit if scored else None)
-        draw_run(records, rep, folder.staging, truth, scored)
+                             place_of_visit=scored.place_of_visit if scored else None,
+                             centres={v: visit.core_xy for v, visit in enumerate(rep.seg.visits)},
+                             pictures=lambda layout, into: _pictures(records, rep, truth, scored, into))
     except BaseException:
         folder.discard()
         raise
@@ -108,11 +121,40 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     return data
 
 
+def _pictures(records, rep, truth, scored, folder: str) -> PageExtras:
+    """run.png and lpm_*.png into ``folder``; the log's occupancy and path for
+    the viewer to draw under the map."""
+    draw_run(records, rep, folder, truth, scored)
+    draw_replay_lpms(records, rep.seg, rep.run.result.map, folder)
+    return PageExtras(log_underlay(build_run_map(records), [r.pose[:2] for r in records],
+                                   "the log's scans as an occupancy grid, and the laser's path"))
+
+
 def register(sub) -> None:
-    p = sub.add_parser("replay", help="the pipeline over a recorded CARMEN log")
-    p.add_argument("log", help="CARMEN log (.log, .clf, optionally .gz)")
+    p = sub.add_parser(
+        "replay", help="the pipeline over a recorded CARMEN log or ROS bag",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Replay a recorded run through perception and the online abducer.\n\n"
+                    "Reads: a CARMEN log (FLASER / ROBOTLASER1 lines, .log or .clf, optionally .gz) or a\n"
+                    "ROS bag (ROS 1 .bag; ROS 2 bag directory, .db3 or .mcap) with sensor_msgs/LaserScan\n"
+                    "and nav_msgs/Odometry (or tf odom -> base_link).\n"
+                    "Writes into --out: facts.lp, map.json, map.png, counts.png, run.png, lpm_<place>.png,\n"
+                    "map.tmap2.yaml, "
+                    "map.graphml, index.html (the map viewer: open it in a browser), perception-notes.txt.\n"
+                    "With --truth FILE (docs/log-truth.md) the map is scored against the log's truth.",
+        epilog="example:\n  ssh-abducer replay ../shared/data/logs/intel-corrected.log.gz --out out/intel\n"
+               "  ssh-abducer replay run.bag --scan-topic /front/scan --odom-topic /odom --out out/run")
+    p.add_argument("log", metavar="LOG_OR_BAG", help="CARMEN log or ROS bag")
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--truth", metavar="FILE", help="topological truth of the log (docs/log-truth.md)")
+    p.add_argument("--scan-topic", default=None,
+                   help="bags: the LaserScan topic (default: the bag's only one, or /scan)")
+    p.add_argument("--odom-topic", default=None,
+                   help="bags: the Odometry topic, or 'tf' for tf odom -> base_link "
+                        "(default: the only Odometry topic, or /odom; tf when there is none)")
+    p.add_argument("--laser-mount", default=None, metavar="X,Y,YAW[,flip]",
+                   help="bags: where the laser sits on the robot (m, m, degrees; flip = upside down) "
+                        "when the bag's tf does not say")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.add_argument("--misperception", choices=["on", "off"], default="on",
                    help="explain a visit no map explains by the fewest perception errors "
