@@ -55,7 +55,9 @@ def test_a_bag_of_a_simulated_run_replays_to_the_runs_map(tmp_path, recorded_run
     # the same facts as replaying the recorded scans without a bag
     direct, _ = segmentation_facts(segment_run(records))
     written = (tmp_path / "out" / "facts.lp").read_text().splitlines(keepends=True)
-    assert "".join(line for line in written if not line.startswith("%")) == direct.to_text()
+    # (beyond the comments, replay records the misperception constant it set: E6)
+    assert written[1] == "#const misperception=1. [override]\n"
+    assert "".join(line for line in written if not line.startswith(("%", "#const"))) == direct.to_text()
     for name in ("map.tmap2.yaml", "map.graphml", "index.html"):
         assert (tmp_path / "out" / name).stat().st_size > 0
     # every place of the replayed map has its LPM picture, for the viewer's panel
