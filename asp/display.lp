@@ -34,9 +34,11 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % is bits x (src + dst + nodes), plus the join that names each node's root
 % (one rule per node and possible root, two label literals each).
 % -----------------------------------------------------------------------------
+% (dn_value, dn_bits and dn_bit are functions of the facts: every visit
+% could name a place.)
 dn_node(P,D) :- new_place(P), law(P,D,_).
 dn_kspan(2**B) :- B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
-dn_value(P,D,V) :- dn_node(P,D), dn_kspan(S), V = P*S + D.
+dn_value(P,D,V) :- law(P,D,_), dn_kspan(S), V = P*S + D.
 dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V) }.
 dn_level(L) :- dn_bits(B), L = 0..B-1.
 dn_bit(P,D,L,(V/(2**L))\2) :- dn_value(P,D,V), dn_level(L).
@@ -62,20 +64,29 @@ dn_sign(P,D,S) :- dn_sign_obs(T,X,S), src(T,X,P,D).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), dst(T,X,P,D).
 dn_sign(P,D2,S2) :- dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
 
-% Naming the root: the label is split into its high and low halves so that
-% the join of a node with a possible root tests two atoms, not every bit.
-% A root is the smaller node of its fragment (the class holds both) and is
-% not after the node it names.
+% Naming the root: dn_lbit(P,D,L,X) is bit L of the label of (P,D).  The
+% label is cut into its high bits (>= dn_half) and low bits, each built up
+% one bit at a time (dn_high: values not above the node's own value, since
+% a root is never after the nodes it names), so that joining a node with a
+% possible root tests two atoms.  A root is the smaller node of its
+% fragment (the class holds both).  The join is the one part that grows
+% with nodes x possible roots (one rule each); there is no recursion in it.
+dn_lbit(P,D,L,0) :- dn_zero(L,P,D).
+dn_lbit(P,D,L,1) :- dn_node(P,D), dn_level(L), not dn_zero(L,P,D).
 dn_half(H) :- dn_bits(B), H = B/2.
-dn_low(P,D,W) :- dn_node(P,D), dn_half(H), W = 0..2**H-1,
-                 dn_zero(L,P,D) : dn_level(L), L < H, (W/(2**L))\2 = 0;
-                 not dn_zero(L,P,D) : dn_level(L), L < H, (W/(2**L))\2 = 1.
-dn_high(P,D,W) :- dn_value(P,D,V), dn_half(H), W = 0..V/(2**H),
-                  dn_zero(L,P,D) : dn_level(L), L >= H, (W/(2**(L-H)))\2 = 0;
-                  not dn_zero(L,P,D) : dn_level(L), L >= H, (W/(2**(L-H)))\2 = 1.
-dn_root_cand(P0,D0,V0) :- dn_value(P0,D0,V0), rev(P0,D0,D1), D0 < D1.
-on_path(P,D,(P0,D0),S) :- dn_value(P,D,V), dn_root_cand(P0,D0,V0), V0 <= V, dn_half(H),
-                          dn_high(P,D,V0/(2**H)), dn_low(P,D,V0\(2**H)), dn_sign(P,D,S).
+dn_low(P,D,0,0) :- dn_node(P,D).
+dn_low(P,D,L+1,W+X*(2**L)) :- dn_low(P,D,L,W), dn_lbit(P,D,L,X), dn_half(H), L < H.
+dn_high(P,D,B,0) :- dn_node(P,D), dn_bits(B).
+dn_high(P,D,L,2*W+X) :- dn_high(P,D,L+1,W), dn_lbit(P,D,L,X), dn_half(H), L >= H,
+                        dn_value(P,D,V), 2*W+X <= V/(2**L).
+dn_root_key(P0,D0,V0/(2**H),V0\(2**H)) :- dn_node(P0,D0), dn_value(P0,D0,V0), dn_half(H),
+                                          rev(P0,D0,D1), D0 < D1, not dn_arrival(P0,D0).
+% The fragment a travel arrives on at a new place is joined to the place the
+% travel left, an earlier one: it is never the smallest of its class.
+dn_arrival(P,J) :- arr(P,_,_,J).
+dn_arrival(P,J2) :- arr(P,_,_,J), rev(P,J,J2).
+on_path(P,D,(P0,D0),S) :- dn_half(H), dn_high(P,D,H,W), dn_low(P,D,H,X),
+                          dn_root_key(P0,D0,W,X), (P0,D0) <= (P,D), dn_sign(P,D,S).
 
 #show place/2.
 #show rotation/2.
