@@ -18,13 +18,18 @@
 % so that the conformance tests can show each one bites: -c a5=0 turns A5 off.
 % =============================================================================
 
-#const head_tol = 30.    % degrees: A1 radial angles, A7 base tolerance
-#const head_drift = 10.  % degrees per sqrt(travel): A7 tolerance growth
-#const len_abs = 100.    % cm: A6 absolute length tolerance
-#const len_rel = 25.     % percent of the longer travel: A6 relative tolerance
-#const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.
-#const a5 = 1.  #const a6 = 1.  #const a7 = 1.
-#const appearance = 1.  % A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
+% Every #const has its default here and its allowed range as the [LO..HI]
+% that starts the comment of its line (for every #const of the line); the
+% library reads both (bridge/abduce/constants.py), so this is the one
+% definition of each constant, and -c values outside a range are an input
+% error of `python -m bridge`.
+#const head_tol = 30.    % [0..180] degrees: A1 radial angles, A7 base tolerance
+#const head_drift = 10.  % [0..180] degrees per sqrt(travel): A7 tolerance growth
+#const len_abs = 100.    % [0..100000] cm: A6 absolute length tolerance
+#const len_rel = 25.     % [0..100] percent of the longer travel: A6 relative tolerance
+#const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.  % [0..1] axiom switches
+#const a5 = 1.  #const a6 = 1.  #const a7 = 1.                  % [0..1] axiom switches
+#const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 
 step(T) :- dstate(T,_,_).
 

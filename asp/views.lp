@@ -26,8 +26,8 @@
 % =============================================================================
 #program base.
 
-#const v1 = 1.  #const v2 = 1.  #const v3 = 1.  #const v4 = 1.  #const v5 = 1.
-#const v6 = 1.  #const v7 = 1.  #const v8 = 1.  #const v9 = 1.
+#const v1 = 1.  #const v2 = 1.  #const v3 = 1.  #const v4 = 1.  #const v5 = 1.  % [0..1] rule switches
+#const v6 = 1.  #const v7 = 1.  #const v8 = 1.  #const v9 = 1.  % [0..1] rule switches
 
 #defined view/2.
 #defined act/2.
@@ -215,7 +215,7 @@ v_tafter(T1,X1,T3,X3) :- v_tafter(T1,X1,T2,X2), v_tnext(T2,X2,T3,X3).
 % interfaces switch them off with `-c v_display=0` (place/2 and dstate_of/2
 % stay: they ARE the map).
 % -----------------------------------------------------------------------------
-#const v_display = 1.
+#const v_display = 1.  % [0..1] display atoms on/off
 
 % v_node_less(D,E): dstates D and E are on one path and node (place(D), D)
 % is smaller than (place(E), E).  Places are compared visit by visit.

@@ -12,7 +12,8 @@ from typing import Iterable, Sequence
 
 import clingo
 
-from bridge.abduce.program import ASP_DIR, DEFAULT_CONSTS, load_program
+from bridge.abduce.constants import DEFAULT_CONSTS
+from bridge.abduce.program import ASP_DIR, load_program
 
 Assignment = dict[int, tuple[int, int]]
 

@@ -16,15 +16,12 @@ from typing import Sequence
 import clingo
 from clingo import ast
 
+from bridge.abduce.constants import DEFAULT_CONSTS, check_consts
+
 ASP_DIR = FsPath(__file__).resolve().parent.parent.parent / "asp"
 #: The files holding the axioms and the preference (display.lp is for the CLI).
 CORE_FILES = ("input.lp", "local.lp", "causal.lp", "topology.lp", "metrical.lp",
               "preference.lp", "appearance.lp")
-#: Constants and axiom switches, defined in ssh.lp, restated here for online use.
-DEFAULT_CONSTS: dict[str, int] = {"head_tol": 30, "head_drift": 10, "len_abs": 100,
-                                  "len_rel": 25, "a1": 1, "a2": 1, "a3": 1, "a4": 1,
-                                  "a5": 1, "a6": 1, "a7": 1,
-                                  "appearance": 1}  # A9 extension: 0 off, 1 hard, 2 soft
 DEFAULT_CAP = 100_000
 
 
@@ -93,6 +90,10 @@ SHOW = "#show at_place/3. #show src/4. #show dst/4."
 
 
 def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = ()) -> clingo.Control:
+    """A Control with every constant of ``asp/`` set: the encoding's defaults
+    (read from its ``#const`` lines), overridden by ``consts``. ValueError
+    names an unknown constant or a value outside its range."""
+    check_consts(consts or {})
     args = ["--warn=none", *extra_args]
     for name, value in {**DEFAULT_CONSTS, **(consts or {})}.items():
         args += ["-c", f"{name}={int(value)}"]

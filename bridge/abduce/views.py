@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import clingo
 
 from bridge.abduce.abducer import count_models
+from bridge.abduce.constants import check_consts
 from bridge.abduce.program import ASP_DIR, DEFAULT_CAP
 from bridge.facts.schema import Observations
 
@@ -37,6 +38,7 @@ class ViewResult:
 
 
 def _control(obs: Observations, consts: dict[str, int] | None) -> clingo.Control:
+    check_consts(consts or {})
     args = ["--warn=none"] + [x for k, v in (consts or {}).items() for x in ("-c", f"{k}={v}")]
     ctl = clingo.Control(args)
     ctl.load(str(ASP_DIR / "views.lp"))

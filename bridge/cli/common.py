@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 from typing import Sequence
 
+from bridge.abduce.constants import check_consts
 from bridge.facts.errors import describe_errors
 from bridge.facts.schema import Observations, parse_file
 from bridge.facts.validate import validate
@@ -15,7 +16,9 @@ EXIT_MAP, EXIT_NO_MAP, EXIT_INPUT = 0, 1, 2
 
 
 def parse_consts(pairs: Sequence[str]) -> dict[str, int]:
-    """``-c name=value`` pairs as a dictionary (integers only)."""
+    """``-c name=value`` pairs as a dictionary; ValueError names a pair that is
+    not NAME=INTEGER, an unknown constant, or a value outside its range (the
+    ranges of ``asp/``'s #const lines, :mod:`bridge.abduce.constants`)."""
     out: dict[str, int] = {}
     for pair in pairs:
         name, sep, value = pair.partition("=")
@@ -25,6 +28,7 @@ def parse_consts(pairs: Sequence[str]) -> dict[str, int]:
             out[name] = int(value)
         except ValueError:
             raise ValueError(f"-c {pair!r}: {value!r} is not an integer") from None
+    check_consts(out)
     return out
 
 
