@@ -92,13 +92,16 @@ def test_a4_rejects_a_dstate_facing_both_ways_along_its_path() -> None:
     # A corridor place whose travel arrives back at itself, on the reverse of
     # the dstate it left by: dstate 0 and its reverse would be one direction.
     # A5 already forbids this map (the place repeats), so A4 is shown with
-    # A5 off; A4's statement lives in display.lp, so ask the command line.
+    # A5 off (topology.lp checks A4 whenever A1, A2, A3 or A5 is off), on
+    # the command line and on the library path.
     facts = corridor_place(0) + "travel(0,0,0).\n" + corridor_place(1)
     forced = facts + ":- not place(1,0). :- not rotation(1,1)."
     path = _write(forced)
     assert _models(run_clingo(path, "-c", "a5=0", "-n", "0", "--opt-mode=ignore")) == 0
     assert _models(run_clingo(path, "-c", "a5=0", "-c", "a4=0", "-n", "0",
                               "--opt-mode=ignore")) == 1
+    assert not has_map(facts, {1: (0, 1)}, a5=0)
+    assert has_map(facts, {1: (0, 1)}, a5=0, a4=0)
     assert not has_map(facts, {1: (0, 1)})  # and A5 alone rejects it too
 
 
