@@ -10,7 +10,16 @@
 % A symmetric star admits several rotations; each is a different candidate.
 % =============================================================================
 
-rotation_candidate(T,P,R) :- step(T), k(T,K), k(P,K), P < T, R = 0..K-1.
+% star_sig(T,S): the multiset of T's control laws as one number (base 32,
+% K < 32).  Stars equal under a rotation have equal multisets, so with A1 on
+% only earlier visits of the same signature are rotation candidates: the
+% grounder joins on S instead of testing every earlier visit of the same K.
+law_code(midline,1). law_code(leftwall,32). law_code(rightwall,1024).
+law_code(deadend,32768). law_code(none,1048576).
+star_sig(T,S) :- step(T), visit(T), S = #sum{ C,I : law(T,I,L), law_code(L,C) }.
+rotation_candidate(T,P,R) :- step(T), a1 = 1, star_sig(T,S), star_sig(P,S), P < T,
+                             k(T,K), k(P,K), R = 0..K-1.
+rotation_candidate(T,P,R) :- step(T), a1 = 0, k(T,K), k(P,K), P < T, R = 0..K-1.
 
 a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      law(T,I,L), not law(P,(I+R)\K,L).

@@ -55,7 +55,7 @@ a4_walk(T,P,D2,S2)   :- step(T), a4_walk(T,P,D,S), rev(P,D,D2), flip(S,S2).
 % reached forward from dst (dst's place included), ahead(T,1,Q) the places
 % behind src (src's place included).  A place on both sides repeats.
 % -----------------------------------------------------------------------------
-walk(T,X,Q,E)     :- step(T), dst(T,X,Q,E).
+walk(T,X,Q,E)     :- step(T), a5 = 1, dst(T,X,Q,E).
 walk_obs(T,X,U,Y) :- step(T), walk(T,X,Q,E), src(U,Y,Q,E), U <= T.
 walk(T,X,Q,E)     :- step(T), walk_obs(T,X,U,Y), dst(U,Y,Q,E).
 ahead(T,X,Q)      :- step(T), walk(T,X,Q,_).

@@ -15,8 +15,8 @@ from pathlib import Path
 import clingo
 import pytest
 
-from bridge.gridoffice import office
-from bridge.graphworld import simulate
+from bridge.synthetic.gridoffice import office
+from bridge.synthetic.graphworld import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 ASP = ROOT / "asp"
