@@ -19,7 +19,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
-	PYTHONPATH=. $(PY) benchmarks/bench_abducer.py
+	PYTHONPATH=. $(PY) benchmarks/bench_abducer.py --timeout 150
 	PYTHONPATH=. $(PY) benchmarks/seed_table.py
 
 clean:

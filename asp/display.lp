@@ -79,7 +79,7 @@ dn_low(P,D,L+1,W+X*(2**L)) :- dn_low(P,D,L,W), dn_lbit(P,D,L,X), dn_half(H), L <
 dn_high(P,D,B,0) :- dn_node(P,D), dn_bits(B).
 dn_high(P,D,L,2*W+X) :- dn_high(P,D,L+1,W), dn_lbit(P,D,L,X), dn_half(H), L >= H,
                         dn_value(P,D,V), 2*W+X <= V/(2**L).
-dn_root_key(P0,D0,V0/(2**H),V0\(2**H)) :- dn_node(P0,D0), dn_value(P0,D0,V0), dn_half(H),
+dn_root_key(P0,D0,V0/(2**H),V0\(2**H)) :- dn_value(P0,D0,V0), dn_half(H),
                                           rev(P0,D0,D1), D0 < D1, not dn_arrival(P0,D0).
 % The fragment a travel arrives on at a new place is joined to the place the
 % travel left, an earlier one: it is never the smallest of its class.
