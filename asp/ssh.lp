@@ -24,7 +24,7 @@
 % definition of each constant, and -c values outside a range are an input
 % error of `python -m bridge`.
 #const head_tol = 30.    % [0..180] degrees: A1 radial angles, A7 base tolerance
-#const head_drift = 10.  % [0..180] degrees per sqrt(travel): A7 tolerance growth
+#const head_drift = 10.  % [0..146] degrees per sqrt(travel): A7 tolerance growth (146^2 * 100000 visits < 2^31)
 #const len_abs = 100.    % [0..100000] cm: A6 absolute length tolerance
 #const len_rel = 25.     % [0..100] percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.  % [0..1] axiom switches

@@ -49,7 +49,8 @@ sys.path.insert(0, str(ROOT))
 from bridge.abduce.abducer import IncrementalAbducer, _solve_preferred  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
-from bridge.synthetic.graphworld import GraphWorld, Place, Run, corridor, simulate  # noqa: E402
+from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
+from bridge.synthetic.graphworld import GraphWorld, Place, corridor  # noqa: E402
 from bridge.synthetic.gridoffice import office  # noqa: E402
 
 #: Office size -> (office seed, fact seed).

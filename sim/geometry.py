@@ -16,7 +16,7 @@ from typing import Iterable, NamedTuple, Sequence
 
 import numpy as np
 
-TAU = 2.0 * math.pi
+from perception.angles import TAU, wrap_angle
 
 
 class Pose(NamedTuple):
@@ -25,11 +25,6 @@ class Pose(NamedTuple):
     x: float
     y: float
     theta: float
-
-
-def wrap(angle):
-    """An angle (or array of angles) wrapped into [-pi, pi)."""
-    return (angle + math.pi) % TAU - math.pi
 
 
 def as_segments(segments: Iterable[Sequence[float]] | np.ndarray) -> np.ndarray:
@@ -185,7 +180,7 @@ def cast_fan(origin: Sequence[float], start: float, step: float, count: int,
     x1, y1 = segs[:, 0] - ox, segs[:, 1] - oy
     x2, y2 = segs[:, 2] - ox, segs[:, 3] - oy
     a1 = np.arctan2(y1, x1)
-    span = (np.arctan2(y2, x2) - a1 + math.pi) % TAU - math.pi     # signed, (-pi, pi]
+    span = wrap_angle(np.arctan2(y2, x2) - a1)     # signed, [-pi, pi)
     lo = np.where(span >= 0, a1, a1 + span)
     lo = (lo - start) % TAU
     width = np.abs(span)
@@ -209,17 +204,25 @@ def cast_fan(origin: Sequence[float], start: float, step: float, count: int,
     k, idx = k[keep], idx[keep]
     if len(k) == 0:
         return ranges
-    ang = start + k * step
-    dx, dy = np.cos(ang), np.sin(ang)
-    px, py = x1[idx], y1[idx]
-    ex, ey = x2[idx] - px, y2[idx] - py
-    den = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (px * ey - py * ex) / den
-        u = (px * dy - py * dx) / den
-    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    ok, t, _ = beam_crossings(start + k * step, x1[idx], y1[idx], x2[idx], y2[idx], max_range)
     np.minimum.at(ranges, k[ok], t[ok])
     return ranges
+
+
+def beam_crossings(ang: np.ndarray, x1: np.ndarray, y1: np.ndarray, x2: np.ndarray, y2: np.ndarray,
+                   max_range: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where beams from the origin at angles ``ang`` (radians) cross the
+    segments (x1, y1)-(x2, y2) (metres, one segment per beam): which beams hit
+    within ``max_range``, the range ``t`` along each beam and the position
+    ``u`` (0..1) along each segment."""
+    dx, dy = np.cos(ang), np.sin(ang)
+    ex, ey = x2 - x1, y2 - y1
+    den = dx * ey - dy * ex
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (x1 * ey - y1 * ex) / den
+        u = (x1 * dy - y1 * dx) / den
+    ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (u >= -1e-9) & (u <= 1 + 1e-9) & (t <= max_range)
+    return ok, t, u
 
 
 class SegmentIndex:
@@ -230,23 +233,31 @@ class SegmentIndex:
     cell, so a robot driving around costs one dictionary look-up per scan.
     """
 
+    #: A segment spanning more grid cells than this is kept in a list of long
+    #: segments that every query returns, so that building the index costs at
+    #: most this many cells per segment, whatever its coordinates.
+    MAX_CELLS_PER_SEGMENT = 4096
+
     def __init__(self, segments: np.ndarray, cell: float = 4.0):
         self.segments = as_segments(segments)
         self.cell = float(cell)
         self._cache: dict[tuple[int, int, float], np.ndarray] = {}
+        self._long = np.zeros(0, dtype=np.int64)
         if len(self.segments) == 0:
             self._cells: dict[tuple[int, int], np.ndarray] = {}
             return
         s = self.segments
-        cx0 = np.floor(np.minimum(s[:, 0], s[:, 2]) / cell).astype(int)
-        cx1 = np.floor(np.maximum(s[:, 0], s[:, 2]) / cell).astype(int)
-        cy0 = np.floor(np.minimum(s[:, 1], s[:, 3]) / cell).astype(int)
-        cy1 = np.floor(np.maximum(s[:, 1], s[:, 3]) / cell).astype(int)
+        with np.errstate(invalid="ignore", over="ignore"):
+            lo = np.floor(np.minimum(s[:, :2], s[:, 2:]) / cell)
+            hi = np.floor(np.maximum(s[:, :2], s[:, 2:]) / cell)
+            span = (hi - lo + 1).prod(axis=1)
+        small = np.isfinite(span) & (span <= self.MAX_CELLS_PER_SEGMENT)
+        self._long = np.flatnonzero(~small)
         cells: dict[tuple[int, int], list[int]] = {}
-        for i in range(len(s)):
-            for gx in range(cx0[i], cx1[i] + 1):
-                for gy in range(cy0[i], cy1[i] + 1):
-                    cells.setdefault((gx, gy), []).append(i)
+        for i in np.flatnonzero(small):
+            for gx in range(int(lo[i, 0]), int(hi[i, 0]) + 1):
+                for gy in range(int(lo[i, 1]), int(hi[i, 1]) + 1):
+                    cells.setdefault((gx, gy), []).append(int(i))
         self._cells = {k: np.array(v, dtype=np.int64) for k, v in cells.items()}
 
     def near(self, x: float, y: float, radius: float) -> np.ndarray:
@@ -260,8 +271,8 @@ class SegmentIndex:
             hit = np.arange(len(self.segments))
         else:
             parts = [v for (cx, cy), v in self._cells.items()
-                     if abs(cx - gx) <= reach and abs(cy - gy) <= reach]
-            hit = np.unique(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
+                     if abs(cx - gx) <= reach and abs(cy - gy) <= reach] + [self._long]
+            hit = np.unique(np.concatenate(parts))
         if len(self._cache) > 4096:
             self._cache.clear()
         self._cache[key] = hit

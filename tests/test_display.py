@@ -16,7 +16,7 @@ import clingo
 import pytest
 
 from bridge.synthetic.gridoffice import office
-from bridge.synthetic.graphworld import simulate
+from bridge.synthetic.graphrun import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 ASP = ROOT / "asp"

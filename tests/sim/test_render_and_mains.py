@@ -1,5 +1,7 @@
 """Pictures and the modules' headless main()s."""
 
+from pathlib import Path
+
 from sim import control, lidar, odometry, render, robot, world, worlds
 from sim.control import travel
 from sim.robot import Robot
@@ -30,7 +32,7 @@ def test_render_main_draws_builtin_worlds(tmp_path, capsys):
 def test_module_mains(capsys):
     assert worlds.main(["aces", "tmaze"]) == 0
     assert "aces: 148 walls, 9 places, 6 paths, 12 segments, 36 dstates" in capsys.readouterr().out
-    assert world.main(["tmaze"]) == 0
+    assert world.main([str(Path(worlds.HERE) / "tmaze.json")]) == 0
     assert lidar.main(["tmaze"]) == 0
     assert odometry.main([]) == 0
     assert robot.main(["tmaze"]) == 0
