@@ -97,10 +97,12 @@ def constants_header(constants: dict[str, int] | None, interrupted: str = "") ->
 
 def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = None,
                   title: str = "", constants: dict[str, int] | None = None,
-                  interrupted: str = "") -> dict:
+                  interrupted: str = "", visit_poses: list[tuple[float, float, float]] | None = None,
+                  place_of_visit: list[int | None] | None = None) -> dict:
     """facts.lp, map.json, map.png and counts.png in ``folder``; returns map.json.
     ``constants``: those the run set (the encoding's defaults otherwise);
-    ``interrupted``: why the run stopped early (a signal), or empty."""
+    ``interrupted``: why the run stopped early (a signal), or empty;
+    ``visit_poses`` and ``place_of_visit``: see :func:`map_json`."""
     os.makedirs(folder, exist_ok=True)
     result = run.result
     if result is None or result.map is None:
@@ -108,7 +110,7 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
         handle.write(constants_header(constants, interrupted) + run.obs.to_text())
     data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
-                    truth=truth)
+                    truth=truth, visit_poses=visit_poses, place_of_visit=place_of_visit)
     data["constants"] = {**DEFAULT_CONSTS, **(constants or {})}
     data["interrupted"] = interrupted or None
     write_map_json(os.path.join(folder, "map.json"), data)
