@@ -8,6 +8,7 @@ import sys
 import time as wallclock
 
 from bridge.abduce.online import OnlineRun
+from bridge.abduce.progress import console, finish
 from bridge.agents.eyes import appearance_consts
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.members import TeamError
@@ -31,6 +32,16 @@ def _parse_kidnap(text: str | None) -> tuple[int, int] | None:
         raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2), got {text!r}") from None
 
 
+def _explore_with_progress(world, args: argparse.Namespace, start: str, kidnap, appearance: str, stop):
+    """explore_team, with a progress bar on a terminal (one line per visit otherwise)."""
+    out = console(None, "team visits")
+    try:
+        return explore_team(world, args.robots, seed=args.seed, start=start, max_travels=args.max_travels,
+                            kidnap=kidnap, cap=args.count_cap, appearance=appearance, stop=stop, out=out)
+    finally:
+        finish(out)
+
+
 def run_team(args: argparse.Namespace) -> int:
     """``python -m bridge explore --robots N`` (N > 1, or any N routed here):
     explore with a team, write facts.lp, map.json, map.png and trajectories.png
@@ -52,9 +63,7 @@ def run_team(args: argparse.Namespace) -> int:
               "one line per visit:")
         appearance = getattr(args, "appearance", None) or "off"
         with StopRequest() as stop:
-            run = explore_team(world, args.robots, seed=args.seed, start=start,
-                               max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                               appearance=appearance, stop=stop.reason)
+            run = _explore_with_progress(world, args, start, kidnap, appearance, stop.reason)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -86,7 +95,8 @@ def run_team(args: argparse.Namespace) -> int:
     print(summary_line(data, verdict))
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png map.tmap2.yaml "
+          f"map.graphml index.html")
     return EXIT_INTERRUPTED if run.interrupted else 0
 
 
