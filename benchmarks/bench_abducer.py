@@ -27,6 +27,7 @@ asserts nothing and prints what it measures::
     python benchmarks/bench_abducer.py                         # every case
     python benchmarks/bench_abducer.py --cases office8 corridor100 --paths cli library
     python benchmarks/bench_abducer.py --write-facts DIR       # only write DIR/CASE.lp
+    python benchmarks/bench_abducer.py --aliased               # aliased-office explored, counts on/off
 """
 from __future__ import annotations
 
@@ -49,9 +50,11 @@ sys.path.insert(0, str(ROOT))
 from bridge.abduce.abducer import IncrementalAbducer, _solve_preferred  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
+from bridge.agents.explore import explore_world  # noqa: E402
 from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
 from bridge.synthetic.graphworld import GraphWorld, Place, corridor  # noqa: E402
 from bridge.synthetic.gridoffice import office  # noqa: E402
+from sim.worlds import load as load_world  # noqa: E402
 
 #: Office size -> (office seed, fact seed).
 OFFICES: dict[int, tuple[int, int]] = {5: (2, 0), 8: (1, 0), 10: (0, 0), 14: (0, 0), 20: (0, 0)}
@@ -59,6 +62,8 @@ OFFICES: dict[int, tuple[int, int]] = {5: (2, 0), 8: (1, 0), 10: (0, 0), 14: (0,
 CORRIDORS = (100, 200, 500, 1000)
 CASES = [f"office{n}" for n in OFFICES] + [f"corridor{m}" for m in CORRIDORS]
 PATHS = ("cli", "library", "online")
+#: A simulated exploration whose counting the issue measured (21 identical junctions).
+ALIASED = "aliased-office"
 
 
 class Case(NamedTuple):
@@ -151,7 +156,18 @@ def _work_cli(case: Case) -> dict:
             "true": bool(place_of) and _is_true(place_of, segments, case)}
 
 
+def _work_explore(world_name: str, count: bool) -> dict:
+    start = time.perf_counter()
+    run = explore_world(load_world(world_name), seed=0, count=count, out=None)
+    counts = [c for c in run.counts if c is not None]
+    return {"seconds": time.perf_counter() - start, "visits": len(run.obs.visits()),
+            "final_count": counts[-1] if counts else None, "capped": any(run.capped)}
+
+
 def _worker(path: str, name: str) -> int:
+    if path in ("explore", "explore-nocount"):
+        print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
+        return 0
     case = make_case(name)
     work = {"cli": _work_cli, "library": _work_library, "online": _work_online}[path]
     print("result", json.dumps(work(case)), flush=True)
@@ -221,15 +237,26 @@ def _row(name: str, path: str, m: Measured) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--cases", nargs="+", default=CASES, choices=CASES)
+    parser.add_argument("--cases", nargs="+", default=CASES, choices=[*CASES, ALIASED])
     parser.add_argument("--paths", nargs="+", default=list(PATHS), choices=PATHS)
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per measurement")
     parser.add_argument("--memory-gb", type=float, default=8.0, help="address-space cap per child")
     parser.add_argument("--write-facts", type=Path, metavar="DIR", help="only write DIR/CASE.lp")
-    parser.add_argument("--worker", choices=PATHS, help=argparse.SUPPRESS)
+    parser.add_argument("--aliased", action="store_true",
+                        help=f"only explore {ALIASED} in the simulator, with and without counts")
+    parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
+                        help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
         return _worker(args.worker, args.cases[0])
+    if ALIASED in args.cases and not args.worker:
+        parser.error(f"{ALIASED} is measured with --aliased")
+    if args.aliased:
+        for mode in ("explore", "explore-nocount"):
+            m = measure(mode, ALIASED, args.timeout, args.memory_gb)
+            print(f"{ALIASED} {mode}: {m.seconds:.1f} s, peak {m.peak_mb:.0f} MB, {m.result or m.status}",
+                  flush=True)
+        return 0
     if args.write_facts is not None:
         args.write_facts.mkdir(parents=True, exist_ok=True)
         for name in args.cases:
