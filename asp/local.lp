@@ -17,9 +17,13 @@
 law_code(midline,1). law_code(leftwall,32). law_code(rightwall,1024).
 law_code(deadend,32768). law_code(none,1048576).
 star_sig(T,S) :- step(T), visit(T), S = #sum{ C,I : law(T,I,L), law_code(L,C) }.
-rotation_candidate(T,P,R) :- step(T), a1 = 1, star_sig(T,S), star_sig(P,S), P < T,
-                             k(T,K), k(P,K), R = 0..K-1.
+% (With misperception on, laws may be misread (misperception.lp, M1), so every
+% earlier visit of the same K is a candidate.)
+rotation_candidate(T,P,R) :- step(T), a1 = 1, misperception = 0, star_sig(T,S), star_sig(P,S),
+                             P < T, k(T,K), k(P,K), R = 0..K-1.
 rotation_candidate(T,P,R) :- step(T), a1 = 0, k(T,K), k(P,K), P < T, R = 0..K-1.
+rotation_candidate(T,P,R) :- step(T), a1 = 1, misperception != 0, k(T,K), k(P,K), P < T,
+                             R = 0..K-1.
 
 % a1_law(T,P,R,I): the control law of T's dstate I differs from P's.  With
 % misperception on (misperception.lp, kind M1) a law misread within its
