@@ -393,6 +393,7 @@ def travel(robot, law: str, stop: StopTest | None = None, *, speed: float = 0.6,
         gone = robot.odometry.distance - start_dist
         if armed and here:
             reason = "stop"
+            robot.halt()            # a stopping error, when the robot has one
             break
         if gone >= LEAVE_DISTANCE and clear >= CLEAR_RUN:
             armed = True

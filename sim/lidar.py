@@ -4,7 +4,10 @@ Beams are spread evenly over the field of view, counter-clockwise, beam 0 at
 ``-fov/2`` from the robot's heading (a 360-degree scan: beams at
 ``-180 + k * 360/beams`` degrees). Ranges carry Gaussian noise; a beam that
 meets no wall within ``max_range`` is a *no return* and reads ``math.inf``
-(``Scan.valid`` masks the returns). Angles in a :class:`Scan` are relative to
+(``Scan.valid`` masks the returns). A scan may be *dropped* (probability
+``drop``, default 0): the sensor delivers nothing new and the robot keeps its
+previous scan, as a driver does when a message is lost. *Glass* walls
+(``World.glass``) stop the robot but not the beams. Angles in a :class:`Scan` are relative to
 the robot's heading, radians CCW.
 
 Casting is one vectorised numpy pass over the walls near the robot
@@ -78,6 +81,7 @@ class LidarConfig:
     max_range: float = 10.0   # metres
     noise: float = 0.01       # range noise standard deviation, metres
     rate: float = 10.0        # scans per second (used by the robot)
+    drop: float = 0.0         # probability that a scan is dropped (the previous one is kept)
 
 
 class Lidar:
@@ -98,6 +102,11 @@ class Lidar:
             ranges[hit] += self.rng.normal(0.0, cfg.noise, int(hit.sum()))
             np.maximum(ranges, 0.0, out=ranges)
         return Scan(self.angles, ranges, cfg.max_range, stamp)
+
+    def dropped(self) -> bool:
+        """Whether the next scan is lost (draws from the generator only when
+        ``drop`` > 0, so the default run is unchanged)."""
+        return self.config.drop > 0 and bool(self.rng.random() < self.config.drop)
 
 
 def main(argv: list[str] | None = None) -> int:

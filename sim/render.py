@@ -37,6 +37,8 @@ def render(world: World, path: str, trajectory: Sequence[Pose] = (), scan: Scan 
     w, h = max(xmax - xmin, 1.0), max(ymax - ymin, 1.0)
     fig, ax = plt.subplots(figsize=(size, size * h / w + 0.5) if w >= h else (size * w / h + 0.5, size))
     ax.add_collection(LineCollection(world.walls.reshape(-1, 2, 2), colors="k", linewidths=1.0))
+    if len(world.glass):   # glass: solid, invisible to the laser
+        ax.add_collection(LineCollection(world.glass.reshape(-1, 2, 2), colors="tab:cyan", linewidths=2.0))
     if truth and world.truth is not None:
         for p in world.truth.places:
             ax.plot(p.x, p.y, "o", color="tab:orange", ms=6, zorder=3)

@@ -8,6 +8,14 @@ takes a scan. Robots meant to meet share one pymunk space and move together
 by :func:`step_together`. Everything random draws from generators seeded by ``seed``:
 the same seed and commands give the same run exactly.
 
+Noise knobs (all default to the noise-free-of-extras behaviour, so a default
+run is unchanged): the laser's range noise and dropped scans
+(:class:`LidarConfig` ``noise``, ``drop``), odometry drift
+(:class:`OdometryConfig`), and ``stop_error``: a robot told to stop
+(:meth:`Robot.halt`) coasts on for ``|N(0, stop_error^2)|`` metres before it
+stands (odometry measures the coasting, the controller did not choose it).
+:class:`sim.noise.SimNoise` bundles the four.
+
 What a controller may use: :attr:`Robot.scan` and :attr:`Robot.odom`. The
 true pose (:attr:`Robot.pose`) is for pictures, tests and scoring only.
 
@@ -33,11 +41,15 @@ class Robot:
     def __init__(self, world: World, pose: Pose | None = None, *, seed: int = 0, radius: float = 0.25,
                  lidar: LidarConfig = LidarConfig(), odometry: OdometryConfig = OdometryConfig(),
                  substeps: int = 4, max_speed: float = 1.0, max_turn: float = 2.0,
-                 space: pymunk.Space | None = None):
+                 space: pymunk.Space | None = None, stop_error: float = 0.0):
         self.world = world
         self.radius = radius
         self.max_speed, self.max_turn = max_speed, max_turn
-        lidar_rng, odo_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+        # spawn(3): the first two children are those spawn(2) gave before the
+        # stopping error existed, so default runs are unchanged.
+        lidar_rng, odo_rng, self.stop_rng = (np.random.default_rng(s)
+                                             for s in np.random.SeedSequence(seed).spawn(3))
+        self.stop_error = float(stop_error)
         self.lidar = Lidar(lidar, lidar_rng)
         self.dt = 1.0 / lidar.rate
         self.substeps = substeps
@@ -105,8 +117,20 @@ class Robot:
         self.time += self.dt
         self.trajectory.append(after)
         self.odom_trajectory.append(self.odometry.pose)
-        self.scan = self.lidar.scan(self.world, after, self.time)
+        if not self.lidar.dropped():
+            self.scan = self.lidar.scan(self.world, after, self.time)
         return self.scan
+
+    def halt(self, speed: float = 0.5) -> float:
+        """The robot was told to stop: with ``stop_error`` > 0 it coasts on
+        straight ahead for ``|N(0, stop_error^2)|`` m (at ``speed`` m/s) first.
+        Returns the metres asked to coast (0 without a stopping error)."""
+        if self.stop_error <= 0:
+            return 0.0
+        extra = abs(float(self.stop_rng.normal(0.0, self.stop_error)))
+        for _ in range(int(round(extra / (speed * self.dt)))):
+            self.step(speed, 0.0)
+        return extra
 
     def kidnap(self, pose: Pose) -> Scan:
         """Move the robot to ``pose`` without telling its odometry."""

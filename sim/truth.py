@@ -134,19 +134,32 @@ def star_index(star: Sequence[TrueDstate], heading: float) -> int:
     return int(np.argmin([abs((heading - d.heading + math.pi) % TAU - math.pi) for d in star]))
 
 
-def _among(h: float, pool: Sequence[float]) -> bool:
-    return any(abs((h - g + math.pi) % TAU - math.pi) < 1e-3 for g in pool)
+def _among(h: float, pool: Sequence[float], tol: float = 1e-3) -> bool:
+    return any(abs((h - g + math.pi) % TAU - math.pi) < tol for g in pool)
+
+
+def _partner(h: float, pool: Sequence[float], tol: float) -> float | None:
+    """The heading of ``pool`` nearest to the opposite of ``h``, if within ``tol``."""
+    opp = (h + math.pi) % TAU
+    near = [(abs((opp - g + math.pi) % TAU - math.pi), g) for g in pool]
+    best = min(near, default=None)
+    return best[1] if best is not None and best[0] < tol else None
 
 
 def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
                      edges: Sequence[tuple[int, int]],
-                     fragments: dict[int, Sequence[float]] | None = None) -> GroundTruth:
+                     fragments: dict[int, Sequence[float]] | None = None,
+                     pair_tol: float = 1e-3) -> GroundTruth:
     """Ground truth of a world whose places are ``nodes`` joined by straight
-    ``edges`` (segments). At each node, every edge gives an outward dstate; an
-    outward heading whose opposite is not itself an edge gives the inward
-    dstate of a fragment ending there. ``fragments`` adds untravelled
-    outward headings at a node (a fragment no segment uses). Laws come from
-    the geometry (:func:`sim.laws.geometric_law`)."""
+    ``edges`` (segments). At each node, every edge gives an outward dstate;
+    two outward headings within ``pair_tol`` radians of opposite are one
+    fragment continuing through the place (default 1e-3: exactly straight,
+    the right-angled worlds; a world with bent junctions passes the bend it
+    calls straight); an outward heading with no such partner gives the
+    inward dstate of a fragment ending there, at its opposite heading.
+    ``fragments`` adds untravelled outward headings at a node (a fragment
+    no segment uses). Laws come from the geometry
+    (:func:`sim.laws.geometric_law`)."""
     headings: dict[int, list[float]] = {i: [] for i in range(len(nodes))}
     for a, b in edges:
         (ax, ay), (bx, by) = nodes[a], nodes[b]
@@ -164,11 +177,14 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
             if _among(h, seen):
                 continue
             seen.append(h)
-            opp = (h + math.pi) % TAU
-            entries.append((h, geometric_law(walls, x, y, h), opp))
-            if not _among(opp, outs):          # the fragment ends here: its inward dstate
+            partner = _partner(h, [g for g in outs if not _among(g, [h])], pair_tol)
+            if partner is None:                # the fragment ends here: its inward dstate
+                opp = (h + math.pi) % TAU
                 seen.append(opp)
+                entries.append((h, geometric_law(walls, x, y, h), opp))
                 entries.append((opp, geometric_law(walls, x, y, opp), h))
+            else:
+                entries.append((h, geometric_law(walls, x, y, h), partner))
         places.append(TruePlace(i, float(x), float(y), clockwise_star(entries)))
     segs = []
     for a, b in edges:

@@ -2,7 +2,9 @@
 
 A :class:`World` holds its walls as an ``(N, 4)`` segment array, a grid index
 over them for the range finder, and (built on first use) a pymunk space with
-the walls as static segment shapes for the robot to bump into.
+the walls as static segment shapes for the robot to bump into. ``glass``
+(optional, same shape) are walls the laser does not see but the robot
+bumps into (glass fronts of rooms); the ground truth counts them as walls.
 
 Worlds come from the built-in library (:mod:`sim.worlds`), from a JSON world
 file (:meth:`World.load`, format in ``sim/README.md``) or from a ROS
@@ -38,9 +40,11 @@ class World:
     start: Pose = Pose(0.0, 0.0, 0.0)
     truth: GroundTruth | None = None
     meta: dict = field(default_factory=dict)
+    glass: np.ndarray | None = None
 
     def __post_init__(self):
         self.walls = as_segments(self.walls)
+        self.glass = as_segments(self.glass if self.glass is not None else [])
         self.start = Pose(*map(float, self.start))
         self.index = SegmentIndex(self.walls)
 
@@ -79,7 +83,7 @@ class World:
         space.collision_slop = 0.005
         body = space.static_body
         shapes = []
-        for x1, y1, x2, y2 in self.walls:
+        for x1, y1, x2, y2 in np.concatenate([self.walls, self.glass]):
             s = pymunk.Segment(body, (x1, y1), (x2, y2), 0.01)
             s.friction = 0.0
             s.elasticity = 0.0
@@ -95,6 +99,8 @@ class World:
                 "start": [float(v) for v in self.start]}
         if self.meta:
             data["meta"] = self.meta
+        if len(self.glass):
+            data["glass"] = [[round(float(v), 6) for v in s] for s in self.glass]
         if self.truth is not None:
             data["truth"] = self.truth.to_dict()
         return data
@@ -114,7 +120,7 @@ class World:
         if len(start) == 2:
             start = [*start, 0.0]
         return cls(name or data.get("name", "world"), as_segments(walls), Pose(*start), truth,
-                   dict(data.get("meta", {})))
+                   dict(data.get("meta", {})), as_segments(data.get("glass", [])))
 
     def save(self, path: str) -> None:
         with open(path, "w") as fh:

@@ -32,81 +32,24 @@ import math
 import os
 import random
 import sys
-from typing import Sequence
 
 import numpy as np
 
+from .corridors import boxes_within, corridor, grid_edges, network_world, side_room
 from .geometry import Pose, rectangle, regular_polygon, union_boundary
 from .truth import truth_from_graph
+from .wildoffice import wild_office
 from .world import World
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "worlds")
 
 
-def corridor(a: Sequence[float], b: Sequence[float], width: float, extend: float | None = None) -> np.ndarray:
-    """The free rectangle of a straight corridor from a to b, extended past both ends."""
-    ax, ay = a
-    bx, by = b
-    L = math.hypot(bx - ax, by - ay)
-    ux, uy = (bx - ax) / L, (by - ay) / L
-    nx, ny = -uy, ux
-    e = width / 2 if extend is None else extend
-    h = width / 2
-    p0 = (ax - e * ux, ay - e * uy)
-    p1 = (bx + e * ux, by + e * uy)
-    return np.array([[p0[0] - h * nx, p0[1] - h * ny], [p1[0] - h * nx, p1[1] - h * ny],
-                     [p1[0] + h * nx, p1[1] + h * ny], [p0[0] + h * nx, p0[1] + h * ny]])
 
 
-def side_room(x: float, y: float, axis: str, side: int, half_width: float, opening: float, depth: float,
-              room: tuple[float, float] | None = None, overlap: float = 0.05) -> list[np.ndarray]:
-    """A recess in the wall of a corridor: an opening ``opening`` m wide and
-    ``depth`` m deep on ``side`` (+1/-1 along the normal axis) of a corridor
-    along ``axis`` ("x" or "y") whose centre line passes (x, y) and whose
-    half-width is ``half_width``; optionally a room (width along, depth across)
-    behind it."""
-    polys = []
-    w0 = half_width - overlap
-    w1 = half_width + depth
-    if axis == "x":
-        polys.append(rectangle(x - opening / 2, y + side * w0, x + opening / 2, y + side * w1))
-        if room:
-            rw, rd = room
-            polys.append(rectangle(x - rw / 2, y + side * (w1 - overlap), x + rw / 2, y + side * (w1 + rd)))
-    else:
-        polys.append(rectangle(x + side * w0, y - opening / 2, x + side * w1, y + opening / 2))
-        if room:
-            rw, rd = room
-            polys.append(rectangle(x + side * (w1 - overlap), y - rw / 2, x + side * (w1 + rd), y + rw / 2))
-    return polys
 
 
-def network_world(name: str, nodes: Sequence[tuple[float, float]], edges: Sequence[tuple[int, int]],
-                  widths: float | Sequence[float] = 2.0, extras: Sequence[np.ndarray] = (),
-                  start: Pose | None = None) -> World:
-    """A world of straight corridors between places, with extra free polygons."""
-    if isinstance(widths, (int, float)):
-        widths = [float(widths)] * len(edges)
-    polys = [corridor(nodes[a], nodes[b], w) for (a, b), w in zip(edges, widths)]
-    polys.extend(extras)
-    walls = union_boundary(polys)
-    truth = truth_from_graph(walls, nodes, edges)
-    if start is None:
-        (ax, ay), (bx, by) = nodes[edges[0][0]], nodes[edges[0][1]]
-        start = Pose(ax, ay, math.atan2(by - ay, bx - ax))
-    return World(name, walls, start, truth)
 
 
-def grid_edges(rows: int, cols: int) -> list[tuple[int, int]]:
-    edges = []
-    for r in range(rows):
-        for c in range(cols):
-            i = r * cols + c
-            if c + 1 < cols:
-                edges.append((i, i + 1))
-            if r + 1 < rows:
-                edges.append((i, i + cols))
-    return edges
 
 
 def aces() -> World:
@@ -243,8 +186,8 @@ def random_office(size: int = 3, seed: int = 0) -> World:
         opening, depth = (0.9, 0.15) if kind == "door" else (1.0, 0.6)
         side = rng.choice([1, -1])
         recess = side_room(x, y, "x" if abs(by - ay) < 1e-9 else "y", side, w / 2, opening, depth)
-        if not any(_overlaps(recess[0], p, 0.4) for p in corridors + extras
-                   if not _overlaps(p, rectangle(x - 0.01, y - 0.01, x + 0.01, y + 0.01), 0.0)):
+        if not any(boxes_within(recess[0], p, 0.4) for p in corridors + extras
+                   if not boxes_within(p, rectangle(x - 0.01, y - 0.01, x + 0.01, y + 0.01), 0.0)):
             extras += recess
     name = f"random-office:{size}:{seed}"
     walls = union_boundary(corridors + extras)
@@ -254,10 +197,6 @@ def random_office(size: int = 3, seed: int = 0) -> World:
                  {"halls": sorted(index[h] for h in halls)})
 
 
-def _overlaps(p: np.ndarray, q: np.ndarray, margin: float) -> bool:
-    """Whether the bounding boxes of two polygons come within ``margin``."""
-    return not (p[:, 0].max() + margin < q[:, 0].min() or q[:, 0].max() + margin < p[:, 0].min()
-                or p[:, 1].max() + margin < q[:, 1].min() or q[:, 1].max() + margin < p[:, 1].min())
 
 
 BUILTIN = {"aces": aces, "tmaze": tmaze, "around-the-block": around_the_block,
@@ -266,6 +205,9 @@ BUILTIN = {"aces": aces, "tmaze": tmaze, "around-the-block": around_the_block,
 
 def build(name: str) -> World:
     """Build a built-in world from code (``load`` reads the stored JSON instead)."""
+    if name.startswith("wild-office"):
+        size, seed, width = _size_seed(name, extra=True)
+        return wild_office(size, seed) if width is None else wild_office(size, seed, width)
     if name.startswith("random-office"):
         parts = name.split(":")
         size = int(parts[1]) if len(parts) > 1 else 3
@@ -274,21 +216,37 @@ def build(name: str) -> World:
     return BUILTIN[name]()
 
 
+def _size_seed(name: str, extra: bool = False) -> tuple:
+    """SIZE and SEED of ``family:SIZE:SEED`` (defaults 3 and 0), and with
+    ``extra`` an optional fourth number (None when absent); ValueError names the name."""
+    parts = name.split(":")
+    want = f"{parts[0]}:SIZE:SEED" + ("[:MAXWIDTH]" if extra else "")
+    try:
+        size = int(parts[1]) if len(parts) > 1 else 3
+        seed = int(parts[2]) if len(parts) > 2 else 0
+        more = float(parts[3]) if extra and len(parts) > 3 else None
+    except ValueError:
+        raise ValueError(f"world {name!r}: want {want} with numbers") from None
+    if len(parts) > (4 if extra else 3) or size < 2 or (more is not None and not more >= 1.2):
+        raise ValueError(f"world {name!r}: want {want}, SIZE >= 2, MAXWIDTH >= 1.2")
+    return (size, seed, more) if extra else (size, seed)
+
+
 def load(name: str) -> World:
     """A world by built-in name, JSON world file path or ROS map YAML path."""
     if name in BUILTIN:
         path = os.path.join(HERE, f"{name}.json")
         return World.load(path) if os.path.exists(path) else build(name)
-    if name.startswith("random-office"):
+    if name.startswith(("random-office", "wild-office")):
         return build(name)
     if os.path.exists(name):
         return World.load(name)
     raise KeyError(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, random-office:SIZE:SEED, "
-                   "or a .json / .yaml file)")
+                   "wild-office:SIZE:SEED, or a .json / .yaml file)")
 
 
 def names() -> list[str]:
-    return list(BUILTIN) + ["random-office:SIZE:SEED"]
+    return list(BUILTIN) + ["random-office:SIZE:SEED", "wild-office:SIZE:SEED"]
 
 
 def main(argv: list[str] | None = None) -> int:
