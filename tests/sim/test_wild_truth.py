@@ -1,0 +1,149 @@
+"""The ground-truth rule on hand-drawn worlds, beyond the right-angled comfort
+band, and the wild-office family built on it.
+
+Each small world below is drawn by hand and its true places, stars, paths and
+segments are stated by hand (from SPEC section 1's star semantics and the
+law rule of sim/laws.py), then compared with what sim.truth computes.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sim.corridors import corridor, network_world
+from sim.geometry import Pose, union_boundary
+from sim.laws import TRAVEL_LAWS
+from sim.robot import Robot
+from sim.truth import truth_from_graph
+from sim.wildoffice import APART_DEG, PAIR_DEG, _angles_ok, wild_office
+from sim.world import World
+from sim.worlds import load
+
+BENT_T = [(0.0, 0.0), (-10.0, 0.0), (10.0, 1.5), (0.0, -8.0)]   # junction, west, east (8.5 deg up), south
+T_EDGES = [(0, 1), (0, 2), (0, 3)]
+
+
+def _laws(truth, place):
+    return [d.law for d in truth.places[place].star]
+
+
+def test_bent_t_junction_within_pair_tol_is_one_path_through():
+    walls = network_world("t", BENT_T, T_EDGES).walls
+    truth = truth_from_graph(walls, BENT_T, T_EDGES, pair_tol=math.radians(15))
+    # by hand: the west-east corridor continues through the junction (bent 8.5
+    # degrees), the stem ends there: 4 dstates, the inward one (north) blocked
+    assert len(truth.places) == 4
+    star = truth.places[0].star
+    assert len(star) == 4
+    north = min(range(4), key=lambda i: abs(star[i].heading - math.pi / 2))
+    assert star[north].law == "deadend"
+    assert sorted(_laws(truth, 0)) == ["deadend", "midline", "midline", "midline"]
+    east = min(range(4), key=lambda i: abs((star[i].heading - math.atan2(1.5, 10.0) + math.pi)
+                                          % (2 * math.pi) - math.pi))
+    west = min(range(4), key=lambda i: abs(star[i].heading - math.pi))
+    assert star[east].reverse == west                       # one fragment through the junction
+    assert truth.num_segments() == 3 and truth.num_paths() == 2   # west-east, and the stem
+
+
+def test_bent_t_junction_with_the_exact_rule_is_three_paths_ending_there():
+    walls = network_world("t", BENT_T, T_EDGES).walls
+    truth = truth_from_graph(walls, BENT_T, T_EDGES)          # default: only exactly straight pairs
+    assert len(truth.places[0].star) == 6                    # three fragments, each ending here
+    assert truth.num_paths() == 3 and truth.num_segments() == 3
+
+
+def test_y_junction_has_three_paths_ending_at_it():
+    nodes = [(0.0, 0.0)] + [(10 * math.cos(a), 10 * math.sin(a)) for a in (0.0, 2.0944, 4.1888)]
+    edges = [(0, 1), (0, 2), (0, 3)]
+    walls = network_world("y", nodes, edges).walls
+    truth = truth_from_graph(walls, nodes, edges, pair_tol=math.radians(15))
+    # by hand: no two corridors near opposite (60 degrees off): each ends at the junction
+    assert len(truth.places[0].star) == 6
+    assert sum(d.law in TRAVEL_LAWS for d in truth.places[0].star) == 3
+    assert truth.num_paths() == 3
+    assert [len(p.star) for p in truth.places[1:]] == [2, 2, 2]   # dead ends: out + blocked in
+
+
+def test_diagonal_corridor_between_two_dead_ends():
+    nodes = [(0.0, 0.0), (8.0 * math.cos(0.65), 8.0 * math.sin(0.65))]   # 37 degrees
+    w = network_world("d", nodes, [(0, 1)])
+    t = w.truth
+    assert [sorted(_laws(t, p)) for p in (0, 1)] == [["deadend", "midline"]] * 2
+    out = [d for d in t.places[0].star if d.law == "midline"][0]
+    assert abs(out.heading - 0.65) < 1e-9
+    assert t.num_paths() == 1 and t.num_segments() == 1
+
+
+def test_corridor_wider_than_three_metres_reads_none_by_the_law_rule():
+    # walls 2 m from the axis: beyond the rule's 1.5 m reach on both sides; the
+    # end wall 2 m behind the place (corridors extend half their width): not blocked
+    w = network_world("wide", [(0.0, 0.0), (12.0, 0.0)], [(0, 1)], widths=4.0)
+    assert _laws(w.truth, 0) == ["none", "none"]
+    w = network_world("narrow", [(0.0, 0.0), (12.0, 0.0)], [(0, 1)], widths=1.2)
+    assert sorted(_laws(w.truth, 0)) == ["deadend", "midline"]
+
+
+def test_loop_larger_than_the_lpm():
+    side = 30.0                                  # a 120 m ring: far beyond the 16 m LPM
+    nodes = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side)]
+    w = network_world("ring", nodes, [(0, 1), (1, 2), (2, 3), (3, 0)])
+    t = w.truth
+    # by hand: four corners, each two fragments ending there (out + blocked in)
+    assert len(t.places) == 4 and t.num_paths() == 4 and t.num_segments() == 4
+    for p in range(4):
+        assert sorted(_laws(t, p)) == ["deadend", "deadend", "midline", "midline"]
+
+
+def _glass_world() -> World:
+    """A 2 m corridor from (0, 0) to a dead end at (10, 0); behind its end wall
+    line x = 11 a 4 x 6 m room, joined to it by free space but closed by glass."""
+    free = [corridor((0.0, 0.0), (10.0, 0.0), 2.0), np.array([[10.9, -3.0], [15.0, -3.0], [15.0, 3.0], [10.9, 3.0]])]
+    walls = union_boundary(free)
+    glass = np.array([[11.0, -1.0, 11.0, 1.0]])
+    nodes, edges = [(0.0, 0.0), (10.0, 0.0)], [(0, 1)]
+    truth = truth_from_graph(np.concatenate([walls, glass]), nodes, edges)
+    return World("glass", walls, Pose(0.0, 0.0, 0.0), truth, {}, glass)
+
+
+def test_glass_is_solid_for_the_truth_and_the_robot_but_not_for_the_laser():
+    w = _glass_world()
+    # by hand: the corridor ends at the glass 1 m past place 1: its inward dstate is blocked
+    assert sorted(_laws(w.truth, 1)) == ["deadend", "midline"]
+    robot = Robot(w, Pose(9.0, 0.0, 0.0), seed=0)
+    ahead = robot.scan.ranges[len(robot.scan.ranges) // 2]
+    assert ahead > 5.0                           # the laser sees the room's far wall at x = 15
+    for _ in range(60):                          # drive 3 m east: the glass stops the disc
+        robot.step(0.5, 0.0)
+    assert robot.pose.x < 11.0 - 0.2
+    assert World.from_dict(w.to_dict()).glass.tolist() == w.glass.tolist()
+
+
+def test_wild_offices_keep_the_angle_rules_and_are_reproducible():
+    seen_shear = False
+    for size, seed in ((3, 0), (4, 1), (5, 2)):
+        w = load(f"wild-office:{size}:{seed}")
+        t = w.truth
+        nodes = [(p.x, p.y) for p in t.places]
+        edges = [(a, b) for a, _, b, _ in t.segments]
+        assert _angles_ok(nodes, edges, PAIR_DEG, APART_DEG)
+        assert w.walls.tolist() == wild_office(size, seed).walls.tolist()
+        for a, b in edges:
+            h = math.degrees(math.atan2(nodes[b][1] - nodes[a][1], nodes[b][0] - nodes[a][0])) % 90
+            seen_shear |= 5 < h < 85
+        for p in t.places:
+            assert w.is_free(p.x, p.y, 0.5), (w.name, p)
+    assert seen_shear                            # corridors off the world axes
+    assert load("wild-office:4:1").walls.tolist() != load("wild-office:4:2").walls.tolist()
+
+
+def test_wild_office_has_what_the_comfort_band_lacks():
+    worlds = [load(f"wild-office:4:{s}") for s in range(4)]
+    widths = [x for w in worlds for x in w.meta["widths"]]
+    assert min(widths) < 1.6 and max(widths) > 3.0
+    assert sum(w.meta["glass"] for w in worlds) > 0 and sum(w.meta["boxes"] for w in worlds) > 0
+    assert all(w.meta["halls"] for w in worlds)
+    assert {"door", "room"} & {k for w in worlds for k in w.meta["openings"]}
+    capped = load("wild-office:4:0:3")
+    assert max(capped.meta["widths"]) <= 3.0 and capped.name == "wild-office:4:0:3"
+    with pytest.raises(ValueError, match="wild-office:SIZE:SEED"):
+        load("wild-office:x:1")
