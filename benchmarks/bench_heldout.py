@@ -1,0 +1,78 @@
+"""Held-out scoring: in-sample worlds beside worlds and seeds nobody tuned on.
+
+``PYTHONPATH=. .venv/bin/python benchmarks/bench_heldout.py [--quick]
+[--scheduler ADDRESS] [--workers N] [--out DIR]``
+
+The lists below are fixed (issue 13): a change that raises the in-sample
+score and lowers the held-out one does not land.
+
+- ``IN_SAMPLE``: random offices the project has been tuned or tested on
+  (``3:11`` tuned seed by seed; the six of the issue's new-user trial;
+  ``3:0``, ``3:1``, ``4:1`` in the tests and benchmarks).
+- ``HELD_OUT``: random offices of sizes 3 to 6 with seeds 2001-2003, drawn
+  when this file was written, before any of them was explored; no threshold
+  was set while looking at them.
+- ``HELD_OUT_WILD``: wild offices (``sim.wildoffice``) of sizes 3 and 4,
+  seeds 2001-2002, both with the issue's widths (up to 4 m) and capped at
+  3 m (``:3``), beyond the comfort band.
+
+Every exploration is one robot, LPM mode, robot seed 0, the landed noise
+(``SimNoise()`` defaults), run as a Dask task (``bridge.sweep``); the table
+goes to ``DIR/heldout.csv`` and a side-by-side summary is printed (markdown).
+``--quick``: the first world of each list only.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from bridge.sweep.engine import run_tasks
+from bridge.sweep.run import run_task
+from bridge.sweep.table import COLUMNS, markdown, rates, to_csv
+from bridge.sweep.tasks import expand
+
+IN_SAMPLE = ("random-office:3:11", "random-office:3:23", "random-office:3:58", "random-office:4:7",
+             "random-office:4:31", "random-office:4:90", "random-office:5:2", "random-office:3:0",
+             "random-office:3:1", "random-office:4:1")
+HELD_OUT = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (2001, 2002, 2003))
+HELD_OUT_WILD = tuple(f"wild-office:{size}:{seed}{cap}" for cap in ("", ":3") for size in (3, 4)
+                      for seed in (2001, 2002))
+SETS = {"in-sample": IN_SAMPLE, "held-out": HELD_OUT, "held-out wild": HELD_OUT_WILD}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="the first world of each list only")
+    ap.add_argument("--sets", default=",".join(SETS), help="comma list of: " + ", ".join(SETS))
+    ap.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a local cluster)")
+    ap.add_argument("--workers", type=int, default=None, help="local cluster workers (default: every core)")
+    ap.add_argument("--max-travels", type=int, default=60)
+    ap.add_argument("--out", default="out/heldout")
+    args = ap.parse_args(argv)
+    names = [s.strip() for s in args.sets.split(",") if s.strip()]
+    if set(names) - set(SETS):
+        print(f"input error: --sets: unknown {sorted(set(names) - set(SETS))}", file=sys.stderr)
+        return 2
+    worlds = [w for n in names for w in (SETS[n][:1] if args.quick else SETS[n])]
+    tasks = expand(worlds, [0], [("default", 0.0)], [1], ["lpm"])
+    rows = run_tasks(tasks, run_task, scheduler=args.scheduler, workers=args.workers,
+                     max_travels=args.max_travels)
+    set_of = {w: n for n in names for w in SETS[n]}
+    for row in rows:
+        row["set"] = set_of[row["world"]]
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "heldout.csv"), "w", encoding="utf-8") as handle:
+        handle.write(to_csv(rows, ("set",) + COLUMNS))
+    cols = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")
+    print(markdown(rates(rows, ("set",)), cols))
+    print()
+    for row in rows:
+        print(f"{row['set']:14s} {row['world']:24s} {row['places']}/{row['true_places']} places, "
+              f"correct {row['correct']}, unique {row['unique']}, splits {row['splits']}: {row['status']}")
+    print(f"wrote {os.path.join(args.out, 'heldout.csv')}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
