@@ -17,9 +17,10 @@ from bridge.cli.common import load_world
 from bridge.cli.explore import run_explore
 from perception.star import Star, StarDstate
 
-#: map.json keys of SPEC section 6, in order.
+#: map.json keys of SPEC section 6, in order (with the extension key trace_splits,
+#: docs/SPEC-extensions.md, before truth).
 SPEC_KEYS = ["places", "paths", "segments", "num_places", "num_paths", "num_segments",
-             "unique", "candidates", "candidates_capped", "visits", "travels", "truth"]
+             "unique", "candidates", "candidates_capped", "visits", "travels", "trace_splits", "truth"]
 
 
 def _star(spec: list[tuple[float, str, int]]) -> Star:

@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parent.parent
 TOP = ("sim", "perception", "bridge")
 #: bridge's subpackages, low to high: a subpackage imports only those before it
 #: (and itself). The README's layout table says the same.
-BRIDGE_ORDER = ("facts", "abduce", "report", "synthetic", "merge", "agents", "replay", "cli")
+BRIDGE_ORDER = ("facts", "abduce", "report", "synthetic", "merge", "agents", "sweep", "replay", "cli")
 #: Top-level packages a package may import (besides itself).
 TOP_ALLOWED = {"perception": set(), "sim": {"perception"}, "bridge": {"sim", "perception"}}
 #: Packages whose modules import only at module level.

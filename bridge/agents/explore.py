@@ -27,10 +27,11 @@ from typing import TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import STOP_DONE, next_departure
+from bridge.agents.navigation import STOP_UNREACHABLE, next_departure, no_departure_reason
 from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
 from bridge.facts.schema import Observations
 from bridge.facts.visit import ArrivingTravel, visit_facts
+from sim.noise import SimNoise
 
 
 @dataclass
@@ -57,6 +58,12 @@ class Exploration:
     stopped: str = ""
     robot: object = None                              # the sim Robot (trajectories)
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
+    cuts: list[int] = field(default_factory=list)    # visits where the trace was split
+
+    @property
+    def unreachable(self) -> bool:
+        """It stopped with unexplored dstates it could not reach through the map."""
+        return self.stopped.startswith(STOP_UNREACHABLE)
 
     def add_result(self, result) -> None:
         """Keep a visit's result and its candidate count."""
@@ -67,14 +74,15 @@ class Exploration:
 
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
-                  appearance: str = "off") -> Exploration:
+                  appearance: str = "off", noise: SimNoise | None = None) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
 
     ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
     renders a panorama at each visit and the abducer uses "looks the same"
-    as a constraint or as a preference (A9)."""
+    as a constraint or as a preference (A9). ``noise``: the simulated
+    robot's noise levels (default: the landed ones)."""
     consts = appearance_consts(appearance)
-    agent = SimRobotAgent(world, seed)
+    agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if consts else None
     abducer = IncrementalAbducer(consts)
     run = Exploration(robot=agent.robot)
@@ -92,8 +100,10 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
-                                            so_far=run.obs)
+        result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
+                                                so_far=run.obs)
+        if split:
+            run.cuts.append(v)
         run.obs.extend(facts)
         run.add_result(result)
         topo = result.map
@@ -102,7 +112,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             break
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:
-            run.stopped = STOP_DONE
+            run.stopped = no_departure_reason(topo)
             break
         if v == max_travels:
             run.stopped = f"stopped after {max_travels} travels"

@@ -12,6 +12,8 @@ from bridge.facts.schema import TRAVEL_LAWS, Observations
 
 #: Why an exploration ends when it is complete.
 STOP_DONE = "the preferred map has no travelable dstate without a segment"
+#: Why it ends when dstates are left that no way through the map reaches.
+STOP_UNREACHABLE = "the preferred map has unexplored dstates the robot cannot reach through it"
 #: Metres: the segment weight in bids before any travel was measured.
 DEFAULT_SEGMENT_M = 10.0
 
@@ -21,6 +23,17 @@ def unexplored(topo: TopoMap) -> list[tuple[int, int]]:
     left = {(s.place, s.dstate) for s in topo.segments}
     return [(p, d) for p in topo.places for d, law in enumerate(topo.stars[p])
             if law in TRAVEL_LAWS and (p, d) not in left]
+
+
+def no_departure_reason(topo: TopoMap) -> str:
+    """Why :func:`next_departure` found nothing: the map is complete
+    (STOP_DONE), or unexplored dstates are left out of reach (STOP_UNREACHABLE,
+    naming them), which the run must say rather than claim it is done."""
+    todo = unexplored(topo)
+    if not todo:
+        return STOP_DONE
+    listed = ", ".join(f"({p},{d})" for p, d in todo[:6]) + (" ..." if len(todo) > 6 else "")
+    return f"{STOP_UNREACHABLE}: {listed}"
 
 
 def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:

@@ -12,6 +12,7 @@ from perception.angles import angle_diff, wrap_angle
 from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
 from perception.lpm import Pose, make_scan
 from sim.control import free_ahead, travel, turn_to
+from sim.noise import SimNoise
 from sim.robot import Robot
 
 #: Metres of approach (odometric path) whose scans go into a place's LPM.
@@ -96,8 +97,8 @@ def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
 class SimRobotAgent:
     """The robot side: drive by control laws, perceive places with perception."""
 
-    def __init__(self, world, seed: int):
-        self.robot = Robot(world, seed=seed)
+    def __init__(self, world, seed: int, noise: SimNoise | None = None):
+        self.robot = Robot(world, seed=seed, **(noise or SimNoise()).robot_kwargs())
         self.buffer: list[tuple[object, object]] = []   # (perception Scan, Pose) of the approach
         self.core: tuple[float, float] | None = None    # place centre perception last reported
         self.star = None                                 # the star read on arrival

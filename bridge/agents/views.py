@@ -72,7 +72,7 @@ from bridge.abduce.online import add_visit_online
 from bridge.abduce.views import solve_views
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
-from bridge.agents.navigation import next_departure
+from bridge.agents.navigation import STOP_DONE, STOP_UNREACHABLE, next_departure, no_departure_reason
 from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
 from bridge.facts.schema import TRAVEL_LAWS, Act, Observations, View
 from bridge.facts.visit import ArrivingTravel, visit_facts
@@ -83,6 +83,7 @@ from perception.lpm import Pose, make_scan
 from perception.radial import view_code
 from sim.camera import Camera
 from sim.control import turn_to
+from sim.noise import SimNoise
 
 #: A side of a dstate's heading is open when a travelable dstate lies within
 #: this many degrees of it.
@@ -171,6 +172,23 @@ class ViewsExploration:
     stopped: str = ""
 
     @property
+    def cuts(self) -> list[int]:
+        """Visits where the steering trace was split (no map explained them)."""
+        return self.steering.cuts if self.steering is not None else []
+
+    @property
+    def unreachable(self) -> bool:
+        """It stopped with unexplored dstates it could not reach through the steering map."""
+        return STOP_UNREACHABLE in self.stopped
+
+    def true_place_of_visit(self) -> list[int | None]:
+        """Visit -> its true place (the first step of each visit; scoring only)."""
+        out: dict[int, int | None] = {}
+        for rec in self.steps:
+            out.setdefault(rec.visit, rec.true_node[0] if rec.true_node is not None else None)
+        return [out[v] for v in sorted(out)]
+
+    @property
     def travels(self) -> int:
         """Travel actions done."""
         return sum(1 for a in self.obs.acts if a.action == "travel")
@@ -219,7 +237,7 @@ def _true_node(world, robot, visit_xy: tuple[float, float]) -> tuple[int, int] |
 
 def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                         cap: int = DEFAULT_CAP, count: bool = True, count_lpm: bool = True,
-                        views: str = "laser",
+                        views: str = "laser", noise: SimNoise | None = None,
                         out: TextIO | None = sys.stdout) -> ViewsExploration:
     """Explore ``world`` the classic way: turn to every dstate at each place,
     then travel along the dstate the steering (LPM-mode) map picks; write
@@ -229,11 +247,12 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     open), or ``camera``: a panorama rendered at the place centre (the
     robot's true pose there), its radial-edge view code
     (:func:`perception.radial.view_code`, rotation invariant, so every
-    dstate of a visit gets the same view)."""
+    dstate of a visit gets the same view). ``noise``: the simulated robot's
+    noise levels (default: the landed ones)."""
     if views not in VIEW_SOURCES:
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
 
-    agent = SimRobotAgent(world, seed)
+    agent = SimRobotAgent(world, seed, noise)
     camera = Camera(world, seed=seed) if views == "camera" else None
     camera_view = ""
     abducer = IncrementalAbducer()
@@ -268,7 +287,9 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         pose = agent.robot.pose
         steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                         len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(abducer, facts, count=count_lpm, cap=cap, out=None)
+        result, facts, split = add_visit_online(abducer, facts, count=count_lpm, cap=cap, out=None)
+        if split:
+            steer.cuts.append(v)
         steer.obs.extend(facts)
         steer.add_result(result)
         run.lpm_counts.append(result.candidates)
@@ -281,7 +302,9 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         else:
             plan = next_departure(topo, topo.place_of[v])
             if plan is None:
-                run.stopped = "the steering map has no travelable dstate without a segment"
+                reason = no_departure_reason(topo)
+                run.stopped = ("the steering map has no travelable dstate without a segment"
+                               if reason == STOP_DONE else f"the steering map: {reason}")
             elif v == max_travels:
                 run.stopped = f"stopped after {max_travels} travels"
             else:

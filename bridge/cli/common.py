@@ -8,6 +8,7 @@ from typing import Sequence
 from bridge.facts.errors import describe_errors
 from bridge.facts.schema import Observations, parse_file
 from bridge.facts.validate import validate
+from sim.noise import SimNoise
 from sim.worlds import load
 
 #: Exit codes of SPEC section 5: a map, no map explains the observations, input error.
@@ -37,6 +38,31 @@ def load_checked(path: str) -> Observations:
     if not obs.dstates and not obs.views:
         raise ValueError(f"{path}: no dstate/3 or view/2 facts: nothing to map")
     return obs
+
+
+#: The explore flags of the simulator's noise knobs: flag -> SimNoise field.
+NOISE_FLAGS = {"--odometry-drift": "odometry_drift", "--range-noise": "range_noise",
+               "--drop-scans": "drop_scans", "--stop-error": "stop_error"}
+
+
+def add_noise_arguments(parser) -> None:
+    """The four noise flags (default: the landed levels, SimNoise())."""
+    helps = {"odometry_drift": "heading drift, rad per sqrt(m) (default 0.01)",
+             "range_noise": "laser range noise sigma, m (default 0.01)",
+             "drop_scans": "probability that a scan is lost (default 0)",
+             "stop_error": "sigma of how far the robot coasts past a stop, m (default 0)"}
+    for flag, name in NOISE_FLAGS.items():
+        parser.add_argument(flag, type=float, default=None, metavar="X", help=helps[name])
+
+
+def noise_from_args(args) -> SimNoise:
+    """The SimNoise of the noise flags; ValueError names a bad level."""
+    given = {name: getattr(args, name) for name in NOISE_FLAGS.values()
+             if getattr(args, name, None) is not None}
+    try:
+        return SimNoise(**given)
+    except ValueError as exc:
+        raise ValueError(str(exc).replace("noise ", "--").replace("_", "-", 1)) from None
 
 
 def load_world(name: str):

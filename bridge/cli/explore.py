@@ -10,13 +10,13 @@ import time
 from bridge.abduce.online import OnlineRun
 from bridge.agents.explore import explore_world
 from bridge.agents.robot import ExploreError, star_config
-from bridge.cli.common import load_world_or_report
+from bridge.cli.common import add_noise_arguments, load_world_or_report, noise_from_args
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
 from bridge.report.layout import relax
 from bridge.report.outputs import write_outputs
 from bridge.report.summary import summary_line
-from bridge.report.truth import truth_counts
+from bridge.report.truth import truth_counts, truth_verdict, visit_true_places
 from bridge.report.world_pictures import draw_lpms, draw_patchwork, draw_world
 
 
@@ -28,34 +28,42 @@ def run_explore(args: argparse.Namespace) -> int:
         return run_team(args)
     if args.mode == "views":
         return run_views(args)
+    try:
+        noise = noise_from_args(args)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return 2
     world = load_world_or_report(args.world)
     if world is None:
         return 2
     start = time.perf_counter()
-    print(f"exploring {args.world} (seed {args.seed}); one line per visit:")
+    print(f"exploring {args.world} (seed {args.seed}"
+          + ("" if noise.label() == "default" else f", noise {noise.label()}") + "); one line per visit:")
     try:
         run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"))
+                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"),
+                            noise=noise)
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
-                       counts=run.counts, capped=run.capped)
+                       counts=run.counts, capped=run.capped, cuts=list(run.cuts))
     if online.result is None or online.result.map is None:
         print("no map: nothing to write", file=sys.stderr)
         return 1
     os.makedirs(args.out, exist_ok=True)
-    data = write_outputs(online, args.out, truth=truth_counts(world),
+    truth = truth_counts(world)
+    place_of_visit = visit_true_places(world, [v.true_xy for v in run.visits]) if truth else None
+    data = write_outputs(online, args.out, truth=truth, place_of_visit=place_of_visit,
                          title=f"{args.world}: preferred map, relaxed layout")
     layout = relax(online.result.map, run.obs)
     draw_world(world, run, os.path.join(args.out, "world.png"))
     draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
     draw_lpms(run, online.result.map, args.out, star_config())
-    t = data["truth"]
-    verdict = "" if t is None else (" = the true map" if t["correct"] else
-                                    f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
-                                    f"{t['num_segments']} segments)")
+    if run.cuts:
+        print(f"trace split at visit(s) {run.cuts} (no map explained them as one trace)")
+    verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
     print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
     return 0
@@ -71,13 +79,17 @@ def register(sub) -> None:
     p.add_argument("--start", choices=["dispersed", "same"], default="dispersed",
                    help="with --robots N > 1: robots start at N different places or at one")
     p.add_argument("--kidnap", metavar="ROBOT:TRAVELS", default=None,
-                   help="with --robots: move robot ROBOT without notice after TRAVELS travels")
+                   help="with --robots: move robot ROBOT without notice after TRAVELS travels "
+                        "(TRAVELS 'random': 1 to 4, drawn from the seed)")
+    p.add_argument("--kidnap-to", choices=["different", "same"], default="different",
+                   help="kidnap to a place whose star differs in size (default) or has the same size")
     p.add_argument("--appearance", choices=["off", "hard", "soft"], default="off",
                    help="also use a panoramic camera: looks-the-same as a constraint or a "
                         "preference (extension A9; default off)")
     p.add_argument("--views", choices=["laser", "camera"], default="laser",
                    help="with --mode views: views from the laser star (left/ahead/right open) "
                         "or from the panoramic camera's radial edges")
+    add_noise_arguments(p)
     p.add_argument("--max-travels", type=int, default=60)
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)

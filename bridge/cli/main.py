@@ -10,7 +10,7 @@ import argparse
 import sys
 from typing import Sequence
 
-from bridge.cli import explore, pathmerge, replay
+from bridge.cli import explore, pathmerge, replay, sweep
 from bridge.cli.common import EXIT_INPUT
 from bridge.cli.explore import run_explore
 from bridge.cli.solve import cmd_solve
@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("demo", help="the built-in job: explore the simulated ACES floor, with pictures")
     d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     d.set_defaults(run=_demo)
-    for command in (explore, replay, pathmerge):
+    for command in (explore, replay, pathmerge, sweep):
         command.register(sub)
     return parser
 

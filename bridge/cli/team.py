@@ -9,24 +9,27 @@ import time as wallclock
 
 from bridge.abduce.online import OnlineRun
 from bridge.agents.team.loop import explore_team
-from bridge.agents.team.members import TeamError
+from bridge.agents.team.members import TeamError, random_kidnap_time
 from bridge.agents.team.pictures import draw_trajectories
 from bridge.agents.team.scoring import appearance_report, score
-from bridge.cli.common import load_world
+from bridge.cli.common import load_world, noise_from_args
 from bridge.report.outputs import write_outputs
 from bridge.report.summary import summary_line
-from bridge.report.truth import truth_counts
+from bridge.report.truth import truth_counts, truth_verdict
 
 
-def _parse_kidnap(text: str | None) -> tuple[int, int] | None:
-    """``ROBOT:TRAVELS`` (e.g. ``1:2``) or None."""
+def _parse_kidnap(text: str | None, seed: int = 0) -> tuple[int, int] | None:
+    """``ROBOT:TRAVELS`` (e.g. ``1:2``; TRAVELS ``random``: 1 to 4, drawn
+    from ``seed``, so the same seed kidnaps at the same time) or None."""
     if text in (None, ""):
         return None
     try:
         a, b = str(text).split(":")
+        if b == "random":
+            return int(a), random_kidnap_time(seed)
         return int(a), int(b)
     except ValueError:
-        raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2), got {text!r}") from None
+        raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2 or 1:random), got {text!r}") from None
 
 
 def run_team(args: argparse.Namespace) -> int:
@@ -42,7 +45,8 @@ def run_team(args: argparse.Namespace) -> int:
     try:
         world = load_world(args.world)
         start = getattr(args, "start", None) or "dispersed"
-        kidnap = _parse_kidnap(getattr(args, "kidnap", None))
+        kidnap = _parse_kidnap(getattr(args, "kidnap", None), args.seed)
+        noise = noise_from_args(args)
         if world.truth is None:
             raise TeamError(f"world {args.world!r} has no ground truth: team starts are true places")
         begun = wallclock.perf_counter()
@@ -51,7 +55,8 @@ def run_team(args: argparse.Namespace) -> int:
         appearance = getattr(args, "appearance", None) or "off"
         run = explore_team(world, args.robots, seed=args.seed, start=start,
                            max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                           appearance=appearance)
+                           appearance=appearance, noise=noise,
+                           kidnap_same_size=getattr(args, "kidnap_to", "different") == "same")
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -63,7 +68,7 @@ def run_team(args: argparse.Namespace) -> int:
     result.candidates, result.capped = run.abducer.count(args.count_cap)
     online = OnlineRun(obs=run.obs, result=result, counts=[r.candidates for r in run.results],
                        capped=[r.capped for r in run.results], cuts=list(run.cuts))
-    data = write_outputs(online, args.out, truth=truth_counts(world),
+    data = write_outputs(online, args.out, truth=truth_counts(world), place_of_visit=run.true_place_of,
                          title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout")
     draw_trajectories(world, run, os.path.join(args.out, "trajectories.png"))
     s = score(world, run, start)
@@ -77,11 +82,7 @@ def run_team(args: argparse.Namespace) -> int:
     cover = "never" if s.cover_time is None else f"{s.cover_time:.1f} s ({s.cover_travels} travels)"
     print(f"every true segment travelled: {cover}; end {s.end_time:.1f} s; "
           f"repeat coverage rate {s.node_repeat:.0f} % (places), {s.segment_repeat:.0f} % (segments)")
-    t = data["truth"]
-    verdict = " = the true map" if s.sizes_true and s.partition_true else \
-        f" (truth: {t['num_places']} places, {t['num_paths']} paths, {t['num_segments']} segments" \
-        + ("; sizes agree but visits are grouped wrongly" if s.sizes_true else "") + ")"
-    print(summary_line(data, verdict))
+    print(summary_line(data, truth_verdict(data["truth"], (s.places, s.paths, s.segments))))
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png")

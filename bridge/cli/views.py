@@ -9,10 +9,10 @@ import time
 
 from bridge.abduce.views import consistent, preferred_view_map
 from bridge.agents.views import explore_views_world
-from bridge.cli.common import load_world_or_report
+from bridge.cli.common import load_world_or_report, noise_from_args
 from bridge.report.mapjson import write_map_json
 from bridge.report.pictures import draw_counts
-from bridge.report.truth import truth_counts
+from bridge.report.truth import truth_counts, truth_verdict
 from bridge.report.viewmap import views_map_json
 from bridge.report.world_pictures import draw_world
 
@@ -24,6 +24,11 @@ def run_views(args: argparse.Namespace) -> int:
     if args.count_cap < 1:
         print(f"input error: --count-cap {args.count_cap}: must be at least 1", file=sys.stderr)
         return 2
+    try:
+        noise = noise_from_args(args)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return 2
     world = load_world_or_report(args.world)
     if world is None:
         return 2
@@ -32,7 +37,7 @@ def run_views(args: argparse.Namespace) -> int:
     print(f"exploring {args.world} the classic way ({views} views, seed {args.seed}); "
           f"one line per travel, counted after the turns at the place reached:")
     run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
-                              cap=args.count_cap, views=views)
+                              cap=args.count_cap, views=views, noise=noise)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "facts.lp"), "w", encoding="utf-8") as handle:
@@ -51,10 +56,9 @@ def run_views(args: argparse.Namespace) -> int:
                 capped={"views (classic)": run.capped, "local topology (LPM)": run.lpm_capped},
                 title=f"{args.world}: candidate maps after each travel")
     draw_world(world, run.steering, os.path.join(args.out, "world.png"))
-    t = data["truth"]
-    verdict = "" if t is None else (" = the true map" if t["correct"] else
-                                    f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
-                                    f"{t['num_segments']} segments; not the true map)")
+    verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
+    if run.cuts:
+        print(f"steering trace split at visit(s) {run.cuts}")
     more = "+ (cap reached: a lower bound)" if data["candidates_capped"] else ""
     print(f"preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "
           f"dstates, {data['num_paths']} paths, {data['num_segments']} segments{verdict}; "

@@ -3,15 +3,19 @@ it, so explore, replay and solve agree."""
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Any, Sequence
 
 from bridge.abduce.topomap import Result
-from bridge.report.truth import TruthCounts
+from bridge.report.truth import TruthCounts, truth_score
 
 
 def map_json(result: Result, *, visits: int, travels: int,
-             truth: TruthCounts | None = None) -> dict[str, Any]:
-    """The SPEC section 6 dictionary for a solved result."""
+             truth: TruthCounts | None = None,
+             place_of_visit: Sequence[int | None] | None = None,
+             trace_splits: Sequence[int] = ()) -> dict[str, Any]:
+    """The SPEC section 6 dictionary for a solved result. ``place_of_visit``:
+    the true place of each visit (scoring; without it no map is correct);
+    ``trace_splits``: the visits where the trace was split (extension key)."""
     topo = result.map
     if topo is None:
         raise ValueError("no map to write: the observations have no consistent map")
@@ -29,13 +33,11 @@ def map_json(result: Result, *, visits: int, travels: int,
         "candidates_capped": result.capped,
         "visits": visits,
         "travels": travels,
+        "trace_splits": list(trace_splits),
         "truth": None,
     }
     if truth is not None:
-        out["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
-                        "num_segments": truth.num_segments,
-                        "correct": (topo.num_places, topo.num_paths, topo.num_segments)
-                        == tuple(truth)}
+        out["truth"] = truth_score(topo, truth, place_of_visit)
     return out
 
 

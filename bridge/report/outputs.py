@@ -4,6 +4,7 @@ replay and team runs."""
 from __future__ import annotations
 
 import os
+from typing import Sequence
 
 from bridge.abduce.online import OnlineRun
 from bridge.report.layout import relax
@@ -13,8 +14,9 @@ from bridge.report.truth import TruthCounts
 
 
 def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = None,
-                  title: str = "") -> dict:
-    """facts.lp, map.json, map.png and counts.png in ``folder``; returns map.json."""
+                  title: str = "", place_of_visit: Sequence[int | None] | None = None) -> dict:
+    """facts.lp, map.json, map.png and counts.png in ``folder``; returns map.json.
+    ``place_of_visit``: the true place of each visit, for map.json's truth."""
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
         handle.write(run.obs.to_text())
@@ -22,7 +24,7 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     if result is None or result.map is None:
         raise ValueError("no map to write: no visit was explained")
     data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
-                    truth=truth)
+                    truth=truth, place_of_visit=place_of_visit, trace_splits=run.cuts)
     write_map_json(os.path.join(folder, "map.json"), data)
     layout = relax(result.map, run.obs)
     draw_map(result.map, layout, os.path.join(folder, "map.png"), title=title)

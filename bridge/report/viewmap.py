@@ -8,6 +8,7 @@ from typing import Any, Protocol, Sequence
 
 from bridge.abduce.views import ViewMap
 from bridge.facts.schema import Observations
+from bridge.report.truth import same_grouping, truth_entry
 
 
 class ViewsRun(Protocol):
@@ -20,6 +21,11 @@ class ViewsRun(Protocol):
     travels: int
 
     def true_identification(self) -> dict[int, int] | None: ...
+
+    def true_place_of_visit(self) -> list[int | None]: ...
+
+    @property
+    def cuts(self) -> list[int]: ...
 
 
 def _undirected(vm: ViewMap, obs: Observations) -> list[tuple[int, int, int, int]]:
@@ -98,12 +104,21 @@ def views_map_json(run: ViewsRun, vm: ViewMap, truth=None) -> dict[str, Any]:
         "candidates_capped": bool(run.capped[-1]) if run.capped else False,
         "visits": len(visit_start),
         "travels": run.travels,
+        "trace_splits": list(run.cuts),
         "truth": None,
     }
     if truth is not None:
-        ident = run.true_identification()
-        same = ident is not None and ident == vm.dstate_of
-        data["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
-                         "num_segments": truth.num_segments,
-                         "correct": same and (len(places), len(paths), len(segs)) == tuple(truth)}
+        data["truth"] = view_truth(run, vm, truth, visit_start, (len(places), len(paths), len(segs)))
     return data
+
+
+def view_truth(run: ViewsRun, vm: ViewMap, truth, visit_start: list[int],
+               counts: tuple[int, int, int]) -> dict[str, Any]:
+    """map.json's truth in this mode: SPEC section 6's rule on the visits
+    (grouped as the true places, the true counts), and, stricter, every step
+    identified with the dstate the robot truly faced."""
+    ident = run.true_identification()
+    place_of_visit = run.true_place_of_visit()
+    grouped = (ident is not None and ident == vm.dstate_of
+               and same_grouping([vm.place_of.get(s) for s in visit_start], place_of_visit))
+    return truth_entry(counts, grouped, truth, place_of_visit)

@@ -28,6 +28,7 @@ from bridge.agents.team.members import (
     FRAME_SHIFT_M,
     FRAME_TURN,
     START_MODES,
+    STOP_NO_ROBOT,
     Arrival,
     TeamAgent,
     TeamError,
@@ -38,12 +39,15 @@ from bridge.agents.team.members import (
 from bridge.agents.team.scoring import kidnap_destination, segment_lookup, true_departure
 from bridge.agents.team.verification import Check, eligible_auction, verification_targets
 from bridge.facts.visit import ArrivingTravel, visit_facts
+from bridge.report.truth import VISIT_RADIUS_M
+from sim.noise import SimNoise
 
 
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
                  max_travels: int = 80, kidnap: tuple[int, int] | None = None,
                  verify: bool = True, cap: int = 100_000, appearance: str = "off",
-                 out: TextIO | None = sys.stdout) -> TeamRun:
+                 out: TextIO | None = sys.stdout, noise: SimNoise | None = None,
+                 kidnap_same_size: bool = False) -> TeamRun:
     """Explore ``world`` with ``robots`` robots sharing one abducer.
 
     ``kidnap=(robot, n)``: that robot is moved without notice once, on its
@@ -60,9 +64,14 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
 
     ``appearance``: "off", or "hard" / "soft": one panoramic camera renders at
     every arrival's true pose and the abducer gets looks_same /
-    looks_different facts (A9) between visits of every robot."""
+    looks_different facts (A9) between visits of every robot.
+
+    ``noise``: every robot's noise levels (default: the landed ones).
+    ``kidnap_same_size``: kidnap to a place whose star has as many dstates
+    as the place the robot truly reached (the hard case: A1 alone cannot
+    tell), instead of preferably one that differs."""
     team = Team(world, robots, seed=seed, start=start, kidnap=kidnap, cap=cap,
-                appearance=appearance, out=out)
+                appearance=appearance, out=out, noise=noise, kidnap_same_size=kidnap_same_size)
     run = team.run
     while team.queue:
         now, arrival = team.next_arrival()
@@ -85,7 +94,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if not team.queue:
             # Nobody travels and nobody won anything: the remaining targets are
             # out of every idle robot's reach through the map.
-            run.stopped = "no robot can reach an unexplored dstate through the map"
+            run.stopped = STOP_NO_ROBOT if todo else \
+                "no robot of another trace can reach a segment left to verify"
             break
     else:
         if not run.stopped:
@@ -98,9 +108,12 @@ class Team:
     simulated time, the shared abducer and the optional camera."""
 
     def __init__(self, world, robots: int, *, seed: int, start: str, kidnap: tuple[int, int] | None,
-                 cap: int, appearance: str, out: TextIO | None) -> None:
+                 cap: int, appearance: str, out: TextIO | None, noise: SimNoise | None = None,
+                 kidnap_same_size: bool = False) -> None:
         consts = appearance_consts(appearance)
         self.world = world
+        self.noise = noise
+        self.kidnap_same_size = kidnap_same_size
         self.cap = cap
         self.out = out
         self.eyes = Eyes(world, seed) if consts else None
@@ -133,7 +146,7 @@ class Team:
                  float(self.rng.uniform(-FRAME_SHIFT_M, FRAME_SHIFT_M)),
                  float(self.rng.uniform(-math.pi, math.pi)) * FRAME_TURN)
         robot_seed = int(self.rng.integers(2 ** 31))
-        agent = TeamAgent(self.world, (tp.x, tp.y, heading), robot_seed, frame)
+        agent = TeamAgent(self.world, (tp.x, tp.y, heading), robot_seed, frame, self.noise)
         member = TeamMember(r, agent, robot_seed, place, frame)
         self.run.members.append(member)
         try:
@@ -194,7 +207,7 @@ class Team:
                                       arrival.trajectory_index, arrival.scans))
         run.robot_of.append(arrival.robot)
         run.time_of.append(now)
-        run.true_place_of.append(truth.place_at(*arrival.true_pose[:2], radius=2.0))
+        run.true_place_of.append(truth.place_at(*arrival.true_pose[:2], radius=VISIT_RADIUS_M))
         if arrival.kidnapped_to is not None:
             run.kidnap_visit = v
         if arrival.true_segment is not None and arrival.true_segment in self.seg_of:
@@ -262,7 +275,8 @@ class Team:
         kidnapped_to = None
         if do_kidnap:
             here = self.world.truth.place_at(agent.robot.pose.x, agent.robot.pose.y, radius=2.0)
-            kidnapped_to, pose = kidnap_destination(self.world, here if here is not None else -1, self.rng)
+            kidnapped_to, pose = kidnap_destination(self.world, here if here is not None else -1, self.rng,
+                                                    same_size=self.kidnap_same_size)
             agent.relocate(pose)
         try:
             arrived = agent.perceive(heading)

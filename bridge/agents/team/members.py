@@ -16,6 +16,7 @@ from bridge.agents.robot import SimRobotAgent
 from bridge.facts.schema import Observations
 from perception.angles import wrap_angle
 from sim.geometry import Pose
+from sim.noise import SimNoise
 from sim.robot import Robot
 
 #: Start modes: robots at N different true places, or all at one.
@@ -24,6 +25,17 @@ START_MODES = ("dispersed", "same")
 FRAME_SHIFT_M = 50.0
 #: Scale of the random turn of each robot's odometry frame (1: any angle).
 FRAME_TURN = 1.0
+
+#: Why a team run ends when unexplored dstates are out of every robot's reach.
+STOP_NO_ROBOT = "no robot can reach an unexplored dstate through the map"
+
+
+def random_kidnap_time(seed: int, most: int = 4) -> int:
+    """A kidnap time (travels of the robot before it, 1..``most``) drawn from
+    ``seed`` alone, apart from the team's own generator (so drawing it
+    changes nothing else in the run)."""
+    return int(np.random.default_rng(np.random.SeedSequence([seed, 13])).integers(1, most + 1))
+
 
 class TeamError(ValueError):
     """A team run that cannot start (bad robot count, start mode, world)."""
@@ -36,8 +48,8 @@ class TeamAgent(SimRobotAgent):
     changes; the facts' headings are then unrelated to any other robot's."""
 
     def __init__(self, world, pose: tuple[float, float, float], seed: int,
-                 frame: tuple[float, float, float]) -> None:
-        self.robot = Robot(world, pose=Pose(*pose), seed=seed)
+                 frame: tuple[float, float, float], noise: SimNoise | None = None) -> None:
+        self.robot = Robot(world, pose=Pose(*pose), seed=seed, **(noise or SimNoise()).robot_kwargs())
         tx, ty, phi = frame
         c, s = math.cos(phi), math.sin(phi)
         x, y, th = pose
@@ -123,6 +135,11 @@ class TeamRun:
     @property
     def result(self) -> Result | None:
         return self.results[-1] if self.results else None
+
+    @property
+    def unreachable(self) -> bool:
+        """It stopped with unexplored dstates no robot could reach through the map."""
+        return self.stopped.startswith(STOP_NO_ROBOT)
 
     def true_places(self) -> list[int]:
         """Visit -> its true place (scoring); a visit at no true place gets a

@@ -43,14 +43,16 @@ def segment_lookup(truth) -> dict[tuple[int, int], tuple[int, int, int, int]]:
     return out
 
 
-def kidnap_destination(world, here: int, rng: np.random.Generator) -> tuple[int, tuple[float, float, float]]:
+def kidnap_destination(world, here: int, rng: np.random.Generator,
+                       same_size: bool = False) -> tuple[int, tuple[float, float, float]]:
     """Another true place (preferably one whose star differs in size from the
-    place the robot truly reached) and a pose there facing along a dstate the
-    robot could have arrived on."""
+    place the robot truly reached; with ``same_size``, preferably one of the
+    same size, which local topology alone cannot tell from it) and a pose
+    there facing along a dstate the robot could have arrived on."""
     truth = world.truth
     k_here = len(truth.places[here].star)
     others = [p.id for p in truth.places if p.id != here]
-    differ = [p for p in others if len(truth.places[p].star) != k_here]
+    differ = [p for p in others if (len(truth.places[p].star) == k_here) == same_size]
     pool = differ or others
     dest = pool[int(rng.integers(len(pool)))]
     place = truth.places[dest]
