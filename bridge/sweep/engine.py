@@ -55,7 +55,7 @@ def _distributed(tasks, job, scheduler, workers, rows, bar, options) -> None:
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=workers or local_workers(), threads_per_worker=1,
-                               processes=True, dashboard_address=None)
+                               processes=True, dashboard_address=":0")
     client = Client(cluster if cluster is not None else scheduler)
     try:
         futures = client.map(job, list(tasks), pure=False, **options)
