@@ -38,7 +38,7 @@ IN_SAMPLE = ("random-office:3:11", "random-office:3:23", "random-office:3:58", "
 HELD_OUT = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (2001, 2002, 2003))
 HELD_OUT_WILD = tuple(f"wild-office:{size}:{seed}{cap}" for cap in ("", ":3") for size in (3, 4)
                       for seed in (2001, 2002))
-SETS = {"in-sample": IN_SAMPLE, "held-out": HELD_OUT, "held-out wild": HELD_OUT_WILD}
+SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,12 +56,21 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     worlds = [w for n in names for w in (SETS[n][:1] if args.quick else SETS[n])]
     tasks = expand(worlds, [0], [("default", 0.0)], [1], ["lpm"])
-    rows = run_tasks(tasks, run_task, scheduler=args.scheduler, workers=args.workers,
-                     max_travels=args.max_travels)
     set_of = {w: n for n in names for w in SETS[n]}
+    os.makedirs(args.out, exist_ok=True)
+    partial = os.path.join(args.out, "heldout.partial.csv")
+    with open(partial, "w", encoding="utf-8") as handle:
+        handle.write(to_csv([], ("set",) + COLUMNS))
+
+    def keep(row: dict) -> None:
+        """Append each finished row (finishing order) so a stopped run keeps them."""
+        with open(partial, "a", encoding="utf-8") as out:
+            out.write(to_csv([{**row, "set": set_of[row["world"]]}], ("set",) + COLUMNS).split("\n", 1)[1])
+
+    rows = run_tasks(tasks, run_task, scheduler=args.scheduler, workers=args.workers,
+                     max_travels=args.max_travels, on_row=keep)
     for row in rows:
         row["set"] = set_of[row["world"]]
-    os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "heldout.csv"), "w", encoding="utf-8") as handle:
         handle.write(to_csv(rows, ("set",) + COLUMNS))
     cols = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")

@@ -72,3 +72,10 @@ def test_a_tiny_sweep_on_dask_gives_the_inline_table(tmp_path) -> None:
     path = tmp_path / "results.csv"
     path.write_text(to_csv(on_dask))
     assert [r["knob"] for r in read_csv(str(path))] == ["default", "stop_error"]
+
+
+def test_a_failed_exploration_counts_as_no_true_map() -> None:
+    rows = [_row("default", 0, True, True), {"knob": "default", "level": "0", "mode": "lpm", "robots": "1",
+                                             "status": "error: ExploreError: ..."}]
+    (only,) = rates(rows, ("knob",))
+    assert only["runs"] == 2 and only["correct"] == 0.5 and only["sim_time_s"] == 100.0

@@ -91,9 +91,15 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
-        star = agent.perceive(arrival_heading)
-        arriving = None if left is None else ArrivingTravel(
-            left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
+        try:
+            star = agent.perceive(arrival_heading)
+            arriving = None if left is None else ArrivingTravel(
+                left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
+        except ExploreError as exc:
+            if v == 0:
+                raise                  # nothing explored: the caller reports the start
+            run.stopped = f"at visit {v}: {exc}"
+            break
         facts = visit_facts(v, star, arriving)
         pose = agent.robot.pose
         if eyes is not None:

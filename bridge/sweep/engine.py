@@ -33,8 +33,11 @@ def local_workers() -> int:
 
 
 def run_tasks(tasks: Sequence[Task], job: Callable[..., dict], *, scheduler: str | None = None,
-              workers: int | None = None, progress: bool = True, **options) -> list[dict]:
-    """``job(task, **options)`` for every task; the rows in task order."""
+              workers: int | None = None, progress: bool = True,
+              on_row: Callable[[dict], None] | None = None, **options) -> list[dict]:
+    """``job(task, **options)`` for every task; the rows in task order.
+    ``on_row(row)`` is called as each row arrives (in finishing order), so a
+    long sweep can keep what it has when it is stopped."""
     bar = tqdm(total=len(tasks), desc="explorations", unit="run", disable=not progress,
                file=sys.stderr, dynamic_ncols=True)
     rows: dict[int, dict] = {}
@@ -42,15 +45,21 @@ def run_tasks(tasks: Sequence[Task], job: Callable[..., dict], *, scheduler: str
         if scheduler == INLINE:
             for task in tasks:
                 rows[task.index] = job(task, **options)
-                bar.update(1)
+                _arrived(rows[task.index], bar, on_row)
         else:
-            _distributed(tasks, job, scheduler, workers, rows, bar, options)
+            _distributed(tasks, job, scheduler, workers, rows, bar, on_row, options)
     finally:
         bar.close()
     return [rows[t.index] for t in tasks]
 
 
-def _distributed(tasks, job, scheduler, workers, rows, bar, options) -> None:
+def _arrived(row: dict, bar, on_row) -> None:
+    bar.update(1)
+    if on_row is not None:
+        on_row(row)
+
+
+def _distributed(tasks, job, scheduler, workers, rows, bar, on_row, options) -> None:
     """Submit every task to the cluster and collect the rows as they finish."""
     cluster = None
     if scheduler is None:
@@ -62,7 +71,7 @@ def _distributed(tasks, job, scheduler, workers, rows, bar, options) -> None:
         index = {f.key: t.index for f, t in zip(futures, tasks)}
         for future in as_completed(futures):
             rows[index[future.key]] = future.result()
-            bar.update(1)
+            _arrived(rows[index[future.key]], bar, on_row)
     finally:
         client.close()
         if cluster is not None:

@@ -48,7 +48,10 @@ def draw_noise(rows: list[dict], path: str, title: str = "") -> str | None:
             xs = [float(s["level"]) for s in series]
             for j, (key, label) in enumerate(PANELS):
                 ax = axes[i][j]
-                ax.plot(xs, [s[key] for s in series], "o-", label=f"{mode}, {robots} robot(s)")
+                line, = ax.plot(xs, [s[key] for s in series], "o-", label=f"{mode}, {robots} robot(s)")
+                if key == "unique_wrong":   # the part of them that ended claiming to be done
+                    ax.plot(xs, [s["silent_wrong"] for s in series], "x--", color=line.get_color(),
+                            label="... and said it was done")
                 ax.set_xlabel(knob)
                 ax.set_ylabel(label)
                 if key != "sim_time_s":
@@ -56,6 +59,7 @@ def draw_noise(rows: list[dict], path: str, title: str = "") -> str | None:
                 if key == "correct":
                     ax.axhline(0.9, color="grey", lw=0.8, ls="--")
     axes[0][0].legend(fontsize=7)
+    axes[0][1].legend(fontsize=7)
     n = len(rows)
     fig.suptitle(title or f"sweep: {n} explorations")
     fig.tight_layout()

@@ -53,7 +53,8 @@ def read_csv(path: str) -> list[dict]:
 
 
 def _flag(row: dict, key: str) -> bool:
-    return str(row[key]) in ("1", "True", "true")
+    """A 0/1 column; missing (a failed exploration's row) counts as 0."""
+    return str(row.get(key, "")) in ("1", "True", "true")
 
 
 def rates(rows: Iterable[dict], by: tuple[str, ...]) -> list[dict]:
@@ -66,12 +67,12 @@ def rates(rows: Iterable[dict], by: tuple[str, ...]) -> list[dict]:
     for key in sorted(groups, key=lambda k: tuple(_sortable(v) for v in k)):
         g = groups[key]
         n = len(g)
-        times = [float(r["sim_time_s"]) for r in g if str(r["sim_time_s"]) not in ("", "None")]
+        times = [float(r["sim_time_s"]) for r in g if str(r.get("sim_time_s", "")) not in ("", "None")]
         out.append({**dict(zip(by, key)), "runs": n,
                     "correct": sum(_flag(r, "correct") for r in g) / n,
                     "unique_wrong": sum(_flag(r, "unique_wrong") for r in g) / n,
                     "silent_wrong": sum(_flag(r, "silent_wrong") for r in g) / n,
-                    "split": sum(int(r["splits"] or 0) > 0 for r in g) / n,
+                    "split": sum(int(r.get("splits") or 0) > 0 for r in g) / n,
                     "unreachable": sum(_flag(r, "unreachable") for r in g) / n,
                     "sim_time_s": sum(times) / len(times) if times else float("nan")})
     return out
