@@ -28,9 +28,9 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import STOP_UNREACHABLE, next_departure, no_departure_reason
-from bridge.agents.robot import ExploreError, SimRobotAgent, arrival_dstate
+from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
-from bridge.facts.visit import ArrivingTravel, visit_facts
+from bridge.facts.visit import visit_facts
 from sim.noise import SimNoise
 
 
@@ -93,8 +93,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     for v in range(max_travels + 1):
         try:
             star = agent.perceive(arrival_heading)
-            arriving = None if left is None else ArrivingTravel(
-                left[0], left[1], arrival_dstate(star, arrival_heading), left[2])  # type: ignore[arg-type]
+            arriving = arriving_travel(star, left, arrival_heading)
         except ExploreError as exc:
             if v == 0:
                 raise                  # nothing explored: the caller reports the start

@@ -57,8 +57,8 @@ def run_views(args: argparse.Namespace) -> int:
                 title=f"{args.world}: candidate maps after each travel")
     draw_world(world, run.steering, os.path.join(args.out, "world.png"))
     verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
-    if run.cuts:
-        print(f"steering trace split at visit(s) {run.cuts}")
+    if data["trace_splits"]:
+        print(f"steering trace split at visit(s) {data['trace_splits']}")
     more = "+ (cap reached: a lower bound)" if data["candidates_capped"] else ""
     print(f"preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "
           f"dstates, {data['num_paths']} paths, {data['num_segments']} segments{verdict}; "

@@ -20,12 +20,9 @@ class ViewsRun(Protocol):
     capped: Sequence[bool]
     travels: int
 
+    steering: Any                       # the steering (LPM-mode) exploration: its trace splits
+
     def true_identification(self) -> dict[int, int] | None: ...
-
-    def true_place_of_visit(self) -> list[int | None]: ...
-
-    @property
-    def cuts(self) -> list[int]: ...
 
 
 def _undirected(vm: ViewMap, obs: Observations) -> list[tuple[int, int, int, int]]:
@@ -104,7 +101,7 @@ def views_map_json(run: ViewsRun, vm: ViewMap, truth=None) -> dict[str, Any]:
         "candidates_capped": bool(run.capped[-1]) if run.capped else False,
         "visits": len(visit_start),
         "travels": run.travels,
-        "trace_splits": list(run.cuts),
+        "trace_splits": list(run.steering.cuts) if run.steering is not None else [],
         "truth": None,
     }
     if truth is not None:
@@ -118,7 +115,8 @@ def view_truth(run: ViewsRun, vm: ViewMap, truth, visit_start: list[int],
     (grouped as the true places, the true counts), and, stricter, every step
     identified with the dstate the robot truly faced."""
     ident = run.true_identification()
-    place_of_visit = run.true_place_of_visit()
+    node = {r.step: r.true_node for r in run.steps}                  # step -> true (place, dstate)
+    place_of_visit = [node[s][0] if node[s] else None for s in visit_start]
     grouped = (ident is not None and ident == vm.dstate_of
                and same_grouping([vm.place_of.get(s) for s in visit_start], place_of_visit))
     return truth_entry(counts, grouped, truth, place_of_visit)

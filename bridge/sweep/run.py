@@ -13,7 +13,7 @@ import time
 
 from bridge.abduce.views import preferred_view_map
 from bridge.agents.explore import explore_world
-from bridge.agents.navigation import STOP_DONE
+from bridge.agents.navigation import STOP_DONE, STOP_UNREACHABLE
 from bridge.agents.team.loop import explore_team
 from bridge.agents.views import explore_views_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
@@ -93,6 +93,6 @@ def _views(world, task: Task, max_travels: int, cap: int) -> dict:
         return {"status": run.stopped or "no map explains the views"}
     data = views_map_json(run, vm, truth_counts(world))
     return _row(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]),
-                unique=vm.unique, splits=len(run.cuts), stopped=run.stopped,
-                unreachable=run.unreachable, visits=data["visits"], travels=run.travels,
+                unique=vm.unique, splits=len(data["trace_splits"]), stopped=run.stopped,
+                unreachable=STOP_UNREACHABLE in run.stopped, visits=data["visits"], travels=run.travels,
                 sim_time=run.steering.robot.time)
