@@ -38,9 +38,9 @@ class SimNoise:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             if not value >= 0.0:
-                raise ValueError(f"noise {f.name} must be >= 0, got {value!r}")
+                raise ValueError(f"noise {f.name}: must be >= 0, got {value!r}")
         if self.drop_scans >= 1.0:
-            raise ValueError(f"noise drop_scans is a probability below 1, got {self.drop_scans!r}")
+            raise ValueError(f"noise drop_scans: a probability below 1, got {self.drop_scans!r}")
 
     def robot_kwargs(self) -> dict:
         """Keyword arguments for :class:`sim.robot.Robot` with these levels."""

@@ -56,13 +56,18 @@ def add_noise_arguments(parser) -> None:
 
 
 def noise_from_args(args) -> SimNoise:
-    """The SimNoise of the noise flags; ValueError names a bad level."""
-    given = {name: getattr(args, name) for name in NOISE_FLAGS.values()
-             if getattr(args, name, None) is not None}
-    try:
-        return SimNoise(**given)
-    except ValueError as exc:
-        raise ValueError(str(exc).replace("noise ", "--").replace("_", "-", 1)) from None
+    """The SimNoise of the noise flags; ValueError names the flag of a bad level."""
+    given: dict[str, float] = {}
+    for flag, name in NOISE_FLAGS.items():
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        try:
+            SimNoise(**{name: value})
+        except ValueError as exc:
+            raise ValueError(f"{flag} {value:g}: {str(exc).split(': ', 1)[-1]}") from None
+        given[name] = value
+    return SimNoise(**given)
 
 
 def load_world(name: str):
