@@ -40,6 +40,7 @@ from .geometry import Pose, rectangle, regular_polygon, union_boundary
 from .truth import truth_from_graph
 from .wildoffice import wild_office
 from .world import World
+from .worldfile import WorldFileError, check_explorable
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "worlds")
 
@@ -203,46 +204,91 @@ BUILTIN = {"aces": aces, "tmaze": tmaze, "around-the-block": around_the_block,
            "aliased-office": aliased_office}
 
 
+#: Lattice sizes a ``random-office:SIZE:SEED`` name may ask for (the union of
+#: free space grows with the fourth power of the size: 16 takes seconds).
+RANDOM_OFFICE_SIZES = range(2, 17)
+
+
+class NoSuchWorld(KeyError):
+    """A world name that is no built-in world, random office or file."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
 def build(name: str) -> World:
     """Build a built-in world from code (``load`` reads the stored JSON instead)."""
     if name.startswith("wild-office"):
-        size, seed, width = _size_seed(name, extra=True)
+        size, seed, width = wild_office_args(name)
         return wild_office(size, seed) if width is None else wild_office(size, seed, width)
     if name.startswith("random-office"):
-        parts = name.split(":")
-        size = int(parts[1]) if len(parts) > 1 else 3
-        seed = int(parts[2]) if len(parts) > 2 else 0
-        return random_office(size, seed)
+        return random_office(*random_office_args(name))
     return BUILTIN[name]()
 
 
-def _size_seed(name: str, extra: bool = False) -> tuple:
-    """SIZE and SEED of ``family:SIZE:SEED`` (defaults 3 and 0), and with
-    ``extra`` an optional fourth number (None when absent); ValueError names the name."""
+def random_office_args(name: str) -> tuple[int, int]:
+    """(size, seed) of a ``random-office[:SIZE[:SEED]]`` name (defaults 3 and 0)."""
     parts = name.split(":")
-    want = f"{parts[0]}:SIZE:SEED" + ("[:MAXWIDTH]" if extra else "")
+    if parts[0] != "random-office" or len(parts) > 3:
+        raise NoSuchWorld(f"no such world: {name!r} (random offices are named random-office:SIZE:SEED)")
     try:
         size = int(parts[1]) if len(parts) > 1 else 3
         seed = int(parts[2]) if len(parts) > 2 else 0
-        more = float(parts[3]) if extra and len(parts) > 3 else None
     except ValueError:
-        raise ValueError(f"world {name!r}: want {want} with numbers") from None
-    if len(parts) > (4 if extra else 3) or size < 2 or (more is not None and not more >= 1.2):
-        raise ValueError(f"world {name!r}: want {want}, SIZE >= 2, MAXWIDTH >= 1.2")
-    return (size, seed, more) if extra else (size, seed)
+        raise NoSuchWorld(f"no such world: {name!r} (SIZE and SEED of random-office:SIZE:SEED "
+                          "are integers)") from None
+    if size not in RANDOM_OFFICE_SIZES:
+        raise NoSuchWorld(f"no such world: {name!r} (SIZE is {RANDOM_OFFICE_SIZES.start}.."
+                          f"{RANDOM_OFFICE_SIZES.stop - 1})")
+    return size, seed
+
+
+def wild_office_args(name: str) -> tuple[int, int, float | None]:
+    """(size, seed, max width or None) of a ``wild-office[:SIZE[:SEED[:MAXWIDTH]]]`` name."""
+    parts = name.split(":")
+    want = "wild-office:SIZE:SEED[:MAXWIDTH]"
+    if parts[0] != "wild-office" or len(parts) > 4:
+        raise NoSuchWorld(f"no such world: {name!r} (wild offices are named {want})")
+    try:
+        size = int(parts[1]) if len(parts) > 1 else 3
+        seed = int(parts[2]) if len(parts) > 2 else 0
+        width = float(parts[3]) if len(parts) > 3 else None
+    except ValueError:
+        raise NoSuchWorld(f"no such world: {name!r} ({want}: integers, and a width in metres)") from None
+    if size not in RANDOM_OFFICE_SIZES or (width is not None and not width >= 1.2):
+        raise NoSuchWorld(f"no such world: {name!r} (SIZE is {RANDOM_OFFICE_SIZES.start}.."
+                          f"{RANDOM_OFFICE_SIZES.stop - 1}, MAXWIDTH at least 1.2 m)")
+    return size, seed, width
 
 
 def load(name: str) -> World:
-    """A world by built-in name, JSON world file path or ROS map YAML path."""
+    """A world by built-in name, JSON world file path or ROS map YAML path, checked
+    to be explorable (:func:`sim.worldfile.check_explorable`). An unknown name
+    raises :class:`NoSuchWorld`; a bad file :class:`WorldFileError` naming it."""
     if name in BUILTIN:
         path = os.path.join(HERE, f"{name}.json")
-        return World.load(path) if os.path.exists(path) else build(name)
-    if name.startswith(("random-office", "wild-office")):
-        return build(name)
-    if os.path.exists(name):
-        return World.load(name)
-    raise KeyError(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, random-office:SIZE:SEED, "
-                   "wild-office:SIZE:SEED, or a .json / .yaml file)")
+        world = World.load(path) if os.path.exists(path) else build(name)
+    elif name.startswith(("random-office", "wild-office")):
+        world = build(name)
+    elif os.path.exists(name):
+        world = World.load(name)
+    else:
+        raise NoSuchWorld(f"no such world: {name!r} (built-in: {', '.join(BUILTIN)}, "
+                          "random-office:SIZE:SEED, wild-office:SIZE:SEED, or a .json / .yaml file)")
+    try:
+        check_explorable(world)
+    except ValueError as exc:
+        raise WorldFileError(f"{name}: cannot be explored: {exc}") from None
+    return world
+
+
+def load_or_report(name: str) -> World | None:
+    """:func:`load`, or None after printing its one-line error (for the mains)."""
+    try:
+        return load(name)
+    except (NoSuchWorld, WorldFileError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
 
 
 def names() -> list[str]:
@@ -258,7 +304,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"wrote {os.path.join(HERE, name + '.json')}")
         return 0
     for name in (args or list(BUILTIN) + ["random-office:3:0"]):
-        w = load(name)
+        w = load_or_report(name)
+        if w is None:
+            return 2
+        if w.truth is None:
+            print(f"{w.name}: {len(w.walls)} walls, no ground truth")
+            continue
         t = w.truth
         print(f"{w.name}: {len(w.walls)} walls, {len(t.places)} places, {t.num_paths()} paths, "
               f"{t.num_segments()} segments, {sum(len(p.star) for p in t.places)} dstates")

@@ -65,7 +65,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple, TextIO
+from typing import Any, Callable, NamedTuple, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
@@ -96,6 +96,7 @@ AIM_TOL_DEG = 35.0
 #: Where the views come from: the laser star (left/ahead/right open), or the
 #: panoramic camera's radial-edge view code (perception.radial.view_code).
 VIEW_SOURCES = ("laser", "camera")
+STOP_VIEWS_DONE = "the steering map has no travelable dstate without a segment"
 
 #: Candidate maps are counted up to this many (SPEC section 3).
 DEFAULT_CAP = 100_000
@@ -170,6 +171,7 @@ class ViewsExploration:
     lpm_capped: list[bool] = field(default_factory=list)
     steering: Any = None
     stopped: str = ""
+    interrupted: str = ""                 # why a signal stopped the run early, or ""
 
     @property
     def travels(self) -> int:
@@ -220,8 +222,9 @@ def _true_node(world, robot, visit_xy: tuple[float, float]) -> tuple[int, int] |
 
 def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                         cap: int = DEFAULT_CAP, count: bool = True, count_lpm: bool = True,
-                        views: str = "laser", noise: SimNoise | None = None,
-                        out: TextIO | None = sys.stdout) -> ViewsExploration:
+                        views: str = "laser", out: TextIO | None = sys.stdout,
+                        stop: Callable[[], str] | None = None,
+                        noise: SimNoise | None = None) -> ViewsExploration:
     """Explore ``world`` the classic way: turn to every dstate at each place,
     then travel along the dstate the steering (LPM-mode) map picks; write
     view/act facts and count the view-mode candidate maps after each travel.
@@ -230,8 +233,8 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     open), or ``camera``: a panorama rendered at the place centre (the
     robot's true pose there), its radial-edge view code
     (:func:`perception.radial.view_code`, rotation invariant, so every
-    dstate of a visit gets the same view). ``noise``: the simulated robot's
-    noise levels (default: the landed ones)."""
+    dstate of a visit gets the same view). ``stop``, asked after each visit,
+    returns why to stop early (a signal) or ""; ``noise``: the robot's noise."""
     if views not in VIEW_SOURCES:
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
     explorer = _ClassicExplorer(world, seed, cap=cap, count_lpm=count_lpm, views=views, noise=noise)
@@ -240,7 +243,13 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         leave = explorer.departure(v, here.result, max_travels)
         explorer.turn_through(v, here, leave)
         explorer.count_views(v, here.result, count, out)
-        if leave is None or not explorer.travel(v, here.star, leave):
+        if leave is None:
+            break
+        why = stop() if stop is not None else ""
+        if why:
+            explorer.run.interrupted = explorer.run.stopped = f"{why} after visit {v}"
+            break
+        if not explorer.travel(v, here.star, leave):
             break
     return explorer.run
 
@@ -263,8 +272,7 @@ class _ClassicExplorer:
     the travel being done (from visit, dstate, length m) and its arrival
     heading, and the scans taken at the place centre while turning."""
 
-    def __init__(self, world, seed: int, *, cap: int, count_lpm: bool, views: str,
-                 noise: SimNoise | None = None) -> None:
+    def __init__(self, world, seed: int, *, cap: int, count_lpm: bool, views: str, noise: SimNoise | None) -> None:
         self.world = world
         self.cap, self.count_lpm = cap, count_lpm
         self.agent = SimRobotAgent(world, seed, noise)
@@ -312,9 +320,8 @@ class _ClassicExplorer:
             return None
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:
-            reason = no_departure_reason(topo)
-            self.run.stopped = ("the steering map has no travelable dstate without a segment"
-                                if reason == STOP_DONE else f"the steering map: {reason}")
+            reason = no_departure_reason(topo)     # STOP_DONE keeps the message it always had
+            self.run.stopped = STOP_VIEWS_DONE if reason == STOP_DONE else f"the steering map: {reason}"
             return None
         if v == max_travels:
             self.run.stopped = f"stopped after {max_travels} travels"

@@ -9,12 +9,14 @@ import time
 
 from bridge.abduce.online import OnlineRun
 from bridge.agents.explore import explore_world
+from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
 from bridge.cli.common import add_noise_arguments, load_world_or_report, noise_from_args
+from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
 from bridge.report.layout import relax
-from bridge.report.outputs import write_outputs
+from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts, truth_verdict, visit_true_places
 from bridge.report.world_pictures import draw_lpms, draw_patchwork, draw_world
@@ -37,12 +39,13 @@ def run_explore(args: argparse.Namespace) -> int:
     if world is None:
         return 2
     start = time.perf_counter()
+    appearance = getattr(args, "appearance", "off")
     print(f"exploring {args.world} (seed {args.seed}"
           + ("" if noise.label() == "default" else f", noise {noise.label()}") + "); one line per visit:")
     try:
-        run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
-                            cap=args.count_cap, appearance=getattr(args, "appearance", "off"),
-                            noise=noise)
+        with StopRequest() as stop:
+            run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
+                                cap=args.count_cap, appearance=appearance, stop=stop.reason, noise=noise)
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
@@ -51,22 +54,37 @@ def run_explore(args: argparse.Namespace) -> int:
                        counts=run.counts, capped=run.capped, cuts=list(run.cuts))
     if online.result is None or online.result.map is None:
         print("no map: nothing to write", file=sys.stderr)
-        return 1
-    os.makedirs(args.out, exist_ok=True)
-    truth = truth_counts(world)
-    place_of_visit = visit_true_places(world, [v.true_xy for v in run.visits]) if truth else None
-    data = write_outputs(online, args.out, truth=truth, place_of_visit=place_of_visit,
-                         title=f"{args.world}: preferred map, relaxed layout")
-    layout = relax(online.result.map, run.obs)
-    draw_world(world, run, os.path.join(args.out, "world.png"))
-    draw_patchwork(run, online.result.map, layout, os.path.join(args.out, "patchwork.png"), star_config())
-    draw_lpms(run, online.result.map, args.out, star_config())
+        return EXIT_INTERRUPTED if run.interrupted else 1
+    with StopRequest("finishing the output folder first"):
+        data = _write(args, world, run, online, appearance_consts(appearance))
     if run.cuts:
         print(f"trace split at visit(s) {run.cuts} (no map explained them as one trace)")
     verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
     print(summary_line(data, verdict))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png world.png patchwork.png lpm_*.png")
-    return 0
+    return EXIT_INTERRUPTED if run.interrupted else 0
+
+
+def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
+    """Every output of the run, staged and then renamed into ``args.out``."""
+    folder = OutputFolder(args.out)
+    try:
+        truth = truth_counts(world)
+        data = write_outputs(online, folder.staging, truth=truth,
+                             title=f"{args.world}: preferred map, relaxed layout",
+                             constants=consts, interrupted=run.interrupted,
+                             place_of_visit=visit_true_places(world, [v.true_xy for v in run.visits])
+                             if truth else None)
+        layout = relax(online.result.map, run.obs)
+        draw_world(world, run, os.path.join(folder.staging, "world.png"))
+        draw_patchwork(run, online.result.map, layout, os.path.join(folder.staging, "patchwork.png"),
+                       star_config())
+        draw_lpms(run, online.result.map, folder.staging, star_config())
+    except BaseException:
+        folder.discard()
+        raise
+    folder.commit()
+    return data
 
 
 def register(sub) -> None:

@@ -11,11 +11,17 @@ from bridge.report.truth import TruthCounts, truth_score
 
 def map_json(result: Result, *, visits: int, travels: int,
              truth: TruthCounts | None = None,
-             place_of_visit: Sequence[int | None] | None = None,
+             visit_poses: list[tuple[float, float, float]] | None = None,
+             place_of_visit: list[int | None] | None = None,
              trace_splits: Sequence[int] = ()) -> dict[str, Any]:
-    """The SPEC section 6 dictionary for a solved result. ``place_of_visit``:
-    the true place of each visit (scoring; without it no map is correct);
-    ``trace_splits``: the visits where the trace was split (extension key)."""
+    """The SPEC section 6 dictionary for a solved result. ``visit_poses`` (m, m, rad)
+    fills ``visit_poses``; ``place_of_visit`` (each visit's true place) fills
+    ``truth.place_of_visit`` and makes ``truth.correct`` also require the true
+    partition of the visits (a ``truth.num_paths`` of None is not compared: a log's
+    hand-drawn truth has no paths); without it ``correct`` is false: SPEC
+    section 6 wants the partition, and unknown visits cannot be grouped.
+    ``trace_splits``: the visits where the trace was split (extension key,
+    docs/SPEC-extensions.md)."""
     topo = result.map
     if topo is None:
         raise ValueError("no map to write: the observations have no consistent map")
@@ -33,9 +39,12 @@ def map_json(result: Result, *, visits: int, travels: int,
         "candidates_capped": result.capped,
         "visits": visits,
         "travels": travels,
-        "trace_splits": list(trace_splits),
-        "truth": None,
     }
+    if visit_poses is not None:
+        out["visit_poses"] = [[round(float(x), 3), round(float(y), 3), round(float(th), 4)]
+                              for x, y, th in visit_poses]
+    out["trace_splits"] = list(trace_splits)
+    out["truth"] = None
     if truth is not None:
         out["truth"] = truth_score(topo, truth, place_of_visit)
     return out

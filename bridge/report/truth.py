@@ -18,10 +18,11 @@ VISIT_RADIUS_M = 2.0
 
 
 class TruthCounts(NamedTuple):
-    """Ground-truth size of a world's explored part, to score a map against."""
+    """Ground-truth size of a world's explored part, to score a map against
+    (num_paths None: the truth does not know it, as for a log's hand-drawn truth)."""
 
     num_places: int
-    num_paths: int
+    num_paths: int | None
     num_segments: int
 
 
@@ -64,7 +65,7 @@ def truth_entry(counts: tuple[int, int, int], grouped_right: bool, truth: TruthC
     return {"num_places": truth.num_places, "num_paths": truth.num_paths,
             "num_segments": truth.num_segments,
             "place_of_visit": None if place_of_visit is None else list(place_of_visit),
-            "correct": bool(grouped_right) and tuple(counts) == tuple(truth)}
+            "correct": bool(grouped_right) and all(t is None or s == t for s, t in zip(counts, truth))}
 
 
 def truth_score(topo: TopoMap, truth: TruthCounts, place_of_visit: Sequence[int | None] | None) -> dict[str, Any]:

@@ -15,14 +15,14 @@ from bridge.abduce.views import preferred_view_map
 from bridge.agents.explore import explore_world
 from bridge.agents.navigation import STOP_DONE, STOP_UNREACHABLE
 from bridge.agents.team.loop import explore_team
-from bridge.agents.views import explore_views_world
+from bridge.agents.views import STOP_VIEWS_DONE, explore_views_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from bridge.report.viewmap import views_map_json
 from bridge.sweep.tasks import Task
 from sim.worlds import load
 
 #: Stop reasons that say the exploration finished (anything else said it did not).
-DONE_PREFIXES = (STOP_DONE, "the steering map has no travelable dstate without a segment")
+DONE_PREFIXES = (STOP_DONE, STOP_VIEWS_DONE)
 
 
 def run_task(task: Task, *, max_travels: int = 60, cap: int = 1000) -> dict:

@@ -17,7 +17,7 @@ from sim.robot import Robot
 from sim.truth import truth_from_graph
 from sim.wildoffice import APART_DEG, PAIR_DEG, _angles_ok, wild_office
 from sim.world import World
-from sim.worlds import load
+from sim.worlds import NoSuchWorld, load
 
 BENT_T = [(0.0, 0.0), (-10.0, 0.0), (10.0, 1.5), (0.0, -8.0)]   # junction, west, east (8.5 deg up), south
 T_EDGES = [(0, 1), (0, 2), (0, 3)]
@@ -145,5 +145,5 @@ def test_wild_office_has_what_the_comfort_band_lacks():
     assert {"door", "room"} & {k for w in worlds for k in w.meta["openings"]}
     capped = load("wild-office:4:0:3")
     assert max(capped.meta["widths"]) <= 3.0 and capped.name == "wild-office:4:0:3"
-    with pytest.raises(ValueError, match="wild-office:SIZE:SEED"):
+    with pytest.raises(NoSuchWorld, match="wild-office:SIZE:SEED"):
         load("wild-office:x:1")
