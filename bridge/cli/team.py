@@ -8,6 +8,7 @@ import sys
 import time as wallclock
 
 from bridge.abduce.online import OnlineRun
+from bridge.abduce.progress import console, finish
 from bridge.agents.eyes import appearance_consts
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.members import TeamError, random_kidnap_time
@@ -34,6 +35,18 @@ def _parse_kidnap(text: str | None, seed: int = 0) -> tuple[int, int] | None:
         raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2 or 1:random), got {text!r}") from None
 
 
+def _explore_with_progress(world, args: argparse.Namespace, start: str, kidnap, appearance: str, stop):
+    """explore_team, with a progress bar on a terminal (one line per visit otherwise)."""
+    out = console(None, "team visits")
+    try:
+        return explore_team(world, args.robots, seed=args.seed, start=start, max_travels=args.max_travels,
+                            kidnap=kidnap, cap=args.count_cap, appearance=appearance, stop=stop, out=out,
+                            noise=noise_from_args(args),
+                            kidnap_same_size=getattr(args, "kidnap_to", "different") == "same")
+    finally:
+        finish(out)
+
+
 def run_team(args: argparse.Namespace) -> int:
     """``python -m bridge explore --robots N`` (N > 1, or any N routed here):
     explore with a team, write facts.lp, map.json, map.png and trajectories.png
@@ -48,7 +61,7 @@ def run_team(args: argparse.Namespace) -> int:
         world = load_world(args.world)
         start = getattr(args, "start", None) or "dispersed"
         kidnap = _parse_kidnap(getattr(args, "kidnap", None), args.seed)
-        noise = noise_from_args(args)
+        noise_from_args(args)                      # a bad level is an input error before the run
         if world.truth is None:
             raise TeamError(f"world {args.world!r} has no ground truth: team starts are true places")
         begun = wallclock.perf_counter()
@@ -56,10 +69,7 @@ def run_team(args: argparse.Namespace) -> int:
               "one line per visit:")
         appearance = getattr(args, "appearance", None) or "off"
         with StopRequest() as stop:
-            run = explore_team(world, args.robots, seed=args.seed, start=start,
-                               max_travels=args.max_travels, kidnap=kidnap, cap=args.count_cap,
-                               appearance=appearance, stop=stop.reason, noise=noise,
-                               kidnap_same_size=getattr(args, "kidnap_to", "different") == "same")
+            run = _explore_with_progress(world, args, start, kidnap, appearance, stop.reason)
     except (TeamError, ValueError) as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return 2
@@ -87,7 +97,8 @@ def run_team(args: argparse.Namespace) -> int:
     print(summary_line(data, truth_verdict(data["truth"], (s.places, s.paths, s.segments))))
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
-    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png")
+    print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png map.tmap2.yaml "
+          f"map.graphml index.html")
     return EXIT_INTERRUPTED if run.interrupted else 0
 
 
@@ -97,8 +108,7 @@ def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> d
     try:
         data = write_outputs(online, folder.staging, truth=truth_counts(world),
                              title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
-                             constants=consts, interrupted=run.interrupted,
-                             place_of_visit=run.true_place_of)
+                             constants=consts, interrupted=run.interrupted, place_of_visit=run.true_place_of)
         draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
     except BaseException:
         folder.discard()

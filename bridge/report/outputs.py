@@ -1,6 +1,8 @@
 """The outputs of an online run, as SPEC section 5 promises them in the output
-folder: facts.lp, map.json and the map pictures. One writer for explore,
-replay and team runs.
+folder: facts.lp, map.json, the map pictures, and the exports next to
+map.json (map.tmap2.yaml, map.graphml, the viewer index.html; written from
+one place, :mod:`bridge.report.exports`). One writer for explore, replay and
+team runs.
 
 A folder is written all or nothing (:class:`OutputFolder`): every file of a
 run goes into a hidden staging folder inside the output folder and is
@@ -21,17 +23,20 @@ import fnmatch
 import os
 import shutil
 import tempfile
+from typing import Callable
 
 from bridge.abduce.online import OnlineRun
 from bridge.abduce.program import DEFAULT_CONSTS
-from bridge.report.layout import relax
+from bridge.report.exports import EXPORT_FILES, PageExtras, write_exports
+from bridge.report.layout import Layout, relax
 from bridge.report.mapjson import map_json, write_map_json
 from bridge.report.pictures import draw_counts, draw_map
+from bridge.report.summary import summary_line
 from bridge.report.truth import TruthCounts
 
 #: File names the project's commands write into an output folder.
 OUTPUT_PATTERNS = ("facts.lp", "map.json", "map.png", "counts.png", "world.png", "patchwork.png",
-                   "run.png", "trajectories.png", "lpm_*.png")
+                   "run.png", "trajectories.png", "lpm_*.png") + EXPORT_FILES
 #: The staging folder's name inside the output folder.
 STAGING = ".partial"
 
@@ -98,11 +103,17 @@ def constants_header(constants: dict[str, int] | None, interrupted: str = "") ->
 def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = None,
                   title: str = "", constants: dict[str, int] | None = None,
                   interrupted: str = "", visit_poses: list[tuple[float, float, float]] | None = None,
-                  place_of_visit: list[int | None] | None = None) -> dict:
-    """facts.lp, map.json, map.png and counts.png in ``folder``; returns map.json.
-    ``constants``: those the run set (the encoding's defaults otherwise);
-    ``interrupted``: why the run stopped early (a signal), or empty;
-    ``visit_poses`` and ``place_of_visit``: see :func:`map_json`."""
+                  place_of_visit: list[int | None] | None = None,
+                  centres: dict[int, tuple[float, float]] | None = None,
+                  pictures: Callable[[Layout, str], PageExtras | None] | None = None) -> dict:
+    """facts.lp, map.json, map.png, counts.png and the exports in ``folder``;
+    returns map.json. ``constants``: those the run set (the encoding's
+    defaults otherwise); ``interrupted``: why the run stopped early (a
+    signal), or empty; ``visit_poses`` and ``place_of_visit``: see
+    :func:`map_json`; ``centres``: each visit's measured place centre (its
+    trace's frame), to put the layout in that frame; ``pictures(layout,
+    folder)``: the run's own pictures, drawn into ``folder`` before the viewer
+    page that embeds them."""
     os.makedirs(folder, exist_ok=True)
     result = run.result
     if result is None or result.map is None:
@@ -115,9 +126,12 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     data["constants"] = {**DEFAULT_CONSTS, **(constants or {})}
     data["interrupted"] = interrupted or None
     write_map_json(os.path.join(folder, "map.json"), data)
-    layout = relax(result.map, run.obs)
+    layout = relax(result.map, run.obs, centres)
     draw_map(result.map, layout, os.path.join(folder, "map.png"), title=title)
-    draw_counts({"local topology (LPM)": run.counts[1:] or run.counts},
-                os.path.join(folder, "counts.png"),
-                capped={"local topology (LPM)": run.capped[1:] or run.capped})
+    counts, capped = run.counts[1:] or run.counts, run.capped[1:] or run.capped
+    draw_counts({"local topology (LPM)": counts}, os.path.join(folder, "counts.png"),
+                capped={"local topology (LPM)": capped})
+    extras = pictures(layout, folder) if pictures else None
+    write_exports(folder, data, layout.positions, counts=counts, capped=capped, title=title,
+                  summary=summary_line(data), extras=extras)
     return data
