@@ -36,9 +36,9 @@ def build_tasks(args: argparse.Namespace):
             load(name)
         except (KeyError, ValueError, OSError) as exc:
             raise ValueError(f"--worlds {name!r}: {exc}") from None
-    robots = parse_ints(args.robots, "--robots")
+    robots = parse_ints(args.team_sizes, "--robots")
     if any(n < 1 for n in robots):
-        raise ValueError(f"--robots {args.robots!r}: at least one robot explores")
+        raise ValueError(f"--robots {args.team_sizes!r}: at least one robot explores")
     modes = [m.strip() for m in args.modes.split(",") if m.strip()]
     return expand(worlds, parse_ints(args.seeds, "--seeds"), parse_levels(args.noise or []), robots, modes)
 
@@ -82,7 +82,7 @@ def register(sub) -> None:
     p.add_argument("--noise", action="append", metavar="KNOB=V1,V2",
                    help="levels of one noise knob (odometry_drift, range_noise, drop_scans, stop_error), "
                         "the others at their defaults; repeat for more knobs")
-    p.add_argument("--robots", default="1", help="team sizes: 1,2 (default 1)")
+    p.add_argument("--robots", dest="team_sizes", default="1", help="team sizes: 1,2 (default 1)")
     p.add_argument("--modes", default="lpm", help=f"comma list of {', '.join(MODES)} (views: one robot)")
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--scheduler", default=None,
