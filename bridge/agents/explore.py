@@ -73,18 +73,28 @@ class Exploration:
         self.capped.append(result.capped)
 
 
+def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Exploration):
+    """Visit ``v``'s star and facts; None (the stop reason in ``run``) when
+    perception fails after the start (at the start the error is raised)."""
+    try:
+        star = agent.perceive(heading)
+        return star, visit_facts(v, star, arriving_travel(star, left, heading))
+    except ExploreError as exc:
+        if v == 0:
+            raise                  # nothing explored: the caller reports the start
+        run.stopped = f"at visit {v}: {exc}"
+        return None
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
                   noise: SimNoise | None = None) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
-
-    ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
-    renders a panorama at each visit and the abducer uses "looks the same"
-    as a constraint or as a preference (A9). ``stop``, asked after each
-    visit is abduced, returns why to stop early (a signal), or ""; the run
-    then ends there with ``interrupted`` set. ``noise``: the simulated
-    robot's noise levels (default: the landed ones)."""
+    ``appearance``: "off" (laser only), or "hard" / "soft": a panorama at each
+    visit, "looks the same" a constraint or a preference (A9). ``stop``, asked
+    after each visit, returns why to stop early (a signal; ``interrupted`` is
+    set), or "". ``noise``: the simulated robot's noise (default: landed)."""
     consts = appearance_consts(appearance)
     agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if consts else None
@@ -95,15 +105,10 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
-        try:
-            star = agent.perceive(arrival_heading)
-            arriving = arriving_travel(star, left, arrival_heading)
-        except ExploreError as exc:
-            if v == 0:
-                raise                  # nothing explored: the caller reports the start
-            run.stopped = f"at visit {v}: {exc}"
+        arrived = _arrive(agent, left, arrival_heading, v, run)
+        if arrived is None:
             break
-        facts = visit_facts(v, star, arriving)
+        star, facts = arrived
         pose = agent.robot.pose
         if eyes is not None:
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)

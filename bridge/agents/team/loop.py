@@ -67,11 +67,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
     every arrival's true pose and the abducer gets looks_same /
     looks_different facts (A9) between visits of every robot. ``stop``, asked
     after each visit is abduced, returns why to stop early (a signal) or "".
-
-    ``noise``: every robot's noise levels (default: the landed ones).
-    ``kidnap_same_size``: kidnap to a place whose star has as many dstates
-    as the place the robot truly reached (the hard case: A1 alone cannot
-    tell), instead of preferably one that differs."""
+    ``noise``: the robots' noise; ``kidnap_same_size``: kidnap to a place with
+    a star as large as the one reached (A1 alone cannot tell them apart)."""
     team = Team(world, robots, seed=seed, start=start, kidnap=kidnap, cap=cap,
                 appearance=appearance, out=out, noise=noise, kidnap_same_size=kidnap_same_size)
     run = team.run
