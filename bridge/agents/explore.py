@@ -27,10 +27,11 @@ from typing import Callable, TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import STOP_DONE, next_departure
+from bridge.agents.navigation import STOP_UNREACHABLE, next_departure, no_departure_reason
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
+from sim.noise import SimNoise
 
 
 @dataclass
@@ -58,6 +59,12 @@ class Exploration:
     interrupted: str = ""                             # why a signal stopped it early, or ""
     robot: object = None                              # the sim Robot (trajectories)
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
+    cuts: list[int] = field(default_factory=list)    # visits where the trace was split
+
+    @property
+    def unreachable(self) -> bool:
+        """It stopped with unexplored dstates it could not reach through the map."""
+        return self.stopped.startswith(STOP_UNREACHABLE)
 
     def add_result(self, result) -> None:
         """Keep a visit's result and its candidate count."""
@@ -66,20 +73,36 @@ class Exploration:
         self.capped.append(result.capped)
 
 
+def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Exploration):
+    """Visit ``v``'s star and facts; None (the stop reason in ``run``) when
+    perception fails after the start (at the start the error is raised)."""
+    try:
+        star = agent.perceive(heading)
+        return star, visit_facts(v, star, arriving_travel(star, left, heading))
+    except ExploreError as exc:
+        if v == 0:
+            raise                  # nothing explored: the caller reports the start
+        run.stopped = f"at visit {v}: {exc}"
+        return None
+
+
+def _arrival_dstate(facts, v: int) -> int:
+    """The dstate of visit ``v`` the travel arriving at it arrived on."""
+    return next(t.to_dstate for t in facts.travels if t.to_visit == v)
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
-                  misperception: bool = False) -> Exploration:
+                  noise: SimNoise | None = None, misperception: bool = False) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
-
-    ``appearance``: "off" (laser only), or "hard" / "soft": the robot also
-    renders a panorama at each visit and the abducer uses "looks the same"
-    as a constraint or as a preference (A9). ``stop``, asked after each
-    visit is abduced, returns why to stop early (a signal), or ""; the run
-    then ends there with ``interrupted`` set. ``misperception``: the abducer
-    may judge observations wrong (asp/misperception.lp)."""
+    ``appearance``: "off" (laser only), or "hard" / "soft": a panorama at each
+    visit, "looks the same" a constraint or a preference (A9). ``stop``, asked
+    after each visit, returns why to stop early (a signal; ``interrupted`` is
+    set), or "". ``noise``: the simulated robot's noise (default: landed).
+    ``misperception``: the abducer may judge observations wrong (asp/misperception.lp)."""
     consts = appearance_consts(appearance)
-    agent = SimRobotAgent(world, seed)
+    agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if consts else None
     abducer = IncrementalAbducer({**(consts or {}), "misperception": 1} if misperception else consts)
     run = Exploration(robot=agent.robot)
@@ -88,15 +111,19 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
     arrival_heading: float | None = None
     for v in range(max_travels + 1):
-        star = agent.perceive(arrival_heading)
-        facts = visit_facts(v, star, arriving_travel(star, left, arrival_heading))
+        arrived = _arrive(agent, left, arrival_heading, v, run)
+        if arrived is None:
+            break
+        star, facts = arrived
         pose = agent.robot.pose
         if eyes is not None:
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
-                                            so_far=run.obs)
+        result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
+                                                so_far=run.obs)
+        if split:
+            run.cuts.append(v)
         run.obs.extend(facts)
         run.add_result(result)
         topo = result.map
@@ -110,12 +137,12 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         # A visit judged a phantom place (misperception) is no place: carry straight on.
         plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None
         if plan is None and v in topo.place_of:
-            run.stopped = STOP_DONE
+            run.stopped = no_departure_reason(topo)
             break
         if v == max_travels:
             run.stopped = f"stopped after {max_travels} travels"
             break
-        i = topo.visit_dstate(v, plan[0]) if plan is not None else arriving.arrival_dstate
+        i = topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
         d = star.dstates[i]
         try:
             length, arrival_heading = agent.depart(star, d)

@@ -72,7 +72,7 @@ from bridge.abduce.online import add_visit_online
 from bridge.abduce.views import solve_views
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
-from bridge.agents.navigation import next_departure
+from bridge.agents.navigation import STOP_DONE, next_departure, no_departure_reason
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import TRAVEL_LAWS, Act, Observations, View
 from bridge.facts.visit import visit_facts
@@ -83,6 +83,7 @@ from perception.lpm import Pose, make_scan
 from perception.radial import view_code
 from sim.camera import Camera
 from sim.control import turn_to
+from sim.noise import SimNoise
 
 #: A side of a dstate's heading is open when a travelable dstate lies within
 #: this many degrees of it.
@@ -95,6 +96,7 @@ AIM_TOL_DEG = 35.0
 #: Where the views come from: the laser star (left/ahead/right open), or the
 #: panoramic camera's radial-edge view code (perception.radial.view_code).
 VIEW_SOURCES = ("laser", "camera")
+STOP_VIEWS_DONE = "the steering map has no travelable dstate without a segment"
 
 #: Candidate maps are counted up to this many (SPEC section 3).
 DEFAULT_CAP = 100_000
@@ -221,7 +223,8 @@ def _true_node(world, robot, visit_xy: tuple[float, float]) -> tuple[int, int] |
 def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
                         cap: int = DEFAULT_CAP, count: bool = True, count_lpm: bool = True,
                         views: str = "laser", out: TextIO | None = sys.stdout,
-                        stop: Callable[[], str] | None = None) -> ViewsExploration:
+                        stop: Callable[[], str] | None = None,
+                        noise: SimNoise | None = None) -> ViewsExploration:
     """Explore ``world`` the classic way: turn to every dstate at each place,
     then travel along the dstate the steering (LPM-mode) map picks; write
     view/act facts and count the view-mode candidate maps after each travel.
@@ -231,10 +234,10 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
     robot's true pose there), its radial-edge view code
     (:func:`perception.radial.view_code`, rotation invariant, so every
     dstate of a visit gets the same view). ``stop``, asked after each visit,
-    returns why to stop early (a signal) or ""."""
+    returns why to stop early (a signal) or ""; ``noise``: the robot's noise."""
     if views not in VIEW_SOURCES:
         raise ValueError(f"views must be one of {', '.join(VIEW_SOURCES)}, not {views!r}")
-    explorer = _ClassicExplorer(world, seed, cap=cap, count_lpm=count_lpm, views=views)
+    explorer = _ClassicExplorer(world, seed, cap=cap, count_lpm=count_lpm, views=views, noise=noise)
     for v in range(max_travels + 1):
         here = explorer.arrive(v)
         leave = explorer.departure(v, here.result, max_travels)
@@ -269,10 +272,10 @@ class _ClassicExplorer:
     the travel being done (from visit, dstate, length m) and its arrival
     heading, and the scans taken at the place centre while turning."""
 
-    def __init__(self, world, seed: int, *, cap: int, count_lpm: bool, views: str) -> None:
+    def __init__(self, world, seed: int, *, cap: int, count_lpm: bool, views: str, noise: SimNoise | None) -> None:
         self.world = world
         self.cap, self.count_lpm = cap, count_lpm
-        self.agent = SimRobotAgent(world, seed)
+        self.agent = SimRobotAgent(world, seed, noise)
         self.camera = Camera(world, seed=seed) if views == "camera" else None
         self.camera_view = ""
         self.abducer = IncrementalAbducer()
@@ -298,8 +301,10 @@ class _ClassicExplorer:
         pose = agent.robot.pose
         self.steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                              len(agent.robot.trajectory) - 1, list(agent.buffer)))
-        result, facts, _ = add_visit_online(self.abducer, facts, count=self.count_lpm, cap=self.cap,
-                                            out=None)
+        result, facts, split = add_visit_online(self.abducer, facts, count=self.count_lpm, cap=self.cap,
+                                                out=None)
+        if split:
+            self.steer.cuts.append(v)
         self.steer.obs.extend(facts)
         self.steer.add_result(result)
         self.run.lpm_counts.append(result.candidates)
@@ -315,7 +320,8 @@ class _ClassicExplorer:
             return None
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:
-            self.run.stopped = "the steering map has no travelable dstate without a segment"
+            reason = no_departure_reason(topo)     # STOP_DONE keeps the message it always had
+            self.run.stopped = STOP_VIEWS_DONE if reason == STOP_DONE else f"the steering map: {reason}"
             return None
         if v == max_travels:
             self.run.stopped = f"stopped after {max_travels} travels"

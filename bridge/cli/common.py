@@ -10,6 +10,7 @@ from bridge.facts.errors import describe_errors
 from bridge.facts.schema import Observations, parse_file
 from bridge.facts.validate import validate
 from bridge.report.outputs import out_folder_problem
+from sim.noise import SimNoise
 from sim.worlds import load
 
 #: Exit codes of SPEC section 5: a map, no map explains the observations, input error.
@@ -68,6 +69,36 @@ def load_checked(path: str) -> Observations:
     if not obs.dstates and not obs.views:
         raise ValueError(f"{path}: no dstate/3 or view/2 facts: nothing to map")
     return obs
+
+
+#: The explore flags of the simulator's noise knobs: flag -> SimNoise field.
+NOISE_FLAGS = {"--odometry-drift": "odometry_drift", "--range-noise": "range_noise",
+               "--drop-scans": "drop_scans", "--stop-error": "stop_error"}
+
+
+def add_noise_arguments(parser) -> None:
+    """The four noise flags (default: the landed levels, SimNoise())."""
+    helps = {"odometry_drift": "heading drift, rad per sqrt(m) (default 0.01)",
+             "range_noise": "laser range noise sigma, m (default 0.01)",
+             "drop_scans": "probability that a scan is lost (default 0)",
+             "stop_error": "sigma of how far the robot coasts past a stop, m (default 0)"}
+    for flag, name in NOISE_FLAGS.items():
+        parser.add_argument(flag, type=float, default=None, metavar="X", help=helps[name])
+
+
+def noise_from_args(args) -> SimNoise:
+    """The SimNoise of the noise flags; ValueError names the flag of a bad level."""
+    given: dict[str, float] = {}
+    for flag, name in NOISE_FLAGS.items():
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        try:
+            SimNoise(**{name: value})
+        except ValueError as exc:
+            raise ValueError(f"{flag} {value:g}: {str(exc).split(': ', 1)[-1]}") from None
+        given[name] = value
+    return SimNoise(**given)
 
 
 def load_world(name: str):

@@ -11,25 +11,28 @@ from bridge.abduce.online import OnlineRun
 from bridge.abduce.progress import console, finish
 from bridge.agents.eyes import appearance_consts
 from bridge.agents.team.loop import explore_team
-from bridge.agents.team.members import TeamError
+from bridge.agents.team.members import TeamError, random_kidnap_time
 from bridge.agents.team.pictures import draw_trajectories
 from bridge.agents.team.scoring import appearance_report, score
-from bridge.cli.common import load_world
+from bridge.cli.common import load_world, noise_from_args
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import summary_line
-from bridge.report.truth import truth_counts
+from bridge.report.truth import truth_counts, truth_verdict
 
 
-def _parse_kidnap(text: str | None) -> tuple[int, int] | None:
-    """``ROBOT:TRAVELS`` (e.g. ``1:2``) or None."""
+def _parse_kidnap(text: str | None, seed: int = 0) -> tuple[int, int] | None:
+    """``ROBOT:TRAVELS`` (e.g. ``1:2``; TRAVELS ``random``: 1 to 4, drawn
+    from ``seed``, so the same seed kidnaps at the same time) or None."""
     if text in (None, ""):
         return None
     try:
         a, b = str(text).split(":")
+        if b == "random":
+            return int(a), random_kidnap_time(seed)
         return int(a), int(b)
     except ValueError:
-        raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2), got {text!r}") from None
+        raise TeamError(f"--kidnap wants ROBOT:TRAVELS (e.g. 1:2 or 1:random), got {text!r}") from None
 
 
 def _explore_with_progress(world, args: argparse.Namespace, start: str, kidnap, appearance: str, stop):
@@ -37,7 +40,9 @@ def _explore_with_progress(world, args: argparse.Namespace, start: str, kidnap, 
     out = console(None, "team visits")
     try:
         return explore_team(world, args.robots, seed=args.seed, start=start, max_travels=args.max_travels,
-                            kidnap=kidnap, cap=args.count_cap, appearance=appearance, stop=stop, out=out)
+                            kidnap=kidnap, cap=args.count_cap, appearance=appearance, stop=stop, out=out,
+                            noise=noise_from_args(args),
+                            kidnap_same_size=getattr(args, "kidnap_to", "different") == "same")
     finally:
         finish(out)
 
@@ -55,7 +60,8 @@ def run_team(args: argparse.Namespace) -> int:
     try:
         world = load_world(args.world)
         start = getattr(args, "start", None) or "dispersed"
-        kidnap = _parse_kidnap(getattr(args, "kidnap", None))
+        kidnap = _parse_kidnap(getattr(args, "kidnap", None), args.seed)
+        noise_from_args(args)                      # a bad level is an input error before the run
         if world.truth is None:
             raise TeamError(f"world {args.world!r} has no ground truth: team starts are true places")
         begun = wallclock.perf_counter()
@@ -88,11 +94,7 @@ def run_team(args: argparse.Namespace) -> int:
     cover = "never" if s.cover_time is None else f"{s.cover_time:.1f} s ({s.cover_travels} travels)"
     print(f"every true segment travelled: {cover}; end {s.end_time:.1f} s; "
           f"repeat coverage rate {s.node_repeat:.0f} % (places), {s.segment_repeat:.0f} % (segments)")
-    t = data["truth"]
-    verdict = " = the true map" if s.sizes_true and s.partition_true else \
-        f" (truth: {t['num_places']} places, {t['num_paths']} paths, {t['num_segments']} segments" \
-        + ("; sizes agree but visits are grouped wrongly" if s.sizes_true else "") + ")"
-    print(summary_line(data, verdict))
+    print(summary_line(data, truth_verdict(data["truth"], (s.places, s.paths, s.segments))))
     if run.obs.looks_same or run.obs.looks_different:
         print("appearance facts against the truth: " + appearance_report(run))
     print(f"wrote {args.out}/: facts.lp map.json map.png counts.png trajectories.png map.tmap2.yaml "
@@ -106,7 +108,7 @@ def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> d
     try:
         data = write_outputs(online, folder.staging, truth=truth_counts(world),
                              title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
-                             constants=consts, interrupted=run.interrupted)
+                             constants=consts, interrupted=run.interrupted, place_of_visit=run.true_place_of)
         draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
     except BaseException:
         folder.discard()

@@ -9,12 +9,12 @@ import time
 
 from bridge.abduce.views import consistent, preferred_view_map
 from bridge.agents.views import explore_views_world
-from bridge.cli.common import load_world_or_report
+from bridge.cli.common import load_world_or_report, noise_from_args
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.report.mapjson import write_map_json
 from bridge.report.outputs import OutputFolder
 from bridge.report.pictures import draw_counts
-from bridge.report.truth import truth_counts
+from bridge.report.truth import truth_counts, truth_verdict
 from bridge.report.viewmap import views_map_json
 from bridge.report.world_pictures import draw_world
 
@@ -26,6 +26,11 @@ def run_views(args: argparse.Namespace) -> int:
     if args.count_cap < 1:
         print(f"input error: --count-cap {args.count_cap}: must be at least 1", file=sys.stderr)
         return 2
+    try:
+        noise = noise_from_args(args)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return 2
     world = load_world_or_report(args.world)
     if world is None:
         return 2
@@ -35,7 +40,7 @@ def run_views(args: argparse.Namespace) -> int:
           f"one line per travel, counted after the turns at the place reached:")
     with StopRequest() as stop:
         run = explore_views_world(world, seed=args.seed, max_travels=args.max_travels,
-                                  cap=args.count_cap, views=views, stop=stop.reason)
+                                  cap=args.count_cap, views=views, stop=stop.reason, noise=noise)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     vm = preferred_view_map(run.obs)
     with StopRequest("finishing the output folder first"):
@@ -43,10 +48,9 @@ def run_views(args: argparse.Namespace) -> int:
     if vm is None:
         print("no map explains the views: wrote facts.lp only", file=sys.stderr)
         return EXIT_INTERRUPTED if run.interrupted else 1
-    t = data["truth"]
-    verdict = "" if t is None else (" = the true map" if t["correct"] else
-                                    f" (truth: {t['num_places']} places, {t['num_paths']} paths, "
-                                    f"{t['num_segments']} segments; not the true map)")
+    verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
+    if data["trace_splits"]:
+        print(f"steering trace split at visit(s) {data['trace_splits']}")
     more = "+ (cap reached: a lower bound)" if data["candidates_capped"] else ""
     stopped = f"INTERRUPTED ({run.interrupted}): " if run.interrupted else ""
     print(f"{stopped}preferred view map: {data['num_places']} places, {len(set(vm.dstate_of.values()))} "

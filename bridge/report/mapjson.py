@@ -3,21 +3,25 @@ it, so explore, replay and solve agree."""
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Any, Sequence
 
 from bridge.abduce.topomap import Result
-from bridge.report.truth import TruthCounts, partition_is_true
+from bridge.report.truth import TruthCounts, truth_score
 
 
 def map_json(result: Result, *, visits: int, travels: int,
              truth: TruthCounts | None = None,
              visit_poses: list[tuple[float, float, float]] | None = None,
-             place_of_visit: list[int | None] | None = None) -> dict[str, Any]:
+             place_of_visit: list[int | None] | None = None,
+             trace_splits: Sequence[int] = ()) -> dict[str, Any]:
     """The SPEC section 6 dictionary for a solved result. ``visit_poses`` (m, m, rad)
     fills ``visit_poses``; ``place_of_visit`` (each visit's true place) fills
     ``truth.place_of_visit`` and makes ``truth.correct`` also require the true
     partition of the visits (a ``truth.num_paths`` of None is not compared: a log's
-    hand-drawn truth has no paths)."""
+    hand-drawn truth has no paths); without it ``correct`` is false: SPEC
+    section 6 wants the partition, and unknown visits cannot be grouped.
+    ``trace_splits``: the visits where the trace was split (extension key,
+    docs/SPEC-extensions.md)."""
     topo = result.map
     if topo is None:
         raise ValueError("no map to write: the observations have no consistent map")
@@ -40,15 +44,10 @@ def map_json(result: Result, *, visits: int, travels: int,
         out["visit_poses"] = [[round(float(x), 3), round(float(y), 3), round(float(th), 4)]
                               for x, y, th in visit_poses]
     out["misperceived"] = [m.to_json() for m in topo.misperceived]   # SPEC section 7
+    out["trace_splits"] = list(trace_splits)
     out["truth"] = None
     if truth is not None:
-        sizes = (topo.num_places, topo.num_paths, topo.num_segments)
-        out["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
-                        "num_segments": truth.num_segments,
-                        "correct": all(t is None or s == t for s, t in zip(sizes, truth))}
-        if place_of_visit is not None:
-            out["truth"]["place_of_visit"] = list(place_of_visit)
-            out["truth"]["correct"] = out["truth"]["correct"] and partition_is_true(topo, list(place_of_visit))
+        out["truth"] = truth_score(topo, truth, place_of_visit)
     return out
 
 

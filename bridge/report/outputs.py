@@ -121,7 +121,8 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
         handle.write(constants_header(constants, interrupted) + run.obs.to_text())
     data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
-                    truth=truth, visit_poses=visit_poses, place_of_visit=place_of_visit)
+                    truth=truth, visit_poses=visit_poses, place_of_visit=place_of_visit,
+                    trace_splits=run.cuts)
     data["constants"] = {**DEFAULT_CONSTS, **(constants or {})}
     data["interrupted"] = interrupted or None
     write_map_json(os.path.join(folder, "map.json"), data)

@@ -8,6 +8,7 @@ from typing import Any, Protocol, Sequence
 
 from bridge.abduce.views import ViewMap
 from bridge.facts.schema import Observations
+from bridge.report.truth import same_grouping, truth_entry
 
 
 class ViewsRun(Protocol):
@@ -18,6 +19,8 @@ class ViewsRun(Protocol):
     counts: Sequence[int | None]
     capped: Sequence[bool]
     travels: int
+
+    steering: Any                       # the steering (LPM-mode) exploration: its trace splits
 
     def true_identification(self) -> dict[int, int] | None: ...
 
@@ -98,12 +101,22 @@ def views_map_json(run: ViewsRun, vm: ViewMap, truth=None) -> dict[str, Any]:
         "candidates_capped": bool(run.capped[-1]) if run.capped else False,
         "visits": len(visit_start),
         "travels": run.travels,
+        "trace_splits": list(run.steering.cuts) if run.steering is not None else [],
         "truth": None,
     }
     if truth is not None:
-        ident = run.true_identification()
-        same = ident is not None and ident == vm.dstate_of
-        data["truth"] = {"num_places": truth.num_places, "num_paths": truth.num_paths,
-                         "num_segments": truth.num_segments,
-                         "correct": same and (len(places), len(paths), len(segs)) == tuple(truth)}
+        data["truth"] = view_truth(run, vm, truth, visit_start, (len(places), len(paths), len(segs)))
     return data
+
+
+def view_truth(run: ViewsRun, vm: ViewMap, truth, visit_start: list[int],
+               counts: tuple[int, int, int]) -> dict[str, Any]:
+    """map.json's truth in this mode: SPEC section 6's rule on the visits
+    (grouped as the true places, the true counts), and, stricter, every step
+    identified with the dstate the robot truly faced."""
+    ident = run.true_identification()
+    node = {r.step: r.true_node for r in run.steps}                  # step -> true (place, dstate)
+    place_of_visit = [node[s][0] if node[s] else None for s in visit_start]
+    grouped = (ident is not None and ident == vm.dstate_of
+               and same_grouping([vm.place_of.get(s) for s in visit_start], place_of_visit))
+    return truth_entry(counts, grouped, truth, place_of_visit)
