@@ -117,3 +117,15 @@ def load_world_or_report(name: str):
     except ValueError as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return None
+
+
+def world_and_noise_or_report(args) -> tuple[object, SimNoise] | None:
+    """The run's world (``--world``) and simulator noise (the noise flags), or
+    None after printing the input error."""
+    try:
+        noise = noise_from_args(args)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return None
+    world = load_world_or_report(args.world)
+    return None if world is None else (world, noise)

@@ -12,7 +12,7 @@ from bridge.abduce.progress import console, finish
 from bridge.agents.explore import explore_world
 from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
-from bridge.cli.common import add_noise_arguments, load_world_or_report, noise_from_args
+from bridge.cli.common import add_noise_arguments, world_and_noise_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.cli.team import run_team
 from bridge.cli.views import run_views
@@ -36,14 +36,10 @@ def run_explore(args: argparse.Namespace) -> int:
         return run_team(args)
     if args.mode == "views":
         return run_views(args)
-    try:
-        noise = noise_from_args(args)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    loaded = world_and_noise_or_report(args)
+    if loaded is None:
         return 2
-    world = load_world_or_report(args.world)
-    if world is None:
-        return 2
+    world, noise = loaded
     start = time.perf_counter()
     appearance = getattr(args, "appearance", "off")
     print(f"exploring {args.world} (seed {args.seed}"
@@ -81,8 +77,7 @@ def run_explore(args: argparse.Namespace) -> int:
 
 def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
     """Every output of the run, staged and then renamed into ``args.out``."""
-    folder = OutputFolder(args.out)
-    try:
+    with OutputFolder(args.out) as folder:
         truth = truth_counts(world)
         data = write_outputs(online, folder.staging, truth=truth,
                              title=f"{args.world}: preferred map, relaxed layout",
@@ -91,10 +86,6 @@ def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> d
                              if truth else None,
                              centres={rec.visit: rec.center for rec in run.visits},
                              pictures=lambda layout, into: _pictures(world, run, online, layout, into))
-    except BaseException:
-        folder.discard()
-        raise
-    folder.commit()
     return data
 
 

@@ -104,8 +104,7 @@ def run_replay(args: argparse.Namespace) -> int:
 
 def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     """Every output of the replay, staged and then renamed into ``args.out``."""
-    folder = OutputFolder(args.out)
-    try:
+    with OutputFolder(args.out) as folder:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
                              constants={"misperception": 1 if args.misperception == "on" else 0},
@@ -114,10 +113,6 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
                              place_of_visit=scored.place_of_visit if scored else None,
                              centres={v: visit.core_xy for v, visit in enumerate(rep.seg.visits)},
                              pictures=lambda layout, into: _pictures(records, rep, truth, scored, into))
-    except BaseException:
-        folder.discard()
-        raise
-    folder.commit()
     return data
 
 

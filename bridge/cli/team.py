@@ -104,14 +104,9 @@ def run_team(args: argparse.Namespace) -> int:
 
 def _write(args: argparse.Namespace, world, run, online: OnlineRun, consts) -> dict:
     """Every output of the team run, staged and then renamed into ``args.out``."""
-    folder = OutputFolder(args.out)
-    try:
+    with OutputFolder(args.out) as folder:
         data = write_outputs(online, folder.staging, truth=truth_counts(world),
                              title=f"{args.world}, {args.robots} robots: preferred map, relaxed layout",
                              constants=consts, interrupted=run.interrupted, place_of_visit=run.true_place_of)
         draw_trajectories(world, run, os.path.join(folder.staging, "trajectories.png"))
-    except BaseException:
-        folder.discard()
-        raise
-    folder.commit()
     return data

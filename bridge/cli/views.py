@@ -9,7 +9,7 @@ import time
 
 from bridge.abduce.views import consistent, preferred_view_map
 from bridge.agents.views import explore_views_world
-from bridge.cli.common import load_world_or_report, noise_from_args
+from bridge.cli.common import world_and_noise_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.report.mapjson import write_map_json
 from bridge.report.outputs import OutputFolder
@@ -26,14 +26,10 @@ def run_views(args: argparse.Namespace) -> int:
     if args.count_cap < 1:
         print(f"input error: --count-cap {args.count_cap}: must be at least 1", file=sys.stderr)
         return 2
-    try:
-        noise = noise_from_args(args)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    loaded = world_and_noise_or_report(args)
+    if loaded is None:
         return 2
-    world = load_world_or_report(args.world)
-    if world is None:
-        return 2
+    world, noise = loaded
     start = time.perf_counter()
     views = getattr(args, "views", None) or "laser"
     print(f"exploring {args.world} the classic way ({views} views, seed {args.seed}); "
@@ -74,8 +70,7 @@ def run_views(args: argparse.Namespace) -> int:
 def _write(args: argparse.Namespace, world, run, vm, views: str) -> dict | None:
     """facts.lp and, when a view map exists, map.json, counts.png and world.png:
     staged, then renamed into ``args.out``; returns map.json (None without a map)."""
-    folder = OutputFolder(args.out)
-    try:
+    with OutputFolder(args.out) as folder:
         with open(os.path.join(folder.staging, "facts.lp"), "w", encoding="utf-8") as handle:
             handle.write(f"% classic view facts: python -m bridge explore --world {args.world} "
                          f"--mode views --views {views} --seed {args.seed}\n")
@@ -92,8 +87,4 @@ def _write(args: argparse.Namespace, world, run, vm, views: str) -> dict | None:
                         capped={"views (classic)": run.capped, "local topology (LPM)": run.lpm_capped},
                         title=f"{args.world}: candidate maps after each travel")
             draw_world(world, run.steering, os.path.join(folder.staging, "world.png"))
-    except BaseException:
-        folder.discard()
-        raise
-    folder.commit()
     return data

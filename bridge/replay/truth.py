@@ -16,8 +16,17 @@ from bridge.abduce.topomap import TopoMap
 from bridge.report.truth import TruthCounts, partition_is_true
 from perception.angles import wrap_angle
 from perception.carmen import read_laser
-from perception.logtruth import (LogTruth, MapScore, carry_to_reference, pass_recall, place_of_visit,
-                                 route_passes, route_places, route_segments, score_map)
+from perception.logtruth import (
+    LogTruth,
+    MapScore,
+    carry_to_reference,
+    pass_recall,
+    place_of_visit,
+    route_passes,
+    route_places,
+    route_segments,
+    score_map,
+)
 
 
 class ReplayTruth(NamedTuple):

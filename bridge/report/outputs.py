@@ -57,7 +57,9 @@ def out_folder_problem(folder: str) -> str | None:
 
 
 class OutputFolder:
-    """A run's output folder: write into :attr:`staging`, then :meth:`commit`."""
+    """A run's output folder: write into :attr:`staging`, then :meth:`commit`.
+    As a context manager it commits when the block ends and discards the
+    staged files when the block raises."""
 
     def __init__(self, folder: str) -> None:
         self.folder = folder
@@ -82,6 +84,15 @@ class OutputFolder:
             os.replace(os.path.join(self.staging, name), os.path.join(self.folder, name))
         os.rmdir(self.staging)
         return names
+
+    def __enter__(self) -> "OutputFolder":
+        return self
+
+    def __exit__(self, kind, value, traceback) -> None:
+        if kind is None:
+            self.commit()
+        else:
+            self.discard()
 
     def discard(self) -> None:
         """Remove the staging folder (a run that failed while writing)."""
