@@ -85,6 +85,31 @@ def grid_edges(rows: int, cols: int) -> list[tuple[int, int]]:
     return edges
 
 
+def tree_and_loops(size: int, rng) -> list[tuple[int, int]]:
+    """Edges of a ``size`` x ``size`` lattice (nodes row by row): a random
+    spanning tree (the lattice edges shuffled by ``rng``, a ``random.Random``,
+    then joined by union-find) and a third of the other edges (loops)."""
+    cand = grid_edges(size, size)
+    rng.shuffle(cand)
+    parent = list(range(size * size))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    chosen, rest = [], []
+    for a, b in cand:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[ra] = rb
+            chosen.append((a, b))
+        else:
+            rest.append((a, b))
+    return chosen + rest[: max(1, len(rest) // 3)]
+
+
 def boxes_within(p: np.ndarray, q: np.ndarray, margin: float) -> bool:
     """Whether the bounding boxes of two polygons come within ``margin``."""
     return not (p[:, 0].max() + margin < q[:, 0].min() or q[:, 0].max() + margin < p[:, 0].min()

@@ -38,7 +38,7 @@ import random
 
 import numpy as np
 
-from .corridors import boxes_within, corridor, grid_edges
+from .corridors import boxes_within, corridor, tree_and_loops
 from .geometry import TAU, Pose, point_segment_distance, polygon_edges, union_boundary
 from .truth import truth_from_graph
 from .world import World
@@ -84,25 +84,7 @@ def _choose_edges(size: int, lattice, rng: random.Random) -> list[tuple[int, int
     """A random spanning tree of the lattice, a third of the other lattice
     edges (loops), and a diagonal across some cells (one per cell at most,
     kept only when it meets the angle rules with MARGIN_DEG to spare)."""
-    cand = grid_edges(size, size)
-    rng.shuffle(cand)
-    parent = list(range(size * size))
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    chosen, rest = [], []
-    for a, b in cand:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[ra] = rb
-            chosen.append((a, b))
-        else:
-            rest.append((a, b))
-    chosen += rest[: max(1, len(rest) // 3)]
+    chosen = tree_and_loops(size, rng)
     for r in range(size - 1):
         for c in range(size - 1):
             if rng.random() < 0.25:

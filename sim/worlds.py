@@ -35,7 +35,7 @@ import sys
 
 import numpy as np
 
-from .corridors import boxes_within, corridor, grid_edges, network_world, side_room
+from .corridors import boxes_within, corridor, grid_edges, network_world, side_room, tree_and_loops
 from .geometry import Pose, rectangle, regular_polygon, union_boundary
 from .truth import truth_from_graph
 from .wildoffice import wild_office
@@ -118,26 +118,7 @@ def random_office(size: int = 3, seed: int = 0) -> World:
     xs = np.concatenate([[0.0], np.cumsum([rng.uniform(9.0, 14.0) for _ in range(size - 1)])])
     ys = np.concatenate([[0.0], np.cumsum([rng.uniform(9.0, 14.0) for _ in range(size - 1)])])
     lattice = [(float(xs[c]), float(ys[r])) for r in range(size) for c in range(size)]
-    cand = grid_edges(size, size)
-    rng.shuffle(cand)
-    parent = list(range(len(lattice)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    chosen = []
-    rest = []
-    for a, b in cand:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[ra] = rb
-            chosen.append((a, b))
-        else:
-            rest.append((a, b))
-    chosen += rest[: max(1, len(rest) // 3)]
+    chosen = tree_and_loops(size, rng)
     halls = set(rng.sample(range(len(lattice)), k=max(1, len(lattice) // 6)))
     degree = {i: [] for i in range(len(lattice))}
     for a, b in chosen:
