@@ -22,6 +22,8 @@ from pathlib import Path
 
 sys.path.append(str(Path(__file__).resolve().parent.parent / "tests"))
 
+from sim_recording import recording  # noqa: E402
+from test_bag_replay import joins, partition  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from bridge.abduce.online import abduce_online  # noqa: E402
@@ -33,8 +35,6 @@ from perception.rosbag import read_bag  # noqa: E402
 from perception.rosbag_write import write_bag  # noqa: E402
 from perception.segment import segment_run  # noqa: E402
 from sim.worlds import load  # noqa: E402
-from sim_recording import recording  # noqa: E402
-from test_bag_replay import joins, partition  # noqa: E402
 
 
 def stars(data: dict) -> list[tuple]:

@@ -14,8 +14,8 @@ Usage (from the repository root)::
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_misperception.py
     PYTHONPATH=. .venv/bin/python benchmarks/bench_misperception.py FACTS.lp ...
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_abducer.py --write-facts /tmp/offices --sizes 5 8
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_misperception.py /tmp/offices/*.lp
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_abducer.py --write-facts out/offices --sizes 5 8
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_misperception.py out/offices/*.lp
 """
 from __future__ import annotations
 

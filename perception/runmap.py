@@ -52,15 +52,20 @@ def tick_spacing(span_m: float, tick_m: float) -> float:
     return tick_m
 
 
+def _grey_image(grid: LocalPerceptualModel, unknown: float, occupied: float):
+    """The grid as grey levels (free cells white) and its extent in metres, for imshow."""
+    occ = grid.occupancy()
+    img = np.full(occ.shape, unknown)
+    img[occ == 1] = 1.0
+    img[occ == 2] = occupied
+    res = grid.resolution
+    return img, (grid.origin[0], grid.origin[0] + grid.n * res, grid.origin[1], grid.origin[1] + grid.n * res)
+
+
 def draw_run_map(grid: LocalPerceptualModel, records, path, places=(), truth=(), title: str = "",
                  tick_m: float = 2.0, view=None) -> None:
     """PNG of the run map with trajectory, optional detected places (dots) and truth points (x)."""
-    occ = grid.occupancy()
-    img = np.full(occ.shape, 0.75)
-    img[occ == 1] = 1.0
-    img[occ == 2] = 0.0
-    res = grid.resolution
-    ext = (grid.origin[0], grid.origin[0] + grid.n * res, grid.origin[1], grid.origin[1] + grid.n * res)
+    img, ext = _grey_image(grid, unknown=0.75, occupied=0.0)
     poses = np.array([r.pose[:2] for r in records])
     fig, ax = plt.subplots(figsize=(12, 12 * (ext[3] - ext[2]) / (ext[1] - ext[0]) + 0.5), dpi=110)
     ax.imshow(img, origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1, interpolation="nearest")
@@ -102,12 +107,7 @@ def draw_replay_map(grid: LocalPerceptualModel, records, path, visit_xy, place_o
 
     visit_xy: each visit's (x, y); place_of_visit: each visit's map place (None: no place);
     segments: pairs of map places; misperceived: visit numbers the map judged misread."""
-    occ = grid.occupancy()
-    img = np.full(occ.shape, 0.85)
-    img[occ == 1] = 1.0
-    img[occ == 2] = 0.3
-    res = grid.resolution
-    ext = (grid.origin[0], grid.origin[0] + grid.n * res, grid.origin[1], grid.origin[1] + grid.n * res)
+    img, ext = _grey_image(grid, unknown=0.85, occupied=0.3)
     poses = np.array([r.pose[:2] for r in records])
     lo, hi = poses.min(axis=0) - 3.0, poses.max(axis=0) + 3.0
     fig, ax = plt.subplots(figsize=(11, 11 * (hi[1] - lo[1]) / (hi[0] - lo[0]) + 0.6), dpi=100)

@@ -103,8 +103,14 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         run.result = result
         if on_step:
             on_step(v, result)
-        why = stop() if stop is not None else ""
-        if why:
-            run.interrupted = f"{why} after visit {v}"
+        run.interrupted = interruption(stop, v)
+        if run.interrupted:
             break
     return run
+
+
+def interruption(stop: Callable[[], str] | None, visit: int) -> str:
+    """Why ``stop`` (asked after ``visit``; None never stops) ends a run early,
+    as the run records it (``"SIGINT after visit 3"``), or ""."""
+    why = stop() if stop is not None else ""
+    return f"{why} after visit {visit}" if why else ""

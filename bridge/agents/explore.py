@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from typing import Callable, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
-from bridge.abduce.online import add_visit_online
+from bridge.abduce.online import add_visit_online, interruption
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import STOP_UNREACHABLE, next_departure, no_departure_reason
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
@@ -130,9 +130,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if topo is None:
             run.stopped = f"no map explains visit {v}"
             break
-        why = stop() if stop is not None else ""
-        if why:
-            run.interrupted = run.stopped = f"{why} after visit {v}"
+        run.interrupted = interruption(stop, v)
+        if run.interrupted:
+            run.stopped = run.interrupted
             break
         # A visit judged a phantom place (misperception) is no place: carry straight on.
         plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None

@@ -68,7 +68,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, NamedTuple, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
-from bridge.abduce.online import add_visit_online
+from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.views import solve_views
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
@@ -245,9 +245,9 @@ def explore_views_world(world, *, seed: int = 0, max_travels: int = 60,
         explorer.count_views(v, here.result, count, out)
         if leave is None:
             break
-        why = stop() if stop is not None else ""
-        if why:
-            explorer.run.interrupted = explorer.run.stopped = f"{why} after visit {v}"
+        explorer.run.interrupted = interruption(stop, v)
+        if explorer.run.interrupted:
+            explorer.run.stopped = explorer.run.interrupted
             break
         if not explorer.travel(v, here.star, leave):
             break

@@ -17,7 +17,7 @@ from typing import Callable, TextIO
 import numpy as np
 
 from bridge.abduce.abducer import IncrementalAbducer
-from bridge.abduce.online import add_visit_online
+from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
@@ -78,9 +78,9 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if topo is None:
             run.stopped = f"no map explains visit {team.visits - 1}"
             break
-        why = stop() if stop is not None else ""
-        if why:
-            run.interrupted = run.stopped = f"{why} after visit {team.visits - 1}"
+        run.interrupted = interruption(stop, team.visits - 1)
+        if run.interrupted:
+            run.stopped = run.interrupted
             break
         todo = unexplored(topo)
         checks = verification_targets(topo, run.obs, run.members) if verify and not todo else []
