@@ -1,6 +1,10 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--details]
+
+LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
+the log is one perception was developed on or held out (scored only at the end).
 
 Per log: scans, visits, travels, trace splits (traces - 1: travels perception
 could not tie to dstates plus the abducer's cuts), places / paths / segments
@@ -28,11 +32,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
-from bridge.replay.truth import score_replay, visit_record  # noqa: E402
+from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -96,7 +101,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     try:
         rep = replay_records(records, cap=cap, misperception=misperception)
     except PerceptionError as exc:
-        return [log.split(".")[0], str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
+        return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
     topo = rep.run.result.map
     scored = score_replay(truth, rep.seg, records, str(path), topo)
@@ -113,7 +118,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
         print("  cuts at visits", rep.run.cuts, file=sys.stderr)
     splits = len(seg.visits) - 1 - len(rep.run.obs.travels)
     steps = rep.step_s or [0.0]
-    return [log.split(".")[0], str(len(records)), str(len(seg.visits)), str(len(rep.run.obs.travels)), str(splits),
+    return [log.split(".")[0], role(log), str(len(records)), str(len(seg.visits)), str(len(rep.run.obs.travels)), str(splits),
             f"{topo.num_places}/{topo.num_paths}/{topo.num_segments}", f"{s.places_visited}",
             f"{s.visits_at_no_place}", fmt(scored.pass_recall), fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
             fmt(s.segment_precision), fmt(s.segment_recall), "yes" if scored.exact else "no",
@@ -121,7 +126,38 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
             f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", f"{elapsed:.0f}"]
 
 
-HEAD = ["log", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
+HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")  # never looked at while designing
+
+
+def role(log: str) -> str:
+    """develop (perception was designed on it) or held-out (scored only, frozen defaults)."""
+    return "held-out" if log in HELD_OUT else "develop"
+
+
+def bench_perception(log: str, details: bool = False) -> list[str]:
+    """Perception alone (no abducer): visits, visits at no true place, pass recall, passes
+    read as several visits, star agreement, perception's time."""
+    path = LOGS_DIR / log
+    records = read_laser(path)
+    truth = load_truth(TRUTH_DIR / truth_name(log))
+    start = time.perf_counter()
+    seg = segment_run(records)
+    elapsed = time.perf_counter() - start
+    ps = score_perception(truth, seg, records, str(path))
+    if details:
+        for v, visit in enumerate(seg.visits):
+            laws = " ".join(f"{d.law[:3]}{round(math.degrees(d.heading_rad)) % 360}" for d in visit.star.dstates)
+            print(f"  visit {v} scans {visit.first}-{visit.last} truth {ps.place_of_visit[v]} | {laws}",
+                  file=sys.stderr)
+    return [log.split(".")[0], role(log), str(len(records)), str(len(seg.visits)),
+            str(sum(t is None for t in ps.place_of_visit)), str(ps.passes), fmt(ps.pass_recall),
+            str(ps.split_passes), fmt(star_agreement(seg, ps.place_of_visit)), f"{elapsed:.0f}"]
+
+
+PERCEPTION_HEAD = ["log", "role", "scans", "visits", "visits at no place", "passes", "pass recall",
+                   "passes split", "star agreement", "perception s"]
+
+HEAD = ["log", "role", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
         "visits at no place", "pass recall", "place recall", "same P", "same R", "seg P", "seg R", "exact", "star agreement",
         "step median/max s", "perception s", "time s"]
 
@@ -134,12 +170,18 @@ def main(argv=None) -> int:
     ap.add_argument("--details", action="store_true", help="each visit's truth, map place and star (stderr)")
     ap.add_argument("--misperception", choices=["on", "off"], default="on",
                     help="the abducer's misperception (asp/misperception.lp), as replay's flag")
+    ap.add_argument("--perception-only", action="store_true",
+                    help="perception alone against the truth (no abducer): pass recall, star agreement")
     args = ap.parse_args(argv)
-    print("| " + " | ".join(HEAD) + " |")
-    print("|" + "---|" * len(HEAD))
+    head = PERCEPTION_HEAD if args.perception_only else HEAD
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
     for log in args.logs:
-        row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
-                    args.misperception == "on")
+        if args.perception_only:
+            row = bench_perception(os.path.basename(log), args.details)
+        else:
+            row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
+                        args.misperception == "on")
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

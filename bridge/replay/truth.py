@@ -82,6 +82,29 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
                        truth.reference_log is None)
 
 
+class PerceptionScore(NamedTuple):
+    """Perception alone against the truth (no abducer): each visit's true place, the
+    share of the route's passes through truth places that got a visit, and the passes
+    that got more than one visit at their place (one pass read as several visits)."""
+
+    place_of_visit: list[int | None]
+    pass_recall: float | None
+    passes: int
+    split_passes: int
+
+
+def score_perception(truth: LogTruth, seg, records, log_path: str) -> PerceptionScore:
+    """Score a segmentation's visits against ``truth`` (see PerceptionScore)."""
+    poses, trajectory = _truth_frame(truth, records, log_path,
+                                     [visit_record(seg, records, v) for v in range(len(seg.visits))])
+    truth_of = place_of_visit(truth, poses)
+    spans = [(v.first, v.last) for v in seg.visits]
+    passes = route_passes(truth, trajectory)
+    split = sum(sum(t == place and f <= last and l >= first for (f, l), t in zip(spans, truth_of)) > 1
+                for place, first, last in passes)
+    return PerceptionScore(truth_of, pass_recall(passes, spans, truth_of), len(passes), split)
+
+
 def _ratio(x: float | None) -> str:
     return "-" if x is None else f"{x:.2f}"
 
