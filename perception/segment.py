@@ -29,6 +29,7 @@ import numpy as np
 
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
+from perception.passes import PassConfig, detect_places, make_run, visit_star
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -51,6 +52,7 @@ class SegmentConfig(NamedTuple):
     motion_window_m: float = 0.8
     tie_tolerance_deg: float = 60.0
     min_separation_deg: float = 15.0
+    passes: PassConfig | None = PassConfig()
 
 
 class Visit(NamedTuple):
@@ -140,6 +142,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     stay and of the approach and departure within gather_m, is a place; consecutive
     ones at one place (centres within same_place_m) are one visit."""
     tol = math.radians(config.min_separation_deg)
+    run = make_run(records, config.passes) if config.passes is not None else None
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
         lo, hi = first, last
@@ -149,8 +152,11 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             hi += 1
         near = [i for i in range(lo, hi + 1) if math.dist(xy[i], core) <= config.gather_m]
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
-        star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
-                               config.detector)
+        if config.passes is None:
+            star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
+                                   config.detector)
+        else:
+            star = visit_star(run, first, last, core, arrival, config.passes, config.detector.lpm)
         if star is None or not star.is_place():
             continue
         star, fixes = tidy_star(star, tol)
@@ -216,7 +222,8 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
     said in ``notes``, as are the repairs of perception.startidy."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     notes: list[str] = []
-    spans = merge_turn_backs(raw_visits(records, config.detect), config.same_place_m)
+    found = raw_visits(records, config.detect) if config.passes is None else detect_places(records, config.passes)
+    spans = merge_turn_backs(found, config.same_place_m)
     visits = _repair_ties(_read_visits(records, xy, spans, config, notes), xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
         k, why = bad
