@@ -39,6 +39,8 @@ from perception.passgrid import Crop, PassGrid
 from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 from perception.star import Star, StarConfig, star_from_gateways
+from perception.startidy import with_ending_fragment
+from perception.tubestar import TubeConfig, tube_star
 
 
 class PassConfig(NamedTuple):
@@ -49,10 +51,15 @@ class PassConfig(NamedTuple):
     reach_m: a place core this close to the robot makes a place keyframe.
     same_place_m: consecutive place keyframes whose cores are this close: one detection,
     join_gap_m: ... when at most this much path lies between them; hall_factor: a wide
-    place's keyframes join within this times its core's clearance.
+    place's (core clearance at least hall_clearance_m) keyframes join within this times
+    that clearance.
     door_rule: never | seen | crossed (module docstring).
     door_halfwidth_m: half the narrowest opening that is a door; door_depth_m: free space
     at least this deep beyond it (a niche is shallower).
+    doors_end_here: a door is a fragment that ends here (its inward dstate deadend), never
+    paired through the place with another: whether a door was seen, open, on a pass is
+    chance, and a door missing then changes the star by one fragment, not its pairing;
+    door_separation_deg: a door this close in heading to a dstate already there is left out.
     ring_radii_m: a keyframe whose free space crosses circles of these radii around the
     robot as a plain corridor does (plain_corridor_ring) is not analysed: the skeleton
     is what costs, and most of a run is corridor. () analyses every keyframe."""
@@ -70,11 +77,18 @@ class PassConfig(NamedTuple):
     reach_m: float = 1.5
     same_place_m: float = 1.5
     join_gap_m: float = 1.5
-    hall_factor: float = 1.5
+    neighbourhood_m: float = 2.5
+    hall_factor: float = 3.0
+    hall_clearance_m: float = 1.0
     door_rule: str = "seen"
-    door_halfwidth_m: float = 0.3
+    door_halfwidth_m: float = 0.25
     door_depth_m: float = 1.5
     ring_radii_m: tuple[float, ...] = (1.8, 2.6)
+    widest_core: bool = False
+    star_kind: str = "gateways"
+    tube: TubeConfig = TubeConfig()
+    doors_end_here: bool = False
+    door_separation_deg: float = 30.0
 
 
 class Run(NamedTuple):
@@ -133,20 +147,15 @@ def route_crosses(trajectory: np.ndarray, gw: Gateway, margin_m: float = 0.2) ->
     return any(_crosses(trajectory[i], trajectory[i + 1], a, b) for i in range(len(trajectory) - 1))
 
 
-def door_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Gateway], trajectory,
-                  config: PassConfig) -> list[Gateway]:
-    """The gateways with doors opened (config.door_rule, module docstring)."""
-    if config.door_rule == "never":
-        return gateways
-    out = []
-    for g in gateways:
-        if not g.opens_fragment and g.clearance_m >= config.door_halfwidth_m:
-            _, depth = _free_depth(graph, frame, g)
-            deep = depth >= config.door_depth_m
-            if deep and (config.door_rule == "seen" or route_crosses(trajectory, g)):
-                g = g._replace(opens_fragment=True)
-        out.append(g)
-    return out
+def is_door(graph: SkeletonGraph, frame: GridFrame, g: Gateway, trajectory, config: PassConfig) -> bool:
+    """Is a gateway that opens no corridor fragment a door to treat as one (config.door_rule):
+    wide enough, deep free space beyond (a room, not a niche), crossed by the route when
+    the rule says so?"""
+    if config.door_rule == "never" or g.opens_fragment or g.clearance_m < config.door_halfwidth_m:
+        return False
+    if _free_depth(graph, frame, g)[1] < config.door_depth_m:
+        return False
+    return config.door_rule == "seen" or route_crosses(trajectory, g)
 
 
 def _free_depth(graph: SkeletonGraph, frame: GridFrame, g: Gateway) -> tuple[bool, float]:
@@ -158,9 +167,20 @@ def _free_depth(graph: SkeletonGraph, frame: GridFrame, g: Gateway) -> tuple[boo
 
 def star_at_core(graph: SkeletonGraph, frame: GridFrame, node: int, trajectory, config: PassConfig,
                  arrival_heading: float | None = None) -> Star:
-    """The star of the place at skeleton node ``node``, doors opened by config.door_rule."""
-    gws = door_gateways(graph, frame, place_gateways(graph, node, frame, config.gateway), trajectory, config)
-    return star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[node]), arrival_heading, config.star)
+    """The star of the place at skeleton node ``node``: read by tubes (perception.tubestar)
+    or from gateways with doors opened by config.door_rule."""
+    if config.star_kind == "tubes":
+        return tube_star(graph.clearance_m, frame, frame.to_world(graph.nodes[node]), arrival_heading, config.tube)
+    gws = place_gateways(graph, node, frame, config.gateway)
+    doors = [g for g in gws if is_door(graph, frame, g, trajectory, config)]
+    if not config.doors_end_here:
+        gws = [g._replace(opens_fragment=True) if g in doors else g for g in gws]
+    star = star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[node]), arrival_heading, config.star)
+    if config.doors_end_here:
+        tol = math.radians(config.door_separation_deg)
+        for g in sorted(doors, key=lambda d: d.outward_rad):
+            star = with_ending_fragment(star, g.outward_rad, tol, g) or star
+    return star
 
 
 def place_at(run: Run, k: int, grid: PassGrid, config: PassConfig
@@ -251,7 +271,7 @@ def detect_places(records, config: PassConfig = PassConfig(),
         if got is None:
             continue
         core, clearance, _ = got
-        if out and _same_pass(run, out[-1], k, core, clearance, config):
+        if out and _same_pass(run, out[-1], k, core, clearance, config, keys[n - 1] == out[-1][1]):
             out[-1][1] = k
             out[-1][2].append(core)
             out[-1][3] = max(out[-1][3], clearance)
@@ -260,13 +280,20 @@ def detect_places(records, config: PassConfig = PassConfig(),
     return [(f, l, tuple(float(v) for v in np.median(np.array(cs), axis=0))) for f, l, cs, _ in out]
 
 
-def _same_pass(run: Run, last: list, k: int, core, clearance: float, config: PassConfig) -> bool:
+def _same_pass(run: Run, last: list, k: int, core, clearance: float, config: PassConfig,
+               contiguous: bool) -> bool:
     """Is a place keyframe k the detection ``last`` going on: little path since it
     (join_gap_m) and a core near its first one (same_place_m, or hall_factor times the
-    clearance of a wide place: an atrium's skeleton has junctions metres apart)?"""
+    clearance of a wide place: an atrium's skeleton has junctions metres apart), or the
+    keyframe right after it with a core within neighbourhood_m (the robot never left a
+    place neighbourhood: two doors side by side, a turn beside a door)?"""
     if run.arc[k] - run.arc[last[1]] > config.join_gap_m:
         return False
-    radius = max(config.same_place_m, config.hall_factor * max(clearance, last[3]))
+    if contiguous and math.dist(last[2][-1], core) < config.neighbourhood_m:
+        return True
+    wide = max(clearance, last[3])
+    radius = config.same_place_m if wide < config.hall_clearance_m else max(config.same_place_m,
+                                                                            config.hall_factor * wide)
     return math.dist(last[2][0], core) < radius
 
 
@@ -287,4 +314,7 @@ def visit_star(run: Run, first: int, last: int, core, arrival_heading: float | N
     if not cores:
         return None
     best = min(cores, key=lambda c: math.dist(c.xy, core))
+    if config.widest_core:
+        near = [c for c in cores if math.dist(c.xy, core) <= config.reach_m]
+        best = max(near, key=lambda c: (graph.node_clearance(c.node), -math.dist(c.xy, core)), default=best)
     return star_at_core(graph, frame, best.node, run.pose[lo:hi + 1, :2], config, arrival_heading)

@@ -81,13 +81,15 @@ def dstate_near(dstates: tuple[StarDstate, ...], heading: float | None, tol: flo
     return None if best is None else best[1]
 
 
-def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]]) -> Star:
+def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]],
+                new_gateways: dict[int, Gateway] | None = None) -> Star:
     """A star from (heading, law, outward, fragment, reverse position in items), numbered
-    clockwise from the dstate nearest the old dstate 0's heading."""
+    clockwise from the dstate nearest the old dstate 0's heading; a new fragment's
+    gateway from ``new_gateways`` (else a point gateway at the centre)."""
     start = star.dstates[0].heading_rad if star.dstates else items[0][0]
     order = sorted(range(len(items)), key=lambda k: ((start - items[k][0]) % (2 * math.pi), k))
     pos = {old: new for new, old in enumerate(order)}
-    gw = {d.fragment: d.gateway for d in star.dstates}
+    gw = {d.fragment: d.gateway for d in star.dstates} | (new_gateways or {})
     dstates = []
     for k in order:
         heading, law, outward, frag, rev = items[k]
@@ -112,11 +114,23 @@ def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool) -
             items[k] = (d.heading_rad, MIDLINE, True, d.fragment, d.reverse_index)
             return _renumbered(star, items), (f"the fragment at {math.degrees(d.heading_rad) % 360:.0f} deg "
                                               "goes through: the robot drove along it")
+    added = with_ending_fragment(star, out_heading, tol)
+    if added is None:
+        return star, None
+    return added, (f"added a path fragment at {math.degrees(out_heading) % 360:.0f} deg: "
+                   "the robot drove along it")
+
+
+def with_ending_fragment(star: Star, out_heading: float, tol: float, gateway: Gateway | None = None) -> Star | None:
+    """The star with one more fragment that leaves along ``out_heading`` (midline) and ends
+    here (its inward dstate, deadend, points the opposite way); None when a dstate of the
+    star already points within ``tol`` of either direction (two dstates in one direction
+    would break SPEC section 1)."""
     if any(_close(d.heading_rad, out_heading, tol) or _close(d.heading_rad, out_heading + math.pi, tol)
            for d in star.dstates):
-        return star, None
+        return None
+    items = [(d.heading_rad, d.law, d.outward, d.fragment, d.reverse_index) for d in star.dstates]
     frag = 1 + max((d.fragment for d in star.dstates), default=-1)
     n = len(items)
     items += [(out_heading, MIDLINE, True, frag, n + 1), (out_heading + math.pi, DEADEND, False, frag, n)]
-    return _renumbered(star, items), (f"added a path fragment at {math.degrees(out_heading) % 360:.0f} deg: "
-                                      "the robot drove along it")
+    return _renumbered(star, items, {frag: gateway} if gateway is not None else {})
