@@ -37,7 +37,8 @@ from perception.angles import angle_diff
 from perception.lpm import FREE
 from perception.passgrid import Crop, PassGrid
 from perception.places import PlaceCoreConfig, find_place_cores
-from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
+from perception.skeleton import SkeletonConfig, SkeletonGraph
+from perception.skeleton_cache import build_cached_skeleton_graph
 from perception.star import Star, StarConfig, star_from_gateways
 from perception.startidy import with_ending_fragment
 from perception.tubestar import TubeConfig, tube_star
@@ -60,6 +61,9 @@ class PassConfig(NamedTuple):
     paired through the place with another: whether a door was seen, open, on a pass is
     chance, and a door missing then changes the star by one fragment, not its pairing;
     door_separation_deg: a door this close in heading to a dstate already there is left out.
+    skip_slack_m: after a keyframe whose nearest place core lies d metres away, the
+    keyframes of the next d - reach_m - skip_slack_m metres of path are not analysed
+    (inf: never skip), at most max_skip_m.
     ring_radii_m: a keyframe whose free space crosses circles of these radii around the
     robot as a plain corridor does (plain_corridor_ring) is not analysed: the skeleton
     is what costs, and most of a run is corridor. () analyses every keyframe."""
@@ -85,6 +89,8 @@ class PassConfig(NamedTuple):
     door_depth_m: float = 1.5
     ring_radii_m: tuple[float, ...] = (1.8, 2.6)
     widest_core: bool = False
+    skip_slack_m: float = 1.0
+    max_skip_m: float = 2.0
     star_kind: str = "gateways"
     tube: TubeConfig = TubeConfig()
     doors_end_here: bool = False
@@ -184,26 +190,29 @@ def star_at_core(graph: SkeletonGraph, frame: GridFrame, node: int, trajectory, 
 
 
 def place_at(run: Run, k: int, grid: PassGrid, config: PassConfig
-             ) -> tuple[tuple[float, float], float, Star] | None:
-    """(core, its clearance in metres, star) of the place the robot at record k is at, read
-    off its pass grid; None when no place core within reach_m has a star that is a place."""
+             ) -> tuple[tuple[tuple[float, float], float, Star] | None, float]:
+    """((core, its clearance in metres, star) of the place the robot at record k is at, read
+    off its pass grid, or None when no place core within reach_m has a star that is a
+    place; the distance to the nearest place core of the grid, inf when it has none)."""
     xy = tuple(run.pose[k, :2])
     lo, hi = pass_window(run, k, xy, config)
     grid.set_window({i: (run.records[i].scan, run.records[i].pose) for i in range(lo, hi + 1)
                      if run.used[i] or i == k})
     crop = grid.crop(xy)
     if config.ring_radii_m and all(plain_corridor_ring(crop, xy, r) for r in config.ring_radii_m):
-        return None
-    graph = build_skeleton_graph(crop.occupancy, crop.resolution, config.skeleton)
+        return None, 0.0
+    graph = build_cached_skeleton_graph(crop.occupancy, crop.resolution, config.skeleton)
     frame = GridFrame(crop.origin, crop.resolution)
     cores = find_place_cores(graph, frame, config.cores)
-    near = sorted((math.dist(c.xy, xy), c.node, c) for c in cores if math.dist(c.xy, xy) <= config.reach_m)
+    near = sorted((math.dist(c.xy, xy), c.node, c) for c in cores)
     trajectory = run.pose[lo:hi + 1, :2]
-    for _, _, core in near:
+    for dist, _, core in near:
+        if dist > config.reach_m:
+            break
         star = star_at_core(graph, frame, core.node, trajectory, config)
         if star.is_place():
-            return core.xy, graph.node_clearance(core.node), star
-    return None
+            return (core.xy, graph.node_clearance(core.node), star), dist
+    return None, (near[0][0] if near else math.inf)
 
 
 def free_arcs(free: np.ndarray, rc, radius_cells: float, samples: int = 90,
@@ -264,11 +273,16 @@ def detect_places(records, config: PassConfig = PassConfig(),
     out: list[list] = []  # [first, last, cores, widest clearance]
     keys = keyframes(run, config.step_m)
     grid = PassGrid(run.pose[:, :2], config.lpm)
+    skip_until = -math.inf
     for n, k in enumerate(keys):
         if progress and n % 100 == 0:
             progress(n, len(keys))
-        got = place_at(run, k, grid, config)
+        if run.arc[k] < skip_until:
+            continue
+        got, nearest = place_at(run, k, grid, config)
         if got is None:
+            # no core can come within reach before the robot has driven towards the nearest
+            skip_until = run.arc[k] + min(nearest - config.reach_m - config.skip_slack_m, config.max_skip_m)
             continue
         core, clearance, _ = got
         if out and _same_pass(run, out[-1], k, core, clearance, config, keys[n - 1] == out[-1][1]):
@@ -308,7 +322,7 @@ def visit_star(run: Run, first: int, last: int, core, arrival_heading: float | N
     scans = [(run.records[i].scan, run.records[i].pose) for i in range(lo, hi + 1)
              if math.dist(run.pose[i, :2], core) <= config.window_m]
     grid = build_lpm(scans, core, lpm)
-    graph = build_skeleton_graph(grid.occupancy(), grid.resolution, config.skeleton)
+    graph = build_cached_skeleton_graph(grid.occupancy(), grid.resolution, config.skeleton)
     frame = GridFrame(grid.origin, grid.resolution)
     cores = find_place_cores(graph, frame, config.cores)
     if not cores:
