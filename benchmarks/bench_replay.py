@@ -1,7 +1,7 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--details]
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector passes|lpm]
 
 LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
 the log is one perception was developed on or held out (scored only at the end).
@@ -37,7 +37,7 @@ from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
-from perception.segment import segment_run  # noqa: E402
+from perception.segment import SegmentConfig, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -134,14 +134,17 @@ def role(log: str) -> str:
     return "held-out" if log in HELD_OUT else "develop"
 
 
-def bench_perception(log: str, details: bool = False) -> list[str]:
+def bench_perception(log: str, details: bool = False, detector: str = "passes") -> list[str]:
     """Perception alone (no abducer): visits, visits at no true place, pass recall, passes
-    read as several visits, star agreement, perception's time."""
+    read as several visits, star agreement, perception's time. ``detector``: ``passes``
+    (perception.passes, the default) or ``lpm`` (the robot-following LPM detector that
+    came before it, SegmentConfig(passes=None)), for comparison."""
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     start = time.perf_counter()
-    seg = segment_run(records)
+    config = SegmentConfig() if detector == "passes" else SegmentConfig(passes=None, same_place_m=1.5)
+    seg = segment_run(records, config)
     elapsed = time.perf_counter() - start
     ps = score_perception(truth, seg, records, str(path))
     if details:
@@ -149,12 +152,12 @@ def bench_perception(log: str, details: bool = False) -> list[str]:
             laws = " ".join(f"{d.law[:3]}{round(math.degrees(d.heading_rad)) % 360}" for d in visit.star.dstates)
             print(f"  visit {v} scans {visit.first}-{visit.last} truth {ps.place_of_visit[v]} | {laws}",
                   file=sys.stderr)
-    return [log.split(".")[0], role(log), str(len(records)), str(len(seg.visits)),
+    return [log.split(".")[0], role(log), detector, str(len(records)), str(len(seg.visits)),
             str(sum(t is None for t in ps.place_of_visit)), str(ps.passes), fmt(ps.pass_recall),
             str(ps.split_passes), fmt(star_agreement(seg, ps.place_of_visit)), f"{elapsed:.0f}"]
 
 
-PERCEPTION_HEAD = ["log", "role", "scans", "visits", "visits at no place", "passes", "pass recall",
+PERCEPTION_HEAD = ["log", "role", "detector", "scans", "visits", "visits at no place", "passes", "pass recall",
                    "passes split", "star agreement", "perception s"]
 
 HEAD = ["log", "role", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
@@ -172,13 +175,15 @@ def main(argv=None) -> int:
                     help="the abducer's misperception (asp/misperception.lp), as replay's flag")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
+    ap.add_argument("--detector", choices=["passes", "lpm"], default="passes",
+                    help="with --perception-only: the pass-by-pass detector or the earlier LPM one")
     args = ap.parse_args(argv)
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for log in args.logs:
         if args.perception_only:
-            row = bench_perception(os.path.basename(log), args.details)
+            row = bench_perception(os.path.basename(log), args.details, args.detector)
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on")

@@ -79,8 +79,8 @@ class PassConfig(NamedTuple):
     scan_step_m: float = 0.15
     scan_turn_deg: float = 10.0
     reach_m: float = 1.5
-    same_place_m: float = 1.5
-    join_gap_m: float = 1.5
+    same_place_m: float = 2.5
+    join_gap_m: float = 3.0
     neighbourhood_m: float = 2.5
     hall_factor: float = 3.0
     hall_clearance_m: float = 1.0
