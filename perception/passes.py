@@ -53,7 +53,7 @@ class PassConfig(NamedTuple):
     same_place_m: consecutive place keyframes whose cores are this close: one detection,
     join_gap_m: ... when at most this much path lies between them; hall_factor: a wide
     place's (core clearance at least hall_clearance_m) keyframes join within this times
-    that clearance.
+    that clearance, at most max_hall_m.
     door_rule: never | seen | crossed (module docstring).
     door_halfwidth_m: half the narrowest opening that is a door; door_depth_m: free space
     at least this deep beyond it (a niche is shallower).
@@ -84,6 +84,7 @@ class PassConfig(NamedTuple):
     neighbourhood_m: float = 2.5
     hall_factor: float = 3.0
     hall_clearance_m: float = 1.0
+    max_hall_m: float = 3.5
     door_rule: str = "seen"
     door_halfwidth_m: float = 0.25
     door_depth_m: float = 1.5
@@ -299,15 +300,17 @@ def _same_pass(run: Run, last: list, k: int, core, clearance: float, config: Pas
     """Is a place keyframe k the detection ``last`` going on: little path since it
     (join_gap_m) and a core near its first one (same_place_m, or hall_factor times the
     clearance of a wide place: an atrium's skeleton has junctions metres apart), or the
-    keyframe right after it with a core within neighbourhood_m (the robot never left a
-    place neighbourhood: two doors side by side, a turn beside a door)?"""
+    keyframe right after it with a core within neighbourhood_m of its first (the robot
+    never left a place neighbourhood: two doors side by side, a turn beside a door)?
+    Always measured from the detection's first core, so that a chain of keyframes along
+    a corridor cannot grow into one detection."""
     if run.arc[k] - run.arc[last[1]] > config.join_gap_m:
         return False
-    if contiguous and math.dist(last[2][-1], core) < config.neighbourhood_m:
+    if contiguous and math.dist(last[2][0], core) < config.neighbourhood_m:
         return True
     wide = max(clearance, last[3])
-    radius = config.same_place_m if wide < config.hall_clearance_m else max(config.same_place_m,
-                                                                            config.hall_factor * wide)
+    radius = config.same_place_m if wide < config.hall_clearance_m else max(
+        config.same_place_m, min(config.hall_factor * wide, config.max_hall_m))
     return math.dist(last[2][0], core) < radius
 
 
