@@ -314,16 +314,24 @@ def _same_pass(run: Run, last: list, k: int, core, clearance: float, config: Pas
     return math.dist(last[2][0], core) < radius
 
 
+def visit_scans(run: Run, first: int, last: int, core, config: PassConfig):
+    """(lo, hi, scans): the stretch of records around a detection (records first..last,
+    centre ``core``) that stays within window_m of the centre, and its (scan, pose) pairs
+    that lie within window_m: the pass that a visit's LPM is built from."""
+    lo, _ = pass_window(run, first, core, config)
+    _, hi = pass_window(run, last, core, config)
+    scans = [(run.records[i].scan, run.records[i].pose) for i in range(lo, hi + 1)
+             if math.dist(run.pose[i, :2], core) <= config.window_m]
+    return lo, hi, scans
+
+
 def visit_star(run: Run, first: int, last: int, core, arrival_heading: float | None,
                config: PassConfig, lpm: LpmConfig) -> Star | None:
     """The star of a detection (records first..last, centre ``core``): read off an LPM
     (``lpm``: finer than the keyframes') of every scan of the stretch around it that stays
     within window_m of the centre, at the place core nearest the centre; None when the
     LPM shows no place core there."""
-    lo, _ = pass_window(run, first, core, config)
-    _, hi = pass_window(run, last, core, config)
-    scans = [(run.records[i].scan, run.records[i].pose) for i in range(lo, hi + 1)
-             if math.dist(run.pose[i, :2], core) <= config.window_m]
+    lo, hi, scans = visit_scans(run, first, last, core, config)
     grid = build_lpm(scans, core, lpm)
     graph = build_cached_skeleton_graph(grid.occupancy(), grid.resolution, config.skeleton)
     frame = GridFrame(grid.origin, grid.resolution)

@@ -9,6 +9,8 @@ import os
 from bridge.abduce.topomap import TopoMap
 from perception.draw import draw_lpm
 from perception.lpm import build_lpm
+from perception.passes import make_run
+from perception.passes import visit_scans as pass_scans
 from perception.segment import SegmentConfig
 from perception.skeleton import build_skeleton_graph
 
@@ -31,11 +33,15 @@ def visit_scans(records, visit, gather_m: float):
 
 def draw_replay_lpms(records, seg, topo: TopoMap, folder: str,
                      config: SegmentConfig = SegmentConfig()) -> None:
-    """lpm_<place>.png for every place of ``topo`` (named by its first visit)."""
+    """lpm_<place>.png for every place of ``topo`` (named by its first visit), from the
+    scans its star was read from (the pass, perception.passes; else the gather rule)."""
+    run = make_run(records, config.passes) if config.passes is not None else None
     for v, visit in enumerate(seg.visits):
         if topo.place_of.get(v) != v:
             continue
-        lpm = build_lpm(visit_scans(records, visit, config.gather_m), visit.core_xy, config.detector.lpm)
+        scans = (visit_scans(records, visit, config.gather_m) if run is None
+                 else pass_scans(run, visit.first, visit.last, visit.core_xy, config.passes)[2])
+        lpm = build_lpm(scans, visit.core_xy, config.detector.lpm)
         graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.detector.skeleton)
         draw_lpm(lpm, graph, visit.star, os.path.join(folder, f"lpm_{v}.png"),
                  title=f"place {v}: " + " ".join(d.law for d in visit.star.dstates))
