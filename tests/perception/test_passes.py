@@ -3,12 +3,12 @@ import math
 
 import numpy as np
 
-from perception.gateways import Gateway
+from perception.gateways import Gateway, GridFrame
 from perception.lpm import FREE, LpmConfig, build_lpm
 from perception.passes import PassConfig, detect_places, route_crosses
 from perception.passgrid import PassGrid
-from perception.skeleton import free_space
-from perception.gateways import GridFrame
+from perception.skeleton import build_skeleton_graph, free_space
+from perception.skeleton_cache import build_cached_skeleton_graph
 from perception.tubestar import tube_star
 from tests.perception import synthetic as syn
 
@@ -83,3 +83,21 @@ def test_the_tube_star_of_a_tee_has_a_fragment_that_ends_there():
     assert inward.law == "deadend" and abs(math.degrees(inward.heading_rad) - 90) <= 6
     for i, d in enumerate(star.dstates):  # reverse pairs are symmetric
         assert star.dstates[d.reverse_index].reverse_index == i
+
+
+def _graph_key(graph):
+    return ([(eid, e.a, e.b, e.path.tolist()) for eid, e in graph.edges.items()],
+            {n: tuple(p) for n, p in graph.nodes.items()})
+
+
+def test_the_cached_skeleton_graph_is_the_skeleton_graph():
+    for world, centre in ((syn.corridor_plus(), (0.0, 0.0)), (syn.two_tees(), (0.0, 0.0)),
+                          (syn.corridor_with_door(), (0.0, 0.0))):
+        lpm = syn.lpm_at(world, [(centre[0] + dx, centre[1], a) for dx in (-3.0, 0.0, 3.0)
+                                 for a in (0.0, math.pi / 2, math.pi, -math.pi / 2)], LpmConfig(resolution_m=0.1))
+        plain = build_skeleton_graph(lpm.occupancy(), lpm.resolution)
+        cached = build_cached_skeleton_graph(lpm.occupancy(), lpm.resolution)
+        assert len(plain.edges) >= 3
+        assert _graph_key(plain) == _graph_key(cached)
+        for node in plain.nodes:
+            assert plain.incident(node) == cached.incident(node)
