@@ -31,10 +31,9 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
-from perception.lpm import LpmConfig, build_lpm
 from perception.angles import angle_diff
-from perception.lpm import FREE
+from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.lpm import FREE, LpmConfig, build_lpm
 from perception.passgrid import Crop, PassGrid
 from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph

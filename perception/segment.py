@@ -1,12 +1,15 @@
 """Segment a recorded run into visits of place neighbourhoods and travels between them.
 
-1. A PlaceDetector runs over the log; consecutive scans in a place
-   neighbourhood form a raw visit.
+1. Places are found pass by pass (perception.passes: a keyframe every half
+   metre, the grid of its pass, one detection per place neighbourhood); with
+   ``passes=None`` a PlaceDetector (a robot-following LPM) runs over the log
+   instead and consecutive scans in a place neighbourhood form a raw visit.
 2. A raw visit whose place is the one the previous visit was at (cores within
    ``same_place_m``) is the same visit: the robot turned back in the corridor
    without reaching another place, which is no travel.
 3. Each visit's LPM is built from every scan of the stretch of trajectory
-   around the visit that stays within ``gather_m`` of its core (a recorded log has a
+   around the visit that stays within ``passes.window_m`` (``gather_m`` with
+   the LPM detector) of its core (a recorded log has a
    180-degree front laser and a scan every half metre: the scans of the
    approach see what lies behind the robot in the place).  Its star is read
    off that LPM, numbered from the arrival heading; a visit whose star turns
