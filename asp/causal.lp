@@ -11,9 +11,11 @@
 % mp_option(T,C) other explanations of visit T the choice may take,
 % mp_star(T) T's star is aligned with its place's by a missing or an extra
 % fragment (node/4 then comes from misperception.lp), mp_phantom(T) T is no
-% place, mp_depart(T,_) / mp_arrive(T,_) the travel arriving at T was misread.
+% place, mp_depart(T,_) / mp_arrive(T,_) the travel arriving at T was misread,
+% mp_passed(T) the travel arriving at T passed a place unseen (kind M7: it
+% joins no two places, so it makes no observation).
 #defined mp_option/2.  #defined mp_star/1.  #defined mp_phantom/1.
-#defined mp_depart/2.  #defined mp_arrive/2.
+#defined mp_depart/2.  #defined mp_arrive/2.  #defined mp_passed/1.
 
 1 { at_place(T,T,0) ; at_place(T,P,R) : may_be(T,P,R) ;
     mp_choice(T,C) : mp_option(T,C) } 1 :- step(T), visit(T).
@@ -27,8 +29,8 @@ node(T,I,P,D) :- step(T), at_place(T,P,R), k(T,K), law(T,I,_), D = (I+R)\K, not 
 % arriving at T is observation (T,0), from src to dst.  left_by(T,V,I): it
 % left visit V along I; came_by(T,J): it arrived on T's dstate J (as the
 % facts say, unless misperception.lp judges them misread).
-left_by(T,V,I) :- step(T), arr(T,V,I,_), not mp_depart(T,_), not mp_phantom(V).
-came_by(T,J)   :- step(T), arr(T,_,_,J), not mp_arrive(T,_).
+left_by(T,V,I) :- step(T), arr(T,V,I,_), not mp_depart(T,_), not mp_phantom(V), not mp_passed(T).
+came_by(T,J)   :- step(T), arr(T,_,_,J), not mp_arrive(T,_), not mp_passed(T).
 src(T,0,P,D) :- step(T), left_by(T,V,I), node(V,I,P,D), not mp_phantom(T).
 dst(T,0,Q,E) :- step(T), came_by(T,J), node(T,J,Q,E).
 

@@ -3,7 +3,7 @@
 % extension M, docs/SPEC-extensions.md).
 %
 % A real sensor misreads places.  With `-c misperception=1` a candidate map
-% may also say which observations were wrong, choosing among six kinds:
+% may also say which observations were wrong, choosing among seven kinds:
 %
 %   M1 law(I)        visit T misread the control law of its dstate I
 %   M2 unseen(D)     T did not see its place's fragment through the place's
@@ -15,13 +15,15 @@
 %   M5 departure(I)  the travel leaving T left along T's dstate I, not the
 %                    dstate the facts say
 %   M6 arrival(J)    the travel arriving at T arrived on T's dstate J
+%   M7 passed        the travel arriving at T passed a place perception did
+%                    not report: it joins no two places (the last resort)
 %
 % Every item is one `mp(T,X)` atom of the step T it belongs to (for M5 the
 % step of the travel's arrival), shown as misperceived(V,X), V the visit
 % whose reading was wrong.
 %
 % Priority (preference below): fewest misperceptions FIRST (priority 4;
-% each item costs 1, a phantom place 2),
+% each item costs 1, a phantom place 2, a passed place 3),
 % then the SPEC's fewest places (2) and fewest paths (1).  So whenever a
 % map explains the facts as read, the preferred map is the SPEC's, with no
 % misperception; only when none does, the fewest errors are abduced, and
@@ -33,6 +35,8 @@
 % and the hooks in causal.lp, local.lp, topology.lp and metrical.lp read as
 % the SPEC's axioms), 1 = on.  With it on an answer set is a map together
 % with its explanation: two answer sets may share place/2 and rotation/2.
+% With it on some map always exists (every travel passed, every visit a
+% new place), so the online driver never splits a trace.
 %
 % A place's star is the star of its first visit (it names the place).  A
 % misaligned visit (M2, M3) keeps place/2 and rotation/2, its rotation R
@@ -175,13 +179,39 @@ mp(T,arrival(J))     :- step(T), mp_arrive(T,J).
 :- step(T), mp_arrive(T,_), mp_phantom(T).
 
 % -----------------------------------------------------------------------------
+% M7 passed place (the last resort): the travel arriving at T passed through
+% a place perception did not report (a junction or a corner crossed without
+% a visit, or a dead end turned back from before the place it leads to), so
+% it really went V -> X -> T.  The unseen place X and the two segments
+% through it are unknown: the travel joins no two places, it makes no
+% observation (causal.lp: no left_by, no came_by), no segment and no A6
+% length.  Unlike a trace split it keeps the trace: T's headings stay in the
+% frame of the visits before it (A7) and the distances along the trace
+% count every travel.  Any contradiction can be explained by dropping
+% travels, so this kind costs more than any other (priority below).  It is
+% not combined with a phantom at either end nor with a misread dstate of
+% the same travel (those read the travel's ends, which it ignores).
+% -----------------------------------------------------------------------------
+{ mp_passed(T) } :- step(T), mp_on, arrived(T).
+mp(T,passed)     :- step(T), mp_passed(T).
+:- step(T), mp_passed(T), mp_phantom(T).
+:- step(T), mp_passed(T), arr(T,V,_,_), mp_phantom(V).
+:- step(T), mp_passed(T), mp_depart(T,_).
+:- step(T), mp_passed(T), mp_arrive(T,_).
+:- step(T), mp_passed(T), arr(T,_,_,J), mp_spurious(T,J).
+:- step(T), mp_passed(T), arr(T,V,I,_), mp_spurious(V,I).
+
+% -----------------------------------------------------------------------------
 % Preference: fewest misperceptions first, above every other priority of
 % the encoding (places 2, paths 1, appearance 0 and its repair mode 3).
 % Each item costs 1, a phantom place 2: it discards a whole star and joins
 % two travels, and at the latest visit online it would otherwise explain
-% any contradiction as cheaply as the one misread item that is there.
+% any contradiction as cheaply as the one misread item that is there.  A
+% passed place (M7) costs 3, more than any other kind: it discards every
+% constraint of a travel, and enough of them explain anything.
 % -----------------------------------------------------------------------------
-#minimize { 1@4,T,X : mp(T,X), step(T) ; 1@4,T,phantom_star : mp(T,phantom), step(T) }.
+#minimize { 1@4,T,X : mp(T,X), step(T) ; 1@4,T,phantom_star : mp(T,phantom), step(T) ;
+            2@4,T,passed_travel : mp(T,passed), step(T) }.
 
 % Shown: misperceived(V,X), V the visit whose reading was wrong.
 mp_moved(T,departure(V,I))   :- step(T), mp(T,departure(V,I)).

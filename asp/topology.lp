@@ -19,7 +19,8 @@
 % -----------------------------------------------------------------------------
 fragments(T,K/2)  :- step(T), new_place(T), k(T,K).
 known_segment(T)  :- step(T), same_src(T,0,U,_), U < T.
-new_segment(T)    :- step(T), arrived(T), not known_segment(T), not mp_phantom(T).
+new_segment(T)    :- step(T), arrived(T), not known_segment(T), not mp_phantom(T),
+                     not mp_passed(T).   % hooks of misperception.lp (M4, M7)
 
 % A4, no node faces both ways along its path.  With A1, A2, A3 and A5 on
 % this holds in every map, so nothing is ground for it: A1 maps reverses

@@ -49,6 +49,12 @@ def tee(v: int) -> str:
                  [90, 0, 270, 180])
 
 
+def plus(v: int) -> str:
+    """The crossing of these cases, reached facing west: west, north, east,
+    south, all corridors."""
+    return visit(v, ["midline"] * 4, [(0, 2), (1, 3)], [180, 90, 0, 270])
+
+
 # The Y junction: a through corridor north-south and a branch to the
 # north-east at 40 degrees (its inward dstate, south-west at 220, deadend).
 def wye(v: int, first: int) -> str:
@@ -124,6 +130,15 @@ CASES: dict[str, Case] = {
         wye(0, 90) + "travel(0,0,0).\n" + dead_end(1, 90) + "travel(1,1,1).\n"
         + wye(2, 270) + "travel(2,3,0).\n" + dead_end(3, 40),
         (2, "arrival(0)"), {0: 0, 1: 1, 2: 0, 3: 3}),
+    # M7: from a crossing west to a dead end; back east, the robot passes
+    # the crossing without a visit and stops at a dead end beyond it, then
+    # comes back west to the crossing. A2 and A3 send the way back from the
+    # west dead end to the crossing, which is no dead end (and a phantom
+    # cannot turn back): only the travel 1 -> 2 passing a place explains it.
+    "passed": Case(
+        plus(0) + "travel(0,0,0).\n" + dead_end(1, 180) + "travel(1,1,0).\n"
+        + dead_end(2, 0) + "travel(2,1,0).\n" + plus(3),
+        (2, "passed"), {0: 0, 1: 1, 2: 2, 3: 0}),
 }
 
 

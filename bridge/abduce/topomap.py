@@ -31,9 +31,10 @@ class MapPath(NamedTuple):
 
 class Misperceived(NamedTuple):
     """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
-    ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival;
-    ``dstate`` is the visit's dstate it concerns (for ``unseen`` the place's
-    dstate of the fragment the visit did not see; None for ``phantom``)."""
+    ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival
+    | passed; ``dstate`` is the visit's dstate it concerns (for ``unseen`` the
+    place's dstate of the fragment the visit did not see; None for ``phantom``
+    and ``passed``, the travel arriving at the visit passed a place unseen)."""
 
     visit: int
     kind: str
@@ -52,7 +53,9 @@ class Misperceived(NamedTuple):
                 "spurious": "saw a fragment that is not there (its dstate {d})",
                 "phantom": "is no place: the travels into and out of it are one",
                 "departure": "was left along its dstate {d}, not the one read",
-                "arrival": "was arrived at on its dstate {d}, not the one read"}[self.kind]
+                "arrival": "was arrived at on its dstate {d}, not the one read",
+                "passed": "was reached by a travel that passed a place unseen: "
+                          "the travel joins no two places"}[self.kind]
         return f"visit {self.visit} " + what.format(d=self.dstate)
 
     def to_json(self) -> dict[str, Any]:
