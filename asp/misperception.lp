@@ -192,7 +192,12 @@ mp(T,arrival(J))     :- step(T), mp_arrive(T,J).
 % not combined with a phantom at either end nor with a misread dstate of
 % the same travel (those read the travel's ends, which it ignores).
 % -----------------------------------------------------------------------------
-{ mp_passed(T) } :- step(T), mp_on, arrived(T).
+% mp_closed(T), an external (false unless set, so free on the command line
+% and single-shot), rules it out: the online driver keeps M7 a last resort
+% by closing each new travel and opening the latest ones only when no map
+% explains the visits (bridge/abduce/online.py).
+#external mp_closed(T) : step(T), mp_on, arrived(T).
+{ mp_passed(T) } :- step(T), mp_on, arrived(T), not mp_closed(T).
 mp(T,passed)     :- step(T), mp_passed(T).
 :- step(T), mp_passed(T), mp_phantom(T).
 :- step(T), mp_passed(T), arr(T,V,_,_), mp_phantom(V).

@@ -27,10 +27,10 @@ import pytest
 
 from asp_cases import visit
 from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
-from bridge.abduce.online import abduce_online
+from bridge.abduce.online import abduce_online, add_visit_online
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
-from bridge.facts.schema import parse_text
+from bridge.facts.schema import parse_file, parse_text
 
 EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
 LPM_EXAMPLES = [e for e in EXAMPLES if not e.startswith("views")]
@@ -364,3 +364,49 @@ def test_explore_refuses_misperception_where_it_is_not_wired(tmp_path: Path) -> 
                            str(tmp_path), "--robots", "2", "--misperception", "on"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "one robot in lpm mode only" in proc.stderr
+
+
+# ------------------------------------------------------- M7 online, a real log
+
+def test_online_driver_opens_m7_only_where_nothing_else_explains() -> None:
+    # The driver closes each new travel to M7; at visit 3 no map explains
+    # the visits, so it opens the latest travels (3, then 2 and 3) and keeps
+    # open only the one the preferred map passes.
+    case = CASES["passed"]
+    obs = parse_text(case.facts)
+    abducer = IncrementalAbducer({"misperception": 1})
+    for v in obs.visits():
+        result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=10, out=None)
+        assert not split and result.map is not None
+    assert result.map.misperceived == _expected(case) and result.unique
+    closed = {a.arguments[0].number: on for a, on in abducer.externals.items()}
+    assert closed == {1: True, 2: False, 3: True}
+
+
+def test_m7_is_not_used_online_when_another_kind_explains() -> None:
+    # Every other kind's case: the online driver never opens a travel.
+    for kind in sorted(set(CASES) - {"passed"}):
+        obs = parse_text(CASES[kind].facts)
+        abducer = IncrementalAbducer({"misperception": 1})
+        for v in obs.visits():
+            add_visit_online(abducer, obs.for_visit(v), count=False, cap=1, out=None)
+        assert all(abducer.externals.values()), kind
+
+
+FREIBURG_HEAD = Path(__file__).resolve().parent / "data" / "asp" / "freiburg_head.lp"
+
+
+def test_a_real_log_head_is_replayed_without_a_split() -> None:
+    # Freiburg 079, first 12 visits: split at visits 3, 7 and 11 by M1-M6
+    # alone. With M7 no split, and the online driver (M7 only where nothing
+    # else explains, the latest travels first) reaches the single-shot
+    # optimum's cost (M7 free everywhere), with some travel passed.
+    obs = parse_file(str(FREIBURG_HEAD))
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], consts={"misperception": 1},
+                        out=None, count=False)
+    assert run.cuts == []
+    assert any(m.kind == "passed" for m in run.result.map.misperceived)
+    single = solve(obs, consts={"misperception": 1})
+    assert solve(obs).map is None and run.result.cost == single.cost
+    off = abduce_online([obs.for_visit(v) for v in obs.visits()], out=None, count=False)
+    assert off.cuts                     # with the switch off the trace is still split

@@ -119,7 +119,19 @@ class IncrementalAbducer:
         self.visits: list[int] = []
         self.cuts: set[int] = set()
         self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
+        self.externals: dict[clingo.Symbol, bool] = {}  # values set by assign, kept on rebuilds
         self.last: Result | None = None
+
+    @property
+    def consts(self) -> dict[str, int]:
+        """The constants this abducer was made with (beyond the defaults)."""
+        return dict(self._consts or {})
+
+    def assign(self, atom: clingo.Symbol, value: bool) -> None:
+        """Set an external atom of the encoding (misperception.lp's
+        ``mp_closed/1``) for every later solve; an atom not ground is ignored."""
+        self.externals[atom] = value
+        self._ctl.assign_external(atom, value)
 
     def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
         self.ground_log.append([(name, tuple(a.number for a in args)) for name, args in parts])
@@ -188,6 +200,8 @@ class IncrementalAbducer:
         fresh.dropped = set(self.dropped)
         for obs in history:
             fresh.add_visit(obs, solve=False)
+        for atom, value in self.externals.items():
+            fresh.assign(atom, value)
         self.__dict__.update(fresh.__dict__)
         self.ground_log.append([(why, (visit,))])
         self.last = _solve_preferred(self._ctl, self._decoder)

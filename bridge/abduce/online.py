@@ -2,7 +2,8 @@
 
 :func:`abduce_online` feeds visits one at a time to the incremental abducer,
 prints a live progress line after each (step, places, paths, candidate maps),
-and splits the trace when no map explains the latest visit (a kidnapping).
+and splits the trace when no map explains the latest visit (a kidnapping;
+with misperception on some map always exists, so it never splits).
 Used by ``explore``, ``replay`` and the team explorer.
 """
 from __future__ import annotations
@@ -11,6 +12,8 @@ import dataclasses
 import sys
 from dataclasses import dataclass, field
 from typing import Callable, TextIO
+
+import clingo
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import DEFAULT_CAP
@@ -44,7 +47,7 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     candidate maps when ``count`` and prints the progress line. Returns the
     result, the visit's facts as kept, and whether the trace was split."""
     v = part.visits()[0]
-    result = abducer.add_visit(part)
+    result = add_visit_last_resort(abducer, part, out)
     split = False
     if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
         # Appearance (A9) is a fallible sensor: before believing in a
@@ -79,6 +82,48 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
                            f"{topo.num_segments} segments{wrong}, candidates {n}{more}"
                            + ("" if result.unique else " (preferred map not unique)"))
     return result, part, split
+
+
+def _closed(visit: int) -> clingo.Symbol:
+    """misperception.lp's external: the travel arriving at ``visit`` may not pass a place (M7)."""
+    return clingo.Function("mp_closed", [clingo.Number(visit)])
+
+
+def add_visit_last_resort(abducer: IncrementalAbducer, part: Observations,
+                          out: TextIO | None = None) -> Result:
+    """Add one visit and solve, keeping kind M7 (a travel that passed a place
+    unseen, asp/misperception.lp) the last resort online: with misperception
+    on, the new travel is closed to M7; only when no map explains the visits
+    are the latest closed travels opened, 1, 2, 4, ... of them, until a map
+    does. The ones its preferred map passes stay open (later visits may still
+    explain them otherwise), the others are closed again. Single-shot, M7 is
+    one more kind at its cost; online this bounds its search to the visits
+    where nothing else explains (dropping any of many travels would do)."""
+    if not abducer.consts.get("misperception") or not part.travels:
+        return abducer.add_visit(part)
+    v = part.visits()[0]
+    abducer.add_visit(part, solve=False)
+    abducer.assign(_closed(v), True)
+    result = abducer.preferred()
+    closed = sorted((a.arguments[0].number for a, on in abducer.externals.items()
+                     if on and a.name == "mp_closed"), reverse=True)
+    n, opened = 1, []
+    while result.map is None and len(opened) < len(closed):
+        opened = closed[:n]
+        for u in opened:
+            abducer.assign(_closed(u), False)
+        result = abducer.preferred()
+        n *= 2
+    if result.map is None or not opened:
+        return result
+    passed = {m.visit for m in result.map.misperceived if m.kind == "passed"}
+    for u in opened:
+        if u not in passed:
+            abducer.assign(_closed(u), True)
+    if out:
+        print(f"visit {v}: no map explains it by misread places; the travels into visits "
+              f"{sorted(passed)} passed a place unseen (M7)", file=out)
+    return abducer.preferred()
 
 
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
