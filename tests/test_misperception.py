@@ -16,6 +16,7 @@ the robot faces on arrival; headings are true world headings (no drift).
 from __future__ import annotations
 
 import functools
+import io
 import json
 import subprocess
 import sys
@@ -234,15 +235,25 @@ def _entry_without_misperception() -> str:
     return handle.name
 
 
+def _facts_file(example: str) -> Path:
+    """An example of asp/examples, or a fixture of tests/data/asp (real-log facts)."""
+    fixture = Path(__file__).resolve().parent / "data" / "asp" / f"{example}.lp"
+    return fixture if fixture.exists() else ASP_DIR / "examples" / f"{example}.lp"
+
+
+#: Real-log facts no map explains as read (the M7 hooks must add nothing when off).
+REAL_FIXTURES = ["freiburg_head"]
+
+
 def _answers(entry: str, example: str, *args: str) -> list[tuple[str, ...]]:
-    proc = subprocess.run([sys.executable, "-m", "clingo", entry, str(ASP_DIR / "examples" / f"{example}.lp"),
+    proc = subprocess.run([sys.executable, "-m", "clingo", entry, str(_facts_file(example)),
                            "--outf=2", *args], capture_output=True, text=True, timeout=300)
     data = json.loads(proc.stdout)
     return sorted(tuple(sorted(w["Value"])) + tuple(f"cost={w.get('Costs')}" for _ in [0])
                   for w in data["Call"][0].get("Witnesses", []))
 
 
-@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("example", LPM_EXAMPLES + REAL_FIXTURES)
 @pytest.mark.parametrize("a7", ["1", "0"])
 def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) -> None:
     bare = _entry_without_misperception()
@@ -250,12 +261,12 @@ def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) 
     assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
 
 
-@pytest.mark.parametrize("example", EXAMPLES)
+@pytest.mark.parametrize("example", EXAMPLES + REAL_FIXTURES)
 def test_switch_off_leaves_every_preferred_map_unchanged(example: str) -> None:
     # The view examples have a great many optimal maps: compare the first
     # optimum found and its cost there (the same program gives the same run).
     bare = _entry_without_misperception()
-    args = (("-n", "0", "--opt-mode=optN", "--quiet=1") if example in LPM_EXAMPLES
+    args = (("-n", "0", "--opt-mode=optN", "--quiet=1") if not example.startswith("views")
             else ("--opt-mode=opt", "--quiet=1", "-c", "v_display=0"))
     assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
 
@@ -375,12 +386,14 @@ def test_online_driver_opens_m7_only_where_nothing_else_explains() -> None:
     case = CASES["passed"]
     obs = parse_text(case.facts)
     abducer = IncrementalAbducer({"misperception": 1})
+    out = io.StringIO()
     for v in obs.visits():
-        result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=10, out=None)
+        result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=10, out=out)
         assert not split and result.map is not None
     assert result.map.misperceived == _expected(case) and result.unique
     closed = {a.arguments[0].number: on for a, on in abducer.externals.items()}
     assert closed == {1: True, 2: False, 3: True}
+    assert "visit 3: no map explains it by misread places; the travel into visit(s) [2] passed" in out.getvalue()
 
 
 def test_m7_is_not_used_online_when_another_kind_explains() -> None:

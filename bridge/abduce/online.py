@@ -121,8 +121,8 @@ def add_visit_last_resort(abducer: IncrementalAbducer, part: Observations,
         if u not in passed:
             abducer.assign(_closed(u), True)
     if out:
-        print(f"visit {v}: no map explains it by misread places; the travels into visits "
-              f"{sorted(passed)} passed a place unseen (M7)", file=out)
+        print(f"visit {v}: no map explains it by misread places; the travel into visit(s) "
+              f"{sorted(passed & set(opened))} passed a place unseen (M7)", file=out)
     return abducer.preferred()
 
 
