@@ -355,6 +355,9 @@ def test_map_json_lists_what_the_map_judged_wrong() -> None:
     phantom = solve(parse_text(CASES["phantom"].facts), consts={"misperception": 1})
     assert map_json(phantom, visits=4, travels=3)["misperceived"] == [{"visit": 1, "kind": "phantom"}]
     assert all(1 not in place["visits"] for place in map_json(phantom, visits=4, travels=3)["places"])
+    passed = solve(parse_text(CASES["passed"].facts), consts={"misperception": 1})
+    assert map_json(passed, visits=4, travels=3)["misperceived"] == [{"visit": 2, "kind": "passed"}]
+    assert passed.map.misperceived[0].describe().startswith("visit 2 was reached by a travel that passed")
 
 
 def test_solve_prints_one_line_per_misperceived_item(tmp_path: Path) -> None:

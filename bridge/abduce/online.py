@@ -42,26 +42,19 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     drop the fewest looks_different facts that allow one
     (:meth:`IncrementalAbducer.repair_appearance`; the dropped facts of
     earlier visits are also removed from ``so_far``, the facts merged so far,
-    when given), then, when a travel arrives at it and there is still no
-    map, split the trace there (a kidnapping). Counts the
-    candidate maps when ``count`` and prints the progress line. Returns the
-    result, the visit's facts as kept, and whether the trace was split."""
+    when given), then, with misperception on, let the latest travels pass a
+    place unseen (kind M7, :func:`open_passes`), and when a travel arrives at
+    it and there is still no map, split the trace there (a kidnapping;
+    never with misperception on). Counts the candidate maps when ``count``
+    and prints the progress line. Returns the result, the visit's facts as
+    kept, and whether the trace was split."""
     v = part.visits()[0]
-    result = add_visit_last_resort(abducer, part, out)
+    result = add_visit_closed(abducer, part)
     split = False
     if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
-        # Appearance (A9) is a fallible sensor: before believing in a
-        # kidnapping, drop the fewest looks_different facts that allow a map.
-        before = set(abducer.dropped)
-        result = abducer.repair_appearance()
-        gone = abducer.dropped - before
-        if gone:
-            if out:
-                print(f"visit {v}: no map explains it with the appearance facts; dropping "
-                      f"looks_different {sorted(gone)}", file=out)
-            part = part.without_different(gone)
-            if so_far is not None:
-                so_far.looks_different[:] = so_far.without_different(gone).looks_different
+        result, part = _repair_appearance(abducer, part, so_far, out)
+    if result.map is None:
+        result = open_passes(abducer, v, out)
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "
@@ -84,44 +77,64 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     return result, part, split
 
 
+def _repair_appearance(abducer: IncrementalAbducer, part: Observations, so_far: Observations | None,
+                       out: TextIO | None) -> tuple[Result, Observations]:
+    """Appearance (A9) is a fallible sensor: before believing in a kidnapping
+    or a place passed unseen, drop the fewest looks_different facts that
+    allow a map. The result, and the visit's facts without the dropped ones."""
+    before = set(abducer.dropped)
+    result = abducer.repair_appearance()
+    gone = abducer.dropped - before
+    if gone:
+        if out:
+            print(f"visit {part.visits()[0]}: no map explains it with the appearance facts; dropping "
+                  f"looks_different {sorted(gone)}", file=out)
+        part = part.without_different(gone)
+        if so_far is not None:
+            so_far.looks_different[:] = so_far.without_different(gone).looks_different
+    return result, part
+
+
 def _closed(visit: int) -> clingo.Symbol:
     """misperception.lp's external: the travel arriving at ``visit`` may not pass a place (M7)."""
     return clingo.Function("mp_closed", [clingo.Number(visit)])
 
 
-def add_visit_last_resort(abducer: IncrementalAbducer, part: Observations,
-                          out: TextIO | None = None) -> Result:
-    """Add one visit and solve, keeping kind M7 (a travel that passed a place
-    unseen, asp/misperception.lp) the last resort online: with misperception
-    on, the new travel is closed to M7; only when no map explains the visits
-    are the latest closed travels opened, 1, 2, 4, ... of them, until a map
-    does. The ones its preferred map passes stay open (later visits may still
-    explain them otherwise), the others are closed again. Single-shot, M7 is
-    one more kind at its cost; online this bounds its search to the visits
-    where nothing else explains (dropping any of many travels would do)."""
+def add_visit_closed(abducer: IncrementalAbducer, part: Observations) -> Result:
+    """Add one visit and solve; with misperception on, the travel arriving at
+    it is first closed to kind M7 (a travel that passed a place unseen,
+    asp/misperception.lp), which online is a last resort (:func:`open_passes`)."""
     if not abducer.consts.get("misperception") or not part.travels:
         return abducer.add_visit(part)
-    v = part.visits()[0]
     abducer.add_visit(part, solve=False)
-    abducer.assign(_closed(v), True)
-    result = abducer.preferred()
+    abducer.assign(_closed(part.visits()[0]), True)
+    return abducer.preferred()
+
+
+def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = None) -> Result:
+    """When no map explains the visits up to ``visit``: open the latest
+    travels closed to M7, 1, 2, 4, ... of them, until a map does. The ones
+    its preferred map passes stay open (later visits may still explain them
+    otherwise), the others are closed again. Single-shot, M7 is one more
+    kind at its cost; online this bounds its search to the visits where
+    nothing else explains (dropping any of many travels would do)."""
     closed = sorted((a.arguments[0].number for a, on in abducer.externals.items()
                      if on and a.name == "mp_closed"), reverse=True)
-    n, opened = 1, []
-    while result.map is None and len(opened) < len(closed):
+    result, n, opened = abducer.last, 1, []
+    while (result is None or result.map is None) and len(opened) < len(closed):
         opened = closed[:n]
         for u in opened:
             abducer.assign(_closed(u), False)
         result = abducer.preferred()
         n *= 2
-    if result.map is None or not opened:
-        return result
+    if result is None or result.map is None or not opened:
+        return result if result is not None else abducer.preferred()
     passed = {m.visit for m in result.map.misperceived if m.kind == "passed"}
     for u in opened:
         if u not in passed:
             abducer.assign(_closed(u), True)
     if out:
-        print(f"visit {v}: no map explains it by misread places; the travel into visit(s) "
+        print(f"visit {visit}: no map explains it by misread places; the travel into visit(s) "
               f"{sorted(passed & set(opened))} passed a place unseen (M7)", file=out)
     return abducer.preferred()
 
