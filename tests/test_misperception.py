@@ -15,6 +15,7 @@ the robot faces on arrival; headings are true world headings (no drift).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import io
 import json
@@ -426,3 +427,17 @@ def test_a_real_log_head_is_replayed_without_a_split() -> None:
     assert solve(obs).map is None and run.result.cost == single.cost
     off = abduce_online([obs.for_visit(v) for v in obs.visits()], out=None, count=False)
     assert off.cuts                     # with the switch off the trace is still split
+
+
+def test_a_passed_travel_keeps_the_trace_where_a_split_would_fold() -> None:
+    # M7 drops the travel's segment but keeps the trace: A7 still compares
+    # the east dead end (visit 2) with the west one (visit 1), whose headings
+    # are opposite, so they are two places. Split at visit 2 instead (a
+    # kidnap: no A7 across), the two dead ends and both crossings fold into
+    # two places.
+    obs = parse_text(CASES["passed"].facts)
+    passed = solve(obs, consts={"misperception": 1}).map
+    assert passed.num_places == 3
+    split = dataclasses.replace(obs, travels=[t for t in obs.travels if t.to_visit != 2])
+    folded = solve(split).map
+    assert folded.num_places == 2 and folded.place_of[2] == 1
