@@ -29,7 +29,13 @@ pos(T,0)       :- step(T), not arrived(T).
 pos(T,N+1)     :- step(T), arr(T,V,_,_), pos(V,N).
 
 % same_trace(T,U,N): earlier visit U is in T's trace, N travels before T.
-same_trace(T,U,N) :- step(T), start_of(T,S), start_of(U,S), U < T,
+% Only for pairs that may be one place (trace_pair: local.lp's rotation
+% candidates, or with misperception on every earlier visit, whose stars may
+% differ by a fragment): A7 compares no other pair, and all pairs would be
+% quadratic in visits (380,000 atoms on a 20x20 office).
+trace_pair(T,U) :- step(T), rotation_candidate(T,U,0).
+trace_pair(T,U) :- step(T), misperception != 0, visit(T), visit(U), U < T.
+same_trace(T,U,N) :- step(T), trace_pair(T,U), start_of(T,S), start_of(U,S),
                      pos(T,A), pos(U,B), N = A-B.
 
 % gap(T,I,G): clockwise angle from dstate I to the next one, degrees 0..359.

@@ -48,16 +48,67 @@ a4_walk(T,P,D2,S2)   :- step(T), a4_walk(T,P,D,S), rev(P,D,D2), flip(S,S2).
 % following segments (observed, or implied by A3) in one direction never
 % returns to a place already on the walk.
 %
-% The travel arriving at T adds segment src -> dst (and its A3 reverse).  A
-% walk that repeats a place and uses no segment of step T was checked at an
-% earlier step, so it suffices to walk on from T's segment in both
-% directions over the segments known so far: ahead(T,0,Q) are the places
-% reached forward from dst (dst's place included), ahead(T,1,Q) the places
-% behind src (src's place included).  A place on both sides repeats.
+% Two encodings of the same axiom.  The walk (online, a5_walk = 1, and
+% whenever A1, A2 or A3 is off) checks each step's new segment; the chain
+% labels (single-shot, a5_walk = 0, with A1, A2 and A3 on) check the whole
+% map at once in ground size linear in the candidate nodes.
+%
+% Walk.  The travel arriving at T adds segment src -> dst (and its A3
+% reverse).  A walk that repeats a place and uses no segment of step T was
+% checked at an earlier step, so it suffices to walk on from T's segment in
+% both directions over the segments known so far: ahead(T,0,Q) are the
+% places reached forward from dst (dst's place included), ahead(T,1,Q) the
+% places behind src (src's place included).  A place on both sides repeats.
+% Every step walks over every node its path may reach: cubic in visits.
 % -----------------------------------------------------------------------------
-walk(T,X,Q,E)     :- step(T), a5 = 1, dst(T,X,Q,E).
+a5_by_walk :- a5 = 1, a5_walk + 3 - a1 - a2 - a3 > 0.
+walk(T,X,Q,E)     :- step(T), a5_by_walk, dst(T,X,Q,E).
 walk_obs(T,X,U,Y) :- step(T), walk(T,X,Q,E), src(U,Y,Q,E), U <= T.
 walk(T,X,Q,E)     :- step(T), walk_obs(T,X,U,Y), dst(U,Y,Q,E).
 ahead(T,X,Q)      :- step(T), walk(T,X,Q,_).
 ahead(T,1,P)      :- step(T), src(T,0,P,_).
-:- step(T), a5 = 1, ahead(T,0,Q), ahead(T,1,Q).
+:- step(T), a5_by_walk, ahead(T,0,Q), ahead(T,1,Q).
+
+% Chain labels.  With A1 (reverses onto reverses), A2 and A3, every node
+% (P,D) has at most one segment out and one in, and (P,D) -> (Q,E) comes
+% with (Q,rev E) -> (P,rev D): the segments form node chains and cycles, and
+% a chain C and its reverse chain together hold the nodes of the fragments
+% of one path.  A5 then says exactly:
+%   (a) no segment from a place to itself (a walk of one segment);
+%   (b) no cycle: every chain has a start, a node no segment arrives at;
+%   (c) no two fragments of one place on one path.  Fragments F and G of P
+%       are on one path when F's smaller node is on the chain of G's smaller
+%       node or of its reverse; a chain is named by its start.
+% (A chain with a node and its reverse has, halfway, a segment from a node
+% to its own reverse, case (a).)  c5_label(P,D,L): bit L of the value of the
+% start of (P,D)'s chain, carried along segments through the observations,
+% so the ground size is bits x (src + dst), with no pair of nodes.
+% tests/test_a5_encodings.py checks that both encodings give the same
+% candidate maps.
+% -----------------------------------------------------------------------------
+a5_by_chain :- a5 = 1, a5_walk = 0, a1 + a2 + a3 = 3.
+c5_kspan(2**B)   :- a5_by_chain, B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
+c5_value(P,D,V)  :- a5_by_chain, law(P,D,_), c5_kspan(S), V = P*S + D.
+c5_bits(B)       :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : c5_value(_,_,V) }.
+c5_one(P,D,L)    :- c5_value(P,D,V), c5_bits(B), L = 0..B-1, (V/(2**L))\2 = 1.
+c5_node(P,D)     :- a5_by_chain, new_place(P), law(P,D,_).
+c5_segment(T,X)  :- a5_by_chain, src(T,X,_,_).
+c5_entered(Q,E)  :- c5_segment(T,X), dst(T,X,Q,E).
+c5_start(P,D)    :- c5_node(P,D), not c5_entered(P,D).
+% (a)
+c5_src_place(T,X,P) :- a5_by_chain, src(T,X,P,_).
+:- c5_src_place(T,X,P), dst(T,X,P,_).
+% (b): reached from a start, one node after the other.
+c5_from_start(P,D) :- c5_start(P,D).
+c5_obs_started(T,X) :- src(T,X,P,D), c5_from_start(P,D).
+c5_from_start(Q,E) :- c5_obs_started(T,X), dst(T,X,Q,E).
+:- c5_node(P,D), not c5_from_start(P,D).
+% (c): the label is the start's value, bit by bit.
+c5_label(P,D,L)  :- c5_start(P,D), c5_one(P,D,L).
+c5_obs_label(T,X,L) :- src(T,X,P,D), c5_label(P,D,L).
+c5_label(Q,E,L)  :- c5_obs_label(T,X,L), dst(T,X,Q,E).
+c5_pair(P,A,B)   :- a5_by_chain, rev(P,A,A2), A < A2, rev(P,B1,B2), B1 < B2, A < B1,
+                    B = (B1;B2).
+c5_apart(P,A,B)  :- c5_pair(P,A,B), c5_label(P,A,L), not c5_label(P,B,L).
+c5_apart(P,A,B)  :- c5_pair(P,A,B), c5_label(P,B,L), not c5_label(P,A,L).
+:- c5_pair(P,A,B), new_place(P), not c5_apart(P,A,B).

@@ -111,7 +111,9 @@ class IncrementalAbducer:
     def __init__(self, consts: dict[str, int] | None = None) -> None:
         self._consts = consts
         self._history: list[Observations] = []
-        self._ctl = make_control(consts)
+        # A5 as a walk from each step's segment: the chain labels of the
+        # single-shot encoding change with every segment (topology.lp).
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1})
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
         self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
