@@ -28,6 +28,7 @@ asserts nothing and prints what it measures::
     python benchmarks/bench_abducer.py --cases office8 corridor100 --paths cli library
     python benchmarks/bench_abducer.py --write-facts DIR       # only write DIR/CASE.lp
     python benchmarks/bench_abducer.py --aliased               # aliased-office explored, counts on/off
+    python benchmarks/bench_abducer.py --cases office8 --office-seed 7   # a held-out office
 """
 from __future__ import annotations
 
@@ -81,11 +82,14 @@ def corridor_world(length_m: float = 12.0) -> GraphWorld:
     return GraphWorld(places, (corridor(places, 0, 1),), name="corridor")
 
 
-def make_case(name: str) -> Case:
-    """The facts and truth of a case name (``office14``, ``corridor1000``)."""
+def make_case(name: str, office_seed: int | None = None) -> Case:
+    """The facts and truth of a case name (``office14``, ``corridor1000``);
+    ``office_seed`` replaces the office's seed of :data:`OFFICES` (held-out
+    offices, never looked at while the encoding was designed)."""
     if name.startswith("office"):
         n = int(name[len("office"):])
-        office_seed, fact_seed = OFFICES[n]
+        office_seed, fact_seed = (OFFICES[n] if office_seed is None
+                                  else (office_seed, OFFICES[n][1]))
         world, route = office(n, office_seed)
         run = simulate(world, [route], seed=fact_seed)
     else:
@@ -164,11 +168,11 @@ def _work_explore(world_name: str, count: bool) -> dict:
             "final_count": counts[-1] if counts else None, "capped": any(run.capped)}
 
 
-def _worker(path: str, name: str) -> int:
+def _worker(path: str, name: str, office_seed: int | None) -> int:
     if path in ("explore", "explore-nocount"):
         print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
         return 0
-    case = make_case(name)
+    case = make_case(name, office_seed)
     work = {"cli": _work_cli, "library": _work_library, "online": _work_online}[path]
     print("result", json.dumps(work(case)), flush=True)
     return 0
@@ -184,10 +188,13 @@ class Measured(NamedTuple):
     status: str
 
 
-def measure(path: str, name: str, timeout: float, memory_gb: float) -> Measured:
+def measure(path: str, name: str, timeout: float, memory_gb: float,
+            office_seed: int | None = None) -> Measured:
     """Run one worker in a child; its wall time and peak RSS (the cli path's
     clingo runs in the worker's own child, which wait4 includes)."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", path, "--cases", name]
+    if office_seed is not None:
+        cmd += ["--office-seed", str(office_seed)]
 
     def limit() -> None:
         cap = int(memory_gb * 2**30)
@@ -244,11 +251,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write-facts", type=Path, metavar="DIR", help="only write DIR/CASE.lp")
     parser.add_argument("--aliased", action="store_true",
                         help=f"only explore {ALIASED} in the simulator, with and without counts")
+    parser.add_argument("--office-seed", type=int, metavar="S",
+                        help="every office with seed S instead of its own (held-out offices)")
     parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
-        return _worker(args.worker, args.cases[0])
+        return _worker(args.worker, args.cases[0], args.office_seed)
     if ALIASED in args.cases and not args.worker:
         parser.error(f"{ALIASED} is measured with --aliased")
     if args.aliased:
@@ -260,15 +269,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.write_facts is not None:
         args.write_facts.mkdir(parents=True, exist_ok=True)
         for name in args.cases:
-            (args.write_facts / f"{name}.lp").write_text(make_case(name).run.obs.to_text())
+            (args.write_facts / f"{name}.lp").write_text(make_case(name, args.office_seed).run.obs.to_text())
         return 0
     print(f"{'case':<13} {'path':<8} {'total s':>8} {'ground s':>8} {'solve s':>8} "
           f"{'step med':>8} {'step max':>8} {'steps':>6} {'peak MB':>8} {'places':>6} {'true':>5} status")
     for name in args.cases:
-        visits = len(make_case(name).run.place_of)
+        visits = len(make_case(name, args.office_seed).run.place_of)
         print(f"# {name}: {visits} visits", flush=True)
         for path in args.paths:
-            print(_row(name, path, measure(path, name, args.timeout, args.memory_gb)), flush=True)
+            m = measure(path, name, args.timeout, args.memory_gb, args.office_seed)
+            print(_row(name, path, m), flush=True)
     return 0
 
 
