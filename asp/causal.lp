@@ -48,9 +48,6 @@ dst(T,1,P,D) :- step(T), a3 = 1, left_by(T,V,I), rev(V,I,I2), node(V,I2,P,D), no
 % each new observation is compared with every earlier one (and the implied
 % observation of a travel with its observed one).
 % -----------------------------------------------------------------------------
-% One constraint per arrival node of the earlier observation (rather than
-% "some node is the arrival of both"), so that a known segment moves the
-% arrival at once: the solver propagates the place of T from it.
 same_src(T,X,U,Y) :- step(T), src(T,X,P,D), src(U,Y,P,D), 2*U+Y < 2*T+X.
-:- step(T), a2 = 1, same_src(T,X,U,Y), dst(U,Y,Q,E), not dst(T,X,Q,E).
-:- step(T), a2 = 1, same_src(T,X,U,Y), dst(T,X,Q,E), not dst(U,Y,Q,E).
+same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
+:- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
