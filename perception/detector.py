@@ -161,4 +161,5 @@ def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = 
     """The star of the place at `center_xy` from all the scans gathered in its neighbourhood
     (an LPM centred there); None when the LPM shows no place near that point."""
     lpm = build_lpm(scans_and_poses, center_xy, config.lpm)
-    return extract_star(lpm, center_xy, arrival_heading, config.skeleton, config.gateway, config.star)
+    return extract_star(lpm, center_xy, arrival_heading, config.skeleton, config.gateway, config.star,
+                        config.cores)

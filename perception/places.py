@@ -14,17 +14,28 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.gateways import GridFrame, _touches_unknown
+from perception.gateways import GridFrame, _touches_unknown, ray_to_obstacle
 from perception.skeleton import SkeletonGraph
 
 
 class PlaceCoreConfig(NamedTuple):
     """turn_deg: an edge turning more than this (over turn_window_m either side) holds a turn place.
-    min_arm_m: both sides of a turn must be at least this long."""
+    min_arm_m: both sides of a turn must be at least this long.
+    deadend_ahead: how an end of the medial axis is told to be a dead end (a wall seen) rather
+        than a corridor running into unexplored space. False (the old rule): no frontier within
+        about the corridor's width of the end node, in any direction. True: the rays fanned out
+        ahead of the end (``deadend_fan_deg`` either side of the axis' outward direction) end at
+        walls that were seen, in at least ``deadend_seen_share`` of them; unexplored space beside
+        the end (a smeared side wall, the unknown behind a side wall) then does not hide a dead
+        end whose end wall the robot faced.
+    """
 
     turn_deg: float = 50.0
     turn_window_m: float = 1.2
     min_arm_m: float = 1.0
+    deadend_ahead: bool = False
+    deadend_fan_deg: float = 45.0
+    deadend_seen_share: float = 0.75
 
 
 class PlaceCore(NamedTuple):
@@ -62,6 +73,37 @@ def split_sharp_turns(graph: SkeletonGraph, config: PlaceCoreConfig = PlaceCoreC
     return new_nodes
 
 
+def _dead_end(graph: SkeletonGraph, node: int, config: PlaceCoreConfig) -> bool:
+    """Whether the end node ``node`` of the medial axis ends at a seen wall (see PlaceCoreConfig)."""
+    rc = np.round(graph.nodes[node]).astype(int)
+    clearance = max(graph.node_clearance(node), 0.5)
+    if not config.deadend_ahead:
+        return not _touches_unknown(graph, rc, clearance)
+    return wall_seen_ahead(graph, node, config.deadend_fan_deg, config.deadend_seen_share)
+
+
+def wall_seen_ahead(graph: SkeletonGraph, node: int, fan_deg: float = 45.0, share: float = 0.75) -> bool:
+    """Do the rays from end node ``node``, fanned ``fan_deg`` either side of the direction in which
+    its edge leaves it outward, end at walls that were seen (an occupied cell within two cells of
+    where the ray is blocked), at least ``share`` of them? Rays that leave the grid or stop at
+    unexplored space count against."""
+    (eid,) = graph.incident(node)
+    path = graph.path_from(eid, node)
+    back = path[min(len(path) - 1, max(2, int(0.5 / graph.resolution)))]
+    here = graph.nodes[node]
+    outward = math.atan2(float(here[0] - back[0]), float(here[1] - back[1]))
+    reach = 3.0 * max(graph.node_clearance(node), 0.5) / graph.resolution + 4
+    h, w = graph.free.shape
+    seen = 0
+    angles = np.linspace(-math.radians(fan_deg), math.radians(fan_deg), 9)
+    for a in angles:
+        end, blocked = ray_to_obstacle(graph.blocked, here, outward + float(a), reach)
+        r, c = int(end[0]), int(end[1])
+        if blocked and 0 < r < h - 1 and 0 < c < w - 1:
+            seen += bool(graph.occupied[max(0, r - 2):r + 3, max(0, c - 2):c + 3].any())
+    return seen >= share * len(angles)
+
+
 def find_place_cores(graph: SkeletonGraph, frame: GridFrame,
                      config: PlaceCoreConfig = PlaceCoreConfig()) -> list[PlaceCore]:
     """Junction nodes, dead-end nodes (the corridor ends at a wall, not in unexplored space)
@@ -71,8 +113,7 @@ def find_place_cores(graph: SkeletonGraph, frame: GridFrame,
         deg = graph.degree(node)
         if deg >= 3:
             cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "junction"))
-        elif deg == 1 and not _touches_unknown(graph, np.round(graph.nodes[node]).astype(int),
-                                                 max(graph.node_clearance(node), 0.5)):
+        elif deg == 1 and _dead_end(graph, node, config):
             cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "deadend"))
     for node in split_sharp_turns(graph, config):
         cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "turn"))

@@ -36,7 +36,7 @@ from perception.angles import TAU, angle_diff, wrap_angle
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
-from perception.places import find_place_cores
+from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
 MIDLINE, LEFTWALL, RIGHTWALL, DEADEND, NONE = "midline", "leftwall", "rightwall", "deadend", "none"
@@ -106,6 +106,12 @@ class Star(NamedTuple):
         if len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates):
             return False
         return True
+
+    def ends_in_open_space(self) -> bool:
+        """A lone fragment whose inward dstate reads ``none``: the path ends in open space (a hall
+        entered from one corridor). :meth:`is_place` says no (it may also be a corridor running
+        into space not yet seen); a robot whose control law ended at a wall there knows better."""
+        return len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates)
 
 
 def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, reach_m: float) -> bool:
@@ -284,13 +290,14 @@ def star_at(graph: SkeletonGraph, frame: GridFrame, core: int, arrival_heading: 
 def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float | None = None,
                  skeleton_config: SkeletonConfig = SkeletonConfig(),
                  gateway_config: GatewayConfig = GatewayConfig(),
-                 star_config: StarConfig = StarConfig()) -> Star | None:
+                 star_config: StarConfig = StarConfig(),
+                 cores_config: PlaceCoreConfig = PlaceCoreConfig()) -> Star | None:
     """The star of the place nearest `near_xy` (default: the LPM centre), or None if the LPM shows
     no place there (see perception.places.find_place_cores)."""
     graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton_config)
     frame = GridFrame(lpm.origin, lpm.resolution)
     xy = near_xy if near_xy is not None else lpm.center
-    cores = find_place_cores(graph, frame)
+    cores = find_place_cores(graph, frame, cores_config)
     if not cores:
         return None
     core = min(cores, key=lambda c: math.hypot(c.xy[0] - xy[0], c.xy[1] - xy[1]))

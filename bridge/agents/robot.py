@@ -42,9 +42,17 @@ DEAD_END_OPEN_M = 2.0
 STAR_LPM_M = 16.0
 
 
-def star_config():
-    """perception's detector configuration with the LPM size for reading stars."""
+def detector_config() -> DetectorConfig:
+    """perception's detector configuration as the robot uses it: a dead end is
+    where the robot's scans saw the end wall ahead of the medial axis' end
+    (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside it."""
     base = DetectorConfig()
+    return base._replace(cores=base.cores._replace(deadend_ahead=True))
+
+
+def star_config() -> DetectorConfig:
+    """:func:`detector_config` with the LPM size for reading stars."""
+    base = detector_config()
     return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
 
 
@@ -237,18 +245,24 @@ class SimRobotAgent:
         self.buffer = []
         self.core = None
         self.star = None
-        self._detector = PlaceDetector()
+        self._detector = PlaceDetector(detector_config())
         length, axis = 0.0, heading
         for _ in range(max_stops):
             self.walled = False
             result = travel(self.robot, law, self._stop, axis=axis)
             length += result.distance
             axis = self._motion_heading(result.axis)
-            _check_travel(result, law, heading, length)
+            if result.reason == "blocked" and length >= START_BLOCKED_M:
+                # The law ended at a wall before the stop test was armed again
+                # (a restart within a metre or so of a hall's far wall): as at a
+                # wall ahead, the LPM decides what is here.
+                self.core, self.walled = (self.robot.odom.x, self.robot.odom.y), True
+            else:
+                _check_travel(result, law, heading, length)
             if self._arrived(axis):
                 return length, axis
             turn_to(self.robot, axis)
-            self._detector = PlaceDetector()
+            self._detector = PlaceDetector(detector_config())
             self.core = None
         raise ExploreError(f"no place found after {max_stops} stops along heading "
                            f"{math.degrees(heading):.0f} deg")
@@ -288,7 +302,11 @@ class SimRobotAgent:
         self._trim()
         self._recentre()
         star = star_from_scans(self.buffer, self.core, axis, star_config())
-        if star is not None and star.is_place() and not self._open_ahead(star, axis):
+        # At a wall the control law has ended: a distinctive state. A path that
+        # ends in open space there (a hall entered from its one corridor) is the
+        # place, though perception alone would not call it one.
+        place = star is not None and (star.is_place() or (self.walled and star.ends_in_open_space()))
+        if place and not self._open_ahead(star, axis):
             self.star = star
             return True
         if self.walled:
