@@ -156,6 +156,21 @@ def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: f
             yield core, star
 
 
+def stars_near(scans_and_poses, xy, arrival_heading: float | None = None,
+               config: DetectorConfig = DetectorConfig(), reach_m: float = 5.0) -> list[Star]:
+    """The stars of every place core (perception.places) within ``reach_m`` metres of ``xy``,
+    nearest first, from all the scans gathered so far (an LPM centred at ``xy``), numbered from
+    ``arrival_heading``; whether each is a place is for the caller to judge. What a robot
+    stopped by a wall asks: which of the places around it is the one it is in (the centre of a
+    hall whose far wall stopped it, rather than the nearest node of the hall's medial axis)."""
+    lpm = build_lpm(scans_and_poses, xy, config.lpm)
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    cores = find_place_cores(graph, frame, config.cores)
+    near = sorted((math.dist(c.xy, xy), c.node) for c in cores if math.dist(c.xy, xy) <= reach_m)
+    return [star_at(graph, frame, node, arrival_heading, config.gateway, config.star) for _, node in near]
+
+
 def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,
                     config: DetectorConfig = DetectorConfig()) -> Star | None:
     """The star of the place at `center_xy` from all the scans gathered in its neighbourhood

@@ -111,7 +111,12 @@ class Star(NamedTuple):
         """A lone fragment whose inward dstate reads ``none``: the path ends in open space (a hall
         entered from one corridor). :meth:`is_place` says no (it may also be a corridor running
         into space not yet seen); a robot whose control law ended at a wall there knows better."""
-        return len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates)
+        if len(self.dstates) != 2:
+            return False
+        inward = [d for d in self.dstates if not d.outward]
+        outward = [d for d in self.dstates if d.outward]
+        return (len(inward) == 1 and inward[0].law == NONE and len(outward) == 1
+                and outward[0].law in TRAVELABLE)
 
 
 def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, reach_m: float) -> bool:

@@ -10,7 +10,7 @@ import numpy as np
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
+from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans, stars_near
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise
@@ -37,6 +37,11 @@ WALL_AHEAD_M = 1.0
 #: A dead end read while the way ahead is open further than this (metres) is
 #: not the end yet.
 DEAD_END_OPEN_M = 2.0
+#: Metres: a robot stopped by a wall looks this far around it for the place it
+#: is in (the centre of a 7-8 m hall is 3-4 m from where its far wall stops it).
+WALL_PLACE_M = 5.0
+#: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
+ARRIVAL_TOL = math.radians(60.0)
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
 STAR_LPM_M = 16.0
@@ -289,6 +294,18 @@ class SimRobotAgent:
             return True
         return False
 
+    def _place_at_wall(self, axis: float):
+        """The star of the place the robot is in when its control law ended at
+        a wall and the LPM core nearest it is no place (a node of a hall's
+        medial axis by the far wall): the nearest core within WALL_PLACE_M
+        whose star is a place, or a path ending in open space, that the robot
+        can have arrived on along ``axis``; None when there is none."""
+        o = self.robot.odom
+        for star in stars_near(self.buffer, (o.x, o.y), axis, star_config(), WALL_PLACE_M):
+            if (star.is_place() or star.ends_in_open_space()) and _arrived_on(star, axis):
+                return star
+        return None
+
     def _arrived(self, axis: float) -> bool:
         """After a stop: when the place core lies on the travel's axis, go into
         the neighbourhood and read its star; True (the star kept) when it is
@@ -308,12 +325,25 @@ class SimRobotAgent:
         place = star is not None and (star.is_place() or (self.walled and star.ends_in_open_space()))
         if place and not self._open_ahead(star, axis):
             self.star = star
+        elif self.walled:
+            self.star = self._place_at_wall(axis)
+        if self.star is not None:
+            if self.walled:
+                self.goto(self.star.center)    # from the far wall into the place it bounds
+                self._record()
             return True
         if self.walled:
             raise ExploreError("the travel ran into a wall where perception sees no "
                                "place (an open hall's far wall?)")
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         return False
+
+
+def _arrived_on(star, axis: float) -> bool:
+    """Whether ``star`` has a dstate the robot, moving along ``axis``, can have
+    arrived on (within ARRIVAL_TOL of it, its reverse travelable)."""
+    return any(angle_diff(d.heading_rad, axis) < ARRIVAL_TOL
+               and star.dstates[d.reverse_index].law in TRAVEL_LAWS for d in star.dstates)
 
 
 def _check_travel(result, law: str, heading: float, length: float) -> None:
