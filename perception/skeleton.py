@@ -39,6 +39,9 @@ class SkeletonConfig(NamedTuple):
         arms of a wide open space such as an atrium).
     cluster_factor: two junctions closer than cluster_factor * their larger clearance are one junction.
     unknown_is_wall: unknown cells count as obstacles for clearance, gateway lines and laws.
+    min_frontier_m: frontier pieces (8-connected) of fewer cells than this many metres of grid
+        are no frontier: a gap of a few cells in a wall the scans met only at a grazing angle,
+        which no path fragment could leave through (0: every piece counts, the old rule).
     """
 
     min_clearance_m: float = 0.25
@@ -50,6 +53,7 @@ class SkeletonConfig(NamedTuple):
     spur_max_m: float = 2.0
     cluster_factor: float = 1.2
     unknown_is_wall: bool = True
+    min_frontier_m: float = 0.0
 
 
 class Edge(NamedTuple):
@@ -64,7 +68,7 @@ class SkeletonGraph:
     """Nodes (id -> (row, col) float position) and edges (id -> Edge) of the pruned medial axis."""
 
     def __init__(self, free: np.ndarray, occupied: np.ndarray, blocked: np.ndarray, clearance_m: np.ndarray,
-                 resolution: float):
+                 resolution: float, min_frontier_m: float = 0.0):
         self.free = free
         self.occupied = occupied
         self.blocked = blocked
@@ -77,6 +81,8 @@ class SkeletonGraph:
         border[[0, -1], :] = True
         border[:, [0, -1]] = True
         self.frontier = free & (ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool)) | border)
+        if min_frontier_m > 0:
+            self.frontier = _drop_small(self.frontier, int(round(min_frontier_m / resolution)))
         self.nodes: dict[int, np.ndarray] = {}
         self.edges: dict[int, Edge] = {}
         self._next_edge = 0
@@ -129,6 +135,17 @@ class SkeletonGraph:
         return int(self.frontier[window].sum()) >= max(3, int(0.3 / self.resolution))
 
 
+def _drop_small(mask: np.ndarray, min_cells: int) -> np.ndarray:
+    """``mask`` without its 8-connected pieces of fewer than ``min_cells`` cells."""
+    labels, n = ndimage.label(mask, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return mask
+    size = np.bincount(labels.ravel(), minlength=n + 1)
+    keep = size >= min_cells
+    keep[0] = False
+    return keep[labels]
+
+
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
@@ -169,7 +186,7 @@ def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
                          config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
     """Medial axis of the free space, as a pruned and clustered graph (see module docstring)."""
     free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
-    graph = SkeletonGraph(free, occupied, blocked, clearance, resolution)
+    graph = SkeletonGraph(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
     graph.nearest_obstacle = nearest  # (2, H, W): row and col of each cell's nearest blocked cell
     # the medial axis: the thinned free space (scikit-image skeletonize), with its clearance from the EDT
     skel = skeletonize(free) & (clearance >= config.min_clearance_m)
