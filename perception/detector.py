@@ -31,7 +31,10 @@ class DetectorConfig(NamedTuple):
     """analyse_every_m: travel between two analyses of the LPM (metres).
     recenter_m: the LPM follows the robot once it is this far from the grid centre.
     core_reach_m: a place core further than this from the robot is not considered.
-    keep_core_m: while in a place, a core this close to the place's core is the same place."""
+    keep_core_m: while in a place, a core this close to the place's core is the same place.
+    hall_ratio: a path running straight through a core this many times as far from the walls as
+        its gateways is a place too (Star.is_open_place: a hall the corridor crosses); 0: not
+        (the old rule)."""
 
     lpm: LpmConfig = LpmConfig()
     skeleton: SkeletonConfig = SkeletonConfig()
@@ -42,6 +45,13 @@ class DetectorConfig(NamedTuple):
     recenter_m: float = 1.0
     core_reach_m: float = 3.0
     keep_core_m: float = 1.2
+    hall_ratio: float = 0.0
+
+
+def is_place(star: Star | None, config: DetectorConfig = DetectorConfig()) -> bool:
+    """Whether ``star`` is a place: :meth:`Star.is_place`, or a hall the path runs straight
+    through (:meth:`Star.is_open_place` with the configuration's ``hall_ratio``)."""
+    return star is not None and (star.is_place() or star.is_open_place(config.hall_ratio))
 
 
 class DetectorState(NamedTuple):
@@ -152,7 +162,7 @@ def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: f
     near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach_m)
     for _, _, core in near:
         star = star_at(graph, frame, core.node, None, config.gateway, config.star)
-        if star.is_place():
+        if is_place(star, config):
             yield core, star
 
 

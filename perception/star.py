@@ -85,6 +85,7 @@ class Star(NamedTuple):
     dstates: tuple[StarDstate, ...]
     center: tuple[float, float]
     gateways: tuple[Gateway, ...]  # all gateways found, including those that open no fragment
+    core_clearance_m: float = 0.0  # metres from the core to the nearest obstacle (0: not known)
 
     @property
     def laws(self) -> tuple[str, ...]:
@@ -106,6 +107,16 @@ class Star(NamedTuple):
         if len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates):
             return False
         return True
+
+    def is_open_place(self, ratio: float) -> bool:
+        """A path running straight through open space: one fragment through (a plain corridor
+        by :meth:`is_plain_corridor`) whose core is at least ``ratio`` times as far from the walls
+        as its gateways are (a hall the corridor crosses: the gateways at its mouths bound a
+        place neighbourhood). ``ratio`` 0 or less: never."""
+        if ratio <= 0 or not self.is_plain_corridor():
+            return False
+        widest = max(d.gateway.clearance_m for d in self.dstates)
+        return self.core_clearance_m >= ratio * widest
 
     def ends_in_open_space(self) -> bool:
         """A lone fragment whose inward dstate reads ``none``: the path ends in open space (a hall
@@ -289,7 +300,8 @@ def star_at(graph: SkeletonGraph, frame: GridFrame, core: int, arrival_heading: 
             ) -> Star:
     """The star of the place whose core is skeleton node `core`."""
     gws = place_gateways(graph, core, frame, gateway_config)
-    return star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[core]), arrival_heading, star_config)
+    star = star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[core]), arrival_heading, star_config)
+    return star._replace(core_clearance_m=graph.node_clearance(core))
 
 
 def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float | None = None,

@@ -10,7 +10,8 @@ import numpy as np
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans, stars_near
+from perception.detector import (DetectorConfig, PlaceDetector, is_place, place_centre, star_from_scans,
+                                 stars_near)
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise
@@ -53,6 +54,9 @@ MIN_FRONTIER_M = 0.7
 #: A fragment's corridor running into unexplored space keeps at least this
 #: share of its gateway's clearance there (a hall's corner narrows to a point).
 OPEN_KEEP_RATIO = 0.6
+#: A corridor running straight through a core this many times as far from the
+#: walls as its gateways crosses a hall: a place (gateways bound it).
+HALL_RATIO = 1.5
 
 
 def detector_config() -> DetectorConfig:
@@ -60,9 +64,10 @@ def detector_config() -> DetectorConfig:
     where the robot's scans saw the end wall ahead of the medial axis' end
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
     it; a few unseen cells in a wall are no frontier (``min_frontier_m``); and
-    a corridor seen in part keeps its width up to the unknown (``open_keep_ratio``)."""
+    a corridor seen in part keeps its width up to the unknown (``open_keep_ratio``);
+    a hall the path runs straight through is a place (``hall_ratio``)."""
     base = DetectorConfig()
-    return base._replace(cores=base.cores._replace(deadend_ahead=True),
+    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
                          skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M),
                          gateway=base.gateway._replace(open_keep_ratio=OPEN_KEEP_RATIO))
 
@@ -314,7 +319,7 @@ class SimRobotAgent:
         can have arrived on along ``axis``; None when there is none."""
         o = self.robot.odom
         for star in stars_near(self.buffer, (o.x, o.y), axis, star_config(), WALL_PLACE_M):
-            if (star.is_place() or star.ends_in_open_space()) and _arrived_on(star, axis):
+            if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
                 return star
         return None
 
@@ -334,7 +339,8 @@ class SimRobotAgent:
         # At a wall the control law has ended: a distinctive state. A path that
         # ends in open space there (a hall entered from its one corridor) is the
         # place, though perception alone would not call it one.
-        place = star is not None and (star.is_place() or (self.walled and star.ends_in_open_space()))
+        place = is_place(star, star_config()) or (self.walled and star is not None
+                                                   and star.ends_in_open_space())
         if place and not self._open_ahead(star, axis):
             self.star = star
         elif self.walled:
