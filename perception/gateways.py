@@ -41,11 +41,6 @@ class GatewayConfig(NamedTuple):
         plateau_tol_m of the minimum over the next plateau_window_m of the edge.
     min_corridor_m: a gateway opens a path fragment only if a corridor continues this far beyond it.
     min_open_corridor_m: ... or this far and then runs into unexplored space or the LPM border.
-    open_keep_ratio: ... keeping, where its medial axis ends by unexplored space, at least this share
-        of the gateway's clearance (0: any, the old rule); else it opens no fragment, whatever the
-        ray along its heading finds. A corridor seen in part keeps its width up to the unknown;
-        the corner of a hall narrows to a point, where a wall seen at a grazing angle left a few
-        cells unseen.
     corridor_widen_ratio, corridor_widen_m: beyond the gateway the corridor's clearance stays below
         corridor_widen_ratio * the gateway's + corridor_widen_m; wider means a room, not a corridor.
     min_fragment_halfwidth_m: a gateway whose corridor beyond (median clearance along the edge)
@@ -63,7 +58,6 @@ class GatewayConfig(NamedTuple):
     plateau_window_m: float = 1.0
     min_corridor_m: float = 3.0
     min_open_corridor_m: float = 0.5
-    open_keep_ratio: float = 0.0
     corridor_widen_ratio: float = 1.8
     min_fragment_halfwidth_m: float = 0.4
     min_gateway_halfwidth_m: float = 0.55
@@ -194,9 +188,7 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
                   config: GatewayConfig) -> tuple[float, bool]:
     """How far a corridor of about the gateway's width goes on beyond it (the longest such walk
     along the skeleton, stopping where it widens into a room), and whether that walk ran into
-    unexplored space or the grid border (True) rather than ending at a wall (False); None when
-    it ran into unexplored space narrowed below ``open_keep_ratio`` of the gateway's clearance
-    (a corner, not a corridor)."""
+    unexplored space or the grid border (True) rather than ending at a wall (False)."""
     limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
 
     def walk(eid: int, node: int, path: np.ndarray, visited: frozenset, so_far: float) -> tuple[float, bool]:
@@ -208,15 +200,14 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
         if total >= config.min_corridor_m:
             return total, False
         if _touches_unknown(graph, path[-1], gw_clear):
-            narrowed = len(clear) and clear[-1] < config.open_keep_ratio * gw_clear
-            return total, (None if narrowed else True)
+            return total, True
         end_node = graph.other_end(eid, node)
         best = (total, False)
         for nxt in graph.incident(end_node):
             if nxt in visited:
                 continue
             got = walk(nxt, end_node, graph.path_from(nxt, end_node), visited | {nxt}, total)
-            if got[0] > best[0] or (got[0] == best[0] and got[1] and not best[1]):
+            if got[0] > best[0] or (got[0] == best[0] and got[1]):
                 best = got
             if best[0] >= config.min_corridor_m:
                 break
@@ -296,9 +287,7 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             local = path if offset == 0 else graph.path_from(eid_i, from_i)
             length, open_end = _continuation_path(graph, eid_i, from_i, local, i - offset, gw_clear, config)
             ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
-            if open_end is None:
-                open_end = False        # narrowed into a corner: no ray says otherwise
-            elif ray_length > length:
+            if ray_length > length:
                 length, open_end = ray_length, ray_open
             beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
             opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m

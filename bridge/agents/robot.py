@@ -49,11 +49,9 @@ STAR_LPM_M = 16.0
 
 
 #: Metres: a frontier piece shorter than this is a gap in a wall seen at a
-#: grazing angle (no fragment leaves through less than a 1.1 m gateway).
-MIN_FRONTIER_M = 0.7
-#: A fragment's corridor running into unexplored space keeps at least this
-#: share of its gateway's clearance there (a hall's corner narrows to a point).
-OPEN_KEEP_RATIO = 0.6
+#: grazing angle, not unexplored space a path leaves through (no fragment
+#: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
+MIN_FRONTIER_M = 1.0
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
@@ -64,12 +62,10 @@ def detector_config() -> DetectorConfig:
     where the robot's scans saw the end wall ahead of the medial axis' end
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
     it; a few unseen cells in a wall are no frontier (``min_frontier_m``); and
-    a corridor seen in part keeps its width up to the unknown (``open_keep_ratio``);
     a hall the path runs straight through is a place (``hall_ratio``)."""
     base = DetectorConfig()
     return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M),
-                         gateway=base.gateway._replace(open_keep_ratio=OPEN_KEEP_RATIO))
+                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M))
 
 
 def star_config() -> DetectorConfig:

@@ -1,0 +1,120 @@
+"""Where a travel ends in a random office beyond the tuned seeds (issue 13).
+
+Each case drives the simulated robot from a true place along one fragment by
+its control law, as :meth:`SimRobotAgent.leave` does in an exploration, and
+checks the star it reads where the travel ends against the world's ground
+truth (same size, same laws, the place it ends at within a metre of the true
+one). The worlds are random offices of the development set (seeds 3001 and
+up), never the held-out lists of ``benchmarks/bench_heldout.py``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bridge.agents.robot import SimRobotAgent, detector_config, star_config
+from perception.detector import star_from_scans
+from perception.lpm import Pose, make_scan
+from perception.places import PlaceCoreConfig, find_place_cores
+from perception.gateways import GridFrame
+from perception.lpm import build_lpm
+from perception.skeleton import build_skeleton_graph
+from sim.geometry import Pose as SimPose
+from sim.robot import Robot
+from sim.worlds import load
+
+
+def _travel(world_name: str, place: int, heading: float):
+    """Leave true place ``place`` of the world along ``heading`` (rad, world
+    frame) by midline; the robot (true pose) and the star it arrived at."""
+    world = load(world_name)
+    p = world.truth.places[place]
+    agent = SimRobotAgent(world, 0)
+    agent.robot = Robot(world, pose=SimPose(p.x, p.y, heading), seed=0)
+    agent.leave(heading, "midline")
+    return world, agent
+
+
+def _true_place_near(world, xy, radius: float = 1.0):
+    return world.truth.place_at(xy[0], xy[1], radius)
+
+
+@pytest.mark.parametrize("world_name, start, heading, end", [
+    # a hall at the end of its one corridor: star (midline, none), the far wall stops the robot
+    ("random-office:3:3002", 7, 0.0, 8),
+    # a hall the corridor runs straight through: star (midline, midline)
+    ("random-office:4:3002", 1, 0.0, 2),
+])
+def test_a_travel_into_a_hall_ends_at_the_hall_with_its_true_star(world_name, start, heading, end) -> None:
+    world, agent = _travel(world_name, start, heading)
+    pose = agent.robot.pose
+    assert _true_place_near(world, (pose.x, pose.y)) == end       # it drove to the hall's centre
+    true_laws = sorted(d.law for d in world.truth.places[end].star)
+    assert sorted(agent.star.laws) == true_laws
+
+
+def test_a_hall_crossed_straight_is_no_place_under_the_old_rule() -> None:
+    """The same stop read with perception's defaults (hall_ratio 0): a plain
+    corridor, as before this issue; the robot's configuration says place."""
+    world, agent = _travel("random-office:4:3002", 1, 0.0)
+    old = star_from_scans(agent.buffer, agent.star.center, 0.0,
+                          star_config()._replace(hall_ratio=0.0))
+    assert old is not None and old.is_plain_corridor() and not old.is_place()
+    assert old.is_open_place(star_config().hall_ratio)
+
+
+def _dead_end_scans():
+    """Scans of a robot driving east into the dead end of random-office:3:3001
+    (true place 2), robot seed 3 (its range noise leaves a few cells of a side
+    wall unseen near the end); returned with the last odometry position."""
+    world = load("random-office:3:3001")
+    robot = Robot(world, pose=SimPose(16.0, 0.0, 0.0), seed=3)
+    scans = []
+    while robot.pose.x < 21.4:
+        robot.step(0.5, 0.0)
+        s, o = robot.scan, robot.odom
+        scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+    return scans, (robot.odom.x, robot.odom.y)
+
+
+def test_a_dead_end_is_the_end_wall_seen_ahead() -> None:
+    scans, here = _dead_end_scans()
+    cfg = detector_config()
+    lpm = build_lpm(scans, here, cfg.lpm)
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    ahead = [c for c in find_place_cores(graph, frame, cfg.cores) if c.kind == "deadend"]
+    assert any(math.dist(c.xy, here) < 1.5 for c in ahead)
+    # the old rule (no frontier near the end, in any direction) misses it here
+    assert not [c for c in find_place_cores(graph, frame, PlaceCoreConfig()) if c.kind == "deadend"]
+    star = star_from_scans(scans, here, 0.0, star_config())
+    assert star is not None and sorted(star.laws) == ["deadend", "midline"]
+
+
+def test_a_corridor_into_unexplored_space_is_no_dead_end() -> None:
+    """The rule that finds the dead end must not call a corridor whose end the
+    scans have not reached one: the same drive stopped 6 m before the end."""
+    scans, _ = _dead_end_scans()
+    scans = scans[:8]
+    here = (scans[-1][1].x, scans[-1][1].y)
+    cfg = detector_config()
+    lpm = build_lpm(scans, here, cfg.lpm._replace(size_m=6.0))
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    for rule in (PlaceCoreConfig(), cfg.cores):
+        assert not [c for c in find_place_cores(graph, frame, rule) if c.kind == "deadend"
+                    and c.xy[0] > here[0]]
+
+
+def test_defaults_keep_the_old_perception() -> None:
+    """The new rules are configuration fields off by default (log replay shares these modules)."""
+    from perception.detector import DetectorConfig
+    base = DetectorConfig()
+    assert base.hall_ratio == 0.0 and not base.cores.deadend_ahead
+    assert base.skeleton.min_frontier_m == 0.0
+    robot = detector_config()
+    assert robot.hall_ratio > 1.0 and robot.cores.deadend_ahead
+    assert robot.skeleton.min_frontier_m > 0
+    assert np.isclose(star_config().lpm.size_m, 16.0)
