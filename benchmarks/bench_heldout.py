@@ -15,11 +15,19 @@ score and lowers the held-out one does not land.
 - ``HELD_OUT_WILD``: wild offices (``sim.wildoffice``) of sizes 3 and 4,
   seeds 2001-2002, both with the issue's widths (up to 4 m) and capped at
   3 m (``:3``), beyond the comfort band.
+- ``DEV``: the development set of the session that fixed halls, dead ends
+  and wall gaps (random offices 3:3001-3012 and 4:3001-3004, wild offices
+  3:3001-3003): its failures were looked at and fixed, so it is in-sample now.
+- ``FRESH``: random offices of sizes 3 to 6 with seeds 4001-4002, added with
+  the development set and explored first when the defaults were frozen (no
+  one had run them before): a second held-out list.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), run as a Dask task (``bridge.sweep``); the table
 goes to ``DIR/heldout.csv`` and a side-by-side summary is printed (markdown).
-``--quick``: the first world of each list only.
+``--quick``: the first world of each list only. ``--table CSV``: explore
+nothing; print the README's two tables (per set, per world) from a stored
+table such as ``docs/heldout.csv``.
 """
 from __future__ import annotations
 
@@ -29,7 +37,7 @@ import sys
 
 from bridge.sweep.engine import run_tasks
 from bridge.sweep.run import run_task
-from bridge.sweep.table import COLUMNS, markdown, rates, to_csv
+from bridge.sweep.table import COLUMNS, markdown, rates, read_csv, to_csv
 from bridge.sweep.tasks import expand
 
 IN_SAMPLE = ("random-office:3:11", "random-office:3:23", "random-office:3:58", "random-office:4:7",
@@ -38,7 +46,57 @@ IN_SAMPLE = ("random-office:3:11", "random-office:3:23", "random-office:3:58", "
 HELD_OUT = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (2001, 2002, 2003))
 HELD_OUT_WILD = tuple(f"wild-office:{size}:{seed}{cap}" for cap in ("", ":3") for size in (3, 4)
                       for seed in (2001, 2002))
-SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD}
+DEV = (tuple(f"random-office:3:{seed}" for seed in range(3001, 3013))
+       + tuple(f"random-office:4:{seed}" for seed in range(3001, 3005))
+       + tuple(f"wild-office:3:{seed}" for seed in range(3001, 3004)))
+FRESH = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (4001, 4002))
+SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
+        "dev": DEV, "fresh held-out": FRESH}
+
+
+#: How a run ended, in a few words, from the start of its status line.
+ENDINGS = (("the preferred map has no travelable", "done"),
+           ("the preferred map has unexplored dstates", "stopped: unexplored dstates out of reach"),
+           ("stopped after", "stopped: travel cap"),
+           ("the travel ran into a wall", "stopped: travel into a wall, no place seen"),
+           ("ended blocked", "stopped: travel blocked"), ("ended timeout", "stopped: travel timed out"),
+           ("no dstate the robot can have arrived on", "stopped: no dstate to have arrived on"),
+           ("error", "error"))
+SUMMARY = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")
+
+
+def ending(status: str) -> str:
+    """The few words of :data:`ENDINGS` for a run's status line (else the line itself)."""
+    return next((words for key, words in ENDINGS if key in status), status)
+
+
+def world_table(rows: list[dict]) -> str:
+    """One markdown line per run: counts beside the true ones, verdicts, how it ended."""
+    yes = {"1": "yes", "0": "no", "True": "yes", "False": "no", "": "no"}
+    lines = ["| world | set | places (true) | paths (true) | segments (true) | true map | unique "
+             "| trace splits | how it ended |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| `{r['world']}` | {r['set']} | {r['places']} ({r['true_places']}) | {r['paths']} "
+                     f"({r['true_paths']}) | {r['segments']} ({r['true_segments']}) | "
+                     f"{yes.get(str(r['correct']), r['correct'])} | {yes.get(str(r['unique']), r['unique'])} | "
+                     f"{r['splits'] or 0} | {ending(str(r['status']))} |")
+    return "\n".join(lines)
+
+
+def print_tables(path: str) -> int:
+    """Print the per-set and per-world tables of a stored held-out table."""
+    try:
+        rows = read_csv(path)
+    except (OSError, ValueError) as exc:
+        print(f"input error: --table: {exc}", file=sys.stderr)
+        return 2
+    if rows and "set" not in rows[0]:
+        print(f"input error: --table: {path}: no 'set' column (not a bench_heldout table)", file=sys.stderr)
+        return 2
+    print(markdown(rates(rows, ("set",)), SUMMARY))
+    print()
+    print(world_table(rows))
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -49,7 +107,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=None, help="local cluster workers (default: every core)")
     ap.add_argument("--max-travels", type=int, default=60)
     ap.add_argument("--out", default="out/heldout")
+    ap.add_argument("--table", default=None, help="print the tables of a stored heldout.csv; explore nothing")
     args = ap.parse_args(argv)
+    if args.table:
+        return print_tables(args.table)
     names = [s.strip() for s in args.sets.split(",") if s.strip()]
     if set(names) - set(SETS):
         print(f"input error: --sets: unknown {sorted(set(names) - set(SETS))}", file=sys.stderr)
@@ -73,8 +134,7 @@ def main(argv: list[str] | None = None) -> int:
         row["set"] = set_of[row["world"]]
     with open(os.path.join(args.out, "heldout.csv"), "w", encoding="utf-8") as handle:
         handle.write(to_csv(rows, ("set",) + COLUMNS))
-    cols = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")
-    print(markdown(rates(rows, ("set",)), cols))
+    print(markdown(rates(rows, ("set",)), SUMMARY))
     print()
     for row in rows:
         print(f"{row['set']:14s} {row['world']:24s} {row['places']}/{row['true_places']} places, "

@@ -118,3 +118,25 @@ def test_defaults_keep_the_old_perception() -> None:
     assert robot.hall_ratio > 1.0 and robot.cores.deadend_ahead
     assert robot.skeleton.min_frontier_m > 0
     assert np.isclose(star_config().lpm.size_m, 16.0)
+
+
+def _two_place_map(far_star: tuple[str, ...], reverses: dict) -> "TopoMap":
+    """Place 0 (a dead end) joined to place 1 by one segment along dstate 1 of each."""
+    from bridge.abduce.topomap import Segment, TopoMap
+    return TopoMap(place_of={0: 0, 1: 1}, rotation={0: 0, 1: 0},
+                   segments=(Segment(0, 1, 1, 1), Segment(1, 1, 0, 1)), paths=(),
+                   stars={0: ("deadend", "midline"), 1: far_star},
+                   reverses={(0, 0): 1, (0, 1): 0, **reverses})
+
+
+def test_a_run_left_with_fragments_no_law_follows_does_not_say_it_is_done() -> None:
+    """A star reading ``none`` both ways along a fragment (a corridor wider than
+    the law band) leaves the map possibly incomplete: the stop says so."""
+    from bridge.agents.navigation import STOP_DONE, STOP_UNTRAVELABLE, no_departure_reason, untravelable
+    wide = _two_place_map(("none", "midline", "none", "deadend"),
+                          {(1, 0): 2, (1, 2): 0, (1, 1): 3, (1, 3): 1})
+    assert untravelable(wide) == [(1, 0), (1, 2)]
+    assert no_departure_reason(wide).startswith(STOP_UNTRAVELABLE)
+    # a path that ends in a hall: its inward ``none`` has a travelable reverse; done
+    hall = _two_place_map(("none", "midline"), {(1, 0): 1, (1, 1): 0})
+    assert untravelable(hall) == [] and no_departure_reason(hall) == STOP_DONE

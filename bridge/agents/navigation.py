@@ -14,6 +14,9 @@ from bridge.facts.schema import TRAVEL_LAWS, Observations
 STOP_DONE = "the preferred map has no travelable dstate without a segment"
 #: Why it ends when dstates are left that no way through the map reaches.
 STOP_UNREACHABLE = "the preferred map has unexplored dstates the robot cannot reach through it"
+#: Why it ends when nothing travelable is left but fragments no control law
+#: follows are (open space beyond a gateway): the map may be incomplete.
+STOP_UNTRAVELABLE = "the preferred map has fragments no control law follows (open space), left untravelled"
 #: Metres: the segment weight in bids before any travel was measured.
 DEFAULT_SEGMENT_M = 10.0
 
@@ -25,15 +28,32 @@ def unexplored(topo: TopoMap) -> list[tuple[int, int]]:
             if law in TRAVEL_LAWS and (p, d) not in left]
 
 
+def untravelable(topo: TopoMap) -> list[tuple[int, int]]:
+    """Place dstates of fragments no control law follows either way: a dstate
+    reading ``none`` whose reverse is not travelable either (a corridor wider
+    than the law band, open space beyond a gateway). The inward ``none`` of a
+    path ending in a hall has a travelable reverse and is not one."""
+    return [(p, d) for p in topo.places for d, law in enumerate(topo.stars[p])
+            if law == "none" and topo.stars[p][topo.reverses.get((p, d), d)] not in TRAVEL_LAWS]
+
+
+def _listed(nodes: list[tuple[int, int]]) -> str:
+    return ", ".join(f"({p},{d})" for p, d in nodes[:6]) + (" ..." if len(nodes) > 6 else "")
+
+
 def no_departure_reason(topo: TopoMap) -> str:
     """Why :func:`next_departure` found nothing: the map is complete
-    (STOP_DONE), or unexplored dstates are left out of reach (STOP_UNREACHABLE,
-    naming them), which the run must say rather than claim it is done."""
+    (STOP_DONE); unexplored dstates are left out of reach (STOP_UNREACHABLE,
+    naming them); or fragments that no control law follows are left
+    (STOP_UNTRAVELABLE, naming them): the last two the run must say rather
+    than claim it is done."""
     todo = unexplored(topo)
-    if not todo:
-        return STOP_DONE
-    listed = ", ".join(f"({p},{d})" for p, d in todo[:6]) + (" ..." if len(todo) > 6 else "")
-    return f"{STOP_UNREACHABLE}: {listed}"
+    if todo:
+        return f"{STOP_UNREACHABLE}: {_listed(todo)}"
+    left = untravelable(topo)
+    if left:
+        return f"{STOP_UNTRAVELABLE}: {_listed(left)}"
+    return STOP_DONE
 
 
 def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:

@@ -23,7 +23,8 @@ from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import STOP_DONE, first_step, known_segment, map_graph, unexplored
+from bridge.agents.navigation import (STOP_DONE, first_step, known_segment, map_graph, no_departure_reason,
+                                      unexplored)
 from bridge.agents.robot import ExploreError, arriving_travel
 from bridge.agents.team.members import (
     FRAME_SHIFT_M,
@@ -42,6 +43,16 @@ from bridge.agents.team.verification import Check, eligible_auction, verificatio
 from bridge.facts.visit import visit_facts
 from bridge.report.truth import VISIT_RADIUS_M
 from sim.noise import SimNoise
+
+
+def _done_reason(topo: TopoMap, verified: bool) -> str:
+    """Why a team run with nothing left to travel ends: STOP_DONE (and every
+    segment travelled by two traces, when ``verified``), or the fragments no
+    control law follows that it leaves (navigation.no_departure_reason)."""
+    reason = no_departure_reason(topo)
+    if reason != STOP_DONE:
+        return reason
+    return STOP_DONE + (" and every segment was travelled by two traces" if verified else "")
 
 
 def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispersed",
@@ -87,8 +98,7 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if not todo and not checks:
             if team.start_visit_pending(now):
                 continue
-            run.stopped = STOP_DONE + (" and every segment was travelled by two traces"
-                                       if verify and len(run.members) > 1 else "")
+            run.stopped = _done_reason(topo, verify and len(run.members) > 1)
             break
         if team.travels >= max_travels:
             run.stopped = f"stopped after {max_travels} travels"
