@@ -61,6 +61,7 @@ ENDINGS = (("the preferred map has no travelable", "done"),
            ("the travel ran into a wall", "stopped: travel into a wall, no place seen"),
            ("ended blocked", "stopped: travel blocked"), ("ended timeout", "stopped: travel timed out"),
            ("no dstate the robot can have arrived on", "stopped: no dstate to have arrived on"),
+           ("fragments no control law follows", "stopped: fragments no law follows left"),
            ("error", "error"))
 SUMMARY = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")
 
