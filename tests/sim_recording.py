@@ -9,7 +9,7 @@ itself is unchanged and runs exactly as without it.
 from __future__ import annotations
 
 import contextlib
-from typing import Iterator
+from typing import Callable, Iterator
 
 from perception.carmen import LaserRecord
 from perception.lpm import Pose, make_scan
@@ -35,3 +35,14 @@ def recording() -> Iterator[list[LaserRecord]]:
         yield records
     finally:
         Robot._sense = sense
+
+
+def straight_scans(robot: Robot, keep_going: Callable[[Robot], bool], speed: float = 0.5):
+    """Drive ``robot`` straight ahead at ``speed`` m/s while ``keep_going(robot)``:
+    the (perception Scan, odometry Pose) of every step, and the last odometry position."""
+    scans = []
+    while keep_going(robot):
+        robot.step(speed, 0.0)
+        s, o = robot.scan, robot.odom
+        scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
+    return scans, (robot.odom.x, robot.odom.y)

@@ -16,14 +16,14 @@ import pytest
 
 from bridge.agents.robot import SimRobotAgent, detector_config, star_config
 from perception.detector import star_from_scans
-from perception.lpm import Pose, make_scan
-from perception.places import PlaceCoreConfig, find_place_cores
 from perception.gateways import GridFrame
 from perception.lpm import build_lpm
+from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import build_skeleton_graph
 from sim.geometry import Pose as SimPose
 from sim.robot import Robot
 from sim.worlds import load
+from tests.sim_recording import straight_scans
 
 
 def _travel(world_name: str, place: int, heading: float):
@@ -71,24 +71,23 @@ def _dead_end_scans():
     wall unseen near the end); returned with the last odometry position."""
     world = load("random-office:3:3001")
     robot = Robot(world, pose=SimPose(16.0, 0.0, 0.0), seed=3)
-    scans = []
-    while robot.pose.x < 21.4:
-        robot.step(0.5, 0.0)
-        s, o = robot.scan, robot.odom
-        scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
-    return scans, (robot.odom.x, robot.odom.y)
+    return straight_scans(robot, lambda r: r.pose.x < 21.4)
+
+
+def _dead_ends(scans, here, rule: PlaceCoreConfig, lpm_m: float | None = None) -> list:
+    """The dead-end cores that ``rule`` finds in the robot's LPM of ``scans`` centred at ``here``."""
+    cfg = detector_config()
+    lpm = build_lpm(scans, here, cfg.lpm if lpm_m is None else cfg.lpm._replace(size_m=lpm_m))
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    return [c for c in find_place_cores(graph, frame, rule) if c.kind == "deadend"]
 
 
 def test_a_dead_end_is_the_end_wall_seen_ahead() -> None:
     scans, here = _dead_end_scans()
-    cfg = detector_config()
-    lpm = build_lpm(scans, here, cfg.lpm)
-    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
-    frame = GridFrame(lpm.origin, lpm.resolution)
-    ahead = [c for c in find_place_cores(graph, frame, cfg.cores) if c.kind == "deadend"]
-    assert any(math.dist(c.xy, here) < 1.5 for c in ahead)
+    assert any(math.dist(c.xy, here) < 1.5 for c in _dead_ends(scans, here, detector_config().cores))
     # the old rule (no frontier near the end, in any direction) misses it here
-    assert not [c for c in find_place_cores(graph, frame, PlaceCoreConfig()) if c.kind == "deadend"]
+    assert not _dead_ends(scans, here, PlaceCoreConfig())
     star = star_from_scans(scans, here, 0.0, star_config())
     assert star is not None and sorted(star.laws) == ["deadend", "midline"]
 
@@ -99,13 +98,8 @@ def test_a_corridor_into_unexplored_space_is_no_dead_end() -> None:
     scans, _ = _dead_end_scans()
     scans = scans[:8]
     here = (scans[-1][1].x, scans[-1][1].y)
-    cfg = detector_config()
-    lpm = build_lpm(scans, here, cfg.lpm._replace(size_m=6.0))
-    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
-    frame = GridFrame(lpm.origin, lpm.resolution)
-    for rule in (PlaceCoreConfig(), cfg.cores):
-        assert not [c for c in find_place_cores(graph, frame, rule) if c.kind == "deadend"
-                    and c.xy[0] > here[0]]
+    for rule in (PlaceCoreConfig(), detector_config().cores):
+        assert not [c for c in _dead_ends(scans, here, rule, lpm_m=6.0) if c.xy[0] > here[0]]
 
 
 def test_defaults_keep_the_old_perception() -> None:

@@ -13,21 +13,16 @@ import math
 
 from bridge.agents.robot import star_config
 from perception.detector import star_from_scans
-from perception.lpm import Pose, make_scan
 from sim.geometry import Pose as SimPose
 from sim.robot import Robot
 from sim.worlds import load
+from tests.sim_recording import straight_scans
 
 
 def _approach_scans():
     world = load("random-office:3:11")
     robot = Robot(world, pose=SimPose(23.1, 8.0, -math.pi / 2), seed=0)
-    scans = []
-    while robot.odom.y > 0.3:
-        robot.step(0.5, 0.0)
-        s, o = robot.scan, robot.odom
-        scans.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
-    return scans, (robot.odom.x, robot.odom.y)
+    return straight_scans(robot, lambda r: r.odom.y > 0.3)
 
 
 def test_hall_centre_reached_from_a_corridor_is_a_place() -> None:
