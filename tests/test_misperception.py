@@ -15,7 +15,9 @@ the robot faces on arrival; headings are true world headings (no drift).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
+import io
 import json
 import subprocess
 import sys
@@ -27,10 +29,10 @@ import pytest
 
 from asp_cases import visit
 from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
-from bridge.abduce.online import abduce_online
+from bridge.abduce.online import abduce_online, add_visit_online
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
-from bridge.facts.schema import parse_text
+from bridge.facts.schema import parse_file, parse_text
 
 EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
 LPM_EXAMPLES = [e for e in EXAMPLES if not e.startswith("views")]
@@ -47,6 +49,12 @@ def tee(v: int) -> str:
     north (none beyond: deadend), east, south (the stem), west."""
     return visit(v, ["deadend", "midline", "midline", "midline"], [(0, 2), (1, 3)],
                  [90, 0, 270, 180])
+
+
+def plus(v: int) -> str:
+    """The crossing of these cases, reached facing west: west, north, east,
+    south, all corridors."""
+    return visit(v, ["midline"] * 4, [(0, 2), (1, 3)], [180, 90, 0, 270])
 
 
 # The Y junction: a through corridor north-south and a branch to the
@@ -124,6 +132,15 @@ CASES: dict[str, Case] = {
         wye(0, 90) + "travel(0,0,0).\n" + dead_end(1, 90) + "travel(1,1,1).\n"
         + wye(2, 270) + "travel(2,3,0).\n" + dead_end(3, 40),
         (2, "arrival(0)"), {0: 0, 1: 1, 2: 0, 3: 3}),
+    # M7: from a crossing west to a dead end; back east, the robot passes
+    # the crossing without a visit and stops at a dead end beyond it, then
+    # comes back west to the crossing. A2 and A3 send the way back from the
+    # west dead end to the crossing, which is no dead end (and a phantom
+    # cannot turn back): only the travel 1 -> 2 passing a place explains it.
+    "passed": Case(
+        plus(0) + "travel(0,0,0).\n" + dead_end(1, 180) + "travel(1,1,0).\n"
+        + dead_end(2, 0) + "travel(2,1,0).\n" + plus(3),
+        (2, "passed"), {0: 0, 1: 1, 2: 2, 3: 0}),
 }
 
 
@@ -219,15 +236,25 @@ def _entry_without_misperception() -> str:
     return handle.name
 
 
+def _facts_file(example: str) -> Path:
+    """An example of asp/examples, or a fixture of tests/data/asp (real-log facts)."""
+    fixture = Path(__file__).resolve().parent / "data" / "asp" / f"{example}.lp"
+    return fixture if fixture.exists() else ASP_DIR / "examples" / f"{example}.lp"
+
+
+#: Real-log facts no map explains as read (the M7 hooks must add nothing when off).
+REAL_FIXTURES = ["freiburg_head"]
+
+
 def _answers(entry: str, example: str, *args: str) -> list[tuple[str, ...]]:
-    proc = subprocess.run([sys.executable, "-m", "clingo", entry, str(ASP_DIR / "examples" / f"{example}.lp"),
+    proc = subprocess.run([sys.executable, "-m", "clingo", entry, str(_facts_file(example)),
                            "--outf=2", *args], capture_output=True, text=True, timeout=300)
     data = json.loads(proc.stdout)
     return sorted(tuple(sorted(w["Value"])) + tuple(f"cost={w.get('Costs')}" for _ in [0])
                   for w in data["Call"][0].get("Witnesses", []))
 
 
-@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("example", LPM_EXAMPLES + REAL_FIXTURES)
 @pytest.mark.parametrize("a7", ["1", "0"])
 def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) -> None:
     bare = _entry_without_misperception()
@@ -235,12 +262,12 @@ def test_switch_off_leaves_every_candidate_map_unchanged(example: str, a7: str) 
     assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
 
 
-@pytest.mark.parametrize("example", EXAMPLES)
+@pytest.mark.parametrize("example", EXAMPLES + REAL_FIXTURES)
 def test_switch_off_leaves_every_preferred_map_unchanged(example: str) -> None:
     # The view examples have a great many optimal maps: compare the first
     # optimum found and its cost there (the same program gives the same run).
     bare = _entry_without_misperception()
-    args = (("-n", "0", "--opt-mode=optN", "--quiet=1") if example in LPM_EXAMPLES
+    args = (("-n", "0", "--opt-mode=optN", "--quiet=1") if not example.startswith("views")
             else ("--opt-mode=opt", "--quiet=1", "-c", "v_display=0"))
     assert _answers(str(ASP_DIR / "ssh.lp"), example, *args) == _answers(bare, example, *args)
 
@@ -329,6 +356,9 @@ def test_map_json_lists_what_the_map_judged_wrong() -> None:
     phantom = solve(parse_text(CASES["phantom"].facts), consts={"misperception": 1})
     assert map_json(phantom, visits=4, travels=3)["misperceived"] == [{"visit": 1, "kind": "phantom"}]
     assert all(1 not in place["visits"] for place in map_json(phantom, visits=4, travels=3)["places"])
+    passed = solve(parse_text(CASES["passed"].facts), consts={"misperception": 1})
+    assert map_json(passed, visits=4, travels=3)["misperceived"] == [{"visit": 2, "kind": "passed"}]
+    assert passed.map.misperceived[0].describe().startswith("visit 2 was reached by a travel that passed")
 
 
 def test_solve_prints_one_line_per_misperceived_item(tmp_path: Path) -> None:
@@ -349,3 +379,65 @@ def test_explore_refuses_misperception_where_it_is_not_wired(tmp_path: Path) -> 
                            str(tmp_path), "--robots", "2", "--misperception", "on"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "one robot in lpm mode only" in proc.stderr
+
+
+# ------------------------------------------------------- M7 online, a real log
+
+def test_online_driver_opens_m7_only_where_nothing_else_explains() -> None:
+    # The driver closes each new travel to M7; at visit 3 no map explains
+    # the visits, so it opens the latest travels (3, then 2 and 3) and keeps
+    # open only the one the preferred map passes.
+    case = CASES["passed"]
+    obs = parse_text(case.facts)
+    abducer = IncrementalAbducer({"misperception": 1})
+    out = io.StringIO()
+    for v in obs.visits():
+        result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=10, out=out)
+        assert not split and result.map is not None
+    assert result.map.misperceived == _expected(case) and result.unique
+    closed = {a.arguments[0].number: on for a, on in abducer.externals.items()}
+    assert closed == {1: True, 2: False, 3: True}
+    assert "visit 3: no map explains it by misread places; the travel into visit(s) [2] passed" in out.getvalue()
+
+
+def test_m7_is_not_used_online_when_another_kind_explains() -> None:
+    # Every other kind's case: the online driver never opens a travel.
+    for kind in sorted(set(CASES) - {"passed"}):
+        obs = parse_text(CASES[kind].facts)
+        abducer = IncrementalAbducer({"misperception": 1})
+        for v in obs.visits():
+            add_visit_online(abducer, obs.for_visit(v), count=False, cap=1, out=None)
+        assert all(abducer.externals.values()), kind
+
+
+FREIBURG_HEAD = Path(__file__).resolve().parent / "data" / "asp" / "freiburg_head.lp"
+
+
+def test_a_real_log_head_is_replayed_without_a_split() -> None:
+    # Freiburg 079, first 12 visits: split at visits 3, 7 and 11 by M1-M6
+    # alone. With M7 no split, and the online driver (M7 only where nothing
+    # else explains, the latest travels first) reaches the single-shot
+    # optimum's cost (M7 free everywhere), with some travel passed.
+    obs = parse_file(str(FREIBURG_HEAD))
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], consts={"misperception": 1},
+                        out=None, count=False)
+    assert run.cuts == []
+    assert any(m.kind == "passed" for m in run.result.map.misperceived)
+    single = solve(obs, consts={"misperception": 1})
+    assert solve(obs).map is None and run.result.cost == single.cost
+    off = abduce_online([obs.for_visit(v) for v in obs.visits()], out=None, count=False)
+    assert off.cuts                     # with the switch off the trace is still split
+
+
+def test_a_passed_travel_keeps_the_trace_where_a_split_would_fold() -> None:
+    # M7 drops the travel's segment but keeps the trace: A7 still compares
+    # the east dead end (visit 2) with the west one (visit 1), whose headings
+    # are opposite, so they are two places. Split at visit 2 instead (a
+    # kidnap: no A7 across), the two dead ends and both crossings fold into
+    # two places.
+    obs = parse_text(CASES["passed"].facts)
+    passed = solve(obs, consts={"misperception": 1}).map
+    assert passed.num_places == 3
+    split = dataclasses.replace(obs, travels=[t for t in obs.travels if t.to_visit != 2])
+    folded = solve(split).map
+    assert folded.num_places == 2 and folded.place_of[2] == 1
