@@ -36,7 +36,7 @@ from perception.angles import TAU, angle_diff, wrap_angle
 from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
-from perception.places import find_place_cores
+from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
 MIDLINE, LEFTWALL, RIGHTWALL, DEADEND, NONE = "midline", "leftwall", "rightwall", "deadend", "none"
@@ -85,6 +85,7 @@ class Star(NamedTuple):
     dstates: tuple[StarDstate, ...]
     center: tuple[float, float]
     gateways: tuple[Gateway, ...]  # all gateways found, including those that open no fragment
+    core_clearance_m: float = 0.0  # metres from the core to the nearest obstacle (0: not known)
 
     @property
     def laws(self) -> tuple[str, ...]:
@@ -106,6 +107,27 @@ class Star(NamedTuple):
         if len(self.dstates) == 2 and any(d.law == NONE and not d.outward for d in self.dstates):
             return False
         return True
+
+    def is_open_place(self, ratio: float) -> bool:
+        """A path running straight through open space: one fragment through (a plain corridor
+        by :meth:`is_plain_corridor`) whose core is at least ``ratio`` times as far from the walls
+        as its gateways are (a hall the corridor crosses: the gateways at its mouths bound a
+        place neighbourhood). ``ratio`` 0 or less: never."""
+        if ratio <= 0 or not self.is_plain_corridor():
+            return False
+        widest = max(d.gateway.clearance_m for d in self.dstates)
+        return self.core_clearance_m >= ratio * widest
+
+    def ends_in_open_space(self) -> bool:
+        """A lone fragment whose inward dstate reads ``none``: the path ends in open space (a hall
+        entered from one corridor). :meth:`is_place` says no (it may also be a corridor running
+        into space not yet seen); a robot whose control law ended at a wall there knows better."""
+        if len(self.dstates) != 2:
+            return False
+        inward = [d for d in self.dstates if not d.outward]
+        outward = [d for d in self.dstates if d.outward]
+        return (len(inward) == 1 and inward[0].law == NONE and len(outward) == 1
+                and outward[0].law in TRAVELABLE)
 
 
 def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, reach_m: float) -> bool:
@@ -278,19 +300,21 @@ def star_at(graph: SkeletonGraph, frame: GridFrame, core: int, arrival_heading: 
             ) -> Star:
     """The star of the place whose core is skeleton node `core`."""
     gws = place_gateways(graph, core, frame, gateway_config)
-    return star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[core]), arrival_heading, star_config)
+    star = star_from_gateways(graph, frame, gws, frame.to_world(graph.nodes[core]), arrival_heading, star_config)
+    return star._replace(core_clearance_m=graph.node_clearance(core))
 
 
 def extract_star(lpm: LocalPerceptualModel, near_xy=None, arrival_heading: float | None = None,
                  skeleton_config: SkeletonConfig = SkeletonConfig(),
                  gateway_config: GatewayConfig = GatewayConfig(),
-                 star_config: StarConfig = StarConfig()) -> Star | None:
+                 star_config: StarConfig = StarConfig(),
+                 cores_config: PlaceCoreConfig = PlaceCoreConfig()) -> Star | None:
     """The star of the place nearest `near_xy` (default: the LPM centre), or None if the LPM shows
     no place there (see perception.places.find_place_cores)."""
     graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton_config)
     frame = GridFrame(lpm.origin, lpm.resolution)
     xy = near_xy if near_xy is not None else lpm.center
-    cores = find_place_cores(graph, frame)
+    cores = find_place_cores(graph, frame, cores_config)
     if not cores:
         return None
     core = min(cores, key=lambda c: math.hypot(c.xy[0] - xy[0], c.xy[1] - xy[1]))
