@@ -31,7 +31,10 @@ class DetectorConfig(NamedTuple):
     """analyse_every_m: travel between two analyses of the LPM (metres).
     recenter_m: the LPM follows the robot once it is this far from the grid centre.
     core_reach_m: a place core further than this from the robot is not considered.
-    keep_core_m: while in a place, a core this close to the place's core is the same place."""
+    keep_core_m: while in a place, a core this close to the place's core is the same place.
+    hall_ratio: a path running straight through a core this many times as far from the walls as
+        its gateways is a place too (Star.is_open_place: a hall the corridor crosses); 0: not
+        (the old rule)."""
 
     lpm: LpmConfig = LpmConfig()
     skeleton: SkeletonConfig = SkeletonConfig()
@@ -42,6 +45,13 @@ class DetectorConfig(NamedTuple):
     recenter_m: float = 1.0
     core_reach_m: float = 3.0
     keep_core_m: float = 1.2
+    hall_ratio: float = 0.0
+
+
+def is_place(star: Star | None, config: DetectorConfig = DetectorConfig()) -> bool:
+    """Whether ``star`` is a place: :meth:`Star.is_place`, or a hall the path runs straight
+    through (:meth:`Star.is_open_place` with the configuration's ``hall_ratio``)."""
+    return star is not None and (star.is_place() or star.is_open_place(config.hall_ratio))
 
 
 class DetectorState(NamedTuple):
@@ -152,8 +162,23 @@ def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: f
     near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach_m)
     for _, _, core in near:
         star = star_at(graph, frame, core.node, None, config.gateway, config.star)
-        if star.is_place():
+        if is_place(star, config):
             yield core, star
+
+
+def stars_near(scans_and_poses, xy, arrival_heading: float | None = None,
+               config: DetectorConfig = DetectorConfig(), reach_m: float = 5.0) -> list[Star]:
+    """The stars of every place core (perception.places) within ``reach_m`` metres of ``xy``,
+    nearest first, from all the scans gathered so far (an LPM centred at ``xy``), numbered from
+    ``arrival_heading``; whether each is a place is for the caller to judge. What a robot
+    stopped by a wall asks: which of the places around it is the one it is in (the centre of a
+    hall whose far wall stopped it, rather than the nearest node of the hall's medial axis)."""
+    lpm = build_lpm(scans_and_poses, xy, config.lpm)
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
+    frame = GridFrame(lpm.origin, lpm.resolution)
+    cores = find_place_cores(graph, frame, config.cores)
+    near = sorted((math.dist(c.xy, xy), c.node) for c in cores if math.dist(c.xy, xy) <= reach_m)
+    return [star_at(graph, frame, node, arrival_heading, config.gateway, config.star) for _, node in near]
 
 
 def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,
@@ -161,4 +186,5 @@ def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = 
     """The star of the place at `center_xy` from all the scans gathered in its neighbourhood
     (an LPM centred there); None when the LPM shows no place near that point."""
     lpm = build_lpm(scans_and_poses, center_xy, config.lpm)
-    return extract_star(lpm, center_xy, arrival_heading, config.skeleton, config.gateway, config.star)
+    return extract_star(lpm, center_xy, arrival_heading, config.skeleton, config.gateway, config.star,
+                        config.cores)

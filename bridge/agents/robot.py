@@ -10,7 +10,8 @@ import numpy as np
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import DetectorConfig, PlaceDetector, place_centre, star_from_scans
+from perception.detector import (DetectorConfig, PlaceDetector, is_place, place_centre, star_from_scans,
+                                 stars_near)
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise
@@ -37,14 +38,39 @@ WALL_AHEAD_M = 1.0
 #: A dead end read while the way ahead is open further than this (metres) is
 #: not the end yet.
 DEAD_END_OPEN_M = 2.0
+#: Metres: a robot stopped by a wall looks this far around it for the place it
+#: is in (the centre of a 7-8 m hall is 3-4 m from where its far wall stops it).
+WALL_PLACE_M = 5.0
+#: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
+ARRIVAL_TOL = math.radians(60.0)
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
 STAR_LPM_M = 16.0
 
 
-def star_config():
-    """perception's detector configuration with the LPM size for reading stars."""
+#: Metres: a frontier piece shorter than this is a gap in a wall seen at a
+#: grazing angle, not unexplored space a path leaves through (no fragment
+#: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
+MIN_FRONTIER_M = 1.0
+#: A corridor running straight through a core this many times as far from the
+#: walls as its gateways crosses a hall: a place (gateways bound it).
+HALL_RATIO = 1.5
+
+
+def detector_config() -> DetectorConfig:
+    """perception's detector configuration as the robot uses it: a dead end is
+    where the robot's scans saw the end wall ahead of the medial axis' end
+    (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
+    it; a few unseen cells in a wall are no frontier (``min_frontier_m``); and
+    a hall the path runs straight through is a place (``hall_ratio``)."""
     base = DetectorConfig()
+    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M))
+
+
+def star_config() -> DetectorConfig:
+    """:func:`detector_config` with the LPM size for reading stars."""
+    base = detector_config()
     return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
 
 
@@ -237,18 +263,24 @@ class SimRobotAgent:
         self.buffer = []
         self.core = None
         self.star = None
-        self._detector = PlaceDetector()
+        self._detector = PlaceDetector(detector_config())
         length, axis = 0.0, heading
         for _ in range(max_stops):
             self.walled = False
             result = travel(self.robot, law, self._stop, axis=axis)
             length += result.distance
             axis = self._motion_heading(result.axis)
-            _check_travel(result, law, heading, length)
+            if result.reason == "blocked" and length >= START_BLOCKED_M:
+                # The law ended at a wall before the stop test was armed again
+                # (a restart within a metre or so of a hall's far wall): as at a
+                # wall ahead, the LPM decides what is here.
+                self.core, self.walled = (self.robot.odom.x, self.robot.odom.y), True
+            else:
+                _check_travel(result, law, heading, length)
             if self._arrived(axis):
                 return length, axis
             turn_to(self.robot, axis)
-            self._detector = PlaceDetector()
+            self._detector = PlaceDetector(detector_config())
             self.core = None
         raise ExploreError(f"no place found after {max_stops} stops along heading "
                            f"{math.degrees(heading):.0f} deg")
@@ -275,6 +307,18 @@ class SimRobotAgent:
             return True
         return False
 
+    def _place_at_wall(self, axis: float):
+        """The star of the place the robot is in when its control law ended at
+        a wall and the LPM core nearest it is no place (a node of a hall's
+        medial axis by the far wall): the nearest core within WALL_PLACE_M
+        whose star is a place, or a path ending in open space, that the robot
+        can have arrived on along ``axis``; None when there is none."""
+        o = self.robot.odom
+        for star in stars_near(self.buffer, (o.x, o.y), axis, star_config(), WALL_PLACE_M):
+            if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
+                return star
+        return None
+
     def _arrived(self, axis: float) -> bool:
         """After a stop: when the place core lies on the travel's axis, go into
         the neighbourhood and read its star; True (the star kept) when it is
@@ -288,14 +332,32 @@ class SimRobotAgent:
         self._trim()
         self._recentre()
         star = star_from_scans(self.buffer, self.core, axis, star_config())
-        if star is not None and star.is_place() and not self._open_ahead(star, axis):
+        # At a wall the control law has ended: a distinctive state. A path that
+        # ends in open space there (a hall entered from its one corridor) is the
+        # place, though perception alone would not call it one.
+        place = is_place(star, star_config()) or (self.walled and star is not None
+                                                   and star.ends_in_open_space())
+        if place and not self._open_ahead(star, axis):
             self.star = star
+        elif self.walled:
+            self.star = self._place_at_wall(axis)
+        if self.star is not None:
+            if self.walled:
+                self.goto(self.star.center)    # from the far wall into the place it bounds
+                self._record()
             return True
         if self.walled:
             raise ExploreError("the travel ran into a wall where perception sees no "
                                "place (an open hall's far wall?)")
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         return False
+
+
+def _arrived_on(star, axis: float) -> bool:
+    """Whether ``star`` has a dstate the robot, moving along ``axis``, can have
+    arrived on (within ARRIVAL_TOL of it, its reverse travelable)."""
+    return any(angle_diff(d.heading_rad, axis) < ARRIVAL_TOL
+               and star.dstates[d.reverse_index].law in TRAVEL_LAWS for d in star.dstates)
 
 
 def _check_travel(result, law: str, heading: float, length: float) -> None:
