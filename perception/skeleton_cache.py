@@ -90,7 +90,7 @@ def build_cached_skeleton_graph(occupancy: np.ndarray, resolution: float,
                                 config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
     """perception.skeleton.build_skeleton_graph, on a CachedSkeletonGraph."""
     free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
-    graph = CachedSkeletonGraph(free, occupied, blocked, clearance, resolution)
+    graph = CachedSkeletonGraph(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
     graph.nearest_obstacle = nearest
     skel = skeletonize(free) & (clearance >= config.min_clearance_m)
     trace_chains(graph, skel)

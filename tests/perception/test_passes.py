@@ -7,7 +7,7 @@ from perception.gateways import Gateway, GridFrame
 from perception.lpm import FREE, LpmConfig, build_lpm
 from perception.passes import PassConfig, detect_places, route_crosses
 from perception.passgrid import PassGrid
-from perception.skeleton import build_skeleton_graph, free_space
+from perception.skeleton import SkeletonConfig, build_skeleton_graph, free_space
 from perception.skeleton_cache import build_cached_skeleton_graph
 from perception.tubestar import tube_star
 from tests.perception import synthetic as syn
@@ -95,9 +95,11 @@ def test_the_cached_skeleton_graph_is_the_skeleton_graph():
                           (syn.corridor_with_door(), (0.0, 0.0))):
         lpm = syn.lpm_at(world, [(centre[0] + dx, centre[1], a) for dx in (-3.0, 0.0, 3.0)
                                  for a in (0.0, math.pi / 2, math.pi, -math.pi / 2)], LpmConfig(resolution_m=0.1))
-        plain = build_skeleton_graph(lpm.occupancy(), lpm.resolution)
-        cached = build_cached_skeleton_graph(lpm.occupancy(), lpm.resolution)
-        assert len(plain.edges) >= 3
-        assert _graph_key(plain) == _graph_key(cached)
-        for node in plain.nodes:
-            assert plain.incident(node) == cached.incident(node)
+        for config in (SkeletonConfig(), SkeletonConfig(min_frontier_m=0.7)):
+            plain = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config)
+            cached = build_cached_skeleton_graph(lpm.occupancy(), lpm.resolution, config)
+            assert len(plain.edges) >= 3
+            assert _graph_key(plain) == _graph_key(cached)
+            assert (plain.frontier == cached.frontier).all()
+            for node in plain.nodes:
+                assert plain.incident(node) == cached.incident(node)
