@@ -1,7 +1,7 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
-    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector passes|lpm]
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
 
 LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
 the log is one perception was developed on or held out (scored only at the end).
@@ -37,7 +37,7 @@ from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
-from perception.segment import SegmentConfig, segment_run  # noqa: E402
+from perception.segment import DETECTORS, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -93,13 +93,13 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
-          misperception: bool = True) -> list[str]:
+          misperception: bool = True, detector: str = "lpm") -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     try:
-        rep = replay_records(records, cap=cap, misperception=misperception)
+        rep = replay_records(records, cap=cap, misperception=misperception, config=DETECTORS[detector])
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -134,16 +134,15 @@ def role(log: str) -> str:
     return "held-out" if log in HELD_OUT else "develop"
 
 
-def bench_perception(log: str, details: bool = False, detector: str = "passes") -> list[str]:
+def bench_perception(log: str, details: bool = False, detector: str = "lpm") -> list[str]:
     """Perception alone (no abducer): visits, visits at no true place, pass recall, passes
-    read as several visits, star agreement, perception's time. ``detector``: ``passes``
-    (perception.passes, the default) or ``lpm`` (the robot-following LPM detector that
-    came before it, SegmentConfig(passes=None)), for comparison."""
+    read as several visits, star agreement, perception's time. ``detector``: ``lpm``
+    (replay's default) or ``passes`` (perception.passes, pass by pass), for comparison."""
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     start = time.perf_counter()
-    config = SegmentConfig() if detector == "passes" else SegmentConfig(passes=None, same_place_m=1.5)
+    config = DETECTORS[detector]
     seg = segment_run(records, config)
     elapsed = time.perf_counter() - start
     ps = score_perception(truth, seg, records, str(path))
@@ -175,8 +174,8 @@ def main(argv=None) -> int:
                     help="the abducer's misperception (asp/misperception.lp), as replay's flag")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
-    ap.add_argument("--detector", choices=["passes", "lpm"], default="passes",
-                    help="with --perception-only: the pass-by-pass detector or the earlier LPM one")
+    ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
+                    help="perception's place detector: lpm (replay's default) or passes (perception.passes)")
     args = ap.parse_args(argv)
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
@@ -186,7 +185,7 @@ def main(argv=None) -> int:
             row = bench_perception(os.path.basename(log), args.details, args.detector)
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
-                        args.misperception == "on")
+                        args.misperception == "on", args.detector)
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

@@ -41,8 +41,8 @@ class SegmentConfig(NamedTuple):
     """detector: reads each visit's star (5 cm LPM); detect: finds the place neighbourhoods
     along the run (a 10 cm LPM analysed every half metre: the scan-by-scan search is what
     costs, and a place neighbourhood is metres wide).
-    same_place_m: consecutive visits whose centres are this close are one visit (1.5 m with
-        the LPM detector, passes=None, before issue 11 gave perception.passes).
+    same_place_m: consecutive visits whose centres are this close are one visit (2.5 m
+        with the pass-by-pass detector, PASS_DETECTOR).
     gather_m: the scans within this of a visit's centre, around its stay, make its LPM.
     motion_window_m: the stretch of trajectory that gives the direction of leaving / arriving.
     tie_tolerance_deg: a travel leaves along (arrives on) a dstate at most this far from
@@ -51,12 +51,20 @@ class SegmentConfig(NamedTuple):
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
-    same_place_m: float = 2.5
+    same_place_m: float = 1.5
     gather_m: float = 4.0
     motion_window_m: float = 0.8
     tie_tolerance_deg: float = 60.0
     min_separation_deg: float = 15.0
-    passes: PassConfig | None = PassConfig()
+    passes: PassConfig | None = None
+
+
+# The pass-by-pass place detector (perception.passes) as a whole configuration: it
+# finds more passes and makes one place's stars agree more often, but on the shared
+# logs the abducer's maps from it are not better and the replay is 2-3 times slower
+# (README "Real laser logs"), so the LPM detector above stays the default.
+PASS_DETECTOR = SegmentConfig(same_place_m=2.5, passes=PassConfig())
+DETECTORS = {"lpm": SegmentConfig(), "passes": PASS_DETECTOR}
 
 
 class Visit(NamedTuple):

@@ -22,6 +22,7 @@ from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import misperceived_lines, summary_line
 from perception.logtruth import TruthFormatError, load_truth
 from perception.runmap import build_run_map
+from perception.segment import DETECTORS
 
 MAX_NOTES_SHOWN = 12
 
@@ -66,7 +67,8 @@ def run_replay(args: argparse.Namespace) -> int:
         with StopRequest() as stop:
             rep = replay_records(records, cap=args.count_cap, out=out, stop=stop.reason,
                                  progress=lambda line: print(line, file=out, flush=True),
-                                 misperception=args.misperception == "on")
+                                 misperception=args.misperception == "on",
+                                 config=DETECTORS[args.detector])
     except PerceptionError as exc:
         finish(out)
         print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
@@ -120,7 +122,7 @@ def _pictures(records, rep, truth, scored, folder: str) -> PageExtras:
     """run.png and lpm_*.png into ``folder``; the log's occupancy and path for
     the viewer to draw under the map."""
     draw_run(records, rep, folder, truth, scored)
-    draw_replay_lpms(records, rep.seg, rep.run.result.map, folder)
+    draw_replay_lpms(records, rep.seg, rep.run.result.map, folder, rep.config)
     return PageExtras(log_underlay(build_run_map(records), [r.pose[:2] for r in records],
                                    "the log's scans as an occupancy grid, and the laser's path"))
 
@@ -151,6 +153,9 @@ def register(sub) -> None:
                    help="bags: where the laser sits on the robot (m, m, degrees; flip = upside down) "
                         "when the bag's tf does not say")
     p.add_argument("--count-cap", type=int, default=100_000)
+    p.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
+                   help="perception's place detector: lpm (the default) or passes (pass by pass, "
+                        "perception.passes)")
     p.add_argument("--misperception", choices=["on", "off"], default="on",
                    help="explain a visit no map explains by the fewest perception errors "
                         "(asp/misperception.lp) before splitting the trace (default on)")

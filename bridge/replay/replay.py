@@ -25,7 +25,7 @@ from bridge.facts.visit import length_cm, star_facts
 from bridge.replay.truth import ReplayTruth, visit_record
 from perception.logtruth import LogTruth
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
-from perception.segment import segment_run
+from perception.segment import SegmentConfig, segment_run
 
 
 class PerceptionError(ValueError):
@@ -43,6 +43,7 @@ class Replay(NamedTuple):
     notes: list[str]
     step_s: list[float]
     segment_s: float
+    config: SegmentConfig = SegmentConfig()
 
 
 def segmentation_facts(seg) -> tuple[Observations, list[str]]:
@@ -67,14 +68,16 @@ def segmentation_facts(seg) -> tuple[Observations, list[str]]:
 
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
-                   stop: Callable[[], str] | None = None, misperception: bool = True) -> Replay:
+                   stop: Callable[[], str] | None = None, misperception: bool = True,
+                   config: SegmentConfig = SegmentConfig()) -> Replay:
     """Segment a log's records, check the facts (PerceptionError when they break SPEC
     section 1) and abduce the map online, timing each step; ``stop``, asked after
     each visit, returns why to stop early (a signal) or "". ``misperception``: the
     abducer explains a visit no map explains by the fewest perception errors
-    (asp/misperception.lp) before it splits the trace."""
+    (asp/misperception.lp) before it splits the trace. ``config``: perception's
+    segmentation (perception.segment.DETECTORS)."""
     start = time.perf_counter()
-    seg = segment_run(records)
+    seg = segment_run(records, config)
     segment_s = time.perf_counter() - start
     obs, notes = segmentation_facts(seg)
     errors = validate(obs)
@@ -91,7 +94,7 @@ def replay_records(records, *, cap: int, out=None,
         last[0] = now
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
                        stop=stop, consts={"misperception": 1 if misperception else 0})
-    return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s)
+    return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
 def misperceived_visits(result) -> set[int]:
