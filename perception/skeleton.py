@@ -183,10 +183,13 @@ def _fill_holes(free: np.ndarray, occupied: np.ndarray, max_obstacle_cells: int,
 
 
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
-                         config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
-    """Medial axis of the free space, as a pruned and clustered graph (see module docstring)."""
+                         config: SkeletonConfig = SkeletonConfig(),
+                         graph_class: type[SkeletonGraph] | None = None) -> SkeletonGraph:
+    """Medial axis of the free space, as a pruned and clustered graph (see module docstring).
+    ``graph_class``: a SkeletonGraph subclass to build (perception.skeleton_cache's keeps
+    an edge index); the graph is the same."""
     free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
-    graph = SkeletonGraph(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
+    graph = (graph_class or SkeletonGraph)(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
     graph.nearest_obstacle = nearest  # (2, H, W): row and col of each cell's nearest blocked cell
     # the medial axis: the thinned free space (scikit-image skeletonize), with its clearance from the EDT
     skel = skeletonize(free) & (clearance >= config.min_clearance_m)

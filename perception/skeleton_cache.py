@@ -14,16 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from perception.skeleton import (
-    SkeletonConfig,
-    SkeletonGraph,
-    cluster_junctions,
-    cut_small_loops,
-    free_space,
-    prune_spurs,
-    skeletonize,
-)
-from perception.skeleton import _trace as trace_chains
+from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 
 
 class _Edges(dict):
@@ -89,13 +80,4 @@ class CachedSkeletonGraph(SkeletonGraph):
 def build_cached_skeleton_graph(occupancy: np.ndarray, resolution: float,
                                 config: SkeletonConfig = SkeletonConfig()) -> SkeletonGraph:
     """perception.skeleton.build_skeleton_graph, on a CachedSkeletonGraph."""
-    free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
-    graph = CachedSkeletonGraph(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
-    graph.nearest_obstacle = nearest
-    skel = skeletonize(free) & (clearance >= config.min_clearance_m)
-    trace_chains(graph, skel)
-    prune_spurs(graph, config)
-    cluster_junctions(graph, config)
-    cut_small_loops(graph, config)
-    prune_spurs(graph, config)
-    return graph
+    return build_skeleton_graph(occupancy, resolution, config, graph_class=CachedSkeletonGraph)
