@@ -22,7 +22,7 @@ import numpy as np
 
 from perception.gateways import GatewayConfig, GridFrame
 from perception.lpm import LocalPerceptualModel, LpmConfig, Pose, Scan, build_lpm
-from perception.places import PlaceCoreConfig, find_place_cores
+from perception.places import PlaceCore, PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph
 from perception.star import Star, StarConfig, extract_star, star_at
 
@@ -121,8 +121,7 @@ class PlaceDetector:
 
     def _analyse(self, robot_xy, prev: DetectorState):
         cfg = self.config
-        graph = build_skeleton_graph(self.lpm.occupancy(), self.lpm.resolution, cfg.skeleton)
-        frame = GridFrame(self.lpm.origin, self.lpm.resolution)
+        graph, frame = _graph_of(self.lpm, cfg)
         anchor = prev.core_xy if prev.in_place else robot_xy
         reach = cfg.keep_core_m if prev.in_place else cfg.core_reach_m
         for core, star in _place_stars_near(graph, frame, anchor, reach, cfg):
@@ -145,22 +144,31 @@ def place_centre(scans_and_poses, xy, config: DetectorConfig = DetectorConfig(),
     side) that core can be the junction of the entrance, metres from the
     centre, and a star read there is wrong. With the scans taken on the way
     into the place the skeleton's junction moves to the true centre."""
-    lpm = build_lpm(scans_and_poses, xy, config.lpm)
-    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
-    frame = GridFrame(lpm.origin, lpm.resolution)
+    graph, frame = _graph_of(build_lpm(scans_and_poses, xy, config.lpm), config)
     for core, star in _place_stars_near(graph, frame, xy, reach_m, config):
         if inside_place_region(graph, frame, star, xy):
             return (float(core.xy[0]), float(core.xy[1]))
     return None
 
 
+def _graph_of(lpm: LocalPerceptualModel, config: DetectorConfig) -> tuple[SkeletonGraph, GridFrame]:
+    """The LPM's medial-axis graph and the frame of its grid."""
+    return build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton), GridFrame(lpm.origin, lpm.resolution)
+
+
+def _cores_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: float,
+                config: DetectorConfig) -> list[PlaceCore]:
+    """The place cores within ``reach_m`` of ``anchor``, nearest first (ties by node)."""
+    cores = find_place_cores(graph, frame, config.cores)
+    near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach_m)
+    return [core for _, _, core in near]
+
+
 def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: float,
                       config: DetectorConfig):
     """(core, star) of the place cores within ``reach_m`` of ``anchor`` whose
     star is a place, nearest first."""
-    cores = find_place_cores(graph, frame, config.cores)
-    near = sorted((math.dist(c.xy, anchor), c.node, c) for c in cores if math.dist(c.xy, anchor) <= reach_m)
-    for _, _, core in near:
+    for core in _cores_near(graph, frame, anchor, reach_m, config):
         star = star_at(graph, frame, core.node, None, config.gateway, config.star)
         if is_place(star, config):
             yield core, star
@@ -173,12 +181,9 @@ def stars_near(scans_and_poses, xy, arrival_heading: float | None = None,
     ``arrival_heading``; whether each is a place is for the caller to judge. What a robot
     stopped by a wall asks: which of the places around it is the one it is in (the centre of a
     hall whose far wall stopped it, rather than the nearest node of the hall's medial axis)."""
-    lpm = build_lpm(scans_and_poses, xy, config.lpm)
-    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.skeleton)
-    frame = GridFrame(lpm.origin, lpm.resolution)
-    cores = find_place_cores(graph, frame, config.cores)
-    near = sorted((math.dist(c.xy, xy), c.node) for c in cores if math.dist(c.xy, xy) <= reach_m)
-    return [star_at(graph, frame, node, arrival_heading, config.gateway, config.star) for _, node in near]
+    graph, frame = _graph_of(build_lpm(scans_and_poses, xy, config.lpm), config)
+    return [star_at(graph, frame, core.node, arrival_heading, config.gateway, config.star)
+            for core in _cores_near(graph, frame, xy, reach_m, config)]
 
 
 def star_from_scans(scans_and_poses, center_xy, arrival_heading: float | None = None,
