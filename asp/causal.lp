@@ -18,8 +18,41 @@
 #defined mp_depart/2.  #defined mp_arrive/2.  #defined mp_passed/1.
 
 1 { at_place(T,T,0) ; at_place(T,P,R) : may_be(T,P,R) ;
-    mp_choice(T,C) : mp_option(T,C) } 1 :- step(T), visit(T).
+    mp_choice(T,C) : mp_option(T,C) } 1 :- step(T), visit(T), not retraced(T).
 new_place(T) :- step(T), at_place(T,T,0).
+
+% -----------------------------------------------------------------------------
+% Retraced visits: a consequence of A2 and A3 taken before the choice.
+%
+% A visit W that arrived from V (left V along I, came on J) has, by A3, the
+% implied observation "leaving W's place along rev J arrives at V's place on
+% rev I".  When the robot leaves W back along rev J (a turn-back), A2 puts
+% the next visit T at V's place, at the node of V's rev I: in every
+% candidate map, whatever the places are.  The same holds when W is itself
+% retraced onto a visit W2 (same place, W's dstate I is W2's (I+O) mod K)
+% and leaves along the dstate that is W2's way back: T is at the place of
+% the visit W2 came from.  So a robot going back the way it came, even over
+% many visits, makes no choice: retraced(T,X,O) says T is at X's place and
+% T's dstate I is X's (I+O) mod K (one X per visit: a turn-back, else the
+% retrace of the visit before).  T's place then follows from X's, a
+% retraced visit names no place, and no visit chooses it as a candidate
+% (local.lp): a corridor driven back and forth has two free visits however
+% long the drive.  Without the rule the same maps remain (A2 and A3 force
+% them), so it changes the ground size, not the answers
+% (tests/test_retrace.py); off with -c retrace=0, and off whenever A2 or A3
+% is off or misperception is on (travels may then be misread).
+% -----------------------------------------------------------------------------
+by_retrace :- retrace = 1, a2 = 1, a3 = 1, misperception = 0.
+turn_back(T,V,O) :- step(T), by_retrace, arr(T,W,I,J), arr(W,V,I2,J2), rev(W,J2,I),
+                    rev(V,I2,I3), k(T,K), O = (I3-J+K)\K.
+turn_back(T)     :- step(T), turn_back(T,_,_).
+retraced(T,V,O)  :- step(T), turn_back(T,V,O).
+retraced(T,X,O)  :- step(T), arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW), k(W,K),
+                    arr(W2,X,I2,J2), rev(W2,J2,(I+OW)\K), rev(X,I2,I3), k(T,KT),
+                    O = (I3-J+KT)\KT.
+retraced(T) :- step(T), retraced(T,_,_).
+at_place(T,P,(S+O)\K) :- step(T), retraced(T,X,O), at_place(X,P,S), k(T,K).
+:- step(T), retraced(T), at_place(T,P,R), not may_be(T,P,R).
 :- step(T), at_place(T,P,_), P < T, not new_place(P).
 
 % node(T,I,P,D): dstate I of visit T is dstate D of its place P.
@@ -50,6 +83,24 @@ dst(T,1,P,D) :- step(T), a3 = 1, left_by(T,V,I), rev(V,I,I2), node(V,I2,P,D), no
 % each new observation is compared with every earlier one (and the implied
 % observation of a travel with its observed one).
 % -----------------------------------------------------------------------------
-same_src(T,X,U,Y) :- step(T), src(T,X,P,D), src(U,Y,P,D), 2*U+Y < 2*T+X.
+%
+% Two encodings of the same axiom (as for A5).  Pairs (the online abducer,
+% a2_pairs = 1, and whenever A3 is off or misperception is on): each new
+% observation against every earlier one from the same node, same_src/4,
+% which A6 and the count of new segments (topology.lp) also use.  On a
+% corridor driven back and forth every visit leaves one of two nodes: the
+% pairs grow with the square of the visits.
+% -----------------------------------------------------------------------------
+a2_by_bits :- a2 = 1, a2_pairs = 0, a3 = 1, misperception = 0.
+same_src(T,X,U,Y) :- step(T), not a2_by_bits, src(T,X,P,D), src(U,Y,P,D), 2*U+Y < 2*T+X.
 same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
 :- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
+
+% Node bits (single-shot, a2_pairs = 0, with A3 on and misperception off):
+% all observations from one node arrive at one node exactly when they agree
+% on every bit of the arrival node's value (topology.lp's c5_value).
+% a2_one(T,X,L): bit L of observation (T,X)'s arrival is 1; a2_out(P,D,L):
+% some observation from (P,D) has it, so all must.  Ground size bits x src.
+a2_one(T,X,L)   :- a2_by_bits, dst(T,X,Q,E), c5_one(Q,E,L).
+a2_out(P,D,L)   :- a2_one(T,X,L), src(T,X,P,D).
+:- a2_by_bits, src(T,X,P,D), a2_out(P,D,L), not a2_one(T,X,L).

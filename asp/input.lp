@@ -29,14 +29,20 @@ pos(T,0)       :- step(T), not arrived(T).
 pos(T,N+1)     :- step(T), arr(T,V,_,_), pos(V,N).
 
 % same_trace(T,U,N): earlier visit U is in T's trace, N travels before T.
-% Only for pairs that may be one place (trace_pair: local.lp's rotation
-% candidates, or with misperception on every earlier visit, whose stars may
-% differ by a fragment): A7 compares no other pair, and all pairs would be
-% quadratic in visits (380,000 atoms on a 20x20 office).
-trace_pair(T,U) :- step(T), rotation_candidate(T,U,0).
-trace_pair(T,U) :- step(T), misperception != 0, visit(T), visit(U), U < T.
-same_trace(T,U,N) :- step(T), trace_pair(T,U), start_of(T,S), start_of(U,S),
-                     pos(T,A), pos(U,B), N = A-B.
+% Only for pairs that may be one place (the same cand_key of local.lp, or
+% with misperception on every earlier visit, whose stars may differ by a
+% fragment), and only N up to a7_span: A7 compares no other pair (with
+% N > a7_span even 180 degrees is within head_tol + head_drift * sqrt(N)),
+% and all pairs would be quadratic in visits (380,000 atoms on a 20x20
+% office; a corridor driven back and forth 1,000 times has 500,000 pairs
+% of one place, 225 of each visit's within the span).
+a7_span(((180-head_tol)**2-1) / (head_drift**2)) :- head_drift > 0.
+a7_span(1000000000) :- head_drift = 0.
+at_pos(S,A,T) :- step(T), start_of(T,S), pos(T,A).
+same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), at_pos(S,B,U), B < A,
+                       A-B <= M, cand_key(T,C), cand_key(U,C), misperception = 0.
+same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), at_pos(S,B,U), B < A,
+                       A-B <= M, misperception != 0.
 
 % gap(T,I,G): clockwise angle from dstate I to the next one, degrees 0..359.
 gap(T,I,G)   :- step(T), hd(T,I,A), k(T,K), hd(T,(I+1)\K,B), G = (A-B+360)\360.

@@ -18,12 +18,23 @@ law_code(midline,1). law_code(leftwall,32). law_code(rightwall,1024).
 law_code(deadend,32768). law_code(none,1048576).
 star_sig(T,S) :- step(T), visit(T), S = #sum{ C,I : law(T,I,L), law_code(L,C) }.
 % (With misperception on, laws may be misread (misperception.lp, M1), so every
-% earlier visit of the same K is a candidate.)
-rotation_candidate(T,P,R) :- step(T), a1 = 1, misperception = 0, star_sig(T,S), star_sig(P,S),
-                             P < T, k(T,K), k(P,K), R = 0..K-1.
-rotation_candidate(T,P,R) :- step(T), a1 = 0, k(T,K), k(P,K), P < T, R = 0..K-1.
-rotation_candidate(T,P,R) :- step(T), a1 = 1, misperception != 0, k(T,K), k(P,K), P < T,
-                             R = 0..K-1.
+% earlier visit of the same K is a candidate.)  cand_key(T,C): the key two
+% visits must share to be one place, the signature or the number of dstates.
+cand_key(T,sig(S)) :- step(T), a1 = 1, misperception = 0, star_sig(T,S).
+cand_key(T,k(K))   :- step(T), a1 = 0, k(T,K).
+cand_key(T,k(K))   :- step(T), a1 = 1, misperception != 0, k(T,K).
+% A place is named by its first visit, so only a visit that may be a new
+% place may name one: a retraced visit (causal.lp) never does.  A free visit
+% chooses among the earlier nameable visits of its key; a retraced one is at
+% a place its retrace source may be at (name_of), and A1 is checked there.
+nameable(P,C) :- step(P), cand_key(P,C), not retraced(P).
+rotation_candidate(T,P,R) :- step(T), cand_key(T,C), nameable(P,C), P < T, not retraced(T),
+                             k(T,K), R = 0..K-1.
+rotation_candidate(T,P,R) :- step(T), retraced(T,X,_), name_of(X,P), cand_key(T,C),
+                             cand_key(P,C), k(T,K), R = 0..K-1.
+name_of(T,T) :- step(T), visit(T), not retraced(T).
+name_of(T,P) :- step(T), rotation_candidate(T,P,_), not retraced(T).
+name_of(T,P) :- step(T), retraced(T,X,_), name_of(X,P).
 
 % a1_law(T,P,R,I): the control law of T's dstate I differs from P's.  With
 % misperception on (misperception.lp, kind M1) a law misread within its

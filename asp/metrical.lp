@@ -16,6 +16,9 @@ map_len(T,L)      :- step(T), tlen(T,L), arr(T,V,_,_), not mp_phantom(V).
 length_clash(T,U) :- step(T), map_len(T,L), map_len(U,M), U < T,
                      |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
 :- step(T), a6 = 1, same_src(T,_,U,_), U < T, length_clash(T,U).
+% (With A2 by node bits there are no same_src pairs: the clashing pairs'
+% nodes are compared instead.)
+:- a6 = 1, a2_by_bits, length_clash(T,U), src(T,X,P,D), src(U,Y,P,D).
 
 % -----------------------------------------------------------------------------
 % A7 heading consistency (active when heading is given): two visits U and T
@@ -32,5 +35,5 @@ length_clash(T,U) :- step(T), map_len(T,L), map_len(U,M), U < T,
 a7_differs(T,U,D) :- step(T), a7 = 1, same_trace(T,U,N), k(T,K), k(U,K), D = 0..K-1,
                      hd(T,I,A), hd(U,(I+D)\K,B), C = 180 - |(|A-B|) - 180|,
                      C > head_tol, (C-head_tol)*(C-head_tol) > head_drift*head_drift*N.
-:- step(T), at_place(T,P,R), at_place(U,P,S), U < T, k(T,K), a7_differs(T,U,(R-S+K)\K),
+:- step(T), a7_differs(T,U,D), at_place(T,P,R), at_place(U,P,S), k(T,K), D = (R-S+K)\K,
    not mp_star(T), not mp_star(U).   % a star misperceived by a fragment: misperception.lp

@@ -29,7 +29,9 @@
 #const len_rel = 25.     % [0..100] percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.  % [0..1] axiom switches
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.                  % [0..1] axiom switches
+#const a2_pairs = 0.  % [0..1] A2 encoding (causal.lp): 0 node bits (single-shot), 1 pairs of observations (the online abducer sets it)
 #const a5_walk = 0.  % [0..1] A5 encoding (topology.lp): 0 chain labels (single-shot), 1 a walk per step (the online abducer sets it)
+#const retrace = 1.  % [0..1] retraced visits placed by A2 and A3 before the choice (causal.lp): 1 on, 0 off (same maps)
 #const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 #const misperception = 0.  % [0..2] M1-M6 (extension): 0 off, 1 on, 2 also M1b (misperception.lp, docs/SPEC-extensions.md)
 #const mp_turn = 60.        % [0..180] degrees: M5/M6, a misread dstate lies this close to the one read

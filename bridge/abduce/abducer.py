@@ -111,9 +111,10 @@ class IncrementalAbducer:
     def __init__(self, consts: dict[str, int] | None = None) -> None:
         self._consts = consts
         self._history: list[Observations] = []
-        # A5 as a walk from each step's segment: the chain labels of the
-        # single-shot encoding change with every segment (topology.lp).
-        self._ctl = make_control({**(consts or {}), "a5_walk": 1})
+        # A5 as a walk from each step's segment and A2 by pairs of
+        # observations: the chain labels and node bits of the single-shot
+        # encoding change with every segment (topology.lp, causal.lp).
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1})
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
         self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
