@@ -50,6 +50,8 @@ retraced(T,V,O)  :- step(T), turn_back(T,V,O).
 retraced(T,X,O)  :- step(T), arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW), k(W,K),
                     arr(W2,X,I2,J2), rev(W2,J2,(I+OW)\K), rev(X,I2,I3), k(T,KT),
                     O = (I3-J+KT)\KT.
+retraced(T,Y,O)  :- step(T), by_retrace, arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW),
+                    k(W,K), arr(Y,W2,(I+OW)\K,J2), k(T,KT), O = (J2-J+KT)\KT.
 retraced(T) :- step(T), retraced(T,_,_).
 at_place(T,P,(S+O)\K) :- step(T), retraced(T,X,O), at_place(X,P,S), k(T,K).
 :- step(T), retraced(T), at_place(T,P,R), not may_be(T,P,R).
@@ -84,23 +86,27 @@ dst(T,1,P,D) :- step(T), a3 = 1, left_by(T,V,I), rev(V,I,I2), node(V,I2,P,D), no
 % observation of a travel with its observed one).
 % -----------------------------------------------------------------------------
 %
-% Two encodings of the same axiom (as for A5).  Pairs (the online abducer,
-% a2_pairs = 1, and whenever A3 is off or misperception is on): each new
-% observation against every earlier one from the same node, same_src/4,
-% which A6 and the count of new segments (topology.lp) also use.  On a
-% corridor driven back and forth every visit leaves one of two nodes: the
-% pairs grow with the square of the visits.
+% Two encodings of the same axiom (as for A5), chosen place by place.
+% Pairs: each new observation against every earlier one from the same
+% node, same_src/4, which A6 and the count of new segments (topology.lp)
+% also use.  On a corridor driven back and forth every visit may leave one
+% of two places: the pairs grow with the square of the visits there.  So a
+% busy place (a2_busy: at least a2_bits_from visits may be at it) uses node
+% bits instead: all observations from one node arrive at one node exactly
+% when they agree on every bit of the arrival node's value (topology.lp's
+% c5_value).  a2_one(T,X,L): bit L of observation (T,X)'s arrival is 1;
+% a2_out(P,D,L): some observation from (P,D) has it, so all must.  Ground
+% size bits x src.  Bits need A3 on and misperception off, and are
+% single-shot only (a2_pairs = 1, the online abducer: a2_out gathers
+% observations of many steps); elsewhere every place uses pairs.
 % -----------------------------------------------------------------------------
 a2_by_bits :- a2 = 1, a2_pairs = 0, a3 = 1, misperception = 0.
-same_src(T,X,U,Y) :- step(T), not a2_by_bits, src(T,X,P,D), src(U,Y,P,D), 2*U+Y < 2*T+X.
+a2_busy(P) :- a2_by_bits, name_of(P,P), a2_bits_from <= #count{ V : name_of(V,P) }.
+a2_busy_obs(T,0) :- a2_by_bits, arr(T,V,_,_), name_of(V,P), a2_busy(P).
+a2_busy_obs(T,1) :- a2_by_bits, arr(T,_,_,_), name_of(T,P), a2_busy(P).
+same_src(T,X,U,Y) :- step(T), src(T,X,P,D), not a2_busy(P), src(U,Y,P,D), 2*U+Y < 2*T+X.
 same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
 :- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
-
-% Node bits (single-shot, a2_pairs = 0, with A3 on and misperception off):
-% all observations from one node arrive at one node exactly when they agree
-% on every bit of the arrival node's value (topology.lp's c5_value).
-% a2_one(T,X,L): bit L of observation (T,X)'s arrival is 1; a2_out(P,D,L):
-% some observation from (P,D) has it, so all must.  Ground size bits x src.
-a2_one(T,X,L)   :- a2_by_bits, dst(T,X,Q,E), c5_one(Q,E,L).
-a2_out(P,D,L)   :- a2_one(T,X,L), src(T,X,P,D).
-:- a2_by_bits, src(T,X,P,D), a2_out(P,D,L), not a2_one(T,X,L).
+a2_one(T,X,L) :- a2_busy_obs(T,X), dst(T,X,Q,E), c5_one(Q,E,L).
+a2_out(P,D,L) :- a2_one(T,X,L), src(T,X,P,D), a2_busy(P).
+:- a2_busy_obs(T,X), src(T,X,P,D), a2_busy(P), a2_out(P,D,L), not a2_one(T,X,L).

@@ -16,9 +16,9 @@ map_len(T,L)      :- step(T), tlen(T,L), arr(T,V,_,_), not mp_phantom(V).
 length_clash(T,U) :- step(T), map_len(T,L), map_len(U,M), U < T,
                      |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
 :- step(T), a6 = 1, same_src(T,_,U,_), U < T, length_clash(T,U).
-% (With A2 by node bits there are no same_src pairs: the clashing pairs'
-% nodes are compared instead.)
-:- a6 = 1, a2_by_bits, length_clash(T,U), src(T,X,P,D), src(U,Y,P,D).
+% (At a place with A2 by node bits there are no same_src pairs: the
+% clashing pairs' nodes are compared instead.)
+:- a6 = 1, length_clash(T,U), src(T,X,P,D), a2_busy(P), src(U,Y,P,D).
 
 % -----------------------------------------------------------------------------
 % A7 heading consistency (active when heading is given): two visits U and T

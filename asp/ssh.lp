@@ -29,7 +29,8 @@
 #const len_rel = 25.     % [0..100] percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.  % [0..1] axiom switches
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.                  % [0..1] axiom switches
-#const a2_pairs = 0.  % [0..1] A2 encoding (causal.lp): 0 node bits (single-shot), 1 pairs of observations (the online abducer sets it)
+#const a2_pairs = 0.  % [0..1] A2 encoding (causal.lp): 0 node bits at busy places (single-shot), 1 pairs of observations everywhere (the online abducer sets it)
+#const a2_bits_from = 100.  % [0..100000] visits that may be at a place from which A2 uses node bits there (a2_pairs = 0; same maps)
 #const a5_walk = 0.  % [0..1] A5 encoding (topology.lp): 0 chain labels (single-shot), 1 a walk per step (the online abducer sets it)
 #const retrace = 1.  % [0..1] retraced visits placed by A2 and A3 before the choice (causal.lp): 1 on, 0 off (same maps)
 #const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)

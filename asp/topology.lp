@@ -19,21 +19,22 @@
 % -----------------------------------------------------------------------------
 fragments(T,K/2)  :- step(T), new_place(T), k(T,K).
 known_segment(T)  :- step(T), same_src(T,0,U,_), U < T.
-% With A2 by node bits (causal.lp) there are no same_src pairs: the travel
-% into T is known when (T,0) is not the first observation from its node.
-% The first is found one bit of the order 2T+X at a time, from the top:
-% a2_first(L,T,X) holds while (T,X) agrees on bits >= L with the smallest
-% order from its node; a2_zero(L,P,D) says that smallest order has bit L 0.
-% Levels depend only on higher levels (no loop); ground size bits x src.
-a2_obs(T,X)         :- a2_by_bits, arrived(T), X = 0..1.   % both exist (A3 on, misperception off)
+% At a busy place (A2 by node bits, causal.lp) there are no same_src pairs:
+% the travel into T is known when (T,0) is not the first observation from
+% its node.  The first is found one bit of the order 2T+X at a time, from
+% the top: a2_first(L,T,X) holds while (T,X) agrees on bits >= L with the
+% smallest order from its node; a2_zero(L,P,D) says that smallest order has
+% bit L 0.  Levels depend only on higher levels (no loop); ground size
+% bits x src.
+a2_obs(T,X)         :- a2_busy_obs(T,X).
 a2_obits(B)         :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ 2*T+1 : a2_obs(T,_) }.
 a2_obit(T,X,L)      :- a2_obs(T,X), a2_obits(B), L = 0..B-1, ((2*T+X)/(2**L))\2 = 1.
 a2_first(B,T,X)     :- a2_obs(T,X), a2_obits(B).
-a2_zero(L,P,D)      :- a2_first(L+1,T,X), L >= 0, not a2_obit(T,X,L), src(T,X,P,D).
+a2_zero(L,P,D)      :- a2_first(L+1,T,X), L >= 0, not a2_obit(T,X,L), src(T,X,P,D), a2_busy(P).
 a2_first(L,T,X)     :- a2_first(L+1,T,X), L >= 0, not a2_obit(T,X,L).
-a2_first(L,T,X)     :- a2_first(L+1,T,X), L >= 0, a2_obit(T,X,L), src(T,X,P,D),
+a2_first(L,T,X)     :- a2_first(L+1,T,X), L >= 0, a2_obit(T,X,L), src(T,X,P,D), a2_busy(P),
                        not a2_zero(L,P,D).
-known_segment(T)    :- step(T), a2_by_bits, a2_obs(T,0), not a2_first(0,T,0).
+known_segment(T)    :- step(T), a2_obs(T,0), src(T,0,P,D), a2_busy(P), not a2_first(0,T,0).
 new_segment(T)    :- step(T), arrived(T), not known_segment(T), not mp_phantom(T),
                      not mp_passed(T).   % hooks of misperception.lp (M4, M7)
 

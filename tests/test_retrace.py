@@ -3,10 +3,12 @@
 - retraced visits (``retrace=1``): a visit the robot reaches by going back
   the way it came is placed by A2 and A3 before the choice, and names no
   place;
-- A2 by node bits (``a2_pairs=0``, single-shot): every observation from a
-  node agrees with the others on every bit of the arrival node, instead of
-  pairs of observations (``a2_pairs=1``, the online abducer); with it the
-  new segments are counted by the first observation from each node.
+- A2 by node bits (single-shot, at places at least ``a2_bits_from``
+  visits may be at; ``a2_bits_from=0``: at every place): every observation
+  from a node agrees with the others on every bit of the arrival node,
+  instead of pairs of observations (``a2_pairs=1``, the online abducer);
+  there the new segments are counted by the first observation from each
+  node.
 
 Both variants of each must admit exactly the same candidate maps and the
 same preferred cost, on every example with the switches that matter, on
@@ -31,8 +33,11 @@ from bridge.synthetic.graphworld import GraphWorld, Place, corridor
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"
 LPM_EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
+#: Pairs everywhere, node bits everywhere, the defaults (bits at busy places
+#: only), each with and without retraced visits.
 VARIANTS = ({"retrace": 0, "a2_pairs": 1}, {"retrace": 1, "a2_pairs": 1},
-            {"retrace": 0, "a2_pairs": 0}, {"retrace": 1, "a2_pairs": 0})
+            {"retrace": 0, "a2_bits_from": 0}, {"retrace": 1, "a2_bits_from": 0},
+            {"retrace": 0}, {})
 
 
 def _keys(facts: str, **consts: int) -> set[tuple]:
