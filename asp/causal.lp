@@ -18,7 +18,12 @@
 #defined mp_depart/2.  #defined mp_arrive/2.  #defined mp_passed/1.
 
 1 { at_place(T,T,0) ; at_place(T,P,R) : may_be(T,P,R) ;
-    mp_choice(T,C) : mp_option(T,C) } 1 :- step(T), visit(T), not retraced(T).
+    mp_choice(T,C) : mp_option(T,C) } 1 :- step(T), visit(T), not retraced(T), has_option(T).
+% A visit with nothing else to be is a new place as a fact (the grounder then
+% simplifies what follows from it; the choice would force the same atom).
+has_option(T) :- step(T), may_be(T,_,_).
+has_option(T) :- step(T), mp_option(T,_).
+at_place(T,T,0) :- step(T), visit(T), not retraced(T), not has_option(T).
 new_place(T) :- step(T), at_place(T,T,0).
 
 % -----------------------------------------------------------------------------

@@ -53,5 +53,9 @@ a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      180 - |(|G-H|) - 180| > head_tol.
 
 % may_be(T,P,R): A1 (and A7 against P itself, see metrical.lp) allow it.
+% (and A5 against the visit T came from: at its place the travel would be a
+% segment from a place to itself; misperception off, where every travel is
+% one.)
 may_be(T,P,R) :- step(T), rotation_candidate(T,P,R),
-                 not a1_differs(T,P,R), not a7_differs(T,P,R).
+                 not a1_differs(T,P,R), not a7_differs(T,P,R), not a5_self(T,P).
+a5_self(T,V) :- step(T), a5 = 1, misperception = 0, arr(T,V,_,_).
