@@ -93,13 +93,15 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
-          misperception: bool = True, detector: str = "lpm") -> list[str]:
+          misperception: bool = True, detector: str = "lpm", position: bool = True,
+          consts: dict[str, int] | None = None) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     try:
-        rep = replay_records(records, cap=cap, misperception=misperception, config=DETECTORS[detector])
+        rep = replay_records(records, cap=cap, misperception=misperception, position=position,
+                             config=DETECTORS[detector], consts=consts)
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -172,6 +174,10 @@ def main(argv=None) -> int:
     ap.add_argument("--details", action="store_true", help="each visit's truth, map place and star (stderr)")
     ap.add_argument("--misperception", choices=["on", "off"], default="on",
                     help="the abducer's misperception (asp/misperception.lp), as replay's flag")
+    ap.add_argument("--position", choices=["on", "off"], default="on",
+                    help="the abducer's use of the visits' positions (asp/position.lp), as replay's flag")
+    ap.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
+                    help="an encoding constant for the abducer (as clingo's -c), e.g. pos_near=150")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
@@ -185,7 +191,8 @@ def main(argv=None) -> int:
             row = bench_perception(os.path.basename(log), args.details, args.detector)
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
-                        args.misperception == "on", args.detector)
+                        args.misperception == "on", args.detector, args.position == "on",
+                        {k: int(v) for k, v in (c.split("=", 1) for c in args.const)})
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

@@ -55,6 +55,7 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         result, part = _repair_appearance(abducer, part, so_far, out)
     if result.map is None:
         result = open_passes(abducer, v, out)
+    result = open_for_revisit(abducer, v, result, out)
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "
@@ -136,6 +137,47 @@ def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = No
     if out:
         print(f"visit {visit}: no map explains it by misread places; the travel into visit(s) "
               f"{sorted(passed & set(opened))} passed a place unseen (M7)", file=out)
+    return abducer.preferred()
+
+
+#: How many of the latest travels open_for_revisit may open to M7 at most.
+REVISIT_OPEN_MOST = 4
+
+
+def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
+                     out: TextIO | None = None, most: int = REVISIT_OPEN_MOST) -> Result:
+    """With visit positions (asp/position.lp), the preferred map may say that
+    ``visit`` stood where an earlier place's visit stood but is elsewhere (kind
+    P2, a revisit not recognised). A place passed unseen (M7) on one of the
+    latest travels, closed to M7 online, may be what keeps the revisit apart:
+    open the latest closed travels, 1, 2, 4, ... of them (at most ``most``) and
+    keep the cheapest map that is cheaper (priority 4 first); the travels its
+    map passes stay open. Otherwise nothing changes."""
+    if result.map is None or not any(m.visit == visit and m.kind == "unrecognised"
+                                     for m in result.map.misperceived):
+        return result
+    closed = sorted((a.arguments[0].number for a, on in abducer.externals.items()
+                     if on and a.name == "mp_closed"), reverse=True)
+    best, best_opened, n = result, [], 1
+    while n <= min(most, len(closed)):
+        opened = closed[:n]
+        for u in opened:
+            abducer.assign(_closed(u), False)
+        tried = abducer.preferred()
+        if tried.map is not None and tried.priority == best.priority and tried.cost < best.cost:
+            best, best_opened = tried, opened
+        for u in opened:
+            abducer.assign(_closed(u), True)
+        n *= 2
+    if not best_opened:
+        abducer.last = result
+        return result
+    passed = {m.visit for m in best.map.misperceived if m.kind == "passed"} & set(best_opened)
+    for u in passed:
+        abducer.assign(_closed(u), False)
+    if out:
+        print(f"visit {visit}: a revisit by its position; recognised with the travel into visit(s) "
+              f"{sorted(passed)} passing a place unseen (M7)", file=out)
     return abducer.preferred()
 
 

@@ -21,7 +21,7 @@ from bridge.abduce.constants import DEFAULT_CONSTS, check_consts
 ASP_DIR = FsPath(__file__).resolve().parent.parent.parent / "asp"
 #: The files holding the axioms and the preference (display.lp is for the CLI).
 CORE_FILES = ("input.lp", "local.lp", "causal.lp", "topology.lp", "metrical.lp",
-              "preference.lp", "appearance.lp", "misperception.lp")
+              "preference.lp", "appearance.lp", "misperception.lp", "position.lp")
 DEFAULT_CAP = 100_000
 
 

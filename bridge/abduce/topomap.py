@@ -32,7 +32,7 @@ class MapPath(NamedTuple):
 class Misperceived(NamedTuple):
     """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
     ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival
-    | passed; ``dstate`` is the visit's dstate it concerns (for ``unseen`` the
+    | passed | unrecognised (asp/position.lp); ``dstate`` is the visit's dstate it concerns (for ``unseen`` the
     place's dstate of the fragment the visit did not see; None for ``phantom``
     and ``passed``, the travel arriving at the visit passed a place unseen)."""
 
@@ -55,7 +55,9 @@ class Misperceived(NamedTuple):
                 "departure": "was left along its dstate {d}, not the one read",
                 "arrival": "was arrived at on its dstate {d}, not the one read",
                 "passed": "was reached by a travel that passed a place unseen: "
-                          "the travel joins no two places"}[self.kind]
+                          "the travel joins no two places",
+                "unrecognised": "stood where an earlier place's visit stood, but the map puts it "
+                                "elsewhere: a revisit not recognised"}[self.kind]
         return f"visit {self.visit} " + what.format(d=self.dstate)
 
     def to_json(self) -> dict[str, Any]:

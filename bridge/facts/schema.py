@@ -108,6 +108,15 @@ class Heading(NamedTuple):
     degrees: int
 
 
+class Position(NamedTuple):
+    """``position(V, X, Y)`` (extension P, docs/SPEC-extensions.md): visit V stood
+    at (X, Y) cm in its trace's odometry frame."""
+
+    visit: int
+    x_cm: int
+    y_cm: int
+
+
 class LooksSame(NamedTuple):
     """``looks_same(U, V)``, U < V (extension A9, docs/SPEC-extensions.md): the
     panoramas of visits U and V match under some rotation."""
@@ -150,6 +159,7 @@ SIGNATURES: dict[tuple[str, int], type] = {
     ("travel", 4): Travel,
     ("travel_length", 2): TravelLength,
     ("heading", 3): Heading,
+    ("position", 3): Position,
     ("looks_same", 2): LooksSame,
     ("looks_different", 2): LooksDifferent,
     ("view", 2): View,
@@ -157,10 +167,10 @@ SIGNATURES: dict[tuple[str, int], type] = {
 }
 
 
-Fact = Dstate | Reverse | Travel | TravelLength | Heading | LooksSame | LooksDifferent | View | Act
+Fact = Dstate | Reverse | Travel | TravelLength | Heading | Position | LooksSame | LooksDifferent | View | Act
 
 for _kind, _name in ((Dstate, "dstate"), (Reverse, "reverse"), (Travel, "travel"),
-                     (TravelLength, "travel_length"), (Heading, "heading"),
+                     (TravelLength, "travel_length"), (Heading, "heading"), (Position, "position"),
                      (LooksSame, "looks_same"), (LooksDifferent, "looks_different"),
                      (View, "view"), (Act, "act")):
     PREDICATES[_kind] = _name
@@ -182,6 +192,7 @@ class Observations:
     travels: list[Travel] = field(default_factory=list)
     lengths: list[TravelLength] = field(default_factory=list)
     headings: list[Heading] = field(default_factory=list)
+    positions: list[Position] = field(default_factory=list)
     looks_same: list[LooksSame] = field(default_factory=list)
     looks_different: list[LooksDifferent] = field(default_factory=list)
     views: list[View] = field(default_factory=list)
@@ -201,7 +212,7 @@ class Observations:
         vals = [_value(a) for a in sym.arguments]
         kind = SIGNATURES[key]
         ints = {Dstate: (0, 1), Reverse: (0, 1, 2), Travel: (0, 1, 2, 3),
-                TravelLength: (0, 1), Heading: (0, 1, 2), LooksSame: (0, 1),
+                TravelLength: (0, 1), Heading: (0, 1, 2), Position: (0, 1, 2), LooksSame: (0, 1),
                 LooksDifferent: (0, 1), View: (0,), Act: (0,)}[kind]
         if key == ("travel", 3):
             if not all(isinstance(v, int) for v in vals):
@@ -213,14 +224,14 @@ class Observations:
             return
         record = kind(*vals)
         {Dstate: self.dstates, Reverse: self.reverses, Travel: self.travels,
-         TravelLength: self.lengths, Heading: self.headings, LooksSame: self.looks_same,
+         TravelLength: self.lengths, Heading: self.headings, Position: self.positions, LooksSame: self.looks_same,
          LooksDifferent: self.looks_different, View: self.views,
          Act: self.acts}[kind].append(record)
 
     def facts(self) -> list[Fact]:
         """Every fact, grouped by predicate."""
         return [*self.dstates, *self.reverses, *self.travels, *self.lengths,
-                *self.headings, *self.looks_same, *self.looks_different, *self.views, *self.acts]
+                *self.headings, *self.positions, *self.looks_same, *self.looks_different, *self.views, *self.acts]
 
     def to_text(self) -> str:
         """The observations as a fact file, one fact per line."""
@@ -262,6 +273,7 @@ class Observations:
             travels=arriving,
             lengths=[x for x in self.lengths if x.visit in sources],
             headings=[h for h in self.headings if h.visit == visit],
+            positions=[p for p in self.positions if p.visit == visit],
             looks_same=[a for a in self.looks_same if max(a) == visit],
             looks_different=[a for a in self.looks_different if max(a) == visit],
         )
@@ -294,7 +306,7 @@ def parse_file(path: str) -> Observations:
 
 def _sort(obs: Observations) -> None:
     """Deterministic order, independent of clingo's atom order."""
-    for name in ("dstates", "reverses", "travels", "lengths", "headings", "looks_same",
+    for name in ("dstates", "reverses", "travels", "lengths", "headings", "positions", "looks_same",
                  "looks_different", "views", "acts"):
         getattr(obs, name).sort(key=lambda f: tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in f))
 

@@ -19,10 +19,10 @@ from typing import Callable, NamedTuple
 
 from bridge.abduce.online import OnlineRun, abduce_online
 from bridge.facts.errors import describe_errors
-from bridge.facts.schema import TRAVEL_LAWS, Observations, Travel, TravelLength
+from bridge.facts.schema import TRAVEL_LAWS, Observations, Position, Travel, TravelLength
 from bridge.facts.validate import validate
 from bridge.facts.visit import length_cm, star_facts
-from bridge.replay.truth import ReplayTruth, visit_record
+from bridge.replay.truth import ReplayTruth, visit_poses, visit_record
 from perception.logtruth import LogTruth
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
 from perception.segment import SegmentConfig, segment_run
@@ -46,12 +46,18 @@ class Replay(NamedTuple):
     config: SegmentConfig = SegmentConfig()
 
 
-def segmentation_facts(seg) -> tuple[Observations, list[str]]:
-    """SPEC facts of a perception Segmentation, and notes on what was dropped."""
+def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
+    """SPEC facts of a perception Segmentation, and notes on what was dropped.
+    With ``records`` (the log), each visit's position in the log's odometry
+    frame too (extension P, asp/position.lp: where the robot stood nearest
+    the visit's place centre, cm)."""
     obs = Observations()
     notes: list[str] = []
     for v, visit in enumerate(seg.visits):
         obs.extend(star_facts(v, visit.star))
+    if records is not None:
+        obs.positions = [Position(v, round(x * 100), round(y * 100))
+                         for v, (x, y, _) in enumerate(visit_poses(seg, records))]
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
         ok = (t.leave_dstate is not None and t.arrive_dstate is not None
@@ -69,17 +75,21 @@ def segmentation_facts(seg) -> tuple[Observations, list[str]]:
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
                    stop: Callable[[], str] | None = None, misperception: bool = True,
-                   config: SegmentConfig = SegmentConfig()) -> Replay:
+                   position: bool = True, config: SegmentConfig = SegmentConfig(),
+                   consts: dict[str, int] | None = None) -> Replay:
     """Segment a log's records, check the facts (PerceptionError when they break SPEC
     section 1) and abduce the map online, timing each step; ``stop``, asked after
     each visit, returns why to stop early (a signal) or "". ``misperception``: the
     abducer explains a visit no map explains by the fewest perception errors
-    (asp/misperception.lp) before it splits the trace. ``config``: perception's
-    segmentation (perception.segment.DETECTORS)."""
+    (asp/misperception.lp) before it splits the trace. ``position``: the
+    visits' positions are facts and the abducer uses them (asp/position.lp:
+    far-apart visits are two places, a new place where an earlier visit stood
+    is a revisit not recognised). ``config``: perception's segmentation
+    (perception.segment.DETECTORS). ``consts``: more encoding constants (-c)."""
     start = time.perf_counter()
     seg = segment_run(records, config)
     segment_s = time.perf_counter() - start
-    obs, notes = segmentation_facts(seg)
+    obs, notes = segmentation_facts(seg, records)
     errors = validate(obs)
     if errors:
         raise PerceptionError(describe_errors(errors))
@@ -93,7 +103,8 @@ def replay_records(records, *, cap: int, out=None,
         steps.append(now - last[0])
         last[0] = now
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
-                       stop=stop, consts={"misperception": 1 if misperception else 0})
+                       stop=stop, consts={"misperception": 1 if misperception else 0,
+                                                "position": 1 if position else 0, **(consts or {})})
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 

@@ -1,0 +1,108 @@
+% =============================================================================
+% position.lp -- P1/P2: where the visits were, SSH's metrical layer as
+% evidence for recognising places (extension P, docs/SPEC-extensions.md).
+%
+% Input (extension fact, optional): position(V,X,Y), visit V's position in
+% the frame of its trace's odometry, in cm.  travel_length/2 gives the path
+% driven between two visits of one trace.  Odometry drifts with the path
+% driven: two positions S cm of path apart may be off by pos_drift per mille
+% of S.  So, for visits U < T of one trace, D their distance, S the path:
+%
+%   P1 apart      D > pos_far + pos_drift*S/1000: T and U are not one place
+%                 (hard: no place's neighbourhood is that wide, even drifted).
+%   P2 revisit    D + pos_drift*S/1000 <= pos_near: wherever odometry may have
+%                 drifted, T stood where U did, so T is at U's place.  A map
+%                 that puts T elsewhere (a new place, another place, a
+%                 phantom) did not recognise a revisit: a misperception
+%                 misperceived(T,unrecognised), cost 1 at priority 4 (once per
+%                 visit, whatever number of such U).
+%
+% Why P2: misperception (priority 4) is minimised before places (2), so
+% without P2 a new place explains any revisit whose star was misread (by a
+% fragment, a law, a departure) at cost 0 and the abducer never merges it.
+% With P2, a new place where the robot demonstrably stood before costs as
+% much as the one misread item that merging needs, and places decide.  A
+% revisit needing two misread items stays apart; P1 keeps drift-blind
+% merges of far-apart visits out.  The drift allowance confines P2 to
+% what odometry supports (short stretches when pos_drift > 0) and makes P1
+% tolerant of it.
+%
+% Switch: the constant `position` (0 = off, default: every rule here is
+% empty and every answer of SPEC section 2 is unchanged; also inert without
+% position/3 facts), 1 = on.  Every rule is about step T and defines atoms
+% of T only, so it runs online on the same Control.
+% =============================================================================
+
+#const position = 0.   % [0..1] P1/P2 (extension): 0 off, 1 on (position.lp, docs/SPEC-extensions.md)
+#const pos_near = 150. % [0..10000] cm: P2, visits this close (less the drift) are one place
+#const pos_far = 400.  % [0..10000] cm: P1, visits further apart (plus the drift) are two places
+#const pos_drift = 0.  % [0..1000] per mille of the path driven between two visits: odometry's drift
+#const pos_cost = 1.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
+
+#defined position/3.
+pos_on :- position = 1.
+
+% pos_path(T,C): cm of path driven from the start of T's trace to T.
+pos_path(T,0)   :- step(T), pos_on, visit(T), not arrived(T).
+pos_path(T,C+L) :- step(T), pos_on, arr(T,V,_,_), pos_path(V,C), tlen(T,L).
+
+% pos_pair(T,U,D2,E): earlier visit U of T's trace, D2 the squared distance
+% (cm^2), E the drift allowance (cm).  Coordinates are clipped to 20 km so
+% that squares stay below 2^31.
+pos_pair(T,U,D2,E) :- step(T), pos_on, position(T,X,Y), position(U,X2,Y2), U < T,
+                      start_of(T,S), start_of(U,S), pos_path(T,A), pos_path(U,B),
+                      |X-X2| < 30000, |Y-Y2| < 30000,
+                      D2 = (X-X2)*(X-X2) + (Y-Y2)*(Y-Y2), E = pos_drift*(A-B)/1000.
+
+% -----------------------------------------------------------------------------
+% P1 apart: no one place for visits further apart than pos_far + drift.
+% -----------------------------------------------------------------------------
+pos_apart(T,U) :- step(T), pos_pair(T,U,D2,E), R = pos_far + E, R < 46000, D2 > R*R.
+:- step(T), pos_apart(T,U), at_place(T,P,_), at_place(U,P,_).
+
+% -----------------------------------------------------------------------------
+% P2 revisit: T stood within pos_near - drift of U; a map with T not at U's
+% place (U a place of the map) did not recognise the revisit.
+% -----------------------------------------------------------------------------
+pos_close(T,U) :- step(T), pos_pair(T,U,D2,E), R = pos_near - E, R >= 0, D2 <= R*R.
+pos_at(T,P)    :- step(T), pos_on, at_place(T,P,_).
+mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
+% (misperception.lp's #minimize counts 1 for every mp/2 item; this adds the rest.)
+#minimize { pos_cost-1@4,T,unrecognised_more : mp(T,unrecognised), step(T) }.
+
+% -----------------------------------------------------------------------------
+% P3 realigned star: T is at the place P of a visit U it stood close to
+% (P2's pos_close), its dstates matched to U's by heading: in one trace
+% headings share odometry's frame (A7), so T's dstate I is U's dstate J when
+% they point within A7's tolerance of each other, whatever else the two
+% stars read.  Each of T's dstates matched to no place dstate, each of P's
+% dstates no dstate of T is matched to, and each matched pair with laws that
+% differ is one misperception (misperceived(T,realigned(I)), (T,missed(D)),
+% (T,misread(I))).  The matching must be one to one and keep reverse pairs;
+% no travel leaves or arrives along an unmatched dstate.  Unlike M1-M3 this
+% needs no equal size and no common rotation: it reads the star through
+% where the robot stood and which way each fragment points (a door or a
+% branch seen on one pass and not on the other, a corridor read as a dead
+% end).  T's headings are compared (A7) with U only, through the matching.
+% -----------------------------------------------------------------------------
+pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), same_trace(T,U,N), hd(T,I,A), hd(U,J,B),
+                          C = 180 - |(|A-B|) - 180|.
+pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
+pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
+                      (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
+mp_option(T,realign(U)) :- step(T), pos_close(T,U), pos_match(T,_,U,_).
+pos_realigned(T,U)  :- step(T), mp_choice(T,realign(U)).
+at_place(T,P,0)     :- step(T), pos_realigned(T,U), at_place(U,P,_).
+:- step(T), pos_realigned(T,U), not at_place(U,_,_).
+mp_star(T)          :- step(T), pos_realigned(T,_).
+node(T,I,P,D)       :- step(T), pos_realigned(T,U), pos_match(T,I,U,J), node(U,J,P,D).
+pos_node(T,I)       :- step(T), node(T,I,_,_), pos_realigned(T,_).
+pos_hit(T,P,D)      :- step(T), node(T,_,P,D), pos_realigned(T,_).
+:- step(T), pos_realigned(T,_), node(T,I,P,D), node(T,I,P,D2), D != D2.
+:- step(T), pos_realigned(T,_), node(T,I,P,D), node(T,I2,P,D), I != I2.
+:- step(T), pos_realigned(T,_), rev(T,I,I2), node(T,I,P,D), node(T,I2,P,D2), not rev(P,D,D2).
+mp(T,realigned(I))  :- step(T), pos_realigned(T,_), law(T,I,_), not pos_node(T,I).
+mp(T,missed(D))     :- step(T), pos_realigned(T,_), at_place(T,P,_), law(P,D,_), not pos_hit(T,P,D).
+mp(T,misread(I))    :- step(T), pos_realigned(T,_), node(T,I,P,D), law(T,I,L), not law(P,D,L).
+:- step(T), pos_realigned(T,_), came_by(T,J), not pos_node(T,J).
+:- step(T), pos_realigned(V,_), left_by(T,V,I), not pos_node(V,I).
