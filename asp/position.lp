@@ -84,16 +84,20 @@ mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
 % where the robot stood and which way each fragment points (a door or a
 % branch seen on one pass and not on the other, a corridor read as a dead
 % end).  T's headings are compared (A7) with U only, through the matching.
+% Only with misperception on (it is one of its kinds), and only where A1
+% does not already let T be at that place.
 % -----------------------------------------------------------------------------
 pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), same_trace(T,U,N), hd(T,I,A), hd(U,J,B),
                           C = 180 - |(|A-B|) - 180|.
 pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
 pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
                       (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
-mp_option(T,realign(U)) :- step(T), pos_close(T,U), pos_match(T,_,U,_).
+mp_option(T,realign(U)) :- step(T), mp_on, pos_close(T,U), pos_match(T,_,U,_).
 pos_realigned(T,U)  :- step(T), mp_choice(T,realign(U)).
 at_place(T,P,0)     :- step(T), pos_realigned(T,U), at_place(U,P,_).
 :- step(T), pos_realigned(T,U), not at_place(U,_,_).
+% Where A1 (and A7) let T be at P as read, that is how it is there.
+:- step(T), pos_realigned(T,_), at_place(T,P,_), may_be(T,P,_).
 mp_star(T)          :- step(T), pos_realigned(T,_).
 node(T,I,P,D)       :- step(T), pos_realigned(T,U), pos_match(T,I,U,J), node(U,J,P,D).
 pos_node(T,I)       :- step(T), node(T,I,_,_), pos_realigned(T,_).
