@@ -36,8 +36,8 @@
 #const position = 0.   % [0..1] P1/P2 (extension): 0 off, 1 on (position.lp, docs/SPEC-extensions.md)
 #const pos_near = 150. % [0..10000] cm: P2, visits this close (less the drift) are one place
 #const pos_far = 400.  % [0..10000] cm: P1, visits further apart (plus the drift) are two places
-#const pos_drift = 0.  % [0..1000] per mille of the path driven between two visits: odometry's drift
-#const pos_cost = 1.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
+#const pos_drift = 10. % [0..1000] per mille of the path driven between two visits: odometry's drift
+#const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
 
 #defined position/3.
 pos_on :- position = 1.

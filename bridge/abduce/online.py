@@ -141,7 +141,7 @@ def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = No
 
 
 #: How many of the latest travels open_for_revisit may open to M7 at most.
-REVISIT_OPEN_MOST = 4
+REVISIT_OPEN_MOST = 8
 
 
 def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
