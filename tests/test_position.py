@@ -156,13 +156,25 @@ def test_switch_off_leaves_every_answer_unchanged(source: str, name: str) -> Non
         assert _answers(facts, str(ASP_DIR / "ssh.lp"), *args) == _answers(facts, bare, *args)
 
 
-@pytest.mark.parametrize("example", [e for e in EXAMPLES if not e.startswith("views") and e != "inconsistent"])
-def test_true_positions_keep_every_preferred_map(example: str) -> None:
-    # The examples' positions are unknown; with positions of the around_block
-    # loop that agree with its map, the preferred map stays the SPEC's.
-    if example != "around_block":
-        pytest.skip("positions are only known for around_block")
+def test_true_positions_keep_the_preferred_map() -> None:
+    # With positions that agree with its map (the loop's corners), around_block's
+    # preferred map stays the SPEC's, unique, with nothing misperceived.
     args = ("--opt-mode=optN", "-n", "0")
     off = optimal(clingo_json(BLOCK, *args))
-    on = optimal(clingo_json(BLOCK + positions(CORNERS), *args, "-c", "position=1"))
+    on = optimal(clingo_json(BLOCK + positions(CORNERS), *args, "-c", "position=1", "-c", "misperception=1"))
     assert [places(a) for a in on] == [places(a) for a in off] == [LOOP]
+    assert not [a for a in on[0] if a.startswith("misperceived(")]
+
+
+def test_replay_writes_positions_and_records_the_switch(tmp_path: Path) -> None:
+    # Replay's facts hold one position/3 per visit, and facts.lp records the
+    # switch, so `solve facts.lp` solves with it.
+    log = Path(__file__).resolve().parent / "data" / "intel-head.log.gz"
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "bridge", "replay", str(log), "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    facts = (out / "facts.lp").read_text()
+    visits = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("dstate(")}
+    placed = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("position(")}
+    assert placed == visits and "position=1" in facts.splitlines()[0]

@@ -68,7 +68,7 @@ def run_replay(args: argparse.Namespace) -> int:
             rep = replay_records(records, cap=args.count_cap, out=out, stop=stop.reason,
                                  progress=lambda line: print(line, file=out, flush=True),
                                  misperception=args.misperception == "on",
-                                 config=DETECTORS[args.detector])
+                                 position=args.position == "on", config=DETECTORS[args.detector])
     except PerceptionError as exc:
         finish(out)
         print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
@@ -109,7 +109,8 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     with OutputFolder(args.out) as folder:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
-                             constants={"misperception": 1 if args.misperception == "on" else 0},
+                             constants={"misperception": 1 if args.misperception == "on" else 0,
+                                        "position": 1 if args.position == "on" else 0},
                              title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
                              visit_poses=visit_poses(rep.seg, records),
                              place_of_visit=scored.place_of_visit if scored else None,
@@ -159,4 +160,7 @@ def register(sub) -> None:
     p.add_argument("--misperception", choices=["on", "off"], default="on",
                    help="explain a visit no map explains by the fewest perception errors "
                         "(asp/misperception.lp) before splitting the trace (default on)")
+    p.add_argument("--position", choices=["on", "off"], default="on",
+                   help="the visits' positions as facts, used by the abducer (asp/position.lp: far-apart "
+                        "visits are two places, a new place where an earlier visit stood costs; default on)")
     p.set_defaults(run=run_replay)
