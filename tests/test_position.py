@@ -33,6 +33,7 @@ import pytest
 from bridge.abduce.abducer import solve
 from bridge.abduce.online import abduce_online
 from bridge.abduce.program import ASP_DIR
+from bridge.abduce.topomap import Misperceived
 from bridge.facts.schema import parse_text
 
 EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
@@ -178,3 +179,17 @@ def test_replay_writes_positions_and_records_the_switch(tmp_path: Path) -> None:
     visits = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("dstate(")}
     placed = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("position(")}
     assert placed == visits and "position=1" in facts.splitlines()[0]
+
+
+def test_every_position_item_reads_as_a_line_and_as_json() -> None:
+    # Visit 4 at the corner with its west read as a corridor and one more
+    # fragment: P3 names what it matched and what not; each item has a line.
+    facts = with_visit_4([(270, "deadend"), (180, "midline"), (90, "midline"), (0, "midline")],
+                         [(0, 2), (1, 3)], 3) + positions(CORNERS)
+    result = solve(parse_text(facts), consts={"misperception": 1, "position": 1})
+    for m in result.map.misperceived:
+        assert m.describe().startswith(f"visit {m.visit} ") and m.to_json()["kind"] == m.kind
+    for kind in ("unrecognised", "realigned", "missed", "misread"):
+        item = Misperceived(4, kind, None if kind == "unrecognised" else 1)
+        assert item.describe().startswith("visit 4 ")
+    assert Misperceived(4, "missed", 2).to_json() == {"visit": 4, "kind": "missed", "place_dstate": 2}

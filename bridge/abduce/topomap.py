@@ -32,9 +32,12 @@ class MapPath(NamedTuple):
 class Misperceived(NamedTuple):
     """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
     ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival
-    | passed | unrecognised (asp/position.lp); ``dstate`` is the visit's dstate it concerns (for ``unseen`` the
-    place's dstate of the fragment the visit did not see; None for ``phantom``
-    and ``passed``, the travel arriving at the visit passed a place unseen)."""
+    | passed, or unrecognised | realigned | missed | misread (asp/position.lp);
+    ``dstate`` is the visit's dstate it concerns (for ``unseen`` the place's
+    dstate of the fragment the visit did not see, for ``missed`` the place's
+    dstate no dstate of the visit matched; None for ``phantom``,
+    ``unrecognised`` and ``passed``, the travel arriving at the visit passed a
+    place unseen)."""
 
     visit: int
     kind: str
@@ -57,13 +60,17 @@ class Misperceived(NamedTuple):
                 "passed": "was reached by a travel that passed a place unseen: "
                           "the travel joins no two places",
                 "unrecognised": "stood where an earlier place's visit stood, but the map puts it "
-                                "elsewhere: a revisit not recognised"}[self.kind]
+                                "elsewhere: a revisit not recognised",
+                "realigned": "saw a fragment through its dstate {d} that its place does not have "
+                             "(matched by heading)",
+                "missed": "did not see its place's dstate {d} (matched by heading)",
+                "misread": "read the control law of its dstate {d} wrongly (matched by heading)"}[self.kind]
         return f"visit {self.visit} " + what.format(d=self.dstate)
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"visit": self.visit, "kind": self.kind}
         if self.dstate is not None:
-            out["place_dstate" if self.kind == "unseen" else "dstate"] = self.dstate
+            out["place_dstate" if self.kind in ("unseen", "missed") else "dstate"] = self.dstate
         return out
 
 
