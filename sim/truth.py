@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from typing import Iterable, NamedTuple, Sequence
 
+import networkx as nx
 import numpy as np
 
 from perception.angles import TAU, angle_diff
@@ -85,29 +86,11 @@ def num_segments(truth: GroundTruth) -> int:
 
 def path_classes(truth: GroundTruth) -> list[set[tuple[int, int]]]:
     """SPEC A4 paths: classes of (place, dstate) nodes joined by travel and by reverse."""
-    parent: dict[tuple[int, int], tuple[int, int]] = {}
-
-    def find(n):
-        parent.setdefault(n, n)
-        while parent[n] != n:
-            parent[n] = parent[parent[n]]
-            n = parent[n]
-        return n
-
-    def union(a, b):
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[ra] = rb
-
-    for p in truth.places:
-        for i, d in enumerate(p.star):
-            union((p.id, i), (p.id, d.reverse))
-    for a, da, b, db in truth.segments:
-        union((a, da), (b, db))
-    classes: dict = {}
-    for n in list(parent):
-        classes.setdefault(find(n), set()).add(n)
-    return list(classes.values())
+    joined = nx.Graph()
+    joined.add_edges_from(((p.id, i), (p.id, d.reverse))
+                          for p in truth.places for i, d in enumerate(p.star))
+    joined.add_edges_from(((a, da), (b, db)) for a, da, b, db in truth.segments)
+    return [set(c) for c in nx.connected_components(joined)]
 
 
 def num_paths(truth: GroundTruth, untravelled: bool = False) -> int:

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from typing import NamedTuple, Sequence
 
+import networkx as nx
 import numpy as np
 
 from bridge.merge.bmm import BernoulliMixture, as_views, fit_bernoulli_mixture, view_kinds
@@ -159,19 +160,10 @@ def _renumber(merge: PairMerge, names: tuple[int, int]) -> PairMerge:
 
 def _classes(views: list[ViewRef], links: list[tuple[ViewRef, ViewRef]]) -> dict[ViewRef, ViewRef]:
     """Union-find: each view mapped to the smallest view linked to it."""
-    parent = {v: v for v in views}
-
-    def find(v: ViewRef) -> ViewRef:
-        while parent[v] != v:
-            parent[v] = parent[parent[v]]
-            v = parent[v]
-        return v
-
-    for a, b in links:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    return {v: find(v) for v in views}
+    joined = nx.Graph()
+    joined.add_nodes_from(views)
+    joined.add_edges_from(links)
+    return {v: min(c) for c in nx.connected_components(joined) for v in c}
 
 
 def merge_paths(sequences: Sequence[np.ndarray], params: MergeParams = MergeParams()) -> MergedMap:

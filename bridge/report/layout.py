@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import networkx as nx
 import numpy as np
 
 from bridge.abduce.topomap import TopoMap
@@ -104,18 +105,11 @@ def relax(topo: TopoMap, obs: Observations,
 
 def _components(n: int, links: list[tuple[int, int]]) -> list[int]:
     """The component (its smallest member) of each of n nodes joined by ``links``."""
-    root = list(range(n))
-
-    def find(i: int) -> int:
-        while root[i] != i:
-            root[i] = root[root[i]]
-            i = root[i]
-        return i
-
-    for a, b in links:
-        ra, rb = find(a), find(b)
-        root[max(ra, rb)] = min(ra, rb)
-    return [find(i) for i in range(n)]
+    joined = nx.Graph()
+    joined.add_nodes_from(range(n))
+    joined.add_edges_from(links)
+    smallest = {i: min(c) for c in nx.connected_components(joined) for i in c}
+    return [smallest[i] for i in range(n)]
 
 
 def _anchored(positions: dict[int, tuple[float, float]], places: list[int],

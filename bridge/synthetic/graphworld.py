@@ -27,6 +27,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple, Sequence
 
+import networkx as nx
+
 from bridge.facts.schema import TRAVEL_LAWS
 from perception.angles import angle_diff
 
@@ -230,42 +232,24 @@ class GraphWorld:
         """
         if places is None:
             places = range(len(self.places))
-        parent: dict[tuple[int, int], tuple[int, int]] = {}
-
-        def find(x: tuple[int, int]) -> tuple[int, int]:
-            while parent[x] != x:
-                parent[x] = parent[parent[x]]
-                x = parent[x]
-            return x
-
-        def union(x: tuple[int, int], y: tuple[int, int]) -> None:
-            rx, ry = find(x), find(y)
-            if rx != ry:
-                parent[max(rx, ry)] = min(rx, ry)
-
-        for p in places:
-            for k in range(len(self.stars[p])):
-                parent[(p, k)] = (p, k)
-        for p in places:
-            for k, d in enumerate(self.stars[p]):
-                union((p, k), (p, d.reverse))
+        joined = nx.Graph()
+        joined.add_edges_from(((p, k), (p, d.reverse))
+                              for p in places for k, d in enumerate(self.stars[p]))
         for i in corridors:
             c = self.corridors[i]
             for p in (c.a, c.b):
-                union((p, self.leave[(p, i)]), self.step[(p, self.leave[(p, i)])])
-        classes: dict[tuple[int, int], set[tuple[int, int]]] = {}
-        for node in parent:
-            classes.setdefault(find(node), set()).add(node)
-        result = [classes[k] for k in sorted(classes)]
+                joined.add_edge((p, self.leave[(p, i)]), self.step[(p, self.leave[(p, i)])])
+        result = sorted((set(c) for c in nx.connected_components(joined)), key=min)
+        class_of = {node: min(cls) for cls in result for node in cls}
         segments_on: dict[tuple[int, int], int] = {}
         for i in corridors:
             c = self.corridors[i]
-            root = find((c.a, self.leave[(c.a, i)]))
+            root = class_of[(c.a, self.leave[(c.a, i)])]
             segments_on[root] = segments_on.get(root, 0) + 1
         for cls in result:
             on = [p for p, _ in cls]
             # a path is a chain: each place once (two nodes), one segment fewer than places
-            if len(on) != 2 * len(set(on)) or segments_on.get(find(min(cls)), 0) >= len(set(on)):
+            if len(on) != 2 * len(set(on)) or segments_on.get(min(cls), 0) >= len(set(on)):
                 raise ValueError(f"world {self.name!r}: a path passes through a place twice or "
                                  f"is circular (places {sorted(set(on))}); SPEC A5 forbids it")
         return result
