@@ -129,6 +129,22 @@ def _partner(h: float, pool: Sequence[float], tol: float) -> float | None:
     return best[1] if best is not None and best[0] < tol else None
 
 
+def outward_headings(nodes: Sequence[tuple[float, float]],
+                     edges: Iterable[tuple[int, int]]) -> dict[int, list[float]]:
+    """For each node, the headings (radians) of the straight edges leaving it.
+
+    >>> outward_headings([(0, 0), (1, 0)], [(0, 1)])
+    {0: [0.0], 1: [3.141592653589793]}
+    """
+    headings: dict[int, list[float]] = {i: [] for i in range(len(nodes))}
+    for a, b in edges:
+        (ax, ay), (bx, by) = nodes[a], nodes[b]
+        h = math.atan2(by - ay, bx - ax)
+        headings[a].append(h)
+        headings[b].append(h + math.pi)
+    return headings
+
+
 def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
                      edges: Sequence[tuple[int, int]],
                      fragments: dict[int, Sequence[float]] | None = None,
@@ -143,12 +159,7 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
     ``fragments`` adds untravelled outward headings at a node (a fragment
     no segment uses). Laws come from the geometry
     (:func:`sim.laws.geometric_law`)."""
-    headings: dict[int, list[float]] = {i: [] for i in range(len(nodes))}
-    for a, b in edges:
-        (ax, ay), (bx, by) = nodes[a], nodes[b]
-        h = math.atan2(by - ay, bx - ax)
-        headings[a].append(h)
-        headings[b].append(h + math.pi)
+    headings = outward_headings(nodes, edges)
     for n, extra in (fragments or {}).items():
         headings[n].extend(extra)
     places = []

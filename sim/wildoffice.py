@@ -40,7 +40,7 @@ import numpy as np
 
 from .corridors import boxes_within, corridor, tree_and_loops
 from .geometry import TAU, Pose, point_segment_distance, polygon_edges, union_boundary
-from .truth import truth_from_graph
+from .truth import outward_headings, truth_from_graph
 from .world import World
 
 #: Corridor widths (m), uniform.
@@ -127,13 +127,7 @@ def _contract(lattice, edges, halls) -> tuple[list[int], list[tuple[int, int]]]:
 def _angles_ok(nodes, edges, pair_deg: float = PAIR_DEG, apart_deg: float = APART_DEG) -> bool:
     """Every place's corridors are paired (within ``pair_deg`` of opposite) or
     clearly apart (more than ``apart_deg`` from opposite and from each other)."""
-    outs: dict[int, list[float]] = {i: [] for i in range(len(nodes))}
-    for a, b in edges:
-        (ax, ay), (bx, by) = nodes[a], nodes[b]
-        h = math.atan2(by - ay, bx - ax)
-        outs[a].append(h)
-        outs[b].append(h + math.pi)
-    for hs in outs.values():
+    for hs in outward_headings(nodes, edges).values():
         for i in range(len(hs)):
             for j in range(i + 1, len(hs)):
                 gap = abs((hs[i] - hs[j] + math.pi) % TAU - math.pi)   # 0..pi
