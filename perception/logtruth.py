@@ -25,8 +25,9 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import NamedTuple, Sequence
+from typing import Iterable, NamedTuple, Sequence
 
+import networkx as nx
 import numpy as np
 
 from perception.angles import wrap_angle
@@ -103,6 +104,46 @@ def _parse_truth(path: Path, data: dict) -> LogTruth:
         if a == b or not (0 <= a < len(places) and 0 <= b < len(places)):
             raise TruthFormatError(f"{path}: segment [{a}, {b}] must join two different places")
     return LogTruth(places, frozenset((min(a, b), max(a, b)) for a, b in segs), str(data.get("log", "")))
+
+
+#: Degrees: two segments at one place continue one path when their outward
+#: headings are within this of opposite (hand-drawn centres are a little off
+#: line; a turn of a corridor, about 90 degrees, ends the path).
+STRAIGHT_DEG = 30.0
+
+
+def path_count(truth: LogTruth, segments: Iterable[tuple[int, int]],
+               straight_deg: float = STRAIGHT_DEG) -> int:
+    """Paths (SPEC A4, those with a segment) that ``segments`` of the truth form.
+
+    At each place its segments are paired, nearest to straight first, when
+    their outward headings are within ``straight_deg`` of opposite; a path is
+    a class of segments joined through such pairs.
+
+    >>> t = LogTruth((TruthPlace(0, 0, 0, 1, "end"), TruthPlace(1, 5, 0, 1, "junction"),
+    ...               TruthPlace(2, 10, 0, 1, "end"), TruthPlace(3, 5, 5, 1, "end")),
+    ...              frozenset({(0, 1), (1, 2), (1, 3)}))
+    >>> path_count(t, t.segments)  # a T: the through corridor and its branch
+    2
+    """
+    xy = {p.id: (p.x, p.y) for p in truth.places}
+    ends: dict[int, list[tuple[float, tuple[int, int]]]] = {}
+    joined = nx.Graph()
+    for a, b in sorted({(min(a, b), max(a, b)) for a, b in segments}):
+        joined.add_node((a, b))
+        for here, there in ((a, b), (b, a)):
+            heading = math.atan2(xy[there][1] - xy[here][1], xy[there][0] - xy[here][0])
+            ends.setdefault(here, []).append((heading, (a, b)))
+    for place_ends in ends.values():
+        pairs = sorted((abs(abs(wrap_angle(h1 - h2)) - math.pi), i, j)
+                       for i, (h1, _) in enumerate(place_ends)
+                       for j, (h2, _) in enumerate(place_ends) if i < j)
+        used: set[int] = set()
+        for off, i, j in pairs:
+            if off <= math.radians(straight_deg) and i not in used and j not in used:
+                used |= {i, j}
+                joined.add_edge(place_ends[i][1], place_ends[j][1])
+    return nx.number_connected_components(joined)
 
 
 def place_of_visit(truth: LogTruth, poses: Sequence[Sequence[float]]) -> list[int | None]:

@@ -33,7 +33,8 @@ def test_replay_with_truth_fills_visit_poses_and_the_true_place_of_every_visit(t
     # a visit at no true place breaks the partition: never correct then
     if None in data["truth"]["place_of_visit"]:
         assert data["truth"]["correct"] is False
-    assert data["truth"]["num_paths"] is None and data["truth"]["num_places"] >= 1
+    assert data["truth"]["num_places"] >= 1
+    assert 1 <= data["truth"]["num_paths"] <= data["truth"]["num_segments"] or data["truth"]["num_segments"] == 0
     assert "truth: " in res.stdout and "same-place precision" in res.stdout
     assert (tmp_path / "run.png").stat().st_size > 10_000
 

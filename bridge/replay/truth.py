@@ -21,6 +21,7 @@ from perception.logtruth import (
     MapScore,
     carry_to_reference,
     pass_recall,
+    path_count,
     place_of_visit,
     route_passes,
     route_places,
@@ -75,7 +76,8 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
     segments = [(s.place, s.to_place) for s in topo.undirected_segments()]
     score = score_map(truth, truth_of, map_of, segments, trajectory)
     met = set(route_places(truth, trajectory)) | {t for t in truth_of if t is not None}
-    counts = TruthCounts(len(met), None, len(route_segments(truth, trajectory)))
+    driven = route_segments(truth, trajectory)
+    counts = TruthCounts(len(met), path_count(truth, driven), len(driven))
     spans = [(v.first, v.last) for v in seg.visits]
     passes = pass_recall(route_passes(truth, trajectory), spans, truth_of)
     return ReplayTruth(truth_of, counts, score, passes, partition_is_true(topo, truth_of),

@@ -17,8 +17,8 @@ def map_json(result: Result, *, visits: int, travels: int,
     """The SPEC section 6 dictionary for a solved result. ``visit_poses`` (m, m, rad)
     fills ``visit_poses``; ``place_of_visit`` (each visit's true place) fills
     ``truth.place_of_visit`` and makes ``truth.correct`` also require the true
-    partition of the visits (a ``truth.num_paths`` of None is not compared: a log's
-    hand-drawn truth has no paths); without it ``correct`` is false: SPEC
+    partition of the visits (a ``truth.num_paths`` of None is not
+    compared); without it ``correct`` is false: SPEC
     section 6 wants the partition, and unknown visits cannot be grouped.
     ``trace_splits``: the visits where the trace was split (extension key,
     docs/SPEC-extensions.md)."""

@@ -19,7 +19,7 @@ VISIT_RADIUS_M = 2.0
 
 class TruthCounts(NamedTuple):
     """Ground-truth size of a world's explored part, to score a map against
-    (num_paths None: the truth does not know it, as for a log's hand-drawn truth)."""
+    (num_paths None: the truth does not know it; not compared then)."""
 
     num_places: int
     num_paths: int | None

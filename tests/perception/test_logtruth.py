@@ -13,7 +13,7 @@ from perception.angles import angle_diff
 from perception.carmen import LaserRecord
 from perception.lpm import Pose, Scan
 from perception.logtruth import (LogTruth, TruthFormatError, TruthPlace, carry_to_reference, load_truth,
-                                 map_place_truth, pass_recall, place_of_visit, route_passes, route_places,
+                                 map_place_truth, pass_recall, path_count, place_of_visit, route_passes, route_places,
                                  route_segments, scan_anchors, score_map)
 
 TRUTH_DIR = Path(__file__).resolve().parents[1] / "data" / "truth"
@@ -35,6 +35,24 @@ def test_route_places_and_segments_come_from_the_trajectory():
     assert route_places(L, ROUTE) == [0, 1, 2, 1]
     assert route_segments(L, ROUTE) == {(0, 1), (1, 2)}
     assert route_segments(L, [(0, 0), (5, 0)]) == frozenset()
+
+
+def test_paths_continue_straight_through_places_and_end_at_turns():
+    assert path_count(L, L.segments) == 2  # the L: its turn B ends the path
+    assert path_count(L, {(0, 1)}) == 1 and path_count(L, set()) == 0
+    # a plus (centres a little off line, 10 degrees) is two paths; a chain of three is one
+    plus = LogTruth(tuple(TruthPlace(i, x, y, 1.0, "junction") for i, (x, y) in
+                          enumerate([(0, 0), (-5, 0.9), (5, 0), (0, 5), (0.9, -5)])),
+                    frozenset({(0, 1), (0, 2), (0, 3), (0, 4)}))
+    assert path_count(plus, plus.segments) == 2
+    chain = LogTruth(tuple(TruthPlace(i, 5.0 * i, 0.5 * (i % 2), 1.0, "end") for i in range(3)),
+                     frozenset({(0, 1), (1, 2)}))
+    assert path_count(chain, chain.segments) == 1
+    # a bend beyond the tolerance (40 degrees off straight) is a turn: two paths
+    bend = chain._replace(places=(TruthPlace(0, 0.0, 0.0, 1.0, "end"), TruthPlace(1, 5.0, 0.0, 1.0, "turn"),
+                                  TruthPlace(2, 5 + 5 * math.cos(math.radians(40)),
+                                             5 * math.sin(math.radians(40)), 1.0, "end")))
+    assert path_count(bend, bend.segments) == 2 and path_count(bend, bend.segments, straight_deg=45) == 1
 
 
 def test_passes_through_places_and_the_share_perception_made_visits_of():
