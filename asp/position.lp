@@ -1,5 +1,5 @@
 % =============================================================================
-% position.lp -- P1/P2: where the visits were, SSH's metrical layer as
+% position.lp -- P1-P3: where the visits were, SSH's metrical layer as
 % evidence for recognising places (extension P, docs/SPEC-extensions.md).
 %
 % Input (extension fact, optional): position(V,X,Y), visit V's position in
@@ -14,16 +14,18 @@
 %                 drifted, T stood where U did, so T is at U's place.  A map
 %                 that puts T elsewhere (a new place, another place, a
 %                 phantom) did not recognise a revisit: a misperception
-%                 misperceived(T,unrecognised), cost 1 at priority 4 (once per
-%                 visit, whatever number of such U).
+%                 misperceived(T,unrecognised), cost pos_cost at priority 4
+%                 (once per visit, whatever number of such U).
+%   P3 realigned  (below) T at U's place with its dstates matched by heading.
 %
 % Why P2: misperception (priority 4) is minimised before places (2), so
 % without P2 a new place explains any revisit whose star was misread (by a
 % fragment, a law, a departure) at cost 0 and the abducer never merges it.
-% With P2, a new place where the robot demonstrably stood before costs as
-% much as the one misread item that merging needs, and places decide.  A
-% revisit needing two misread items stays apart; P1 keeps drift-blind
-% merges of far-apart visits out.  The drift allowance confines P2 to
+% With P2, a new place where the robot demonstrably stood before costs
+% pos_cost (2: chosen on the develop logs, README "Visit positions"), as much
+% as the misread items a merge needs up to that many, and places decide.  A
+% revisit needing more stays apart; P1 keeps drift-blind merges of far-apart
+% visits out.  The drift allowance confines P2 to
 % what odometry supports (short stretches when pos_drift > 0) and makes P1
 % tolerant of it.
 %
@@ -33,7 +35,7 @@
 % of T only, so it runs online on the same Control.
 % =============================================================================
 
-#const position = 0.   % [0..1] P1/P2 (extension): 0 off, 1 on (position.lp, docs/SPEC-extensions.md)
+#const position = 0.   % [0..1] P1-P3 (extension): 0 off, 1 on (position.lp, docs/SPEC-extensions.md)
 #const pos_near = 150. % [0..10000] cm: P2, visits this close (less the drift) are one place
 #const pos_far = 400.  % [0..10000] cm: P1, visits further apart (plus the drift) are two places
 #const pos_drift = 10. % [0..1000] per mille of the path driven between two visits: odometry's drift

@@ -44,6 +44,6 @@ step(T) :- dstate(T,_,_).
 #include "preference.lp". % the circumscription policy
 #include "appearance.lp". % A9 appearance (extension; inert without its facts)
 #include "misperception.lp". % M1-M6 perception errors (extension; inert when off)
-#include "position.lp".   % P1/P2 visit positions (extension; inert when off)
+#include "position.lp".   % P1-P3 visit positions (extension; inert when off)
 #include "display.lp".    % shown atoms, path classes for display
 #include "views.lp".      % classic view mode V1-V9 (inert without view/2 facts)

@@ -53,7 +53,7 @@ def test_a_bag_of_a_simulated_run_replays_to_the_runs_map(tmp_path, recorded_run
     replayed = json.loads((tmp_path / "out" / "map.json").read_text())
     assert same_map(replayed, explored), (replayed["places"], explored["places"])
     # the same facts as replaying the recorded scans without a bag
-    direct, _ = segmentation_facts(segment_run(records))
+    direct, _ = segmentation_facts(segment_run(records), records)   # with positions (asp/position.lp)
     written = (tmp_path / "out" / "facts.lp").read_text().splitlines(keepends=True)
     # (beyond the comments, replay records the misperception constant it set: E6)
     assert written[1] == "#const misperception=1. [override]\n"
