@@ -1,6 +1,7 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
+        [--position on|off] [-c NAME=V ...]
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
 
 LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
