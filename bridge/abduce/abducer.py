@@ -221,6 +221,22 @@ class IncrementalAbducer:
         self.last = _solve_preferred(self._ctl, self._decoder)
         return self.last
 
+    def preferred_if(self, name: str, rules: str) -> Result:
+        """The preferred map with ``rules`` (constraints over the visits so far)
+        added, for a diagnosis (benchmarks/bench_revisits.py): they are ground
+        once as part ``name`` under an external switched on for this solve
+        only, so later solves are as before (``last`` is not changed)."""
+        guard = clingo.Function(f"if_{name}")
+        guarded = "\n".join(f"{r.rstrip('.').rstrip()}, if_{name}." if ":-" in r else r
+                             for r in rules.strip().splitlines())
+        self._ctl.add(name, [], f"#external if_{name}.\n{guarded}\n")
+        self._ground([(name, [])])
+        self._ctl.assign_external(guard, True)
+        try:
+            return _solve_preferred(self._ctl, self._decoder)
+        finally:
+            self._ctl.assign_external(guard, False)
+
     def count(self, cap: int = DEFAULT_CAP) -> tuple[int, bool]:
         """Candidate maps of the visits so far (capped count, and whether capped);
         with misperception on, those with no more misperceptions than the
