@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pytest
 
-from bridge.abduce.abducer import solve
+from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.online import abduce_online
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
@@ -193,3 +193,17 @@ def test_every_position_item_reads_as_a_line_and_as_json() -> None:
         item = Misperceived(4, kind, None if kind == "unrecognised" else 1)
         assert item.describe().startswith("visit 4 ")
     assert Misperceived(4, "missed", 2).to_json() == {"visit": 4, "kind": "missed", "place_dstate": 2}
+
+
+def test_a_diagnosis_constraint_holds_for_one_solve_only() -> None:
+    # IncrementalAbducer.preferred_if (benchmarks/bench_revisits.py --force):
+    # around_block with visit 4 kept off visit 0's place has no loop; the
+    # next plain solve is the loop again.
+    obs = parse_text(BLOCK)
+    abducer = IncrementalAbducer()
+    for v in obs.visits():
+        abducer.add_visit(obs.for_visit(v))
+    assert abducer.last.map.place_of == LOOP
+    apart = abducer.preferred_if("apart", "same :- at_place(4,P,_), at_place(0,P,_).\n:- same.")
+    assert apart.map is not None and apart.map.place_of[4] != 0
+    assert abducer.preferred().map.place_of == LOOP
