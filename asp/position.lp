@@ -89,7 +89,10 @@ mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
 % Only with misperception on (it is one of its kinds), and only where A1
 % does not already let T be at that place.
 % -----------------------------------------------------------------------------
-pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), same_trace(T,U,N), hd(T,I,A), hd(U,J,B),
+% (N travels apart in one trace, pos_pair's; not same_trace, which input.lp
+% grounds only within a7_span, where A7 can bite.)
+pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), pos(T,A0), pos(U,B0), N = A0-B0,
+                          hd(T,I,A), hd(U,J,B),
                           C = 180 - |(|A-B|) - 180|.
 pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
 pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
