@@ -55,7 +55,8 @@ a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
 % may_be(T,P,R): A1 (and A7 against P itself, see metrical.lp) allow it.
 % (and A5 against the visit T came from: at its place the travel would be a
 % segment from a place to itself; misperception off, where every travel is
-% one.)
+% one.  Part of the pruning before the choice that -c retrace=0 turns off,
+% so tests/test_retrace.py compares maps with and without it.)
 may_be(T,P,R) :- step(T), rotation_candidate(T,P,R),
                  not a1_differs(T,P,R), not a7_differs(T,P,R), not a5_self(T,P).
-a5_self(T,V) :- step(T), a5 = 1, misperception = 0, arr(T,V,_,_).
+a5_self(T,V) :- step(T), retrace = 1, a5 = 1, misperception = 0, arr(T,V,_,_).
