@@ -34,10 +34,16 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % is bits x (src + dst + nodes), plus the join that names each node's root
 % (one rule per node and possible root, two label literals each).
 % -----------------------------------------------------------------------------
+% Switch: `-c display_paths=0` shows place/2, rotation/2 and segment/4 only,
+% with no on_path/4 (an extension for speed: the classes and their naming
+% are most of the command line's ground program and solving time on large
+% maps; README, issue 12).  The default, 1, prints SPEC section 4.
+#const display_paths = 1.  % [0..1] on_path/4 on the command line: 1 shown (SPEC section 4), 0 left out (faster)
+
 % (dn_value, dn_bits and dn_bit are functions of the facts: every visit
 % could name a place.)
-dn_node(P,D) :- new_place(P), law(P,D,_).
-dn_kspan(2**B) :- B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
+dn_node(P,D) :- display_paths = 1, new_place(P), law(P,D,_).
+dn_kspan(2**B) :- display_paths = 1, B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
 dn_value(P,D,V) :- law(P,D,_), dn_kspan(S), V = P*S + D.
 dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V) }.
 dn_level(L) :- dn_bits(B), L = 0..B-1.

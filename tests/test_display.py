@@ -88,3 +88,16 @@ def test_a_class_facing_both_ways_shows_both_directions() -> None:
     (answer,) = answers
     assert {"on_path(0,0,(0,0),pos)", "on_path(0,0,(0,0),neg)",
             "on_path(0,1,(0,0),pos)", "on_path(0,1,(0,0),neg)"} <= answer
+
+
+@pytest.mark.parametrize("name", ("tmaze", "aces_route", "two_robots"))
+def test_display_paths_off_leaves_out_on_path_and_nothing_else(name: str) -> None:
+    # -c display_paths=0 (extension, for speed on large maps): the same
+    # candidate maps, the same place/rotation/segment atoms, no on_path/4.
+    facts = (ASP / "examples" / f"{name}.lp").read_text(encoding="utf-8")
+    args = ["-n", "0", "--opt-mode=ignore"]
+    full = _answers(ASP / "display.lp", facts, args)
+    short = _answers(ASP / "display.lp", facts, [*args, "-c", "display_paths=0"])
+    assert full and len(short) == len(full)
+    assert short == {frozenset(a for a in ans if not a.startswith("on_path(")) for ans in full}
+    assert not any(a.startswith("on_path(") for ans in short for a in ans)
