@@ -132,6 +132,23 @@ def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
     return float(arc[k] + gap[k])
 
 
+def without_detours(path: Sequence, start: int, detours: Sequence[tuple[int, int]]) -> list:
+    """``path[start:]`` without the excursions of false stops: each span
+    ``(a, b)`` of ``detours`` (indices into ``path``) left the way at ``a``
+    for a stop that was no place (a door, an alcove: into its neighbourhood
+    and back) and was back on it at ``b``; the points after ``a`` up to ``b``
+    are dropped. Why: an excursion is no part of the segment, and its metres
+    (up to twice the 3 m core reach) made travels of one segment disagree in
+    length, more than A-length allows, when one direction had a false stop
+    and the other not.
+
+    >>> without_detours(list("abcdefg"), 1, [(2, 4), (0, 1)])
+    ['b', 'c', 'f', 'g']
+    """
+    drop = {i for a, b in detours if a >= start for i in range(a + 1, b + 1)}
+    return [p for i, p in enumerate(path) if i >= start and i not in drop]
+
+
 class SimRobotAgent:
     """The robot side: drive by control laws, perceive places with perception."""
 
@@ -141,6 +158,7 @@ class SimRobotAgent:
         self.core: tuple[float, float] | None = None    # place centre perception last reported
         self.star = None                                 # the star read on arrival
         self.walled = False                              # the last stop was a wall ahead
+        self.detours: list[tuple[int, int]] = []         # odometry-trajectory spans of false stops
 
     def _record(self) -> None:
         s, o = self.robot.scan, self.robot.odom
@@ -238,6 +256,7 @@ class SimRobotAgent:
         hall) and the arrival heading."""
         self.goto(star.center)
         start = len(self.robot.odom_trajectory) - 1
+        self.detours = []
         self.goto(tuple(dstate.gateway.point))
         try:
             _, heading = self.leave(dstate.heading_rad, dstate.law)
@@ -247,7 +266,8 @@ class SimRobotAgent:
             self.goto(star.center)
             start = len(self.robot.odom_trajectory) - 1
             _, heading = self.leave(dstate.heading_rad, dstate.law)
-        return centre_to_centre(self.robot.odom_trajectory[start:], self.star.center), heading
+        path = without_detours(self.robot.odom_trajectory, start, self.detours)
+        return centre_to_centre(path, self.star.center), heading
 
     def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
         """Turn to ``heading`` and travel by ``law`` to the next place; return
@@ -326,7 +346,7 @@ class SimRobotAgent:
         o = self.robot.odom
         if self.core is None or _off_axis(self.core, (o.x, o.y), axis) > OFF_AXIS_M:
             return False
-        on_axis = (o.x, o.y)
+        on_axis, back_from = (o.x, o.y), len(self.robot.odom_trajectory) - 1
         self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
         self._record()
         self._trim()
@@ -350,6 +370,7 @@ class SimRobotAgent:
             raise ExploreError("the travel ran into a wall where perception sees no "
                                "place (an open hall's far wall?)")
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+        self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
         return False
 
 
