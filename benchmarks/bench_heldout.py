@@ -57,7 +57,7 @@ SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_
 #: How a run ended, in a few words, from the start of its status line.
 ENDINGS = (("the preferred map has no travelable", "done"),
            ("the preferred map has unexplored dstates", "stopped: unexplored dstates out of reach"),
-           ("stopped after", "stopped: travel cap"),
+           ("stopped after", "stopped: travel budget"),
            ("the travel ran into a wall", "stopped: travel into a wall, no place seen"),
            ("ended blocked", "stopped: travel blocked"), ("ended timeout", "stopped: travel timed out"),
            ("no dstate the robot can have arrived on", "stopped: no dstate to have arrived on"),
@@ -106,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sets", default=",".join(SETS), help="comma list of: " + ", ".join(SETS))
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a local cluster)")
     ap.add_argument("--workers", type=int, default=None, help="local cluster workers (default: every core)")
-    ap.add_argument("--max-travels", type=int, default=60)
+    ap.add_argument("--max-travels", type=int, default=150)
     ap.add_argument("--out", default="out/heldout")
     ap.add_argument("--table", default=None, help="print the tables of a stored heldout.csv; explore nothing")
     args = ap.parse_args(argv)

@@ -66,7 +66,7 @@ def test_a_tiny_sweep_on_dask_gives_the_inline_table(tmp_path) -> None:
     assert to_csv(on_dask) == to_csv(inline)
     default, noisy = on_dask
     assert default["knob"] == "default" and noisy["knob"] == "stop_error"
-    assert default["status"] == "stopped after 3 travels" and not default["done"]
+    assert default["status"].startswith("stopped after 3 travels: the travel budget") and not default["done"]
     assert default["true_places"] == 4 and default["visits"] == 4
     assert not default["silent_wrong"]          # an unfinished run says so
     path = tmp_path / "results.csv"

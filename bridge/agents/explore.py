@@ -27,7 +27,8 @@ from typing import Callable, TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import STOP_UNREACHABLE, next_departure, no_departure_reason
+from bridge.agents.navigation import (STOP_UNREACHABLE, budget_reason, next_departure, no_departure_reason,
+                                     travel_budget)
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
@@ -139,8 +140,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if plan is None and v in topo.place_of:
             run.stopped = no_departure_reason(topo)
             break
-        if v == max_travels:
-            run.stopped = f"stopped after {max_travels} travels"
+        if v >= travel_budget(topo, max_travels):
+            run.stopped = budget_reason(v, topo, max_travels)
             break
         i = topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
         d = star.dstates[i]

@@ -17,6 +17,10 @@ STOP_UNREACHABLE = "the preferred map has unexplored dstates the robot cannot re
 #: Why it ends when nothing travelable is left but fragments no control law
 #: follows are (open space beyond a gateway): the map may be incomplete.
 STOP_UNTRAVELABLE = "the preferred map has fragments no control law follows (open space), left untravelled"
+#: Travels the preferred map's work may take, per segment and per unexplored
+#: dstate of it: one to explore each, the rest for the ways between (a robot
+#: exploring nearest-first drives each segment about twice, out and back).
+TRAVELS_PER_EDGE = 3
 #: Metres: the segment weight in bids before any travel was measured.
 DEFAULT_SEGMENT_M = 10.0
 
@@ -35,6 +39,25 @@ def untravelable(topo: TopoMap) -> list[tuple[int, int]]:
     path ending in a hall has a travelable reverse and is not one."""
     return [(p, d) for p in topo.places for d, law in enumerate(topo.stars[p])
             if law == "none" and topo.stars[p][topo.reverses.get((p, d), d)] not in TRAVEL_LAWS]
+
+
+def travel_budget(topo: TopoMap, cap: int) -> int:
+    """The travels an exploration may take, from what the robot knows now:
+    TRAVELS_PER_EDGE for each segment and each unexplored dstate of the
+    preferred map, and never more than ``cap`` (the hard budget, the caller's
+    ``max_travels``, for a map that keeps growing). Why: a fixed cap is a
+    budget, not a measure of the world; a size-6 office has about 40 segments
+    and its exploration needs 60-80 travels, a 60-travel cap ended it early."""
+    work = len(topo.undirected_segments()) + len(unexplored(topo))
+    return min(cap, TRAVELS_PER_EDGE * work)
+
+
+def budget_reason(travels: int, topo: TopoMap, cap: int) -> str:
+    """Why the travel budget ended a run (never "done": the map may be incomplete)."""
+    if travels >= cap:
+        return f"stopped after {travels} travels: the travel budget (the hard cap, max_travels {cap})"
+    return (f"stopped after {travels} travels: the travel budget ({TRAVELS_PER_EDGE} per segment and "
+            f"unexplored dstate of the preferred map)")
 
 
 def _listed(nodes: list[tuple[int, int]]) -> str:

@@ -131,7 +131,9 @@ def register(sub) -> None:
                    help="with --mode views: views from the laser star (left/ahead/right open) "
                         "or from the panoramic camera's radial edges")
     add_noise_arguments(p)
-    p.add_argument("--max-travels", type=int, default=60)
+    p.add_argument("--max-travels", type=int, default=150,
+                   help="the hard travel budget (one robot: also 3 travels per segment and unexplored "
+                        "dstate of the preferred map; a run it ends says so)")
     p.add_argument("--misperception", choices=["on", "off"], default="off",
                    help="let the abducer judge observations wrong (asp/misperception.lp); "
                         "one robot, laser mode")

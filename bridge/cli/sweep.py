@@ -88,7 +88,7 @@ def register(sub) -> None:
     p.add_argument("--scheduler", default=None,
                    help=f"Dask scheduler address of an existing cluster ('{INLINE}': no Dask, in this process)")
     p.add_argument("--workers", type=int, default=None, help="local cluster workers (default: every core)")
-    p.add_argument("--max-travels", type=int, default=60)
+    p.add_argument("--max-travels", type=int, default=150, help="the hard travel budget of each exploration")
     p.add_argument("--count-cap", type=int, default=1000)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run_sweep)

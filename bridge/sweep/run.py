@@ -25,7 +25,7 @@ from sim.worlds import load
 DONE_PREFIXES = (STOP_DONE, STOP_VIEWS_DONE)
 
 
-def run_task(task: Task, *, max_travels: int = 60, cap: int = 1000) -> dict:
+def run_task(task: Task, *, max_travels: int = 150, cap: int = 1000) -> dict:
     """Explore and score one task; the row (wall-clock seconds in ``wall_s``)."""
     begun = time.perf_counter()
     row: dict = {"task": task.index, "world": task.world, "seed": task.seed, "robots": task.robots,

@@ -23,8 +23,8 @@ from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import (STOP_DONE, first_step, known_segment, map_graph, no_departure_reason,
-                                      unexplored)
+from bridge.agents.navigation import (STOP_DONE, budget_reason, first_step, known_segment, map_graph,
+                                      no_departure_reason, travel_budget, unexplored)
 from bridge.agents.robot import ExploreError, arriving_travel
 from bridge.agents.team.members import (
     FRAME_SHIFT_M,
@@ -100,8 +100,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
                 continue
             run.stopped = _done_reason(topo, verify and len(run.members) > 1)
             break
-        if team.travels >= max_travels:
-            run.stopped = f"stopped after {max_travels} travels"
+        if team.travels >= travel_budget(topo, max_travels):
+            run.stopped = budget_reason(team.travels, topo, max_travels)
             break
         team.hold_auction(topo, todo, checks, now, max_travels)
         if not team.queue:
