@@ -42,6 +42,10 @@ class SkeletonConfig(NamedTuple):
     min_frontier_m: frontier pieces (8-connected) of fewer cells than this many metres of grid
         are no frontier: a gap of a few cells in a wall the scans met only at a grazing angle,
         which no path fragment could leave through (0: every piece counts, the old rule).
+    frontier_wall_m: frontier pieces whose every cell lies within this many metres of a seen
+        wall are no frontier either: a wall the scans met at a grazing angle, seen in bits, with
+        unseen cells between the bits, however long the stretch (an opening a fragment leaves
+        through is at least a gateway wide, its middle half that far from the walls; 0: off).
     """
 
     min_clearance_m: float = 0.25
@@ -54,6 +58,7 @@ class SkeletonConfig(NamedTuple):
     cluster_factor: float = 1.2
     unknown_is_wall: bool = True
     min_frontier_m: float = 0.0
+    frontier_wall_m: float = 0.0
 
 
 class Edge(NamedTuple):
@@ -68,7 +73,7 @@ class SkeletonGraph:
     """Nodes (id -> (row, col) float position) and edges (id -> Edge) of the pruned medial axis."""
 
     def __init__(self, free: np.ndarray, occupied: np.ndarray, blocked: np.ndarray, clearance_m: np.ndarray,
-                 resolution: float, min_frontier_m: float = 0.0):
+                 resolution: float, min_frontier_m: float = 0.0, frontier_wall_m: float = 0.0):
         self.free = free
         self.occupied = occupied
         self.blocked = blocked
@@ -83,6 +88,8 @@ class SkeletonGraph:
         self.frontier = free & (ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool)) | border)
         if min_frontier_m > 0:
             self.frontier = _drop_small(self.frontier, int(round(min_frontier_m / resolution)))
+        if frontier_wall_m > 0:
+            self.frontier = _drop_along_walls(self.frontier, occupied, frontier_wall_m / resolution)
         self.nodes: dict[int, np.ndarray] = {}
         self.edges: dict[int, Edge] = {}
         self._next_edge = 0
@@ -146,6 +153,18 @@ def _drop_small(mask: np.ndarray, min_cells: int) -> np.ndarray:
     return keep[labels]
 
 
+def _drop_along_walls(mask: np.ndarray, occupied: np.ndarray, max_cells: float) -> np.ndarray:
+    """``mask`` without its 8-connected pieces that lie wholly within ``max_cells`` cells of an
+    ``occupied`` cell (a wall seen in bits along its length, not an opening)."""
+    labels, n = ndimage.label(mask, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return mask
+    far = ndimage.distance_transform_edt(~occupied) > max_cells
+    keep = np.bincount(labels.ravel(), weights=far.ravel().astype(float), minlength=n + 1) > 0
+    keep[0] = False
+    return keep[labels]
+
+
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
@@ -189,7 +208,8 @@ def build_skeleton_graph(occupancy: np.ndarray, resolution: float,
     ``graph_class``: a SkeletonGraph subclass to build (perception.skeleton_cache's keeps
     an edge index); the graph is the same."""
     free, occupied, blocked, (clearance, nearest) = free_space(occupancy, resolution, config)
-    graph = (graph_class or SkeletonGraph)(free, occupied, blocked, clearance, resolution, config.min_frontier_m)
+    graph = (graph_class or SkeletonGraph)(free, occupied, blocked, clearance, resolution, config.min_frontier_m,
+                                           config.frontier_wall_m)
     graph.nearest_obstacle = nearest  # (2, H, W): row and col of each cell's nearest blocked cell
     # the medial axis: the thinned free space (scikit-image skeletonize), with its clearance from the EDT
     skel = skeletonize(free) & (clearance >= config.min_clearance_m)

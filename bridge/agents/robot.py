@@ -52,6 +52,10 @@ STAR_LPM_M = 16.0
 #: grazing angle, not unexplored space a path leaves through (no fragment
 #: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
 MIN_FRONTIER_M = 1.0
+#: Metres: a frontier piece wholly this close to seen walls is a wall the scans
+#: met at a grazing angle, seen in bits (below the 0.55 m half-width of the
+#: narrowest gateway, the distance from the middle of an opening to its walls).
+FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
@@ -61,11 +65,13 @@ def detector_config() -> DetectorConfig:
     """perception's detector configuration as the robot uses it: a dead end is
     where the robot's scans saw the end wall ahead of the medial axis' end
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
-    it; a few unseen cells in a wall are no frontier (``min_frontier_m``); and
+    it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
+    (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``)."""
     base = DetectorConfig()
     return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M))
+                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
+                                                         frontier_wall_m=FRONTIER_WALL_M))
 
 
 def star_config() -> DetectorConfig:
