@@ -74,11 +74,12 @@ def _dead_end_scans():
     return straight_scans(robot, lambda r: r.pose.x < 21.4)
 
 
-def _dead_ends(scans, here, rule: PlaceCoreConfig, lpm_m: float | None = None) -> list:
-    """The dead-end cores that ``rule`` finds in the robot's LPM of ``scans`` centred at ``here``."""
+def _dead_ends(scans, here, rule: PlaceCoreConfig, lpm_m: float | None = None, skeleton=None) -> list:
+    """The dead-end cores that ``rule`` finds in the robot's LPM of ``scans`` centred at ``here``
+    (with the robot's skeleton configuration, or ``skeleton``)."""
     cfg = detector_config()
     lpm = build_lpm(scans, here, cfg.lpm if lpm_m is None else cfg.lpm._replace(size_m=lpm_m))
-    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, cfg.skeleton)
+    graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, skeleton or cfg.skeleton)
     frame = GridFrame(lpm.origin, lpm.resolution)
     return [c for c in find_place_cores(graph, frame, rule) if c.kind == "deadend"]
 
@@ -86,8 +87,12 @@ def _dead_ends(scans, here, rule: PlaceCoreConfig, lpm_m: float | None = None) -
 def test_a_dead_end_is_the_end_wall_seen_ahead() -> None:
     scans, here = _dead_end_scans()
     assert any(math.dist(c.xy, here) < 1.5 for c in _dead_ends(scans, here, detector_config().cores))
-    # the old rule (no frontier near the end, in any direction) misses it here
-    assert not _dead_ends(scans, here, PlaceCoreConfig())
+    # the old rule (no frontier near the end, in any direction) misses it here, with the
+    # frontier of session 4 (the wall seen in bits beside the end is frontier there; the
+    # frontier_wall_m rule of session 5 drops it, and the old core rule then finds the end too)
+    old_frontier = detector_config().skeleton._replace(frontier_wall_m=0.0)
+    assert not _dead_ends(scans, here, PlaceCoreConfig(), skeleton=old_frontier)
+    assert _dead_ends(scans, here, PlaceCoreConfig())
     star = star_from_scans(scans, here, 0.0, star_config())
     assert star is not None and sorted(star.laws) == ["deadend", "midline"]
 

@@ -41,20 +41,21 @@ DEAD_END_OPEN_M = 2.0
 #: Metres: a robot stopped by a wall looks this far around it for the place it
 #: is in (the centre of a 7-8 m hall is 3-4 m from where its far wall stops it).
 WALL_PLACE_M = 5.0
+#: Metres back along the way of a second LPM for that look: the mouth of a 7 m
+#: hall's corridor lies at the edge of an LPM centred at its far wall, too short
+#: a stretch of corridor for the skeleton to keep (no gateway, no star).
+WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
 STAR_LPM_M = 16.0
-
-
 #: Metres: a frontier piece shorter than this is a gap in a wall seen at a
 #: grazing angle, not unexplored space a path leaves through (no fragment
 #: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
 MIN_FRONTIER_M = 1.0
-#: Metres: a frontier piece wholly this close to seen walls is a wall the scans
-#: met at a grazing angle, seen in bits (below the 0.55 m half-width of the
-#: narrowest gateway, the distance from the middle of an opening to its walls).
+#: Metres: a frontier piece wholly this close to seen walls is a wall seen in
+#: bits at a grazing angle (below the narrowest gateway's 0.55 m half-width).
 FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
@@ -139,14 +140,10 @@ def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
 
 
 def without_detours(path: Sequence, start: int, detours: Sequence[tuple[int, int]]) -> list:
-    """``path[start:]`` without the excursions of false stops: each span
-    ``(a, b)`` of ``detours`` (indices into ``path``) left the way at ``a``
-    for a stop that was no place (a door, an alcove: into its neighbourhood
-    and back) and was back on it at ``b``; the points after ``a`` up to ``b``
-    are dropped. Why: an excursion is no part of the segment, and its metres
-    (up to twice the 3 m core reach) made travels of one segment disagree in
-    length, more than A-length allows, when one direction had a false stop
-    and the other not.
+    """``path[start:]`` without the excursions of false stops: a span ``(a, b)``
+    of ``detours`` left the way at index ``a`` for a stop that was no place (a
+    door, an alcove) and was back on it at ``b``. An excursion is no part of the
+    segment; its metres made two travels of one segment disagree in length.
 
     >>> without_detours(list("abcdefg"), 1, [(2, 4), (0, 1)])
     ['b', 'c', 'f', 'g']
@@ -336,13 +333,15 @@ class SimRobotAgent:
     def _place_at_wall(self, axis: float):
         """The star of the place the robot is in when its control law ended at
         a wall and the LPM core nearest it is no place (a node of a hall's
-        medial axis by the far wall): the nearest core within WALL_PLACE_M
-        whose star is a place, or a path ending in open space, that the robot
-        can have arrived on along ``axis``; None when there is none."""
+        medial axis by the far wall): the nearest core within WALL_PLACE_M (of
+        the robot, else of WALL_BACK_M back) whose star is a place, or a path
+        ending in open space, the robot can have arrived on; else None."""
         o = self.robot.odom
-        for star in stars_near(self.buffer, (o.x, o.y), axis, star_config(), WALL_PLACE_M):
-            if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
-                return star
+        back = (o.x - WALL_BACK_M * math.cos(axis), o.y - WALL_BACK_M * math.sin(axis))
+        for centre in ((o.x, o.y), back):
+            for star in stars_near(self.buffer, centre, axis, star_config(), WALL_PLACE_M):
+                if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
+                    return star
         return None
 
     def _arrived(self, axis: float) -> bool:
