@@ -23,7 +23,10 @@ score and lowers the held-out one does not land.
   one had run them before): a second held-out list.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
-(``SimNoise()`` defaults), run as a Dask task (``bridge.sweep``); the table
+(``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
+(3 travels per segment and unexplored dstate of the preferred map, at most
+``--max-travels``, 150; it was a fixed 60 before session 5), run as a Dask
+task (``bridge.sweep``); the table
 goes to ``DIR/heldout.csv`` and a side-by-side summary is printed (markdown).
 ``--quick``: the first world of each list only. ``--table CSV``: explore
 nothing; print the README's two tables (per set, per world) from a stored
