@@ -29,7 +29,10 @@
 #const len_rel = 25.     % [0..100] percent of the longer travel: A6 relative tolerance
 #const a1 = 1.  #const a2 = 1.  #const a3 = 1.  #const a4 = 1.  % [0..1] axiom switches
 #const a5 = 1.  #const a6 = 1.  #const a7 = 1.                  % [0..1] axiom switches
+#const a2_pairs = 0.  % [0..1] A2 encoding (causal.lp): 0 node bits at busy places (single-shot), 1 pairs of observations everywhere (the online abducer sets it)
+#const a2_bits_from = 100.  % [0..100000] visits that may be at a place from which A2 uses node bits there (a2_pairs = 0; same maps)
 #const a5_walk = 0.  % [0..1] A5 encoding (topology.lp): 0 chain labels (single-shot), 1 a walk per step (the online abducer sets it)
+#const retrace = 1.  % [0..1] retraced visits placed by A2 and A3 before the choice (causal.lp): 1 on, 0 off (same maps)
 #const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 #const misperception = 0.  % [0..2] M1-M6 (extension): 0 off, 1 on, 2 also M1b (misperception.lp, docs/SPEC-extensions.md)
 #const mp_turn = 60.        % [0..180] degrees: M5/M6, a misread dstate lies this close to the one read
@@ -44,5 +47,6 @@ step(T) :- dstate(T,_,_).
 #include "preference.lp". % the circumscription policy
 #include "appearance.lp". % A9 appearance (extension; inert without its facts)
 #include "misperception.lp". % M1-M6 perception errors (extension; inert when off)
+#include "position.lp".   % P1-P3 visit positions (extension; inert when off)
 #include "display.lp".    % shown atoms, path classes for display
 #include "views.lp".      % classic view mode V1-V9 (inert without view/2 facts)

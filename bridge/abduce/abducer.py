@@ -111,9 +111,10 @@ class IncrementalAbducer:
     def __init__(self, consts: dict[str, int] | None = None) -> None:
         self._consts = consts
         self._history: list[Observations] = []
-        # A5 as a walk from each step's segment: the chain labels of the
-        # single-shot encoding change with every segment (topology.lp).
-        self._ctl = make_control({**(consts or {}), "a5_walk": 1})
+        # A5 as a walk from each step's segment and A2 by pairs of
+        # observations: the chain labels and node bits of the single-shot
+        # encoding change with every segment (topology.lp, causal.lp).
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1})
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
         self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
@@ -220,6 +221,22 @@ class IncrementalAbducer:
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder)
         return self.last
+
+    def preferred_if(self, name: str, rules: str) -> Result:
+        """The preferred map with ``rules`` (constraints over the visits so far)
+        added, for a diagnosis (benchmarks/bench_revisits.py): they are ground
+        once as part ``name`` under an external switched on for this solve
+        only, so later solves are as before (``last`` is not changed)."""
+        guard = clingo.Function(f"if_{name}")
+        guarded = "\n".join(f"{r.rstrip('.').rstrip()}, if_{name}." if ":-" in r else r
+                             for r in rules.strip().splitlines())
+        self._ctl.add(name, [], f"#external if_{name}.\n{guarded}\n")
+        self._ground([(name, [])])
+        self._ctl.assign_external(guard, True)
+        try:
+            return _solve_preferred(self._ctl, self._decoder)
+        finally:
+            self._ctl.assign_external(guard, False)
 
     def count(self, cap: int = DEFAULT_CAP) -> tuple[int, bool]:
         """Candidate maps of the visits so far (capped count, and whether capped);
