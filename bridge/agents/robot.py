@@ -41,17 +41,22 @@ DEAD_END_OPEN_M = 2.0
 #: Metres: a robot stopped by a wall looks this far around it for the place it
 #: is in (the centre of a 7-8 m hall is 3-4 m from where its far wall stops it).
 WALL_PLACE_M = 5.0
+#: Metres back along the way of a second LPM for that look: the mouth of a 7 m
+#: hall's corridor lies at the edge of an LPM centred at its far wall, too short
+#: a stretch of corridor for the skeleton to keep (no gateway, no star).
+WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
 STAR_LPM_M = 16.0
-
-
 #: Metres: a frontier piece shorter than this is a gap in a wall seen at a
 #: grazing angle, not unexplored space a path leaves through (no fragment
 #: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
 MIN_FRONTIER_M = 1.0
+#: Metres: a frontier piece wholly this close to seen walls is a wall seen in
+#: bits at a grazing angle (below the narrowest gateway's 0.55 m half-width).
+FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
@@ -61,11 +66,13 @@ def detector_config() -> DetectorConfig:
     """perception's detector configuration as the robot uses it: a dead end is
     where the robot's scans saw the end wall ahead of the medial axis' end
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
-    it; a few unseen cells in a wall are no frontier (``min_frontier_m``); and
+    it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
+    (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``)."""
     base = DetectorConfig()
     return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M))
+                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
+                                                         frontier_wall_m=FRONTIER_WALL_M))
 
 
 def star_config() -> DetectorConfig:
@@ -132,6 +139,19 @@ def centre_to_centre(path: Sequence, centre: tuple[float, float]) -> float:
     return float(arc[k] + gap[k])
 
 
+def without_detours(path: Sequence, start: int, detours: Sequence[tuple[int, int]]) -> list:
+    """``path[start:]`` without the excursions of false stops: a span ``(a, b)``
+    of ``detours`` left the way at index ``a`` for a stop that was no place (a
+    door, an alcove) and was back on it at ``b``. An excursion is no part of the
+    segment; its metres made two travels of one segment disagree in length.
+
+    >>> without_detours(list("abcdefg"), 1, [(2, 4), (0, 1)])
+    ['b', 'c', 'f', 'g']
+    """
+    drop = {i for a, b in detours if a >= start for i in range(a + 1, b + 1)}
+    return [p for i, p in enumerate(path) if i >= start and i not in drop]
+
+
 class SimRobotAgent:
     """The robot side: drive by control laws, perceive places with perception."""
 
@@ -141,6 +161,7 @@ class SimRobotAgent:
         self.core: tuple[float, float] | None = None    # place centre perception last reported
         self.star = None                                 # the star read on arrival
         self.walled = False                              # the last stop was a wall ahead
+        self.detours: list[tuple[int, int]] = []         # odometry-trajectory spans of false stops
 
     def _record(self) -> None:
         s, o = self.robot.scan, self.robot.odom
@@ -238,6 +259,7 @@ class SimRobotAgent:
         hall) and the arrival heading."""
         self.goto(star.center)
         start = len(self.robot.odom_trajectory) - 1
+        self.detours = []
         self.goto(tuple(dstate.gateway.point))
         try:
             _, heading = self.leave(dstate.heading_rad, dstate.law)
@@ -247,7 +269,8 @@ class SimRobotAgent:
             self.goto(star.center)
             start = len(self.robot.odom_trajectory) - 1
             _, heading = self.leave(dstate.heading_rad, dstate.law)
-        return centre_to_centre(self.robot.odom_trajectory[start:], self.star.center), heading
+        path = without_detours(self.robot.odom_trajectory, start, self.detours)
+        return centre_to_centre(path, self.star.center), heading
 
     def leave(self, heading: float, law: str, max_stops: int = 12) -> tuple[float, float]:
         """Turn to ``heading`` and travel by ``law`` to the next place; return
@@ -310,13 +333,15 @@ class SimRobotAgent:
     def _place_at_wall(self, axis: float):
         """The star of the place the robot is in when its control law ended at
         a wall and the LPM core nearest it is no place (a node of a hall's
-        medial axis by the far wall): the nearest core within WALL_PLACE_M
-        whose star is a place, or a path ending in open space, that the robot
-        can have arrived on along ``axis``; None when there is none."""
+        medial axis by the far wall): the nearest core within WALL_PLACE_M (of
+        the robot, else of WALL_BACK_M back) whose star is a place, or a path
+        ending in open space, the robot can have arrived on; else None."""
         o = self.robot.odom
-        for star in stars_near(self.buffer, (o.x, o.y), axis, star_config(), WALL_PLACE_M):
-            if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
-                return star
+        back = (o.x - WALL_BACK_M * math.cos(axis), o.y - WALL_BACK_M * math.sin(axis))
+        for centre in ((o.x, o.y), back):
+            for star in stars_near(self.buffer, centre, axis, star_config(), WALL_PLACE_M):
+                if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
+                    return star
         return None
 
     def _arrived(self, axis: float) -> bool:
@@ -326,7 +351,7 @@ class SimRobotAgent:
         o = self.robot.odom
         if self.core is None or _off_axis(self.core, (o.x, o.y), axis) > OFF_AXIS_M:
             return False
-        on_axis = (o.x, o.y)
+        on_axis, back_from = (o.x, o.y), len(self.robot.odom_trajectory) - 1
         self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
         self._record()
         self._trim()
@@ -350,6 +375,7 @@ class SimRobotAgent:
             raise ExploreError("the travel ran into a wall where perception sees no "
                                "place (an open hall's far wall?)")
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
+        self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
         return False
 
 
