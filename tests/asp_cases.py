@@ -6,8 +6,10 @@ named are left free.
 """
 from __future__ import annotations
 
+import functools
 import subprocess
 import sys
+import tempfile
 from typing import Iterable, Sequence
 
 import clingo
@@ -90,3 +92,17 @@ def run_clingo(*args: str) -> str:
     proc = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), *args],
                           capture_output=True, text=True, timeout=120)
     return proc.stdout
+
+
+@functools.lru_cache(maxsize=None)
+def entry_without(kind_file: str) -> str:
+    """The path of an entry file like asp/ssh.lp without the ``#include`` of
+    ``kind_file`` (e.g. "misperception.lp"): the encoding as it was before
+    that extension, to show that switching it off changes no answer."""
+    text = (ASP_DIR / "ssh.lp").read_text()
+    lines = [line.replace('#include "', f'#include "{ASP_DIR}/') for line in text.splitlines()
+             if kind_file not in line]
+    handle = tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False)
+    handle.write("\n".join(lines) + "\n")
+    handle.close()
+    return handle.name

@@ -16,7 +16,6 @@ the robot faces on arrival; headings are true world headings (no drift).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import io
 import json
 import subprocess
@@ -27,7 +26,7 @@ from typing import NamedTuple
 
 import pytest
 
-from asp_cases import visit
+from asp_cases import entry_without, visit
 from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
 from bridge.abduce.online import abduce_online, add_visit_online
 from bridge.abduce.program import ASP_DIR
@@ -224,16 +223,9 @@ def test_misread_dstates_are_only_near_ones() -> None:
 
 # ------------------------------------------------------- switch off / on, examples
 
-@functools.lru_cache(maxsize=1)
 def _entry_without_misperception() -> str:
     """An entry file like ssh.lp without misperception.lp (the SPEC's encoding)."""
-    text = (ASP_DIR / "ssh.lp").read_text()
-    lines = [line.replace('#include "', f'#include "{ASP_DIR}/') for line in text.splitlines()
-             if "misperception.lp" not in line]
-    handle = tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False)
-    handle.write("\n".join(lines) + "\n")
-    handle.close()
-    return handle.name
+    return entry_without("misperception.lp")
 
 
 def _facts_file(example: str) -> Path:

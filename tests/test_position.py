@@ -30,6 +30,7 @@ from pathlib import Path
 
 import pytest
 
+from asp_cases import entry_without
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.online import abduce_online
 from bridge.abduce.program import ASP_DIR
@@ -129,13 +130,7 @@ def test_a_new_place_where_an_earlier_visit_stood_is_unrecognised() -> None:
 
 
 def _entry_without_position() -> str:
-    text = (ASP_DIR / "ssh.lp").read_text()
-    lines = [ln.replace('#include "', f'#include "{ASP_DIR}/') for ln in text.splitlines()
-             if "position.lp" not in ln]
-    handle = tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False)
-    handle.write("\n".join(lines) + "\n")
-    handle.close()
-    return handle.name
+    return entry_without("position.lp")
 
 
 def _answers(facts: str, entry: str, *args: str) -> list[tuple[str, ...]]:
