@@ -142,27 +142,25 @@ class SkeletonGraph:
         return int(self.frontier[window].sum()) >= max(3, int(0.3 / self.resolution))
 
 
-def _drop_small(mask: np.ndarray, min_cells: int) -> np.ndarray:
-    """``mask`` without its 8-connected pieces of fewer than ``min_cells`` cells."""
+def _keep_pieces(mask: np.ndarray, score: np.ndarray, at_least: float) -> np.ndarray:
+    """``mask`` with only its 8-connected pieces whose cells' ``score`` sums to ``at_least``."""
     labels, n = ndimage.label(mask, structure=np.ones((3, 3), bool))
     if n == 0:
         return mask
-    size = np.bincount(labels.ravel(), minlength=n + 1)
-    keep = size >= min_cells
+    keep = np.bincount(labels.ravel(), weights=score.ravel().astype(float), minlength=n + 1) >= at_least
     keep[0] = False
     return keep[labels]
+
+
+def _drop_small(mask: np.ndarray, min_cells: int) -> np.ndarray:
+    """``mask`` without its 8-connected pieces of fewer than ``min_cells`` cells."""
+    return _keep_pieces(mask, np.ones(mask.shape), min_cells)
 
 
 def _drop_along_walls(mask: np.ndarray, occupied: np.ndarray, max_cells: float) -> np.ndarray:
     """``mask`` without its 8-connected pieces that lie wholly within ``max_cells`` cells of an
     ``occupied`` cell (a wall seen in bits along its length, not an opening)."""
-    labels, n = ndimage.label(mask, structure=np.ones((3, 3), bool))
-    if n == 0:
-        return mask
-    far = ndimage.distance_transform_edt(~occupied) > max_cells
-    keep = np.bincount(labels.ravel(), weights=far.ravel().astype(float), minlength=n + 1) > 0
-    keep[0] = False
-    return keep[labels]
+    return _keep_pieces(mask, ndimage.distance_transform_edt(~occupied) > max_cells, 1)
 
 
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]

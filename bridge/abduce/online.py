@@ -101,6 +101,12 @@ def _closed(visit: int) -> clingo.Symbol:
     return clingo.Function("mp_closed", [clingo.Number(visit)])
 
 
+def _closed_travels(abducer: IncrementalAbducer) -> list[int]:
+    """The visits whose arriving travels are closed to M7 now, latest first."""
+    return sorted((a.arguments[0].number for a, on in abducer.externals.items()
+                   if on and a.name == "mp_closed"), reverse=True)
+
+
 def add_visit_closed(abducer: IncrementalAbducer, part: Observations) -> Result:
     """Add one visit and solve; with misperception on, the travel arriving at
     it is first closed to kind M7 (a travel that passed a place unseen,
@@ -119,8 +125,7 @@ def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = No
     otherwise), the others are closed again. Single-shot, M7 is one more
     kind at its cost; online this bounds its search to the visits where
     nothing else explains (dropping any of many travels would do)."""
-    closed = sorted((a.arguments[0].number for a, on in abducer.externals.items()
-                     if on and a.name == "mp_closed"), reverse=True)
+    closed = _closed_travels(abducer)
     result, n, opened = abducer.last, 1, []
     while (result is None or result.map is None) and len(opened) < len(closed):
         opened = closed[:n]
@@ -156,8 +161,7 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
     if result.map is None or not any(m.visit == visit and m.kind == "unrecognised"
                                      for m in result.map.misperceived):
         return result
-    closed = sorted((a.arguments[0].number for a, on in abducer.externals.items()
-                     if on and a.name == "mp_closed"), reverse=True)
+    closed = _closed_travels(abducer)
     best, best_opened, n = result, [], 1
     while n <= min(most, len(closed)):
         opened = closed[:n]
