@@ -13,26 +13,29 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % Path classes (A4) without a closure over node pairs.
 %
 % A path is a class of place nodes (P,D) joined by segments (direction kept)
-% and reverses (direction flipped), named by its smallest node.  A closure
-% "node reached from node" grounds every pair of nodes times every possible
-% segment.  Instead, the smallest node of each class is found one bit at a
-% time, from the most significant bit down, with only one-argument
-% propagations over the class:
+% and reverses (direction flipped), named by its smallest node.  Both nodes
+% of a fragment are in one class, so the classes are computed over
+% fragments (P,F), F the smaller dstate of the fragment: fragment (P,F) has
+% the value P*dn_kspan + F, and the smallest node of a class is the smaller
+% node of its smallest fragment.  A closure "fragment reached from fragment"
+% grounds every pair of them times every possible segment.  Instead, the
+% smallest fragment of each class is found one bit at a time, from the most
+% significant bit down, with only one-argument propagations over the class:
 %
-%   dn_value(P,D,V)  V = P*dn_kspan + D orders nodes as (P,D) does;
-%   dn_cand(L,P,D)   (P,D) agrees with the class minimum on every bit >= L
-%                    (dn_cand(dn_bits,...) holds for every node);
-%   dn_zero(L,P,D)   some candidate of level L+1 in (P,D)'s class has bit L
+%   dn_value(P,F,V)  the fragment's value (orders fragments as (P,F) does);
+%   dn_cand(L,P,F)   (P,F) agrees with the class minimum on every bit >= L
+%                    (dn_cand(dn_bits,...) holds for every fragment);
+%   dn_zero(L,P,F)   some candidate of level L+1 in (P,F)'s class has bit L
 %                    equal to 0, so the minimum has bit L = 0.
 %
-% dn_zero is spread over the class by segments (through the observations
-% that make them: linear in src/dst) and reverses.  Each level is a positive
-% closure of a unary predicate, and levels depend on higher levels only
-% (stratified), so the atoms are a function of the map.  The class minimum
-% is the one node left at level 0 (dn_root); its bits at every node of the
+% dn_zero is spread over the class by segments, through the observations
+% that make them (linear in src/dst).  Each level is a positive closure of
+% a unary predicate, and levels depend on higher levels only (stratified),
+% so the atoms are a function of the map.  The class minimum is the one
+% fragment left at level 0 (dn_root); its bits at every fragment of the
 % class are the label (bit L is 1 iff not dn_zero(L,...)).  The ground size
-% is bits x (src + dst + nodes), plus the join that names each node's root
-% (one rule per node and possible root, two label literals each).
+% is bits x (src + dst + fragments), plus the join that names each
+% fragment's root (one rule per fragment, possible root and direction).
 % -----------------------------------------------------------------------------
 % Switch: `-c display_paths=0` shows place/2, rotation/2 and segment/4 only,
 % with no on_path/4 (an extension for speed: the classes and their naming
@@ -40,61 +43,65 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % maps; README, issue 12).  The default, 1, prints SPEC section 4.
 #const display_paths = 1.  % [0..1] on_path/4 on the command line: 1 shown (SPEC section 4), 0 left out (faster)
 
-% (dn_value, dn_bits and dn_bit are functions of the facts: every visit
-% could name a place.)
-dn_node(P,D) :- display_paths = 1, new_place(P), law(P,D,_).
+% (dn_fr, dn_value, dn_bits and dn_bit are functions of the facts: every
+% visit could name a place.)  dn_fr(P,D,F): node (P,D) is of fragment F.
+dn_fr(P,D,D) :- rev(P,D,D2), D < D2.
+dn_fr(P,D2,D) :- rev(P,D,D2), D < D2.
+dn_frag(P,F) :- display_paths = 1, new_place(P), rev(P,F,F2), F < F2.
 dn_kspan(2**B) :- display_paths = 1, B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
-dn_value(P,D,V) :- law(P,D,_), dn_kspan(S), V = P*S + D.
+dn_value(P,F,V) :- dn_fr(P,F,F), dn_kspan(S), V = P*S + F.
 dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V) }.
 dn_level(L) :- dn_bits(B), L = 0..B-1.
-dn_bit(P,D,L,(V/(2**L))\2) :- dn_value(P,D,V), dn_level(L).
+dn_bit(P,F,L,(V/(2**L))\2) :- dn_value(P,F,V), dn_level(L).
 
-dn_cand(B,P,D) :- dn_node(P,D), dn_bits(B).
-dn_zero(L,P,D) :- dn_cand(L+1,P,D), dn_bit(P,D,L,0).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,D), src(T,X,P,D).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,D), dst(T,X,P,D).
-dn_zero(L,P,D) :- dn_zero_obs(L,T,X), src(T,X,P,D).
-dn_zero(L,P,D) :- dn_zero_obs(L,T,X), dst(T,X,P,D).
-dn_zero(L,P,D2) :- dn_zero(L,P,D), rev(P,D,D2).
-dn_cand(L,P,D) :- dn_cand(L+1,P,D), dn_bit(P,D,L,0).
-dn_cand(L,P,D) :- dn_cand(L+1,P,D), dn_bit(P,D,L,1), not dn_zero(L,P,D).
-dn_root(P,D) :- dn_cand(0,P,D).
+dn_cand(B,P,F) :- dn_frag(P,F), dn_bits(B).
+dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
+dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D).
+dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D).
+dn_zero(L,P,F) :- dn_zero_obs(L,T,X), src(T,X,P,D), dn_fr(P,D,F).
+dn_zero(L,P,F) :- dn_zero_obs(L,T,X), dst(T,X,P,D), dn_fr(P,D,F).
+dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
+dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,1), not dn_zero(L,P,F).
+dn_root(P,F) :- dn_cand(0,P,F).
 
-% Direction: pos at the root, kept along segments, flipped by reverses.  A
-% node that gets both faces both ways along its path (A4, topology.lp,
-% forbids it; with -c a4=0 both atoms are shown, as SPEC section 4 reads).
-dn_sign(P,D,pos) :- dn_root(P,D).
+% Direction: pos at the root (the smaller node of the smallest fragment),
+% kept along segments, flipped by reverses.  A node that gets both faces
+% both ways along its path (A4, topology.lp, forbids it; with -c a4=0 both
+% atoms are shown, as SPEC section 4 reads).
+dn_sign(P,F,pos) :- dn_root(P,F).
 dn_sign_obs(T,X,S) :- dn_sign(P,D,S), src(T,X,P,D).
 dn_sign_obs(T,X,S) :- dn_sign(P,D,S), dst(T,X,P,D).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), src(T,X,P,D).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), dst(T,X,P,D).
 dn_sign(P,D2,S2) :- dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
 
-% Naming the root: dn_lbit(P,D,L,X) is bit L of the label of (P,D).  The
+% Naming the root: the name is found once per fragment (P,F) and shown for
+% both its nodes.  dn_lbit(P,F,L,X) is bit L of the label of (P,F).  The
 % label is cut into its high bits (>= dn_half) and low bits, each built up
-% one bit at a time (dn_high: values not above the node's own value, since
-% a root is never after the nodes it names), so that joining a node with a
-% possible root tests two atoms.  A root is the smaller node of its
-% fragment (the class holds both).  The join is the one part that grows
-% with nodes x possible roots (one rule each); there is no recursion in it.
-dn_lbit(P,D,L,0) :- dn_zero(L,P,D).
-dn_lbit(P,D,L,1) :- dn_node(P,D), dn_level(L), not dn_zero(L,P,D).
+% one bit at a time (dn_high: values not above the fragment's own value,
+% since a root is never after the fragments it names), so that joining a
+% fragment with a possible root tests two atoms.  The join is the one part
+% that grows with fragments x possible roots (one rule each and direction of
+% the fragment's smaller node; there is no recursion in it); the shown
+% on_path/4 of both nodes has that one atom as its condition, so showing
+% adds nothing to solve.
+dn_lbit(P,F,L,0) :- dn_zero(L,P,F).
+dn_lbit(P,F,L,1) :- dn_frag(P,F), dn_level(L), not dn_zero(L,P,F).
 dn_half(H) :- dn_bits(B), H = B/2.
-dn_low(P,D,0,0) :- dn_node(P,D).
-dn_low(P,D,L+1,W+X*(2**L)) :- dn_low(P,D,L,W), dn_lbit(P,D,L,X), dn_half(H), L < H.
-dn_high(P,D,B,0) :- dn_node(P,D), dn_bits(B).
-dn_high(P,D,L,2*W+X) :- dn_high(P,D,L+1,W), dn_lbit(P,D,L,X), dn_half(H), L >= H,
-                        dn_value(P,D,V), 2*W+X <= V/(2**L).
-dn_root_key(P0,D0,V0/(2**H),V0\(2**H)) :- dn_value(P0,D0,V0), dn_half(H),
-                                          rev(P0,D0,D1), D0 < D1, not dn_arrival(P0,D0).
+dn_low(P,F,0,0) :- dn_frag(P,F).
+dn_low(P,F,L+1,W+X*(2**L)) :- dn_low(P,F,L,W), dn_lbit(P,F,L,X), dn_half(H), L < H.
+dn_high(P,F,B,0) :- dn_frag(P,F), dn_bits(B).
+dn_high(P,F,L,2*W+X) :- dn_high(P,F,L+1,W), dn_lbit(P,F,L,X), dn_half(H), L >= H,
+                        dn_value(P,F,V), 2*W+X <= V/(2**L).
+dn_root_key(P0,F0,V0/(2**H),V0\(2**H)) :- dn_value(P0,F0,V0), dn_half(H), not dn_arrival(P0,F0).
 % The fragment a travel arrives on at a new place is joined to the place the
 % travel left, an earlier one: it is never the smallest of its class.
-dn_arrival(P,J) :- arr(P,_,_,J).
-dn_arrival(P,J2) :- arr(P,_,_,J), rev(P,J,J2).
-on_path(P,D,(P0,D0),S) :- dn_half(H), dn_high(P,D,H,W), dn_low(P,D,H,X),
-                          dn_root_key(P0,D0,W,X), (P0,D0) <= (P,D), dn_sign(P,D,S).
+dn_arrival(P,F) :- arr(P,_,_,J), dn_fr(P,J,F).
+dn_named(P,F,(P0,F0),S) :- dn_half(H), dn_high(P,F,H,W), dn_root_key(P0,F0,W,X),
+                           (P0,F0) <= (P,F), dn_low(P,F,H,X), dn_sign(P,F,S).
+#show on_path(P,F,R,S) : dn_named(P,F,R,S).
+#show on_path(P,F2,R,S2) : dn_named(P,F,R,S), rev(P,F,F2), flip(S,S2).
 
 #show place/2.
 #show rotation/2.
 #show segment/4.
-#show on_path/4.
