@@ -54,10 +54,20 @@ dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V)
 dn_level(L) :- dn_bits(B), L = 0..B-1.
 dn_bit(P,F,L,(V/(2**L))\2) :- dn_value(P,F,V), dn_level(L).
 
+% dn_way(X): the observations (T,X) the classes are spread through.  With A1
+% (reverses onto reverses) and A3, the implied observation (T,1) of a travel
+% runs between the reverses of the nodes of (T,0): the same two fragments,
+% and the same directions once reverses flip them, so (T,0) alone spreads
+% every class (half the closure; with misperception on a star aligned by a
+% fragment may not map reverses onto reverses, so both are used).
+dn_one_way :- a1 = 1, a3 = 1, misperception = 0.
+dn_way(0).
+dn_way(1) :- not dn_one_way.
+
 dn_cand(B,P,F) :- dn_frag(P,F), dn_bits(B).
 dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D).
+dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D), dn_way(X).
+dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D), dn_way(X).
 dn_zero(L,P,F) :- dn_zero_obs(L,T,X), src(T,X,P,D), dn_fr(P,D,F).
 dn_zero(L,P,F) :- dn_zero_obs(L,T,X), dst(T,X,P,D), dn_fr(P,D,F).
 dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
@@ -69,8 +79,8 @@ dn_root(P,F) :- dn_cand(0,P,F).
 % both ways along its path (A4, topology.lp, forbids it; with -c a4=0 both
 % atoms are shown, as SPEC section 4 reads).
 dn_sign(P,F,pos) :- dn_root(P,F).
-dn_sign_obs(T,X,S) :- dn_sign(P,D,S), src(T,X,P,D).
-dn_sign_obs(T,X,S) :- dn_sign(P,D,S), dst(T,X,P,D).
+dn_sign_obs(T,X,S) :- dn_sign(P,D,S), src(T,X,P,D), dn_way(X).
+dn_sign_obs(T,X,S) :- dn_sign(P,D,S), dst(T,X,P,D), dn_way(X).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), src(T,X,P,D).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), dst(T,X,P,D).
 dn_sign(P,D2,S2) :- dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
