@@ -70,6 +70,35 @@ def test_every_candidate_map_shows_the_same_atoms(name: str, switch: list[str]) 
         assert all(any(a.startswith("on_path(") for a in ans) for ans in answers)
 
 
+def _twisted_route() -> str:
+    """Four visits of one star whose reverse pairs are neighbours, (0,1) and
+    (2,3): a rotation by one maps a reverse pair onto no reverse pair, which
+    only A1 rules out."""
+    stars = "".join(f"dstate({v},{i},midline). " for v in range(4) for i in range(4))
+    reverses = "".join(f"reverse({v},0,1). reverse({v},1,0). reverse({v},2,3). reverse({v},3,2). "
+                       for v in range(4))
+    return stars + reverses + "travel(0,1,0). travel(1,2,0). travel(2,3,3)."
+
+
+def test_with_a1_off_both_observations_of_a_travel_spread_the_classes() -> None:
+    # display.lp spreads the classes through the observed travel alone
+    # (dn_way) only when A1 and A3 make the implied observation its
+    # reverse; with A1 off a rotation may map a reverse pair onto none, and
+    # the implied observation joins other fragments (this case shows other
+    # atoms than the closure if the observed travel alone is used).
+    args = ["-n", "0", "--opt-mode=ignore", "-c", "a1=0", "-c", "a7=0"]
+    assert len(_same(_twisted_route(), args)) > 1
+
+
+@pytest.mark.parametrize("name", ("tmaze", "around_block", "two_robots"))
+def test_preferred_maps_with_misperception_show_the_same_atoms(name: str) -> None:
+    # With misperception on a star aligned by a fragment may not map reverse
+    # pairs onto reverse pairs either: both observations are used.
+    facts = (ASP / "examples" / f"{name}.lp").read_text(encoding="utf-8")
+    answers = _same(facts, ["-n", "0", "--opt-mode=optN", "-c", "misperception=1"])
+    assert answers and all(any(a.startswith("on_path(") for a in ans) for ans in answers)
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_preferred_maps_of_small_offices_show_the_same_atoms(seed: int) -> None:
     world, route = office(3, seed)
