@@ -16,8 +16,8 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % and reverses (direction flipped), named by its smallest node.  Both nodes
 % of a fragment are in one class, so the classes are computed over
 % fragments (P,F), F the smaller dstate of the fragment: fragment (P,F) has
-% the value P*dn_kspan + F, and the smallest node of a class is the smaller
-% node of its smallest fragment.  A closure "fragment reached from fragment"
+% the value P*dn_kspan + its rank at P, and the smallest node of a class is
+% the smaller node of its smallest fragment.  A closure "fragment reached from fragment"
 % grounds every pair of them times every possible segment.  Instead, the
 % smallest fragment of each class is found one bit at a time, from the most
 % significant bit down, with only one-argument propagations over the class:
@@ -48,8 +48,13 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 dn_fr(P,D,D) :- rev(P,D,D2), D < D2.
 dn_fr(P,D2,D) :- rev(P,D,D2), D < D2.
 dn_frag(P,F) :- display_paths = 1, new_place(P), rev(P,F,F2), F < F2.
-dn_kspan(2**B) :- display_paths = 1, B = #min{ X : X = 0..5, 2**X >= M }, M = #max{ K : k(_,K) }.
-dn_value(P,F,V) :- dn_fr(P,F,F), dn_kspan(S), V = P*S + F.
+% A fragment's number within its place, dn_rank (0, 1, ...: fragments in
+% the order of their smaller dstates), orders the fragments of a place as
+% their dstates do, with one bit fewer than the dstate.
+dn_rank(P,F,R) :- dn_fr(P,F,F), R = #count{ G : dn_fr(P,G,G), G < F }.
+dn_kspan(2**B) :- display_paths = 1, B = #min{ X : X = 0..5, 2**X >= M },
+                  M = #max{ R+1 : dn_rank(_,_,R) }.
+dn_value(P,F,V) :- dn_rank(P,F,R), dn_kspan(S), V = P*S + R.
 dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V) }.
 dn_level(L) :- dn_bits(B), L = 0..B-1.
 dn_bit(P,F,L,(V/(2**L))\2) :- dn_value(P,F,V), dn_level(L).
