@@ -40,8 +40,10 @@
 #const pos_far = 400.  % [0..10000] cm: P1, visits further apart (plus the drift) are two places
 #const pos_drift = 10. % [0..1000] per mille of the path driven between two visits: odometry's drift
 #const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
+#const pos_coincide = 0. % [0..1] P4: 0 off, 1 coincide/2 facts (scans agree as posed) lift P2's drift allowance
 
 #defined position/3.
+#defined coincide/2.
 pos_on :- position = 1.
 
 % pos_path(T,C): cm of path driven from the start of T's trace to T.
@@ -67,6 +69,20 @@ pos_apart(T,U) :- step(T), pos_pair(T,U,D2,E), R = pos_far + E, R < 46000, D2 > 
 % place (U a place of the map) did not recognise the revisit.
 % -----------------------------------------------------------------------------
 pos_close(T,U) :- step(T), pos_pair(T,U,D2,E), R = pos_near - E, R >= 0, D2 <= R*R.
+
+% -----------------------------------------------------------------------------
+% P4 coincident scans: perception checked that T's and U's scans agree in the
+% log's frame as their poses put them, and that no small shift or turn of one
+% fits better (coincide(U,T), U < T: perception/coincide.py).  Then the poses
+% did not drift between the two visits, however long the path driven, and
+% P2 (so P3) holds for the pair within pos_near without the drift
+% allowance, which only assumes the drift a log does not announce.  P1 keeps
+% its allowance (perception checked only pairs that stood close).  Off
+% (pos_coincide = 0, the default) or without coincide/2 facts: no atom.
+% -----------------------------------------------------------------------------
+pos_close(T,U) :- step(T), pos_on, pos_coincide = 1, coincide(U,T), U < T,
+                  pos_pair(T,U,D2,_), D2 <= pos_near*pos_near.
+
 pos_at(T,P)    :- step(T), pos_on, at_place(T,P,_).
 mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
 % (misperception.lp's #minimize counts 1 for every mp/2 item; this adds the rest.)

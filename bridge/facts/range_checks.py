@@ -33,7 +33,7 @@ _VISIT_FIELDS = {"visit", "to_visit", "earlier", "later", "step"}
 _DSTATE_FIELDS = {"index", "first", "second", "dstate", "arrival"}
 #: The check kind (error order) of each record type.
 _KIND = {"Dstate": "dstate", "Reverse": "reverse", "Travel": "travel",
-         "TravelLength": "travel_length", "Heading": "heading", "LooksSame": "visits",
+         "TravelLength": "travel_length", "Heading": "heading", "LooksSame": "visits", "Coincide": "visits",
          "LooksDifferent": "visits", "View": "view", "Act": "act"}
 
 

@@ -117,6 +117,15 @@ class Position(NamedTuple):
     y_cm: int
 
 
+class Coincide(NamedTuple):
+    """``coincide(U, V)``, U < V (extension P4, docs/SPEC-extensions.md): the
+    scans of visits U and V agree in the log's frame as their poses put them
+    (perception.coincide), so the poses did not drift between the two visits."""
+
+    earlier: int
+    later: int
+
+
 class LooksSame(NamedTuple):
     """``looks_same(U, V)``, U < V (extension A9, docs/SPEC-extensions.md): the
     panoramas of visits U and V match under some rotation."""
@@ -160,6 +169,7 @@ SIGNATURES: dict[tuple[str, int], type] = {
     ("travel_length", 2): TravelLength,
     ("heading", 3): Heading,
     ("position", 3): Position,
+    ("coincide", 2): Coincide,
     ("looks_same", 2): LooksSame,
     ("looks_different", 2): LooksDifferent,
     ("view", 2): View,
@@ -167,10 +177,12 @@ SIGNATURES: dict[tuple[str, int], type] = {
 }
 
 
-Fact = Dstate | Reverse | Travel | TravelLength | Heading | Position | LooksSame | LooksDifferent | View | Act
+Fact = (Dstate | Reverse | Travel | TravelLength | Heading | Position | Coincide | LooksSame | LooksDifferent
+        | View | Act)
 
 for _kind, _name in ((Dstate, "dstate"), (Reverse, "reverse"), (Travel, "travel"),
                      (TravelLength, "travel_length"), (Heading, "heading"), (Position, "position"),
+                     (Coincide, "coincide"),
                      (LooksSame, "looks_same"), (LooksDifferent, "looks_different"),
                      (View, "view"), (Act, "act")):
     PREDICATES[_kind] = _name
@@ -193,6 +205,7 @@ class Observations:
     lengths: list[TravelLength] = field(default_factory=list)
     headings: list[Heading] = field(default_factory=list)
     positions: list[Position] = field(default_factory=list)
+    coincides: list[Coincide] = field(default_factory=list)
     looks_same: list[LooksSame] = field(default_factory=list)
     looks_different: list[LooksDifferent] = field(default_factory=list)
     views: list[View] = field(default_factory=list)
@@ -212,7 +225,8 @@ class Observations:
         vals = [_value(a) for a in sym.arguments]
         kind = SIGNATURES[key]
         ints = {Dstate: (0, 1), Reverse: (0, 1, 2), Travel: (0, 1, 2, 3),
-                TravelLength: (0, 1), Heading: (0, 1, 2), Position: (0, 1, 2), LooksSame: (0, 1),
+                TravelLength: (0, 1), Heading: (0, 1, 2), Position: (0, 1, 2), Coincide: (0, 1),
+                LooksSame: (0, 1),
                 LooksDifferent: (0, 1), View: (0,), Act: (0,)}[kind]
         if key == ("travel", 3):
             if not all(isinstance(v, int) for v in vals):
@@ -224,14 +238,16 @@ class Observations:
             return
         record = kind(*vals)
         {Dstate: self.dstates, Reverse: self.reverses, Travel: self.travels,
-         TravelLength: self.lengths, Heading: self.headings, Position: self.positions, LooksSame: self.looks_same,
+         TravelLength: self.lengths, Heading: self.headings, Position: self.positions,
+         Coincide: self.coincides, LooksSame: self.looks_same,
          LooksDifferent: self.looks_different, View: self.views,
          Act: self.acts}[kind].append(record)
 
     def facts(self) -> list[Fact]:
         """Every fact, grouped by predicate."""
         return [*self.dstates, *self.reverses, *self.travels, *self.lengths,
-                *self.headings, *self.positions, *self.looks_same, *self.looks_different, *self.views, *self.acts]
+                *self.headings, *self.positions, *self.coincides, *self.looks_same, *self.looks_different,
+                *self.views, *self.acts]
 
     def to_text(self) -> str:
         """The observations as a fact file, one fact per line."""
@@ -264,7 +280,8 @@ class Observations:
     def for_visit(self, visit: int) -> "Observations":
         """The facts that arrive with visit ``visit`` in online use: its star and
         headings, the travel that arrives at it with that travel's length, and
-        the appearance facts (extension A9) whose later visit it is."""
+        the appearance facts (extension A9) and the coincide facts (P4) whose
+        later visit it is."""
         arriving = [t for t in self.travels if t.to_visit == visit]
         sources = {t.visit for t in arriving}
         return Observations(
@@ -274,6 +291,7 @@ class Observations:
             lengths=[x for x in self.lengths if x.visit in sources],
             headings=[h for h in self.headings if h.visit == visit],
             positions=[p for p in self.positions if p.visit == visit],
+            coincides=[c for c in self.coincides if max(c) == visit],
             looks_same=[a for a in self.looks_same if max(a) == visit],
             looks_different=[a for a in self.looks_different if max(a) == visit],
         )
@@ -306,7 +324,7 @@ def parse_file(path: str) -> Observations:
 
 def _sort(obs: Observations) -> None:
     """Deterministic order, independent of clingo's atom order."""
-    for name in ("dstates", "reverses", "travels", "lengths", "headings", "positions", "looks_same",
-                 "looks_different", "views", "acts"):
+    for name in ("dstates", "reverses", "travels", "lengths", "headings", "positions", "coincides",
+                 "looks_same", "looks_different", "views", "acts"):
         getattr(obs, name).sort(key=lambda f: tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in f))
 

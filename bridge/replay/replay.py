@@ -19,10 +19,11 @@ from typing import Callable, NamedTuple
 
 from bridge.abduce.online import OnlineRun, abduce_online
 from bridge.facts.errors import describe_errors
-from bridge.facts.schema import TRAVEL_LAWS, Observations, Position, Travel, TravelLength
+from bridge.facts.schema import TRAVEL_LAWS, Coincide, Observations, Position, Travel, TravelLength
 from bridge.facts.validate import validate
 from bridge.facts.visit import length_cm, star_facts
 from bridge.replay.truth import ReplayTruth, visit_poses, visit_record
+from perception.coincide import coincident_pairs
 from perception.logtruth import LogTruth
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
 from perception.segment import SegmentConfig, segment_run
@@ -50,7 +51,8 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
     """SPEC facts of a perception Segmentation, and notes on what was dropped.
     With ``records`` (the log), each visit's position in the log's odometry
     frame too (extension P, asp/position.lp: where the robot stood nearest
-    the visit's place centre, cm)."""
+    the visit's place centre, cm), and the pairs of close visits whose scans
+    coincide there (P4, perception.coincide)."""
     obs = Observations()
     notes: list[str] = []
     for v, visit in enumerate(seg.visits):
@@ -58,6 +60,7 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
     if records is not None:
         obs.positions = [Position(v, round(x * 100), round(y * 100))
                          for v, (x, y, _) in enumerate(visit_poses(seg, records))]
+        obs.coincides = [Coincide(u, t) for u, t in coincident_pairs(records, seg.visits)]
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
         ok = (t.leave_dstate is not None and t.arrive_dstate is not None
@@ -104,7 +107,8 @@ def replay_records(records, *, cap: int, out=None,
         last[0] = now
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
                        stop=stop, consts={"misperception": 1 if misperception else 0,
-                                                "position": 1 if position else 0, **(consts or {})})
+                                                "position": 1 if position else 0,
+                                          "pos_coincide": 1 if position else 0, **(consts or {})})
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
