@@ -41,6 +41,7 @@
 #const pos_drift = 10. % [0..1000] per mille of the path driven between two visits: odometry's drift
 #const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
 #const pos_coincide = 0. % [0..1] P4: 0 off, 1 coincide/2 facts (scans agree as posed) lift P2's drift allowance
+#const pos_seen_cost = 2. % [0..6] P4: what a revisit not recognised costs more when the scans coincide (priority 4)
 
 #defined position/3.
 #defined coincide/2.
@@ -80,8 +81,11 @@ pos_close(T,U) :- step(T), pos_pair(T,U,D2,E), R = pos_near - E, R >= 0, D2 <= R
 % its allowance (perception checked only pairs that stood close).  Off
 % (pos_coincide = 0, the default) or without coincide/2 facts: no atom.
 % -----------------------------------------------------------------------------
-pos_close(T,U) :- step(T), pos_on, pos_coincide = 1, coincide(U,T), U < T,
+pos_seen(T,U)  :- step(T), pos_on, pos_coincide = 1, coincide(U,T), U < T,
                   pos_pair(T,U,D2,_), D2 <= pos_near*pos_near.
+pos_close(T,U) :- step(T), pos_seen(T,U).
+#minimize { pos_seen_cost@4,T,unrecognised_seen : mp(T,unrecognised), pos_seen(T,U), at_place(U,P,_),
+                                                 not pos_at(T,P), step(T) }.
 
 pos_at(T,P)    :- step(T), pos_on, at_place(T,P,_).
 mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
