@@ -1,0 +1,101 @@
+"""Extension P4, coincident scans (asp/position.lp, perception/coincide.py): conformance.
+
+asp/examples/around_block.lp (the loop 0 1 2 3 0 1 round a 20 m square) with
+positions, its loop-closing revisit (visit 4) misread, and odometry's drift
+allowance large enough (pos_drift=20 per mille: 160 cm over the loop's 80 m)
+that P2 cannot say visit 4 stood where visit 0 did. ``coincide(0,4)``
+(perception checked that their scans agree as posed) lifts the allowance:
+
+- DOOR (visit 4 reads a door that is not there, one spurious fragment): with
+  P4 the loop closes (4 places, the one item M3); without, 6 places.
+- DOORS (the door, and its blocked west read as a corridor: as P3 reads
+  it, two unmatched dstates and a misread law, 3 items): a revisit not
+  recognised costs 2 (P2), so P2 alone keeps it apart; when the scans
+  coincide it costs pos_seen_cost (2) more, and the loop closes.
+
+On the command line and the library path (single-shot and online). With
+``pos_coincide=0`` (the default) every answer equals the one without the
+coincide facts; perception's check tells a drift from a revisit.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bridge.abduce.abducer import solve
+from bridge.abduce.online import abduce_online
+from bridge.facts.schema import Coincide, parse_text
+from perception.coincide import CoincideConfig, agreement, coincides
+from test_position import CORNERS, DOOR, LOOP, OPEN, _answers, clingo_json, optimal, places, positions, with_visit_4
+from bridge.abduce.program import ASP_DIR
+
+MISREAD = with_visit_4([(270, "deadend"), (225, "midline"), (180, "midline"), (90, "midline"),
+                      (45, "deadend"), (0, "midline")], [(0, 3), (2, 5), (1, 4)], 5) + positions(CORNERS)
+DRIFT = ("-c", "misperception=1", "-c", "position=1", "-c", "pos_drift=20")
+
+
+
+def test_p4_bites_on_the_command_line() -> None:
+    facts = DOOR + "coincide(0,4).\n"
+    args = ("--opt-mode=optN", "-n", "0") + DRIFT
+    off = optimal(clingo_json(facts, *args))
+    on = optimal(clingo_json(facts, *args, "-c", "pos_coincide=1"))
+    assert [places(a) for a in off] == [OPEN]  # beyond P2's reach: drift 160 cm > pos_near 150 cm
+    assert not [a for a in off[0] if a.startswith("misperceived(")]
+    assert len(on) == 1 and places(on[0]) == LOOP
+    items = [a for a in on[0] if a.startswith("misperceived(")]
+    assert items == ["misperceived(4,spurious(1))"]
+
+
+def test_p4_bites_on_the_library_path() -> None:
+    obs = parse_text(DOOR + "coincide(0,4).\n")
+    assert obs.coincides == [Coincide(0, 4)] and obs.for_visit(4).coincides == [Coincide(0, 4)]
+    consts = {"misperception": 1, "position": 1, "pos_drift": 20}
+    assert solve(obs, consts=consts).map.place_of == OPEN
+    assert solve(obs, consts={**consts, "pos_coincide": 1}).map.place_of == LOOP
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None,
+                        consts={**consts, "pos_coincide": 1})
+    assert run.result.map.place_of == LOOP and not run.cuts
+
+
+@pytest.mark.parametrize("seen", [0, 2, 5])
+def test_a_revisit_not_recognised_where_the_scans_coincide_costs_more(seen: int) -> None:
+    # MISREAD stays a new place; the revisit not recognised costs P2's 2 plus pos_seen_cost.
+    facts = MISREAD + "coincide(0,4).\n"
+    data = clingo_json(facts, "--opt-mode=optN", "-n", "0", *DRIFT, "-c", "pos_coincide=1",
+                       "-c", f"pos_seen_cost={seen}")
+    best = optimal(data)
+    assert [places(a) for a in best] == [OPEN] and "misperceived(4,unrecognised)" in best[0]
+    assert data["Call"][0]["Witnesses"][-1]["Costs"][0] == 2 + seen
+    result = solve(parse_text(facts), consts={"misperception": 1, "position": 1, "pos_drift": 20,
+                                              "pos_coincide": 1, "pos_seen_cost": seen})
+    assert result.map.place_of == OPEN and result.cost[0] == 2 + seen
+
+
+@pytest.mark.parametrize("facts", [DOOR, MISREAD], ids=["DOOR", "MISREAD"])
+def test_switch_off_leaves_every_answer_unchanged(facts: str) -> None:
+    entry = str(ASP_DIR / "ssh.lp")
+    for args in (("-n", "0", "--opt-mode=ignore"), ("-n", "0", "--opt-mode=optN", "--quiet=1") + DRIFT):
+        assert _answers(facts + "coincide(0,4).\n", entry, *args) == _answers(facts, entry, *args)
+
+
+def _room(shift=(0.0, 0.0), turn=0.0) -> np.ndarray:
+    """Beam ends on the walls of an L-shaped junction (a 2 m corridor and a side
+    corridor), every 2 cm, moved by ``shift`` (m) and turned by ``turn`` (rad)."""
+    walls = [((-5, -1), (5, -1)), ((-5, 1), (-1, 1)), ((1, 1), (5, 1)), ((-1, 1), (-1, 5)), ((1, 1), (1, 5))]
+    pts = np.concatenate([np.linspace(a, b, int(math.dist(a, b) / 0.02)) for a, b in walls])
+    c, s = math.cos(turn), math.sin(turn)
+    return pts @ np.array([[c, s], [-s, c]]) + shift
+
+
+def test_the_scans_tell_a_drift_from_a_revisit() -> None:
+    cfg = CoincideConfig()
+    assert coincides(agreement(_room(), _room(), (0.0, 0.0), cfg), cfg)
+    drifted = agreement(_room((0.3, 0.2)), _room(), (0.0, 0.0), cfg)
+    assert not coincides(drifted, cfg) and drifted.best > drifted.forward
+    assert abs(drifted.dx + 0.3) <= 0.11 and abs(drifted.dy + 0.2) <= 0.11  # within hit_m: ties
+    assert not coincides(agreement(_room(turn=math.radians(4)), _room(), (0.0, 0.0), cfg), cfg)
+    other = _room() @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # another junction's walls
+    assert not coincides(agreement(other, _room(), (0.0, 0.0), cfg), cfg)
