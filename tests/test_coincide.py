@@ -97,5 +97,5 @@ def test_the_scans_tell_a_drift_from_a_revisit() -> None:
     assert not coincides(drifted, cfg) and drifted.best > drifted.forward
     assert abs(drifted.dx + 0.3) <= 0.11 and abs(drifted.dy + 0.2) <= 0.11  # within hit_m: ties
     assert not coincides(agreement(_room(turn=math.radians(4)), _room(), (0.0, 0.0), cfg), cfg)
-    other = _room() @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # another junction's walls
-    assert not coincides(agreement(other, _room(), (0.0, 0.0), cfg), cfg)
+    # a heading drifted beyond the turns tried: the walls agree too little as posed
+    assert agreement(_room(turn=math.radians(15)), _room(), (0.0, 0.0), cfg).unshifted < cfg.min_agree
