@@ -149,7 +149,8 @@ def coincides(agree: Agreement, config: CoincideConfig = CoincideConfig()) -> bo
     """The poses agree: enough beam ends agree unshifted and no farther offset fits clearly better."""
     if agree.unshifted < config.min_agree:
         return False
-    far = math.hypot(agree.dx, agree.dy) > config.still_m or abs(agree.dtheta) > math.radians(config.still_deg)
+    far = (math.hypot(agree.dx, agree.dy) > config.still_m
+           or abs(agree.dtheta) > math.radians(config.still_deg))
     return not (far and agree.best > agree.forward + config.margin)
 
 

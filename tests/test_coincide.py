@@ -20,16 +20,22 @@ coincide facts; perception's check tells a drift from a revisit.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from bridge.abduce.abducer import solve
 from bridge.abduce.online import abduce_online
-from bridge.facts.schema import Coincide, parse_text
-from perception.coincide import CoincideConfig, agreement, coincides
-from test_position import CORNERS, DOOR, LOOP, OPEN, _answers, clingo_json, optimal, places, positions, with_visit_4
 from bridge.abduce.program import ASP_DIR
+from bridge.facts.schema import Coincide, parse_text
+from bridge.replay.replay import segmentation_facts
+from perception.carmen import read_laser
+from perception.coincide import CoincideConfig, agreement, coincident_pairs, coincides, visit_position
+from perception.lpm import Pose
+from perception.segment import segment_run
+from test_position import (CORNERS, DOOR, LOOP, OPEN, _answers, clingo_json, optimal, places, positions,
+                           with_visit_4)
 
 MISREAD = with_visit_4([(270, "deadend"), (225, "midline"), (180, "midline"), (90, "midline"),
                       (45, "deadend"), (0, "midline")], [(0, 3), (2, 5), (1, 4)], 5) + positions(CORNERS)
@@ -99,3 +105,36 @@ def test_the_scans_tell_a_drift_from_a_revisit() -> None:
     assert not coincides(agreement(_room(turn=math.radians(4)), _room(), (0.0, 0.0), cfg), cfg)
     # a heading drifted beyond the turns tried: the walls agree too little as posed
     assert agreement(_room(turn=math.radians(15)), _room(), (0.0, 0.0), cfg).unshifted < cfg.min_agree
+
+
+def test_replay_writes_the_coincident_pairs_of_close_visits() -> None:
+    # On the first 240 scans of the Intel log (its first loop and a half, ../shared):
+    # some visits coincide; every coincide(U,T) is of two visits, U < T,
+    # that stood within near_m; and a drifted copy of the log (a heading bias of
+    # 0.1 degree per metre driven) has fewer (the scans see the drift).
+    log = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "logs" / "intel-corrected.log.gz"
+    if not log.exists():
+        pytest.skip("../shared/data/logs/intel-corrected.log.gz is not there")
+    records = read_laser(log)[:240]
+    seg = segment_run(records)
+    obs, _ = segmentation_facts(seg, records)
+    at = [visit_position(records, v) for v in seg.visits]
+    assert obs.coincides and all(u < t and math.dist(at[u], at[t]) <= CoincideConfig().near_m
+                                 for u, t in obs.coincides)
+    assert len(coincident_pairs(_drifted(records, 0.1), seg.visits)) < len(obs.coincides)
+
+
+def _drifted(records, deg_per_m: float):
+    """The records with their poses re-integrated from the log's motion plus a heading bias."""
+    out, (x, y, th), prev = [], records[0].pose, records[0].pose
+    for r in records:
+        p = r.pose
+        d = math.hypot(p.x - prev.x, p.y - prev.y)
+        c, s = math.cos(prev.theta), math.sin(prev.theta)
+        fx, fy = c * (p.x - prev.x) + s * (p.y - prev.y), -s * (p.x - prev.x) + c * (p.y - prev.y)
+        x, y = x + math.cos(th) * fx - math.sin(th) * fy, y + math.sin(th) * fx + math.cos(th) * fy
+        turn = math.atan2(math.sin(p.theta - prev.theta), math.cos(p.theta - prev.theta))
+        th += turn + math.radians(deg_per_m) * d
+        out.append(r._replace(pose=Pose(x, y, th)))
+        prev = p
+    return out

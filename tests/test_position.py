@@ -173,7 +173,7 @@ def test_replay_writes_positions_and_records_the_switch(tmp_path: Path) -> None:
     facts = (out / "facts.lp").read_text()
     visits = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("dstate(")}
     placed = {ln.split("(")[1].split(",")[0] for ln in facts.splitlines() if ln.startswith("position(")}
-    assert placed == visits and "position=1" in facts.splitlines()[0]
+    assert placed == visits and "position=1" in facts.splitlines()[0] and "pos_coincide=1" in facts.splitlines()[0]
 
 
 def test_every_position_item_reads_as_a_line_and_as_json() -> None:

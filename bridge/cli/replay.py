@@ -110,7 +110,8 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
                              constants={"misperception": 1 if args.misperception == "on" else 0,
-                                        "position": 1 if args.position == "on" else 0},
+                                        "position": 1 if args.position == "on" else 0,
+                                        "pos_coincide": 1 if args.position == "on" else 0},
                              title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
                              visit_poses=visit_poses(rep.seg, records),
                              place_of_visit=scored.place_of_visit if scored else None,
@@ -162,5 +163,6 @@ def register(sub) -> None:
                         "(asp/misperception.lp) before splitting the trace (default on)")
     p.add_argument("--position", choices=["on", "off"], default="on",
                    help="the visits' positions as facts, used by the abducer (asp/position.lp: far-apart "
-                        "visits are two places, a new place where an earlier visit stood costs; default on)")
+                        "visits are two places, a new place where an earlier visit stood costs, more when "
+                        "their scans coincide (P4); default on)")
     p.set_defaults(run=run_replay)
