@@ -69,7 +69,7 @@ def online(records, position: bool):
     """Replay's segmentation and its online abducer after the last visit."""
     seg = segment_run(records)
     obs, _ = segmentation_facts(seg, records)
-    abducer = IncrementalAbducer({"misperception": 1, "position": int(position)})
+    abducer = IncrementalAbducer({"misperception": 1, "position": int(position), "pos_coincide": int(position)})
     for v in obs.visits():
         add_visit_online(abducer, obs.for_visit(v), count=False, cap=10, out=None)
     return seg, abducer
