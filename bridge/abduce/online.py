@@ -145,6 +145,11 @@ def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = No
     return abducer.preferred()
 
 
+def unrecognised(result: Result, visit: int) -> bool:
+    """The preferred map says ``visit`` is a revisit it did not recognise (P2/P4)."""
+    return any(m.visit == visit and m.kind == "unrecognised" for m in result.map.misperceived)
+
+
 #: How many of the latest travels open_for_revisit may open to M7 at most.
 REVISIT_OPEN_MOST = 8
 
@@ -156,10 +161,13 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
     P2, a revisit not recognised). A place passed unseen (M7) on one of the
     latest travels, closed to M7 online, may be what keeps the revisit apart:
     open the latest closed travels, 1, 2, 4, ... of them (at most ``most``) and
-    keep the cheapest map that is cheaper (priority 4 first); the travels its
-    map passes stay open. Otherwise nothing changes."""
-    if result.map is None or not any(m.visit == visit and m.kind == "unrecognised"
-                                     for m in result.map.misperceived):
+    keep the cheapest map that is cheaper (priority 4 first) and recognises
+    the revisit; the travels its map passes stay open. Otherwise nothing
+    changes. A cheaper map that still leaves the revisit unrecognised is not
+    taken: the travels were opened for the revisit, and such a map is cheaper
+    only by something else the opening allowed (a merge the positions do not
+    support, Freiburg's visit 18 before session 6's fix)."""
+    if result.map is None or not unrecognised(result, visit):
         return result
     closed = _closed_travels(abducer)
     best, best_opened, n = result, [], 1
@@ -168,7 +176,8 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
         for u in opened:
             abducer.assign(_closed(u), False)
         tried = abducer.preferred()
-        if tried.map is not None and tried.priority == best.priority and tried.cost < best.cost:
+        if (tried.map is not None and tried.priority == best.priority and tried.cost < best.cost
+                and not unrecognised(tried, visit)):
             best, best_opened = tried, opened
         for u in opened:
             abducer.assign(_closed(u), True)
