@@ -138,3 +138,57 @@ def _drifted(records, deg_per_m: float):
         out.append(r._replace(pose=Pose(x, y, th)))
         prev = p
     return out
+
+
+# Freiburg 079 (a develop log) as replay perceives it, visits 0-18: visit 18 (true
+# place 16) coincides with visits 0 and 2 (true place 16 too), which the map
+# keeps apart, so visit 18 stays a revisit not recognised wherever it goes.
+# Opening the travel into visit 16 to M7 then allows a map one place smaller
+# that puts visit 18 at visits 1 and 15's place (true place 20, 3.9 and 4.4 m
+# away), still unrecognised: cheaper, but not by recognising the revisit the
+# travel was opened for. open_for_revisit must not take it.
+FREIBURG = (Path(__file__).resolve().parent / "data" / "freiburg-079-facts.lp").read_text()
+REPLAY = {"misperception": 1, "position": 1, "pos_coincide": 1}
+#: The travels the online run leaves open to M7 by visit 18 (its notes, "passed a place unseen").
+OPEN_BY_18 = (2, 6, 8, 9, 10, 13, 15, 17)
+
+
+def _freiburg_upto(last: int) -> str:
+    keep = []
+    for line in FREIBURG.splitlines():
+        if line.startswith("%"):
+            continue
+        name, rest = line.rstrip(").").split("(", 1)
+        first = [int(a) for a in rest.split(",")[:2 if name == "coincide" else 1]]
+        if max(first) + (name.startswith("travel")) <= last:  # travel(V,..): V to V+1
+            keep.append(line)
+    return "\n".join(keep) + "\n"
+
+
+def test_an_opened_travel_does_not_buy_a_merge_that_leaves_the_revisit_unrecognised() -> None:
+    obs = parse_text(_freiburg_upto(18))
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None, consts=REPLAY)
+    topo = run.result.map
+    assert topo.place_of[18] != topo.place_of[1] == topo.place_of[15]
+    assert any(m.visit == 18 and m.kind == "unrecognised" for m in topo.misperceived)
+
+
+def _closed_facts(open_: tuple[int, ...]) -> str:
+    return "".join(f"mp_closed({v}).\n" for v in range(1, 19) if v not in open_)
+
+
+def test_the_map_refused_is_cheaper_on_the_command_line() -> None:
+    # The same program, the online run's M7 state as facts: with the travel into 16
+    # closed, visit 18 is a new place; opened, the cheaper map merges it with visits
+    # 1 and 15 and still says misperceived(18,unrecognised).
+    facts = _freiburg_upto(18)
+    args = ("--opt-mode=optN", "-n", "0", "-c", "misperception=1", "-c", "position=1", "-c", "pos_coincide=1")
+    kept = clingo_json(facts + _closed_facts(OPEN_BY_18), *args)
+    refused = clingo_json(facts + _closed_facts(OPEN_BY_18 + (16,)), *args)
+    at = [places(a) for a in optimal(kept)]
+    assert at and all(p[18] != p[1] for p in at)
+    assert all(p[18] == p[1] == p[15] for p in (places(a) for a in optimal(refused)))
+    assert all("misperceived(18,unrecognised)" in a for a in optimal(refused))
+    # as much misperception (priority 4), fewer places: cheaper, the revisit as unrecognised as before
+    cost_kept, cost_refused = kept["Models"]["Costs"], refused["Models"]["Costs"]
+    assert cost_refused[0] == cost_kept[0] and cost_refused < cost_kept
