@@ -59,6 +59,7 @@ SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_
 
 #: How a run ended, in a few words, from the start of its status line.
 ENDINGS = (("the preferred map has no travelable", "done"),
+           ("the preferred map is not unique", "stopped: equally preferred maps left apart"),
            ("the preferred map has unexplored dstates", "stopped: unexplored dstates out of reach"),
            ("stopped after", "stopped: travel budget"),
            ("the travel ran into a wall", "stopped: travel into a wall, no place seen"),

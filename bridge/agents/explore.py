@@ -26,9 +26,11 @@ from typing import Callable, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
+from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET,
+                                        ambiguity_departure)
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import (STOP_UNREACHABLE, budget_reason, next_departure, no_departure_reason,
-                                     travel_budget)
+from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason, next_departure,
+                                     no_departure_reason, travel_budget)
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
@@ -61,6 +63,7 @@ class Exploration:
     robot: object = None                              # the sim Robot (trajectories)
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
     cuts: list[int] = field(default_factory=list)    # visits where the trace was split
+    telling: int = 0                                  # travels driven to tell optimal maps apart
 
     @property
     def unreachable(self) -> bool:
@@ -90,6 +93,59 @@ def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Expl
 def _arrival_dstate(facts, v: int) -> int:
     """The dstate of visit ``v`` the travel arriving at it arrived on."""
     return next(t.to_dstate for t in facts.travels if t.to_visit == v)
+
+
+def _stop_reason(result, topo) -> str:
+    """Why nothing is left to drive: :func:`no_departure_reason`, and when the
+    preferred map is not unique, that first (a run that ends ambiguous says so,
+    never that it is done)."""
+    reason = no_departure_reason(topo)
+    if result.unique:
+        return reason
+    return STOP_AMBIGUOUS if reason == STOP_DONE else f"{reason}; and {STOP_AMBIGUOUS}"
+
+
+def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None:
+    """The dstate of visit ``v`` that starts a route telling the equally
+    preferred maps apart (:mod:`bridge.agents.disambiguate`), counted in
+    ``run.telling``; None (``run.stopped`` set) when there is none or the
+    disambiguating travels are spent."""
+    topo = result.map
+    tell = None if result.unique else ambiguity_departure(result.optimal, v)
+    if tell is None:
+        run.stopped = _stop_reason(result, topo)
+        return None
+    if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
+        run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
+        return None
+    run.telling += 1
+    if out:
+        kind = "a different star" if tell.sure else "a segment only one of them has"
+        print(f"visit {v}: the preferred map is not unique; leaving along dstate {tell.dstate}: "
+              f"the maps predict {kind} {tell.travels} travel(s) on", file=out)
+    return tell.dstate
+
+
+def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
+                      out: TextIO | None) -> int | None:
+    """The dstate of visit ``v`` to leave along: towards the nearest
+    unexplored dstate of the preferred map; when it has none and is not
+    unique, along a route that tells the optimal maps apart; a visit judged a
+    phantom place (misperception) is no place: straight on. None when the
+    run ends here (``run.stopped`` says why)."""
+    topo = result.map
+    plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None
+    telling = None
+    if plan is None and v in topo.place_of:
+        telling = _telling(result, v, run, out)
+        if telling is None:
+            return None
+    if v >= travel_budget(topo, max_travels):
+        run.stopped = budget_reason(v, topo, max_travels)
+        return None
+    if telling is not None:
+        return telling
+    return topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
 
 
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
@@ -135,15 +191,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if run.interrupted:
             run.stopped = run.interrupted
             break
-        # A visit judged a phantom place (misperception) is no place: carry straight on.
-        plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None
-        if plan is None and v in topo.place_of:
-            run.stopped = no_departure_reason(topo)
+        i = _choose_departure(result, v, facts, run, max_travels, out)
+        if i is None:
             break
-        if v >= travel_budget(topo, max_travels):
-            run.stopped = budget_reason(v, topo, max_travels)
-            break
-        i = topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
         d = star.dstates[i]
         try:
             length, arrival_heading = agent.depart(star, d)
