@@ -7,6 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
+from bridge.agents.lookaround import arrived_on, needs_look, second_look
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
@@ -18,6 +19,8 @@ from sim.noise import SimNoise
 from sim.robot import Robot
 from sim.scanview import free_ahead
 
+#: Look around a hall before its star is believed (bridge.agents.lookaround).
+LOOK_AROUND = True
 #: Metres of approach (odometric path) whose scans go into a place's LPM.
 APPROACH_M = 4.0
 #: A place reached by travel lies on the path travelled: a place centre further
@@ -163,7 +166,7 @@ class SimRobotAgent:
         self.walled = False                              # the last stop was a wall ahead
         self.detours: list[tuple[int, int]] = []         # odometry-trajectory spans of false stops
 
-    def _record(self) -> None:
+    def record(self) -> None:
         s, o = self.robot.scan, self.robot.odom
         self.buffer.append((make_scan(s.ranges, s.angles, s.max_range), Pose(o.x, o.y, o.theta)))
 
@@ -192,7 +195,7 @@ class SimRobotAgent:
         centre = place_centre(self.buffer, (o.x, o.y), star_config())
         if centre is not None and math.dist(centre, self.core) > RECENTRE_M:
             self.goto(centre)
-            self._record()
+            self.record()
             self.core = centre
 
     def _open_ahead(self, star, axis: float) -> bool:
@@ -222,7 +225,7 @@ class SimRobotAgent:
         at the start, from the scans where the robot stands."""
         if self.star is not None:
             return self.star
-        self._record()
+        self.record()
         self._trim()
         o = self.robot.odom
         centre = self.core if self.core is not None else (o.x, o.y)
@@ -245,7 +248,7 @@ class SimRobotAgent:
                 continue
             err = wrap_angle(heading - o.theta)
             self.robot.step(min(0.5, dist), 2.0 * err)
-            self._record()
+            self.record()
 
     def depart(self, star, dstate) -> tuple[float, float]:
         """Travel along ``dstate`` of ``star`` (the star of the place the robot
@@ -340,7 +343,8 @@ class SimRobotAgent:
         back = (o.x - WALL_BACK_M * math.cos(axis), o.y - WALL_BACK_M * math.sin(axis))
         for centre in ((o.x, o.y), back):
             for star in stars_near(self.buffer, centre, axis, star_config(), WALL_PLACE_M):
-                if (is_place(star, star_config()) or star.ends_in_open_space()) and _arrived_on(star, axis):
+                if ((is_place(star, star_config()) or star.ends_in_open_space())
+                        and arrived_on(star, axis, ARRIVAL_TOL)):
                     return star
         return None
 
@@ -353,7 +357,7 @@ class SimRobotAgent:
             return False
         on_axis, back_from = (o.x, o.y), len(self.robot.odom_trajectory) - 1
         self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
-        self._record()
+        self.record()
         self._trim()
         self._recentre()
         star = star_from_scans(self.buffer, self.core, axis, star_config())
@@ -369,7 +373,9 @@ class SimRobotAgent:
         if self.star is not None:
             if self.walled:
                 self.goto(self.star.center)    # from the far wall into the place it bounds
-                self._record()
+                self.record()
+            if LOOK_AROUND and needs_look(self.star):
+                self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
         if self.walled:
             raise ExploreError("the travel ran into a wall where perception sees no "
@@ -377,13 +383,6 @@ class SimRobotAgent:
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
         return False
-
-
-def _arrived_on(star, axis: float) -> bool:
-    """Whether ``star`` has a dstate the robot, moving along ``axis``, can have
-    arrived on (within ARRIVAL_TOL of it, its reverse travelable)."""
-    return any(angle_diff(d.heading_rad, axis) < ARRIVAL_TOL
-               and star.dstates[d.reverse_index].law in TRAVEL_LAWS for d in star.dstates)
 
 
 def _check_travel(result, law: str, heading: float, length: float) -> None:
