@@ -20,6 +20,7 @@ world's ground truth is read only to score the final map and to draw.
 """
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass, field
 from typing import Callable, TextIO
@@ -92,7 +93,26 @@ def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Expl
 
 def _arrival_dstate(facts, v: int) -> int:
     """The dstate of visit ``v`` the travel arriving at it arrived on."""
-    return next(t.to_dstate for t in facts.travels if t.to_visit == v)
+    return next(t.arrival for t in facts.travels if t.to_visit == v)
+
+
+#: Metres: a travel whose arrival centre lies this close to the centre of the
+#: place it left never left it (after a false stop the robot came back the way
+#: it went: on a development world a 0.8 m "travel" from a T to itself made a
+#: false place, and the map grew to the travel cap).
+RETURNED_M = 2.0
+
+
+def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
+    """Travel along dstate ``d`` of ``star`` (the place the robot is at):
+    ``agent.depart``, driven once more from the place centre when the travel
+    ended back in the place it left; ExploreError when it does so twice."""
+    for _ in range(2):
+        length, heading = agent.depart(star, d)
+        if math.dist(agent.star.center, star.center) >= RETURNED_M:
+            return length, heading
+    raise ExploreError(f"the travel along heading {math.degrees(d.heading_rad):.0f} deg came back "
+                       f"to the place it left, twice")
 
 
 def _stop_reason(result, topo) -> str:
@@ -196,7 +216,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             break
         d = star.dstates[i]
         try:
-            length, arrival_heading = agent.depart(star, d)
+            length, arrival_heading = _drive(agent, star, d)
         except ExploreError as exc:
             run.stopped = f"after visit {v}: {exc}"
             break

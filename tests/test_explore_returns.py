@@ -1,0 +1,43 @@
+"""A travel that comes back to the place it left is no travel (issue 13, session 6)."""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import pytest
+
+from bridge.agents.explore import RETURNED_M, _drive
+from bridge.agents.robot import ExploreError
+
+
+class _Agent:
+    """Departs to the arrival centres given, one per call."""
+
+    def __init__(self, centres: list[tuple[float, float]]) -> None:
+        self.centres = list(centres)
+        self.calls = 0
+        self.star = None
+
+    def depart(self, star, dstate) -> tuple[float, float]:
+        self.calls += 1
+        self.star = SimpleNamespace(center=self.centres.pop(0))
+        return 10.0 * self.calls, 0.0
+
+
+HERE = SimpleNamespace(center=(0.0, 0.0))
+EAST = SimpleNamespace(heading_rad=0.0)
+
+
+def test_a_travel_to_another_place_is_driven_once() -> None:
+    agent = _Agent([(12.0, 0.0)])
+    assert _drive(agent, HERE, EAST) == (10.0, 0.0) and agent.calls == 1
+
+
+def test_a_travel_back_into_the_place_left_is_driven_again() -> None:
+    agent = _Agent([(0.5 * RETURNED_M, 0.0), (12.0, 0.0)])
+    assert _drive(agent, HERE, EAST) == (20.0, 0.0) and agent.calls == 2
+
+
+def test_coming_back_twice_stops_the_run_and_says_so() -> None:
+    agent = _Agent([(0.3, 0.0), (0.2, 0.1)])
+    with pytest.raises(ExploreError, match="came back to the place it left"):
+        _drive(agent, HERE, EAST)
