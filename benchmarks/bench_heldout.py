@@ -59,13 +59,14 @@ SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_
 
 #: How a run ended, in a few words, from the start of its status line.
 ENDINGS = (("the preferred map has no travelable", "done"),
-           ("the preferred map is not unique", "stopped: equally preferred maps left apart"),
+           ("the preferred map is not unique", "stopped: not unique, no travel tells the maps apart"),
            ("the preferred map has unexplored dstates", "stopped: unexplored dstates out of reach"),
            ("stopped after", "stopped: travel budget"),
            ("the travel ran into a wall", "stopped: travel into a wall, no place seen"),
            ("ended blocked", "stopped: travel blocked"), ("ended timeout", "stopped: travel timed out"),
            ("no dstate the robot can have arrived on", "stopped: no dstate to have arrived on"),
            ("fragments no control law follows", "stopped: fragments no law follows left"),
+           ("came back to the place it left", "stopped: a travel came back to the place it left"),
            ("error", "error"))
 SUMMARY = ("set", "runs", "correct", "unique_wrong", "silent_wrong", "split", "unreachable", "sim_time_s")
 

@@ -5,8 +5,10 @@ from types import SimpleNamespace
 
 import pytest
 
-from bridge.agents.explore import RETURNED_M, _drive
+from bridge.agents.explore import RETURNED_M, _drive, explore_world
 from bridge.agents.robot import ExploreError
+from bridge.report.truth import partition_is_true, visit_true_places
+from sim.worlds import load
 
 
 class _Agent:
@@ -41,3 +43,16 @@ def test_coming_back_twice_stops_the_run_and_says_so() -> None:
     agent = _Agent([(0.3, 0.0), (0.2, 0.1)])
     with pytest.raises(ExploreError, match="came back to the place it left"):
         _drive(agent, HERE, EAST)
+
+
+@pytest.mark.slow
+def test_the_development_world_whose_travel_came_back() -> None:
+    """``random-office:5:6004`` (development set): a 0.8 m "travel" from a T
+    back to itself made a false place and the run grew to 47 places for 24 by
+    the 150-travel cap; driven again, the true map, unique (about 80 s)."""
+    world = load("random-office:5:6004")
+    run = explore_world(world, seed=0, max_travels=150, count=False, out=None)
+    result = run.results[-1]
+    assert result.unique and not run.cuts
+    assert all(x.cm >= 100 * RETURNED_M for x in run.obs.lengths)
+    assert partition_is_true(result.map, visit_true_places(world, [v.true_xy for v in run.visits]))
