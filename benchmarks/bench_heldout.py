@@ -21,6 +21,11 @@ score and lowers the held-out one does not land.
 - ``FRESH``: random offices of sizes 3 to 6 with seeds 4001-4002, added with
   the development set and explored first when the defaults were frozen (no
   one had run them before): a second held-out list.
+- ``FRESH6``: random offices of sizes 3 to 6 with seeds 7001-7002 and wild
+  offices of sizes 3 and 4 with seed 7001 (widths up to 4 m and capped at
+  3 m), drawn by the lead in session 6 after that session's explorer changes
+  were frozen and scored, before any of them was explored: a third
+  held-out list, for the changes the other two lists had already seen.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -53,8 +58,10 @@ DEV = (tuple(f"random-office:3:{seed}" for seed in range(3001, 3013))
        + tuple(f"random-office:4:{seed}" for seed in range(3001, 3005))
        + tuple(f"wild-office:3:{seed}" for seed in range(3001, 3004)))
 FRESH = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (4001, 4002))
+FRESH6 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (7001, 7002))
+          + tuple(f"wild-office:{size}:7001{cap}" for cap in ("", ":3") for size in (3, 4)))
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
-        "dev": DEV, "fresh held-out": FRESH}
+        "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6}
 
 
 #: How a run ended, in a few words, from the start of its status line.
