@@ -83,6 +83,15 @@ def test_next_departure_goes_to_the_nearest_unexplored_dstate() -> None:
     assert (1, 3) in todo                      # the junction's west corridor
     d, plan = next_departure(topo, 2)           # from the east dead end: back to the junction
     assert plan == [2, 1] and d == 1
+    # A visit judged to have missed a fragment cannot leave along it: the
+    # planner neither leaves nor explores here along an unseen dstate.
+    assert next_departure(topo, 2, seen={d}) == (d, [2, 1])
+    assert next_departure(topo, 2, seen=set()) is None
+    at_junction = next_departure(topo, 1)
+    assert at_junction is not None and at_junction[0] == 3
+    others = {0, 1, 2, 3} - {3}
+    blind = next_departure(topo, 1, seen=others)
+    assert blind is None or blind[0] != 3
 
 
 def test_aces_exploration_gives_the_true_map_as_unique_preferred_map() -> None:

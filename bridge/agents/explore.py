@@ -31,7 +31,7 @@ from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUO
                                         ambiguity_departure)
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason, next_departure,
-                                     no_departure_reason, travel_budget)
+                                     no_departure_reason, seen_dstates, travel_budget)
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
@@ -151,12 +151,16 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
     """The dstate of visit ``v`` to leave along: towards the nearest
     unexplored dstate of the preferred map; when it has none and is not
     unique, along a route that tells the optimal maps apart; a visit judged a
-    phantom place (misperception) is no place: straight on. None when the
-    run ends here (``run.stopped`` says why)."""
+    phantom place (misperception) is no place, and a visit whose way on is a
+    dstate it is judged to have missed cannot drive it: back the way it came.
+    None when the run ends here (``run.stopped`` says why)."""
     topo = result.map
-    plan = next_departure(topo, topo.place_of[v]) if v in topo.place_of else None
+    here = topo.place_of.get(v)
+    seen = seen_dstates(topo, v)
+    plan = next_departure(topo, here, seen) if here is not None else None
+    blind = plan is None and seen is not None and next_departure(topo, here) is not None
     telling = None
-    if plan is None and v in topo.place_of:
+    if plan is None and here is not None and not blind:
         telling = _telling(result, v, run, out)
         if telling is None:
             return None

@@ -79,21 +79,26 @@ def no_departure_reason(topo: TopoMap) -> str:
     return STOP_DONE
 
 
-def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:
+def next_departure(topo: TopoMap, here: int,
+                   seen: set[int] | None = None) -> tuple[int, list[int]] | None:
     """The place dstate to leave ``here`` along, towards the nearest place (in
     travels through the map) with an unexplored dstate; and the planned places.
-    None when the map has nothing left to explore."""
+    ``seen``: the place dstates of ``here`` the robot can leave along now (with
+    misperception on, a visit judged to have missed a fragment did not see
+    that dstate, so it cannot drive it); None: all. None when the map has
+    nothing left to explore, or nothing the robot sees leads there."""
     todo = set(unexplored(topo))
     if not todo:
         return None
     succ: dict[int, list[tuple[int, int]]] = {}
     for s in sorted(topo.segments):
-        succ.setdefault(s.place, []).append((s.dstate, s.to_place))
+        if s.place != here or seen is None or s.dstate in seen:
+            succ.setdefault(s.place, []).append((s.dstate, s.to_place))
     first: dict[int, tuple[int, list[int]] | None] = {here: None}
     queue = deque([here])
     while queue:
         p = queue.popleft()
-        mine = sorted(d for q, d in todo if q == p)
+        mine = sorted(d for q, d in todo if q == p and (p != here or seen is None or d in seen))
         if mine:
             if p == here:
                 return mine[0], [here]
@@ -104,6 +109,14 @@ def next_departure(topo: TopoMap, here: int) -> tuple[int, list[int]] | None:
                 first[q] = (d, [here, q]) if plan is None else (plan[0], plan[1] + [q])
                 queue.append(q)
     return None
+
+
+def seen_dstates(topo: TopoMap, visit: int) -> set[int] | None:
+    """The place dstates ``visit`` saw (those it can leave along): None when it
+    saw its place's whole star (no fragment judged missed)."""
+    if visit not in topo.aligned:
+        return None
+    return set(topo.aligned[visit].values())
 
 
 def map_graph(topo: TopoMap, obs: Observations) -> dict[int, dict[int, float]]:
