@@ -150,8 +150,9 @@ def main(argv: list[str] | None = None) -> int:
     print(markdown(rates(rows, ("set",)), SUMMARY))
     print()
     for row in rows:
-        print(f"{row['set']:14s} {row['world']:24s} {row['places']}/{row['true_places']} places, "
-              f"correct {row['correct']}, unique {row['unique']}, splits {row['splits']}: {row['status']}")
+        print(f"{row['set']:14s} {row['world']:24s} {row.get('places', '-')}/{row.get('true_places', '-')} "
+              f"places, correct {row.get('correct', '-')}, unique {row.get('unique', '-')}, "
+              f"splits {row.get('splits', '-')}: {row['status']}")
     print(f"wrote {os.path.join(args.out, 'heldout.csv')}")
     return 0
 
