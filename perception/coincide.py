@@ -163,10 +163,8 @@ def _thin(pts: np.ndarray, most: int) -> np.ndarray:
 
 def visit_position(records, visit) -> tuple[float, float]:
     """Where the robot stood nearest the visit's place centre (the log's frame)."""
-    cx, cy = visit.core_xy
-    i = min(range(visit.first, visit.last + 1),
-            key=lambda k: (records[k].pose.x - cx) ** 2 + (records[k].pose.y - cy) ** 2)
-    return (records[i].pose.x, records[i].pose.y)
+    pose = records[visit.nearest_record(records)].pose
+    return (pose.x, pose.y)
 
 
 def coincident_pairs(records, visits, config: CoincideConfig = CoincideConfig(),

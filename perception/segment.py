@@ -77,6 +77,13 @@ class Visit(NamedTuple):
     arrive_dstate: int | None  # the dstate arrived on (None for the run's first visit)
     leave_dstate: int | None  # the dstate left along (None for the last visit)
 
+    def nearest_record(self, records) -> int:
+        """The record of this visit where the robot stood nearest its place
+        centre (the visit's pose: its position, its truth place)."""
+        cx, cy = self.core_xy
+        return min(range(self.first, self.last + 1),
+                   key=lambda i: (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2)
+
 
 class Travel(NamedTuple):
     from_visit: int

@@ -128,7 +128,7 @@ def telling_departure(a: TopoMap, b: TopoMap, visit: int, max_route: int = MAX_R
         return None
     product = _Product(a, b)
     pa, pb = a.place_of[visit], b.place_of[visit]
-    queue: deque[tuple[_State, int, int]] = deque()     # (state, first dstate, travels)
+    queue: deque[tuple[_State, int]] = deque()     # (state reached, the route's first dstate)
     seen: set[_State] = set()
     weak: Departure | None = None
     moves = [(first, pa, da, pb, db) for first, da, db in _first_moves(a, b, visit)]
@@ -142,12 +142,12 @@ def telling_departure(a: TopoMap, b: TopoMap, visit: int, max_route: int = MAX_R
                 weak = Departure(first, depth, False)
             if state is not None and state not in seen:
                 seen.add(state)
-                queue.append((state, first, depth))
+                queue.append((state, first))
         if weak is not None:
             return weak             # the shortest route wins; at one length, a sure one
         moves = []
         while queue:
-            state, first, _ = queue.popleft()
+            state, first = queue.popleft()
             moves += [(first, state[0], da, state[2], db) for da, db in product.turns(state)]
         depth += 1
     return None

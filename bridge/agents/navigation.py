@@ -90,15 +90,19 @@ def next_departure(topo: TopoMap, here: int,
     todo = set(unexplored(topo))
     if not todo:
         return None
+
+    def can_leave(p: int, d: int) -> bool:
+        return p != here or seen is None or d in seen
+
     succ: dict[int, list[tuple[int, int]]] = {}
     for s in sorted(topo.segments):
-        if s.place != here or seen is None or s.dstate in seen:
+        if can_leave(s.place, s.dstate):
             succ.setdefault(s.place, []).append((s.dstate, s.to_place))
     first: dict[int, tuple[int, list[int]] | None] = {here: None}
     queue = deque([here])
     while queue:
         p = queue.popleft()
-        mine = sorted(d for q, d in todo if q == p and (p != here or seen is None or d in seen))
+        mine = sorted(d for q, d in todo if q == p and can_leave(p, d))
         if mine:
             if p == here:
                 return mine[0], [here]

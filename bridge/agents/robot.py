@@ -19,8 +19,6 @@ from sim.noise import SimNoise
 from sim.robot import Robot
 from sim.scanview import free_ahead
 
-#: Look around a hall before its star is believed (bridge.agents.lookaround).
-LOOK_AROUND = True
 #: Metres of approach (odometric path) whose scans go into a place's LPM.
 APPROACH_M = 4.0
 #: A place reached by travel lies on the path travelled: a place centre further
@@ -374,7 +372,7 @@ class SimRobotAgent:
             if self.walled:
                 self.goto(self.star.center)    # from the far wall into the place it bounds
                 self.record()
-            if LOOK_AROUND and needs_look(self.star):
+            if needs_look(self.star):   # a hall: look around before its star is believed
                 self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
         if self.walled:

@@ -43,10 +43,7 @@ class ReplayTruth(NamedTuple):
 
 def visit_record(seg, records, v: int) -> int:
     """The record of visit v where the robot stood nearest the visit's place centre."""
-    visit = seg.visits[v]
-    cx, cy = visit.core_xy
-    return min(range(visit.first, visit.last + 1),
-               key=lambda i: (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2)
+    return seg.visits[v].nearest_record(records)
 
 
 def visit_poses(seg, records) -> list[tuple[float, float, float]]:
