@@ -48,15 +48,19 @@ new_place(T) :- step(T), at_place(T,T,0).
 % is off or misperception is on (travels may then be misread).
 % -----------------------------------------------------------------------------
 by_retrace :- retrace = 1, a2 = 1, a3 = 1, misperception = 0.
+% retrace_via(T,X,O,U,S): T is retraced onto X with offset O, and its
+% observed travel (T,0) runs as observation (U,S) of an earlier visit U
+% (the A2 witness below).
 turn_back(T,V,O) :- step(T), by_retrace, arr(T,W,I,J), arr(W,V,I2,J2), rev(W,J2,I),
                     rev(V,I2,I3), k(T,K), O = (I3-J+K)\K.
 turn_back(T)     :- step(T), turn_back(T,_,_).
-retraced(T,V,O)  :- step(T), turn_back(T,V,O).
-retraced(T,X,O)  :- step(T), arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW), k(W,K),
+retrace_via(T,V,O,W,1) :- step(T), turn_back(T,V,O), arr(T,W,_,_).
+retrace_via(T,X,O,W2,1) :- step(T), arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW), k(W,K),
                     arr(W2,X,I2,J2), rev(W2,J2,(I+OW)\K), rev(X,I2,I3), k(T,KT),
                     O = (I3-J+KT)\KT.
-retraced(T,Y,O)  :- step(T), by_retrace, arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW),
+retrace_via(T,Y,O,Y,0) :- step(T), by_retrace, arr(T,W,I,J), not turn_back(T), retraced(W,W2,OW),
                     k(W,K), arr(Y,W2,(I+OW)\K,J2), k(T,KT), O = (J2-J+KT)\KT.
+retraced(T,X,O)  :- step(T), retrace_via(T,X,O,_,_).
 retraced(T) :- step(T), retraced(T,_,_).
 at_place(T,P,(S+O)\K) :- step(T), retraced(T,X,O), at_place(X,P,S), k(T,K).
 :- step(T), retraced(T), at_place(T,P,R), not may_be(T,P,R).
@@ -105,11 +109,32 @@ dst(T,1,P,D) :- step(T), a3 = 1, left_by(T,V,I), rev(V,I,I2), node(V,I2,P,D), no
 % single-shot only (a2_pairs = 1, the online abducer: a2_out gathers
 % observations of many steps); elsewhere every place uses pairs.
 % -----------------------------------------------------------------------------
+%
+% Witnesses: an observation of a retraced visit runs, in every candidate
+% map, from the same node as the earlier observation its retrace follows
+% (retrace_via above), and to the same node: a2_witness(T,X,U,Y).  For
+% the observed travel (T,0) this follows from the rotations the retrace
+% derives; for the implied one (T,1) also from A1, which maps reverses
+% onto reverses (with A1 off (T,1) has no witness).  A witnessed
+% observation is checked against its witness alone, and is left out of
+% every pair: when each observation from a node that has a witness arrives
+% where its witness does, and the others (the roots) agree pairwise, all
+% agree.  So the pairs are only between roots, and a corridor driven back
+% and forth, where every visit after the first two is retraced, grounds a
+% constant number of atoms per visit instead of one pair per earlier visit
+% of its place.  -c a2_witness=0: pairs between every two observations
+% (tests/test_witness.py: the same candidate maps, single-shot and online).
+a2_witness(T,0,U,S)   :- step(T), a2_witness = 1, retrace_via(T,_,_,U,S), U < T.
+a2_witness(T,1,U,1-S) :- step(T), a2_witness = 1, a1 = 1, retrace_via(T,_,_,U,S), U < T.
+a2_witnessed(T,X)     :- step(T), a2_witness(T,X,_,_).
+:- step(T), a2_witness(T,X,U,Y), dst(T,X,Q,E), not dst(U,Y,Q,E).
+%
 a2_by_bits :- a2 = 1, a2_pairs = 0, a3 = 1, misperception = 0.
 a2_busy(P) :- a2_by_bits, name_of(P,P), a2_bits_from <= #count{ V : name_of(V,P) }.
 a2_busy_obs(T,0) :- a2_by_bits, arr(T,V,_,_), name_of(V,P), a2_busy(P).
 a2_busy_obs(T,1) :- a2_by_bits, arr(T,_,_,_), name_of(T,P), a2_busy(P).
-same_src(T,X,U,Y) :- step(T), src(T,X,P,D), not a2_busy(P), src(U,Y,P,D), 2*U+Y < 2*T+X.
+same_src(T,X,U,Y) :- step(T), src(T,X,P,D), not a2_witnessed(T,X), not a2_busy(P),
+                     src(U,Y,P,D), not a2_witnessed(U,Y), 2*U+Y < 2*T+X.
 same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
 :- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
 a2_one(T,X,L) :- a2_busy_obs(T,X), dst(T,X,Q,E), c5_one(Q,E,L).

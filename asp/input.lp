@@ -17,7 +17,7 @@ hd(T,I,A)    :- step(T), heading(T,I,A).
 % arrived on T's dstate J.  travel/3 arrives at the next visit, travel/4 at W.
 % (Trace structure is a function of the facts alone: an online driver that
 % finds a kidnapping drops the travel and replays, see bridge/abducer.py.)
-arr(T,V,I,J) :- step(T), travel(V,I,J), T = V+1.
+arr(T,V,I,J) :- step(T), V = T-1, travel(V,I,J).
 arr(T,V,I,J) :- step(T), travel(V,I,T,J).
 arrived(T)   :- step(T), arr(T,_,_,_).
 
@@ -39,10 +39,12 @@ pos(T,N+1)     :- step(T), arr(T,V,_,_), pos(V,N).
 a7_span(((180-head_tol)**2-1) / (head_drift**2)) :- head_drift > 0.
 a7_span(1000000000) :- head_drift = 0.
 at_pos(S,A,T) :- step(T), start_of(T,S), pos(T,A).
-same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), at_pos(S,B,U), B < A,
-                       A-B <= M, cand_key(T,C), cand_key(U,C), misperception = 0.
-same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), at_pos(S,B,U), B < A,
-                       A-B <= M, misperception != 0.
+% (B is counted out over the span, so the grounder looks each position up
+% instead of going through every earlier visit of the trace.)
+same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), B = (A-M+|A-M|)/2..A-1,
+                       at_pos(S,B,U), cand_key(T,C), cand_key(U,C), misperception = 0.
+same_trace(T,U,A-B) :- step(T), start_of(T,S), pos(T,A), a7_span(M), B = (A-M+|A-M|)/2..A-1,
+                       at_pos(S,B,U), misperception != 0.
 
 % gap(T,I,G): clockwise angle from dstate I to the next one, degrees 0..359.
 gap(T,I,G)   :- step(T), hd(T,I,A), k(T,K), hd(T,(I+1)\K,B), G = (A-B+360)\360.

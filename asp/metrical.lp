@@ -15,10 +15,9 @@
 map_len(T,L)      :- step(T), tlen(T,L), arr(T,V,_,_), not mp_phantom(V).
 length_clash(T,U) :- step(T), map_len(T,L), map_len(U,M), U < T,
                      |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
-:- step(T), a6 = 1, same_src(T,_,U,_), U < T, length_clash(T,U).
-% (At a place with A2 by node bits there are no same_src pairs: the
-% clashing pairs' nodes are compared instead.)
-:- a6 = 1, length_clash(T,U), src(T,X,P,D), a2_busy(P), src(U,Y,P,D).
+% The clashing pairs' nodes are compared (same_src has no pair at a place
+% with A2 by node bits, nor with a witnessed observation, causal.lp).
+:- step(T), a6 = 1, length_clash(T,U), src(T,X,P,D), src(U,Y,P,D).
 
 % -----------------------------------------------------------------------------
 % A7 heading consistency (active when heading is given): two visits U and T

@@ -33,6 +33,7 @@
 #const a2_bits_from = 100.  % [0..100000] visits that may be at a place from which A2 uses node bits there (a2_pairs = 0; same maps)
 #const a5_walk = 0.  % [0..1] A5 encoding (topology.lp): 0 chain labels (single-shot), 1 a walk per step (the online abducer sets it)
 #const retrace = 1.  % [0..1] retraced visits placed by A2 and A3 before the choice (causal.lp): 1 on, 0 off (same maps)
+#const a2_witness = 1.  % [0..1] A2 for retraced visits against the observation they retrace alone, no pairs (causal.lp): 1 on, 0 off (same maps)
 #const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 #const misperception = 0.  % [0..2] M1-M6 (extension): 0 off, 1 on, 2 also M1b (misperception.lp, docs/SPEC-extensions.md)
 #const mp_turn = 60.        % [0..180] degrees: M5/M6, a misread dstate lies this close to the one read

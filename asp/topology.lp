@@ -19,6 +19,7 @@
 % -----------------------------------------------------------------------------
 fragments(T,K/2)  :- step(T), new_place(T), k(T,K).
 known_segment(T)  :- step(T), same_src(T,0,U,_), U < T.
+known_segment(T)  :- step(T), a2_witnessed(T,0).   % an earlier visit's observation (causal.lp)
 % At a busy place (A2 by node bits, causal.lp) there are no same_src pairs:
 % the travel into T is known when (T,0) is not the first observation from
 % its node.  The first is found one bit of the order 2T+X at a time, from
@@ -79,11 +80,15 @@ a4_walk(T,P,D2,S2)   :- step(T), a4_walk(T,P,D,S), rev(P,D,D2), flip(S,S2).
 % Every step walks over every node its path may reach: cubic in visits.
 % -----------------------------------------------------------------------------
 a5_by_walk :- a5 = 1, a5_walk + 3 - a1 - a2 - a3 > 0.
-walk(T,X,Q,E)     :- step(T), a5_by_walk, dst(T,X,Q,E).
-walk_obs(T,X,U,Y) :- step(T), walk(T,X,Q,E), src(U,Y,Q,E), U <= T.
+% A witnessed observation (causal.lp) is an earlier one's segment: a step
+% whose two observations are witnessed adds no segment and walks nowhere,
+% and a walk follows the roots alone (a witnessed one has a root's nodes).
+a5_known(T)       :- step(T), a2_witnessed(T,0), a2_witnessed(T,1).
+walk(T,X,Q,E)     :- step(T), a5_by_walk, dst(T,X,Q,E), not a5_known(T).
+walk_obs(T,X,U,Y) :- step(T), walk(T,X,Q,E), src(U,Y,Q,E), U <= T, not a2_witnessed(U,Y).
 walk(T,X,Q,E)     :- step(T), walk_obs(T,X,U,Y), dst(U,Y,Q,E).
 ahead(T,X,Q)      :- step(T), walk(T,X,Q,_).
-ahead(T,1,P)      :- step(T), src(T,0,P,_).
+ahead(T,1,P)      :- step(T), a5_by_walk, src(T,0,P,_), not a5_known(T).
 :- step(T), a5_by_walk, ahead(T,0,Q), ahead(T,1,Q).
 
 % Chain labels.  With A1 (reverses onto reverses), A2 and A3, every node

@@ -98,6 +98,14 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
     return result
 
 
+#: The grounder's domains are cleaned (``Control.cleanup``: atoms the solver
+#: has decided become facts or go) once the ground program has grown by this
+#: fraction since the last cleanup, not before every ground call (clingo's
+#: default): a cleanup walks every atom, so one per step made each step
+#: grow with the whole run (a corridor driven back and forth, issue 12).
+CLEANUP_GROWTH = 0.1
+
+
 class IncrementalAbducer:
     """Online abduction: add one visit (with the travel arriving at it) at a
     time and get the preferred map after each, on one clingo.Control that
@@ -115,6 +123,8 @@ class IncrementalAbducer:
         # observations: the chain labels and node bits of the single-shot
         # encoding change with every segment (topology.lp, causal.lp).
         self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1})
+        self._ctl.enable_cleanup = False
+        self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
         self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
@@ -138,6 +148,10 @@ class IncrementalAbducer:
 
     def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
         self.ground_log.append([(name, tuple(a.number for a in args)) for name, args in parts])
+        atoms = len(self._ctl.symbolic_atoms)
+        if atoms > self._cleaned_at * (1 + CLEANUP_GROWTH):
+            self._ctl.cleanup()
+            self._cleaned_at = len(self._ctl.symbolic_atoms)
         self._ctl.ground(parts)
 
     def add_visit(self, obs: Observations, *, solve: bool = True) -> Result | None:

@@ -178,6 +178,17 @@ class Decoder:
     def __init__(self) -> None:
         self.laws: dict[int, dict[int, str]] = {}
         self.reverse: dict[int, dict[int, int]] = {}
+        # Each shown symbol read once: name and numbers through clingo's
+        # C interface cost several calls a symbol, a dict lookup one hash;
+        # online, nearly every symbol of a model was in the model before.
+        self._read: dict[clingo.Symbol, tuple[str, tuple[int, ...]]] = {}
+
+    def _parts(self, s: clingo.Symbol) -> tuple[str, tuple[int, ...]]:
+        got = self._read.get(s)
+        if got is None:
+            got = (s.name, tuple(x.number for x in s.arguments) if s.name != "misperceived" else ())
+            self._read[s] = got
+        return got
 
     def add(self, obs: Observations) -> None:
         for d in obs.dstates:
@@ -193,17 +204,16 @@ class Decoder:
         wrong: list[Misperceived] = []
         aligned: dict[int, dict[int, int]] = {}
         for s in symbols:
-            if s.name == "misperceived":
+            name, a = self._parts(s)
+            if name == "misperceived":
                 wrong.append(_misperceived(s))
-                continue
-            a = [x.number for x in s.arguments]
-            if s.name == "mp_node":
+            elif name == "mp_node":
                 aligned.setdefault(a[0], {})[a[1]] = a[3]
-            elif s.name == "at_place":
+            elif name == "at_place":
                 place_of[a[0]], rotation[a[0]] = a[1], a[2]
-            elif s.name == "src":
+            elif name == "src":
                 src[(a[0], a[1])] = (a[2], a[3])
-            elif s.name == "dst":
+            elif name == "dst":
                 dst[(a[0], a[1])] = (a[2], a[3])
         segments = sorted({Segment(*src[o], *dst[o]) for o in src if o in dst})
         stars = {p: tuple(self.laws[p][i] for i in sorted(self.laws[p]))
