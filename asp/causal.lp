@@ -109,6 +109,17 @@ dst(T,1,P,D) :- step(T), a3 = 1, left_by(T,V,I), rev(V,I,I2), node(V,I2,P,D), no
 % single-shot only (a2_pairs = 1, the online abducer: a2_out gathers
 % observations of many steps); elsewhere every place uses pairs.
 % -----------------------------------------------------------------------------
+a2_by_bits :- a2 = 1, a2_pairs = 0, a3 = 1, misperception = 0.
+a2_busy(P) :- a2_by_bits, name_of(P,P), a2_bits_from <= #count{ V : name_of(V,P) }.
+a2_busy_obs(T,0) :- a2_by_bits, arr(T,V,_,_), name_of(V,P), a2_busy(P).
+a2_busy_obs(T,1) :- a2_by_bits, arr(T,_,_,_), name_of(T,P), a2_busy(P).
+same_src(T,X,U,Y) :- step(T), src(T,X,P,D), not a2_witnessed(T,X), not a2_busy(P),
+                     src(U,Y,P,D), not a2_witnessed(U,Y), 2*U+Y < 2*T+X.
+same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
+:- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
+a2_one(T,X,L) :- a2_busy_obs(T,X), dst(T,X,Q,E), c5_one(Q,E,L).
+a2_out(P,D,L) :- a2_one(T,X,L), src(T,X,P,D), a2_busy(P).
+:- a2_busy_obs(T,X), src(T,X,P,D), a2_busy(P), a2_out(P,D,L), not a2_one(T,X,L).
 %
 % Witnesses: an observation of a retraced visit runs, in every candidate
 % map, from the same node as the earlier observation its retrace follows
@@ -128,15 +139,3 @@ a2_witness(T,0,U,S)   :- step(T), a2_witness = 1, retrace_via(T,_,_,U,S), U < T.
 a2_witness(T,1,U,1-S) :- step(T), a2_witness = 1, a1 = 1, retrace_via(T,_,_,U,S), U < T.
 a2_witnessed(T,X)     :- step(T), a2_witness(T,X,_,_).
 :- step(T), a2_witness(T,X,U,Y), dst(T,X,Q,E), not dst(U,Y,Q,E).
-%
-a2_by_bits :- a2 = 1, a2_pairs = 0, a3 = 1, misperception = 0.
-a2_busy(P) :- a2_by_bits, name_of(P,P), a2_bits_from <= #count{ V : name_of(V,P) }.
-a2_busy_obs(T,0) :- a2_by_bits, arr(T,V,_,_), name_of(V,P), a2_busy(P).
-a2_busy_obs(T,1) :- a2_by_bits, arr(T,_,_,_), name_of(T,P), a2_busy(P).
-same_src(T,X,U,Y) :- step(T), src(T,X,P,D), not a2_witnessed(T,X), not a2_busy(P),
-                     src(U,Y,P,D), not a2_witnessed(U,Y), 2*U+Y < 2*T+X.
-same_dst(T,X,U,Y) :- step(T), same_src(T,X,U,Y), dst(T,X,Q,E), dst(U,Y,Q,E).
-:- step(T), a2 = 1, same_src(T,X,U,Y), not same_dst(T,X,U,Y).
-a2_one(T,X,L) :- a2_busy_obs(T,X), dst(T,X,Q,E), c5_one(Q,E,L).
-a2_out(P,D,L) :- a2_one(T,X,L), src(T,X,P,D), a2_busy(P).
-:- a2_busy_obs(T,X), src(T,X,P,D), a2_busy(P), a2_out(P,D,L), not a2_one(T,X,L).

@@ -51,8 +51,9 @@ def _lp(abducer: IncrementalAbducer) -> tuple[int, int]:
     return int(lp["atoms"]), int(lp["rules"])
 
 
-def drive(travels: int) -> list[Step]:
-    """The corridor driven ``travels`` times, one online step per visit."""
+def drive(travels: int, every: int = 0) -> list[Step]:
+    """The corridor driven ``travels`` times, one online step per visit
+    (every ``every``-th step printed as it comes, when ``every``)."""
     run = simulate(corridor_world(), [[v % 2 for v in range(travels + 1)]], seed=0)
     abducer = IncrementalAbducer()
     steps: list[Step] = []
@@ -67,6 +68,8 @@ def drive(travels: int) -> list[Step]:
         steps.append(Step(v, grounded - start, solved - grounded, now[0] - before[0],
                           now[1] - before[1], result.map.num_places if result.map else -1))
         before = now
+        if every and (v % every == 0 or v == travels):
+            print(_line(steps[-1]), flush=True)
     return steps
 
 
@@ -102,13 +105,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.travels < 1 or args.every < 1:
         parser.error("--travels and --every must be at least 1")
-    steps = drive(args.travels)
     print(f"{'visit':>6} {'ground s':>9} {'solve s':>9} {'step s':>9} {'atoms':>7} {'rules':>7} "
-          f"{'places':>6}")
-    for s in steps:
-        if s.visit % args.every == 0 or s.visit == steps[-1].visit:
-            print(_line(s))
-    print(summary(steps))
+          f"{'places':>6}", flush=True)
+    print(summary(drive(args.travels, args.every)))
     return 0
 
 
