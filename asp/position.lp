@@ -42,6 +42,7 @@
 #const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
 #const pos_coincide = 0. % [0..1] P4: 0 off, 1 coincide/2 facts (scans agree as posed) lift P2's drift allowance
 #const pos_seen_cost = 2. % [0..6] P4: what a revisit not recognised costs more when the scans coincide (priority 4)
+#const pos_nearest = 0. % [0..1] P5: P3 matches dstates 0 every pair within tolerance (session 5), 1 mutual nearest in heading
 
 #defined position/3.
 #defined coincide/2.
@@ -114,9 +115,30 @@ mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
 pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), pos(T,A0), pos(U,B0), N = A0-B0,
                           hd(T,I,A), hd(U,J,B),
                           C = 180 - |(|A-B|) - 180|.
-pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
-pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
-                      (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
+pos_within(T,I,U,J,C) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
+pos_within(T,I,U,J,C) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
+                         (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
+pos_match(T,I,U,J) :- step(T), pos_within(T,I,U,J,_), pos_nearest = 0.
+
+% -----------------------------------------------------------------------------
+% P5 nearest matching (pos_nearest = 1): P3 as above matches every pair of
+% dstates within the tolerance, and a dstate matched twice makes the
+% realignment impossible (the matching must be one to one).  The tolerance
+% grows with the travels between the two visits (A7's drift), so far-apart
+% visits of one place, a 4-star each, almost always have a dstate within it
+% of two others (Intel: 7 of the 14 revisits the map keeps apart, each with a
+% clean match a few degrees off beside it), and P3 never applied to them.
+% With P5 T's dstate I is U's dstate J only when each is the other's nearest
+% in heading among the dstates within the tolerance (ties: the lower index):
+% one to one by construction, no choice, and a dstate with no mutual nearest
+% is unmatched (one item, as P3 says).  Off (0, the default): P3 as before.
+% -----------------------------------------------------------------------------
+pos_t_best(T,I,U,M) :- step(T), pos_nearest = 1, pos_within(T,I,U,_,_),
+                       M = #min{ C*32+J : pos_within(T,I,U,J,C) }.
+pos_u_best(T,U,J,M) :- step(T), pos_nearest = 1, pos_within(T,_,U,J,_),
+                       M = #min{ C*32+I : pos_within(T,I,U,J,C) }.
+pos_match(T,I,U,J)  :- step(T), pos_within(T,I,U,J,C), pos_t_best(T,I,U,C*32+J),
+                       pos_u_best(T,U,J,C*32+I).
 mp_option(T,realign(U)) :- step(T), mp_on, pos_close(T,U), pos_match(T,_,U,_).
 pos_realigned(T,U)  :- step(T), mp_choice(T,realign(U)).
 at_place(T,P,0)     :- step(T), pos_realigned(T,U), at_place(U,P,_).

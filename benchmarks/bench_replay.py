@@ -32,6 +32,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bridge.abduce import online  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -179,11 +180,16 @@ def main(argv=None) -> int:
                     help="the abducer's use of the visits' positions (asp/position.lp), as replay's flag")
     ap.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
                     help="an encoding constant for the abducer (as clingo's -c), e.g. pos_near=150")
+    ap.add_argument("--revisit-back", type=int, default=online.REVISIT_BACK, metavar="N",
+                    help="the latest N visits the online abducer asks open_for_revisit about (1: session 6)")
+    ap.add_argument("--sweep", choices=["on", "off"], default="on",
+                    help="after the last visit, reopen the travels next to unrecognised revisits (off: session 6)")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
                     help="perception's place detector: lpm (replay's default) or passes (perception.passes)")
     args = ap.parse_args(argv)
+    online.REVISIT_BACK, online.SWEEP = args.revisit_back, args.sweep == "on"
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

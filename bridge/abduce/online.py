@@ -55,7 +55,8 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         result, part = _repair_appearance(abducer, part, so_far, out)
     if result.map is None:
         result = open_passes(abducer, v, out)
-    result = open_for_revisit(abducer, v, result, out)
+    for back in range(min(REVISIT_BACK, len(abducer.visits))):
+        result = open_for_revisit(abducer, abducer.visits[-1 - back], result, out)
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "
@@ -153,6 +154,14 @@ def unrecognised(result: Result, visit: int) -> bool:
 #: How many of the latest travels open_for_revisit may open to M7 at most.
 REVISIT_OPEN_MOST = 8
 
+#: How many of the latest visits open_for_revisit is asked about after each
+#: visit: the latest, and the one before it, whose revisit a passed travel
+#: *out of* it may be what keeps apart (a place missed on the way on: Intel's
+#: kept-apart revisits that one opened travel frees are the one into the
+#: revisit or the one out of it; docs/results/issue11-session7.md). 1: the
+#: latest only (session 6).
+REVISIT_BACK = 2
+
 
 def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
                      out: TextIO | None = None, most: int = REVISIT_OPEN_MOST) -> Result:
@@ -170,9 +179,17 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
     if result.map is None or not unrecognised(result, visit):
         return result
     closed = _closed_travels(abducer)
-    best, best_opened, n = result, [], 1
-    while n <= min(most, len(closed)):
-        opened = closed[:n]
+    sizes = [n for n in (1, 2, 4, 8, 16, 32) if n <= min(most, len(closed))]
+    return _reopen(abducer, visit, result, [closed[:n] for n in sizes], out)
+
+
+def _reopen(abducer: IncrementalAbducer, visit: int, result: Result, tries: list[list[int]],
+            out: TextIO | None) -> Result:
+    """Open each set of closed travels of ``tries`` to M7 in turn; keep the
+    cheapest map cheaper than ``result`` that recognises ``visit`` (its passed
+    travels stay open), else leave everything as it was."""
+    best, best_opened = result, []
+    for opened in tries:
         for u in opened:
             abducer.assign(_closed(u), False)
         tried = abducer.preferred()
@@ -181,7 +198,6 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
             best, best_opened = tried, opened
         for u in opened:
             abducer.assign(_closed(u), True)
-        n *= 2
     if not best_opened:
         abducer.last = result
         return result
@@ -192,6 +208,27 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
         print(f"visit {visit}: a revisit by its position; recognised with the travel into visit(s) "
               f"{sorted(passed)} passing a place unseen (M7)", file=out)
     return abducer.preferred()
+
+
+def sweep_revisits(abducer: IncrementalAbducer, result: Result, out: TextIO | None = None) -> Result:
+    """After the last visit: every visit the preferred map still leaves an
+    unrecognised revisit (P2/P4), earliest first, gets the travel into it,
+    the travel out of it, and both opened to M7 (:func:`_reopen`: kept only
+    when cheaper and the revisit is then recognised). Online, the travel out
+    of a revisit is closed before a later visit shows that a place was
+    passed on it; on Intel's kept-apart revisits one opened travel next to
+    the revisit is what most forced merges need
+    (docs/results/issue11-session7.md). A no-op without positions."""
+    if result.map is None:
+        return result
+    for visit in sorted({m.visit for m in result.map.misperceived if m.kind == "unrecognised"}):
+        if not unrecognised(result, visit):
+            continue
+        closed = set(_closed_travels(abducer))
+        near = [u for u in (visit, visit + 1) if u in closed]
+        tries = [[u] for u in near] + ([near] if len(near) == 2 else [])
+        result = _reopen(abducer, visit, result, tries, out)
+    return result
 
 
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
@@ -219,7 +256,25 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         run.interrupted = interruption(stop, v)
         if run.interrupted:
             break
+    if SWEEP and run.result is not None and not run.interrupted:
+        _sweep_end(abducer, run, count, cap, out)
     return run
+
+
+#: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6).
+SWEEP = True
+
+
+def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: int,
+               out: TextIO | None) -> None:
+    """The last visit's result after :func:`sweep_revisits`, recounted when it changed."""
+    before = run.result
+    result = sweep_revisits(abducer, before, out)
+    if result is before:
+        return
+    n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
+    result.candidates, result.capped = n, capped
+    run.result, run.counts[-1], run.capped[-1] = result, n, capped
 
 
 def interruption(stop: Callable[[], str] | None, visit: int) -> str:
