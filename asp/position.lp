@@ -42,6 +42,7 @@
 #const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
 #const pos_coincide = 0. % [0..1] P4: 0 off, 1 coincide/2 facts (scans agree as posed) lift P2's drift allowance
 #const pos_seen_cost = 2. % [0..6] P4: what a revisit not recognised costs more when the scans coincide (priority 4)
+#const pos_pass_cost = 3. % [1..3] P6: what a passed travel (M7) next to a revisit the scans confirm costs (3: as M7, off)
 #const pos_nearest = 0. % [0..1] P5: P3 matches dstates 0 every pair within tolerance (session 5), 1 mutual nearest in heading
 
 #defined position/3.
@@ -157,3 +158,22 @@ mp(T,missed(D))     :- step(T), pos_realigned(T,_), at_place(T,P,_), law(P,D,_),
 mp(T,misread(I))    :- step(T), pos_realigned(T,_), node(T,I,P,D), law(T,I,L), not law(P,D,L).
 :- step(T), pos_realigned(T,_), came_by(T,J), not pos_node(T,J).
 :- step(T), pos_realigned(V,_), left_by(T,V,I), not pos_node(V,I).
+
+% -----------------------------------------------------------------------------
+% P6 passed beside a confirmed revisit (pos_pass_cost < 3): M7 costs 3, more
+% than any other kind, because dropping enough travels explains anything.
+% Next to a revisit the scans confirm that bound is not needed: when T is at
+% the place of a visit U its scans coincide with (P4's pos_seen), the travel
+% into T and the travel out of T that pass a place unseen (M7) cost
+% pos_pass_cost each instead: the robot stood at U's place (the scans say
+% so), perception misses a place on about half the passes (pass recall
+% 0.37-0.56 on the develop logs), and the passed travel is what joins the
+% revisit to the unrecognised places before and after it (the forced merges
+% of docs/results/issue11-session7.md need one such travel).  Only where the
+% map does recognise the revisit, so it never buys a merge the scans do not
+% support.  Off (3, the default): every answer unchanged.
+% -----------------------------------------------------------------------------
+pos_joined(T)   :- step(T), pos_seen(T,U), at_place(U,P,_), at_place(T,P,_), pos_pass_cost < 3.
+pos_cheap(T)    :- step(T), mp(T,passed), pos_joined(T).
+pos_cheap(T)    :- step(T), mp(T,passed), arr(T,V,_,_), pos_joined(V).
+#minimize { pos_pass_cost-3@4,T,passed_cheap : pos_cheap(T), step(T) }.

@@ -182,14 +182,19 @@ def main(argv=None) -> int:
                     help="an encoding constant for the abducer (as clingo's -c), e.g. pos_near=150")
     ap.add_argument("--revisit-back", type=int, default=online.REVISIT_BACK, metavar="N",
                     help="the latest N visits the online abducer asks open_for_revisit about (1: session 6)")
-    ap.add_argument("--sweep", choices=["on", "off"], default="on",
-                    help="after the last visit, reopen the travels next to unrecognised revisits (off: session 6)")
+    ap.add_argument("--revisit-open-most", type=int, default=online.REVISIT_OPEN_MOST, metavar="N",
+                    help="at most N travels open_for_revisit opens (8: session 6)")
+    ap.add_argument("--sweep", choices=["pairs", "flagged", "off"], default="pairs",
+                    help="after the last visit, reopen the travels next to unrecognised revisits "
+                         "(flagged: P2's items only; pairs: and coincident pairs kept apart; off: session 6)")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
                     help="perception's place detector: lpm (replay's default) or passes (perception.passes)")
     args = ap.parse_args(argv)
-    online.REVISIT_BACK, online.SWEEP = args.revisit_back, args.sweep == "on"
+    online.REVISIT_OPEN_MOST = args.revisit_open_most
+    online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
+                                                            args.sweep == "pairs")
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

@@ -30,7 +30,7 @@ import pytest
 from bridge.abduce.abducer import solve
 from bridge.abduce.online import abduce_online
 from bridge.facts.schema import parse_text
-from test_position import CASES, CORNERS, LOOP, OPEN, clingo_json, optimal, places, positions, with_visit_4
+from test_position import BLOCK, CASES, CORNERS, LOOP, OPEN, clingo_json, optimal, places, positions, with_visit_4
 
 DOORS = with_visit_4([(270, "deadend"), (225, "midline"), (180, "midline"), (90, "midline"),
                       (45, "deadend"), (0, "midline")], [(0, 3), (2, 5), (1, 4)], 5) \
@@ -71,3 +71,47 @@ def test_one_to_one_cases_keep_their_maps(name: str) -> None:
         result = solve(parse_text(facts), consts={"misperception": 1, "position": 1, "pos_nearest": nearest})
         assert result.map.place_of == after
         assert [m.atom() for m in result.map.misperceived] == ([item] if item else [])
+
+
+# P6 (pos_pass_cost): the loop's revisit (visit 4, scans coinciding with
+# visit 0's) misreads two laws within their class, and the visit after it
+# (5, near corner 1) is read beyond recognition; visit 6 leaves 5 another
+# way, so 5 is no phantom. At place 0, A2 sends the travel out of visit 4 to
+# place 1, so that travel passed a place unseen (M7, 3): 2 + 3 = 5 against
+# 4 for leaving the revisit unrecognised (P2 + P4). With a passed travel
+# beside a confirmed revisit at cost 1: 2 + 1 = 3, and the loop closes.
+_BLOCK_LINES = [ln.replace("dstate(4,0,deadend)", "dstate(4,0,none)").replace("dstate(4,1,deadend)", "dstate(4,1,none)")
+                for ln in BLOCK.splitlines() if not ln.startswith(("dstate(5,", "reverse(5,", "heading(5,"))]
+BESIDE = "\n".join(_BLOCK_LINES + [
+    "dstate(5,0,midline). dstate(5,1,midline). dstate(5,2,midline). dstate(5,3,midline).",
+    "reverse(5,0,2). reverse(5,2,0). reverse(5,1,3). reverse(5,3,1).",
+    "heading(5,0,315). heading(5,1,225). heading(5,2,135). heading(5,3,45).",
+    "travel(5,1,0). travel_length(5,1000).",
+    "dstate(6,0,midline). dstate(6,1,midline). reverse(6,0,1). reverse(6,1,0). heading(6,0,225). heading(6,1,45).",
+]) + "\n" + positions(CORNERS[:5] + [(2000, 300), (2700, 1000)]) + "coincide(0,4).\n"
+APART = {v: v for v in range(7)}
+JOINED = {**APART, 4: 0}
+PASSED = ["misperceived(4,law(0))", "misperceived(4,law(1))", "misperceived(5,passed)"]
+
+
+@pytest.mark.parametrize("cost, expected, wrong", [(3, APART, ["misperceived(4,unrecognised)"]),
+                                                   (1, JOINED, PASSED)])
+def test_passed_beside_a_revisit_bites_on_the_command_line(cost: int, expected: dict, wrong: list) -> None:
+    answers = optimal(clingo_json(BESIDE, *ARGS, "-c", f"pos_pass_cost={cost}"))
+    assert len(answers) == 1
+    assert places(answers[0]) == expected and items(answers[0]) == wrong
+
+
+@pytest.mark.parametrize("cost, expected, wrong", [(3, APART, ["misperceived(4,unrecognised)"]),
+                                                   (1, JOINED, PASSED)])
+def test_passed_beside_a_revisit_bites_on_the_library_path(cost: int, expected: dict, wrong: list) -> None:
+    obs = parse_text(BESIDE)
+    consts = {**ON, "pos_pass_cost": cost}
+    result = solve(obs, consts=consts)
+    assert result.map.place_of == expected and result.unique
+    assert sorted(m.atom() for m in result.map.misperceived) == wrong
+    # Online the travel into 5 is closed when 5 arrives; open_for_revisit,
+    # asked about the visit before the latest too (REVISIT_BACK), opens it.
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None, consts=consts)
+    assert run.result.map.place_of == expected and not run.cuts
+    assert sorted(m.atom() for m in run.result.map.misperceived) == wrong

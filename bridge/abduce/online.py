@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 from dataclasses import dataclass, field
-from typing import Callable, TextIO
+from typing import Callable, Sequence, TextIO
 
 import clingo
 
@@ -164,12 +164,13 @@ REVISIT_BACK = 2
 
 
 def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
-                     out: TextIO | None = None, most: int = REVISIT_OPEN_MOST) -> Result:
+                     out: TextIO | None = None, most: int | None = None) -> Result:
     """With visit positions (asp/position.lp), the preferred map may say that
     ``visit`` stood where an earlier place's visit stood but is elsewhere (kind
     P2, a revisit not recognised). A place passed unseen (M7) on one of the
     latest travels, closed to M7 online, may be what keeps the revisit apart:
-    open the latest closed travels, 1, 2, 4, ... of them (at most ``most``) and
+    open the latest closed travels, 1, 2, 4, ... of them (at most ``most``,
+    default REVISIT_OPEN_MOST) and
     keep the cheapest map that is cheaper (priority 4 first) and recognises
     the revisit; the travels its map passes stay open. Otherwise nothing
     changes. A cheaper map that still leaves the revisit unrecognised is not
@@ -179,22 +180,25 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
     if result.map is None or not unrecognised(result, visit):
         return result
     closed = _closed_travels(abducer)
+    most = REVISIT_OPEN_MOST if most is None else most
     sizes = [n for n in (1, 2, 4, 8, 16, 32) if n <= min(most, len(closed))]
-    return _reopen(abducer, visit, result, [closed[:n] for n in sizes], out)
+    return _reopen(abducer, visit, result, [closed[:n] for n in sizes],
+                   lambda tried: not unrecognised(tried, visit), out)
 
 
 def _reopen(abducer: IncrementalAbducer, visit: int, result: Result, tries: list[list[int]],
-            out: TextIO | None) -> Result:
+            recognised: Callable[[Result], bool], out: TextIO | None) -> Result:
     """Open each set of closed travels of ``tries`` to M7 in turn; keep the
-    cheapest map cheaper than ``result`` that recognises ``visit`` (its passed
-    travels stay open), else leave everything as it was."""
+    cheapest map cheaper than ``result`` of which ``recognised`` holds (the
+    revisit ``visit`` recognised; its passed travels stay open), else leave
+    everything as it was."""
     best, best_opened = result, []
     for opened in tries:
         for u in opened:
             abducer.assign(_closed(u), False)
         tried = abducer.preferred()
         if (tried.map is not None and tried.priority == best.priority and tried.cost < best.cost
-                and not unrecognised(tried, visit)):
+                and recognised(tried)):
             best, best_opened = tried, opened
         for u in opened:
             abducer.assign(_closed(u), True)
@@ -210,24 +214,38 @@ def _reopen(abducer: IncrementalAbducer, visit: int, result: Result, tries: list
     return abducer.preferred()
 
 
-def sweep_revisits(abducer: IncrementalAbducer, result: Result, out: TextIO | None = None) -> Result:
+def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequence[tuple[int, int]] = (),
+                   out: TextIO | None = None) -> Result:
     """After the last visit: every visit the preferred map still leaves an
-    unrecognised revisit (P2/P4), earliest first, gets the travel into it,
-    the travel out of it, and both opened to M7 (:func:`_reopen`: kept only
-    when cheaper and the revisit is then recognised). Online, the travel out
-    of a revisit is closed before a later visit shows that a place was
-    passed on it; on Intel's kept-apart revisits one opened travel next to
-    the revisit is what most forced merges need
-    (docs/results/issue11-session7.md). A no-op without positions."""
+    unrecognised revisit (P2/P4), and with SWEEP_PAIRS every later visit of a
+    ``coincide`` pair (U, T) that the map keeps apart from U, earliest first,
+    gets the travel into it, the travel out of it, and both opened to M7
+    (:func:`_reopen`: kept only when cheaper and the revisit is then
+    recognised: no P2 item for it, and it is at the place of a visit it
+    coincides with). Online, the travel out of a revisit is closed before a
+    later visit shows that a place was passed on it; of Intel's kept-apart
+    revisits, one opened travel next to the revisit is what most forced
+    merges need (docs/results/issue11-session7.md). A no-op without positions."""
     if result.map is None:
         return result
-    for visit in sorted({m.visit for m in result.map.misperceived if m.kind == "unrecognised"}):
-        if not unrecognised(result, visit):
+    partners: dict[int, set[int]] = {}
+    for u, t in coincide:
+        partners.setdefault(t, set()).add(u)
+
+    def recognised(tried: Result, visit: int) -> bool:
+        here = tried.map.place_of.get(visit)
+        return not unrecognised(tried, visit) and (
+            visit not in partners or any(here is not None and tried.map.place_of.get(u) == here
+                                         for u in partners[visit]))
+    flagged = {m.visit for m in result.map.misperceived if m.kind == "unrecognised"}
+    apart = {t for t in partners if SWEEP_PAIRS and not recognised(result, t)}
+    for visit in sorted(flagged | apart):
+        if recognised(result, visit) or not (unrecognised(result, visit) or visit in apart):
             continue
         closed = set(_closed_travels(abducer))
         near = [u for u in (visit, visit + 1) if u in closed]
         tries = [[u] for u in near] + ([near] if len(near) == 2 else [])
-        result = _reopen(abducer, visit, result, tries, out)
+        result = _reopen(abducer, visit, result, tries, lambda tried, v=visit: recognised(tried, v), out)
     return result
 
 
@@ -261,15 +279,17 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
     return run
 
 
-#: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6).
+#: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6),
+#: and whether the sweep also takes the coincident pairs the map keeps apart.
 SWEEP = True
+SWEEP_PAIRS = True
 
 
 def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: int,
                out: TextIO | None) -> None:
     """The last visit's result after :func:`sweep_revisits`, recounted when it changed."""
     before = run.result
-    result = sweep_revisits(abducer, before, out)
+    result = sweep_revisits(abducer, before, run.obs.coincides, out)
     if result is before:
         return
     n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
