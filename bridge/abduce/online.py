@@ -151,8 +151,10 @@ def unrecognised(result: Result, visit: int) -> bool:
     return any(m.visit == visit and m.kind == "unrecognised" for m in result.map.misperceived)
 
 
-#: How many of the latest travels open_for_revisit may open to M7 at most.
-REVISIT_OPEN_MOST = 8
+#: How many of the latest travels open_for_revisit may open to M7 at most
+#: (8 in session 6; with P6's cheaper passes the 8-travel solve took up to
+#: 86 s on Intel, docs/results/issue11-session7.md).
+REVISIT_OPEN_MOST = 4
 
 #: How many of the latest visits open_for_revisit is asked about after each
 #: visit: the latest, and the one before it, whose revisit a passed travel

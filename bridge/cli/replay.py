@@ -15,7 +15,7 @@ from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.export.underlay import log_underlay
 from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.replay.pictures import draw_replay_lpms
-from bridge.replay.replay import PerceptionError, draw_run, replay_records
+from bridge.replay.replay import PerceptionError, draw_run, replay_consts, replay_records
 from bridge.replay.truth import score_line, score_replay, visit_poses
 from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
@@ -109,9 +109,7 @@ def _write(args: argparse.Namespace, records, rep, truth, scored) -> dict:
     with OutputFolder(args.out) as folder:
         data = write_outputs(rep.run, folder.staging, truth=scored.counts if scored else None,
                              interrupted=rep.run.interrupted,
-                             constants={"misperception": 1 if args.misperception == "on" else 0,
-                                        "position": 1 if args.position == "on" else 0,
-                                        "pos_coincide": 1 if args.position == "on" else 0},
+                             constants=replay_consts(args.misperception == "on", args.position == "on"),
                              title=f"{os.path.basename(os.path.normpath(args.log))}: preferred map, relaxed layout",
                              visit_poses=visit_poses(rep.seg, records),
                              place_of_visit=scored.place_of_visit if scored else None,

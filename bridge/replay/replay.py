@@ -75,6 +75,22 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
     return obs, notes
 
 
+#: What replay adds with positions on (docs/SPEC-extensions.md P4-P6; chosen
+#: on the develop logs, docs/results/issue11-session7.md).
+POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1}
+
+
+def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
+    """The encoding constants replay runs with (and records in facts.lp):
+    misperception M1-M7, visit positions P1-P3 and with them P4-P6."""
+    consts = {"misperception": 1 if misperception else 0, "position": 1 if position else 0}
+    if position:
+        consts.update(POSITION_CONSTS)
+    else:
+        consts["pos_coincide"] = 0
+    return consts
+
+
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
                    stop: Callable[[], str] | None = None, misperception: bool = True,
@@ -106,9 +122,7 @@ def replay_records(records, *, cap: int, out=None,
         steps.append(now - last[0])
         last[0] = now
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
-                       stop=stop, consts={"misperception": 1 if misperception else 0,
-                                                "position": 1 if position else 0,
-                                          "pos_coincide": 1 if position else 0, **(consts or {})})
+                       stop=stop, consts={**replay_consts(misperception, position), **(consts or {})})
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
