@@ -21,6 +21,8 @@ from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
+from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET,
+                                        Departure, ambiguity_departure)
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (STOP_DONE, budget_reason, first_step, known_segment, map_graph,
@@ -45,11 +47,17 @@ from bridge.report.truth import VISIT_RADIUS_M
 from sim.noise import SimNoise
 
 
-def _done_reason(topo: TopoMap, verified: bool) -> str:
+def _done_reason(result: Result, verified: bool, telling: int) -> str:
     """Why a team run with nothing left to travel ends: STOP_DONE (and every
     segment travelled by two traces, when ``verified``), or the fragments no
-    control law follows that it leaves (navigation.no_departure_reason)."""
-    reason = no_departure_reason(topo)
+    control law follows that it leaves (navigation.no_departure_reason); when
+    the preferred map is not unique, that first (the disambiguating travels
+    spent, or none that tells the maps apart), never "done"."""
+    reason = no_departure_reason(result.map)
+    if not result.unique:
+        ambiguous = (STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
+                     if telling >= MAX_DISAMBIGUATING_TRAVELS else STOP_AMBIGUOUS)
+        return ambiguous if reason == STOP_DONE else f"{reason}; and {ambiguous}"
     if reason != STOP_DONE:
         return reason
     return STOP_DONE + (" and every segment was travelled by two traces" if verified else "")
@@ -85,7 +93,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
     run = team.run
     while team.queue:
         now, arrival = team.next_arrival()
-        topo = team.make_visit(arrival, now).map
+        result = team.make_visit(arrival, now)
+        topo = result.map
         if topo is None:
             run.stopped = f"no map explains visit {team.visits - 1}"
             break
@@ -96,9 +105,9 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         todo = unexplored(topo)
         checks = verification_targets(topo, run.obs, run.members) if verify and not todo else []
         if not todo and not checks:
-            if team.start_visit_pending(now):
+            if team.start_visit_pending(now) or team.tell_apart(result, now, max_travels):
                 continue
-            run.stopped = _done_reason(topo, verify and len(run.members) > 1)
+            run.stopped = _done_reason(result, verify and len(run.members) > 1, run.telling)
             break
         if team.travels >= travel_budget(topo, max_travels):
             run.stopped = budget_reason(team.travels, topo, max_travels)
@@ -249,11 +258,46 @@ class Team:
                 break
             self._send(run.members[robot], topo, graph, target, now)
 
+    def tell_apart(self, result: Result, now: float, max_travels: int) -> bool:
+        """When the preferred map is not unique and has nothing left to
+        explore: the idle robot whose visit starts the shortest route telling
+        the equally preferred maps apart (:mod:`bridge.agents.disambiguate`;
+        of one length a sure one, then the lowest robot) drives its first
+        travel. False when none does, the disambiguating travels are spent or
+        the team's travels are."""
+        run = self.run
+        if (result.unique or run.telling >= MAX_DISAMBIGUATING_TRAVELS
+                or self.travels >= max_travels):
+            return False
+        best: tuple[tuple[int, bool, int], TeamMember, Departure] | None = None
+        for m in run.members:
+            if m.busy or m.lost or m.visit is None:
+                continue
+            tell = ambiguity_departure(result.optimal, m.visit)
+            if tell is not None and (best is None or (tell.travels, not tell.sure, m.index) < best[0]):
+                best = ((tell.travels, not tell.sure, m.index), m, tell)
+        if best is None:
+            return False
+        _, m, tell = best
+        run.telling += 1
+        if self.out:
+            kind = "a different star" if tell.sure else "a segment only one of them has"
+            print(f"visit {m.visit}: the preferred map is not unique; robot {m.index} leaves along dstate "
+                  f"{tell.dstate}: the maps predict {kind} {tell.travels} travel(s) on", file=self.out)
+        topo = result.map
+        self._go(m, topo, topo.place_dstate(m.visit, tell.dstate), (m.visit, tell.dstate), now)
+        return True
+
     def _send(self, m: TeamMember, topo: TopoMap, graph: dict, target: tuple[int, int],
               now: float) -> None:
         """Robot ``m`` takes the first step of its way to ``target``."""
+        self._go(m, topo, first_step(topo, graph, topo.place_of[m.visit], target), target, now)
+
+    def _go(self, m: TeamMember, topo: TopoMap, place_d: int, target: tuple[int, int],
+            now: float) -> None:
+        """Robot ``m`` departs along place dstate ``place_d`` of its place
+        (towards ``target``, which it claims), kidnapped on the way when due."""
         here = topo.place_of[m.visit]
-        place_d = first_step(topo, graph, here, target)
         if m.clock < now:
             m.waited += now - m.clock
         do_kidnap = (self.kidnap_pending and m.index == self.kidnap[0] and m.travels >= self.kidnap[1]

@@ -130,6 +130,7 @@ class TeamRun:
     cover_travels: int | None = None
     covered: set[tuple[int, int, int, int]] = field(default_factory=set)
     auctions: int = 0
+    telling: int = 0                      # travels driven to tell equally preferred maps apart
     appearance_scores: dict[tuple[int, int], float] = field(default_factory=dict)  # (u, v) -> match
     abducer: IncrementalAbducer | None = None                # the shared abducer (final count)
 
