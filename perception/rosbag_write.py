@@ -12,7 +12,9 @@ reading the bag back gives the records again.
 """
 from __future__ import annotations
 
+import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Sequence
 
@@ -23,7 +25,7 @@ from rosbags.rosbag2 import Writer as Writer2
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from perception.angles import wrap_angle
-from perception.carmen import LaserRecord
+from perception.carmen import CarmenFormatError, LaserRecord, read_laser
 from perception.lpm import Pose
 from perception.rosbag import Mount
 
@@ -139,3 +141,35 @@ def write_bag(records: Sequence[LaserRecord], path, *, storage: str = "sqlite3",
             scan = _laser_scan(types, ros1, rec, laser_frame, mount, seq)
             writer.write(scans, t_ns, serialize(scan, "sensor_msgs/msg/LaserScan"))
     return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m perception.rosbag_write LOG OUT [--storage sqlite3|mcap] [--odom-topic T|tf]``:
+    a CARMEN log as a ROS bag (``OUT.bag``: ROS 1; any other name: a ROS 2 bag directory)."""
+    parser = argparse.ArgumentParser(prog="python -m perception.rosbag_write",
+                                     description="Write a CARMEN log's scans and laser poses as a ROS bag "
+                                                 "(LaserScan on /scan, Odometry on /odom or tf).")
+    parser.add_argument("log", help="a CARMEN log (FLASER / ROBOTLASER1 lines, optionally .gz)")
+    parser.add_argument("out", help="OUT.bag for ROS 1, any other path for a ROS 2 bag directory (must not exist)")
+    parser.add_argument("--storage", choices=["sqlite3", "mcap"], default="sqlite3", help="ROS 2 storage")
+    parser.add_argument("--odom-topic", default="/odom", help="Odometry topic, or 'tf' for tf odom -> base_link")
+    args = parser.parse_args(argv)
+    if Path(args.out).exists():
+        print(f"input error: {args.out}: exists already (a bag is never overwritten)", file=sys.stderr)
+        return 2
+    try:
+        records = read_laser(args.log)
+    except (OSError, CarmenFormatError, ValueError) as exc:
+        print(f"input error: {args.log}: {exc}", file=sys.stderr)
+        return 2
+    if not records:
+        print(f"input error: {args.log}: no FLASER/ROBOTLASER1 lines", file=sys.stderr)
+        return 2
+    odom = None if args.odom_topic == "tf" else args.odom_topic
+    write_bag(records, args.out, storage=args.storage, odom_topic=odom)
+    print(f"wrote {args.out}: {len(records)} scans on /scan, odometry on {args.odom_topic}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,5 +1,6 @@
 """What every command line shares: exit codes, ``-c NAME=V`` constants, fact
-files loaded and validated, worlds loaded with a one-line error."""
+files loaded and validated, worlds loaded with a one-line error, the flags
+that say how to read a log or bag."""
 from __future__ import annotations
 
 import sys
@@ -9,6 +10,7 @@ from bridge.abduce.constants import check_consts
 from bridge.facts.errors import describe_errors
 from bridge.facts.schema import Observations, parse_file
 from bridge.facts.validate import validate
+from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.report.outputs import out_folder_problem
 from sim.noise import SimNoise
 from sim.worlds import load
@@ -129,3 +131,28 @@ def world_and_noise_or_report(args) -> tuple[object, SimNoise] | None:
         return None
     world = load_world_or_report(args.world)
     return None if world is None else (world, noise)
+
+
+def add_log_arguments(p) -> None:
+    """The positional log or bag and the flags that say how to read a bag."""
+    p.add_argument("log", metavar="LOG_OR_BAG", help="CARMEN log or ROS bag")
+    p.add_argument("--scan-topic", default=None,
+                   help="bags: the LaserScan topic (default: the bag's only one, or /scan)")
+    p.add_argument("--odom-topic", default=None,
+                   help="bags: the Odometry topic, or 'tf' for tf odom -> base_link "
+                        "(default: the only Odometry topic, or /odom; tf when there is none)")
+    p.add_argument("--laser-mount", default=None, metavar="X,Y,YAW[,flip]",
+                   help="bags: where the laser sits on the robot (m, m, degrees; flip = upside down) "
+                        "when the bag's tf does not say")
+
+
+def read_log_or_report(args) -> tuple[list, str] | None:
+    """The laser records of ``args.log`` (read as :func:`add_log_arguments`'
+    flags say) and one line on what was read, or None after printing the
+    input error (it names the file)."""
+    try:
+        mount = parse_mount(args.laser_mount) if args.laser_mount else None
+        return read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return None

@@ -14,7 +14,7 @@ import tomllib
 from pathlib import Path
 from typing import Sequence
 
-from bridge.cli import explore, pathmerge, replay, sweep
+from bridge.cli import explore, pathmerge, replay, sweep, truth
 from bridge.cli.common import EXIT_INPUT, run_args_problem
 from bridge.cli.explore import run_explore
 from bridge.cli.interrupt import EXIT_INTERRUPTED
@@ -77,7 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="example:\n  ssh-abducer demo --out out/demo")
     d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     d.set_defaults(run=_demo)
-    for command in (explore, replay, pathmerge, sweep):
+    for command in (explore, replay, truth, pathmerge, sweep):
         command.register(sub)
     return parser
 

@@ -11,9 +11,9 @@ import sys
 import time
 
 from bridge.abduce.progress import console, finish
+from bridge.cli.common import add_log_arguments, read_log_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.export.underlay import log_underlay
-from bridge.replay.inputs import ReplayInput, parse_mount, read_input
 from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import PerceptionError, draw_run, replay_records
 from bridge.replay.truth import score_line, score_replay, visit_poses
@@ -29,12 +29,10 @@ MAX_NOTES_SHOWN = 12
 
 def _inputs(args: argparse.Namespace):
     """The log's records and the truth (None without --truth); exit code 2 on bad input."""
-    try:
-        mount = parse_mount(args.laser_mount) if args.laser_mount else None
-        records, what = read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
-    except ValueError as exc:           # the readers' errors name the file already
-        print(f"input error: {exc}", file=sys.stderr)
+    read = read_log_or_report(args)
+    if read is None:
         return None, None, 2
+    records, what = read
     print(f"{what}; segmenting into visits and travels ...", flush=True)
     truth = None
     if args.truth:
@@ -143,17 +141,9 @@ def register(sub) -> None:
                     "With --truth FILE (docs/log-truth.md) the map is scored against the log's truth.",
         epilog="example:\n  ssh-abducer replay ../shared/data/logs/intel-corrected.log.gz --out out/intel\n"
                "  ssh-abducer replay run.bag --scan-topic /front/scan --odom-topic /odom --out out/run")
-    p.add_argument("log", metavar="LOG_OR_BAG", help="CARMEN log or ROS bag")
+    add_log_arguments(p)
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--truth", metavar="FILE", help="topological truth of the log (docs/log-truth.md)")
-    p.add_argument("--scan-topic", default=None,
-                   help="bags: the LaserScan topic (default: the bag's only one, or /scan)")
-    p.add_argument("--odom-topic", default=None,
-                   help="bags: the Odometry topic, or 'tf' for tf odom -> base_link "
-                        "(default: the only Odometry topic, or /odom; tf when there is none)")
-    p.add_argument("--laser-mount", default=None, metavar="X,Y,YAW[,flip]",
-                   help="bags: where the laser sits on the robot (m, m, degrees; flip = upside down) "
-                        "when the bag's tf does not say")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
                    help="perception's place detector: lpm (the default) or passes (pass by pass, "
