@@ -60,13 +60,18 @@ def build_parser() -> argparse.ArgumentParser:
                     "Reads: a fact file (local topology: dstate/reverse/travel/heading facts; or views:\n"
                     "view/act facts). Writes: nothing; prints. Exit 0 a map exists, 1 no map explains\n"
                     "the observations (names the earliest visit after which none does), 2 input error.",
-        epilog="example:\n  ssh-abducer solve asp/examples/aces_route.lp --count")
+        epilog="example:\n  ssh-abducer solve asp/examples/aces_route.lp --count\n"
+               "  ssh-abducer solve out/intel/facts.lp --online")
     p.add_argument("facts", help="fact file (SPEC section 1 or 3)")
     p.add_argument("--count", action="store_true", help="count every candidate map")
     p.add_argument("--count-cap", type=int, default=100_000, metavar="N",
                    help="stop counting at N (default 100000)")
     p.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V",
                    help="set an encoding constant, e.g. -c head_tol=20")
+    p.add_argument("--online", action="store_true",
+                   help="add the visits one at a time on one clingo Control, as explore and replay do "
+                        "(their map again from their facts.lp; far faster than single-shot on long "
+                        "replays with misperception and positions)")
     p.set_defaults(run=cmd_solve)
     d = sub.add_parser(
         "demo", help="the built-in job: explore the simulated ACES floor, with pictures",

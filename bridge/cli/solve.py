@@ -7,6 +7,9 @@ import argparse
 import sys
 
 from bridge.abduce.abducer import earliest_failure, solve
+from bridge.abduce.online import abduce_online
+from bridge.abduce.progress import console, finish
+from bridge.abduce.topomap import Result
 from bridge.abduce.views import print_solution
 from bridge.cli.common import EXIT_INPUT, EXIT_MAP, EXIT_NO_MAP, load_checked, parse_consts
 from bridge.facts.schema import FactFileError
@@ -24,9 +27,14 @@ def cmd_solve(args: argparse.Namespace) -> int:
         print(f"input error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     if obs.mode == "views":
+        if getattr(args, "online", False):
+            print(f"input error: {args.facts}: --online is for local-topology facts, not views",
+                  file=sys.stderr)
+            return EXIT_INPUT
         return print_solution(obs, count=args.count, cap=args.count_cap,
                                             consts=consts)
-    result = solve(obs, count=args.count, cap=args.count_cap, consts=consts)
+    result = (_solve_online(obs, args.count, args.count_cap, consts) if getattr(args, "online", False)
+              else solve(obs, count=args.count, cap=args.count_cap, consts=consts))
     if result.map is None:
         bad = earliest_failure(obs, consts)
         print(f"no map explains the observations: none exists after visit {bad} "
@@ -40,3 +48,15 @@ def cmd_solve(args: argparse.Namespace) -> int:
         more = " (cap reached: a lower bound)" if result.capped else ""
         print(f"candidate maps: {result.candidates}{more}")
     return EXIT_MAP
+
+
+def _solve_online(obs, count: bool, cap: int, consts: dict[str, int]) -> Result:
+    """The visits added one at a time (bridge.abduce.online.abduce_online, a
+    progress bar on a terminal); the trace splits it needed, said."""
+    out = console(len(obs.visits()), "visits")
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=count, cap=cap,
+                        consts=consts, out=out if out is not sys.stdout else None)
+    finish(out)
+    if run.cuts:
+        print(f"trace split at visit(s) {run.cuts} (no map explained them as one trace)")
+    return run.result
