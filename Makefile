@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench clean
+.PHONY: demo test test-slow bench bench-logs bench-heldout clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,9 +18,24 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+# The long cases make test leaves out (@pytest.mark.slow): the full switch
+# matrix of the agreement test, long explorations, large offices.
+test-slow: $(STAMP)
+	$(PY) -m pytest -q -m slow
+
 bench: $(STAMP)
 	PYTHONPATH=. $(PY) benchmarks/bench_abducer.py --timeout 150
 	PYTHONPATH=. $(PY) benchmarks/seed_table.py
+
+# Every shared laser log replayed and scored against its truth (about 4 min).
+bench-logs: $(STAMP)
+	PYTHONPATH=. $(PY) benchmarks/bench_replay.py
+
+# The fixed held-out lists of random and wild offices (benchmarks/bench_heldout.py:
+# 40 explorations, half an hour or more on 2 cores).
+bench-heldout: $(STAMP)
+	PYTHONPATH=. $(PY) benchmarks/bench_heldout.py --workers 2 --out out/heldout \
+	    --sets "held-out,fresh held-out,fresh held-out 6,held-out wild"
 
 clean:
 	rm -rf $(VENV) out .pytest_cache
