@@ -28,6 +28,7 @@ from __future__ import annotations
 import pytest
 
 from bridge.abduce.abducer import solve
+from bridge.abduce import online
 from bridge.abduce.online import abduce_online
 from bridge.facts.schema import parse_text
 from test_position import BLOCK, CASES, CORNERS, LOOP, OPEN, clingo_json, optimal, places, positions, with_visit_4
@@ -110,8 +111,22 @@ def test_passed_beside_a_revisit_bites_on_the_library_path(cost: int, expected: 
     result = solve(obs, consts=consts)
     assert result.map.place_of == expected and result.unique
     assert sorted(m.atom() for m in result.map.misperceived) == wrong
-    # Online the travel into 5 is closed when 5 arrives; open_for_revisit,
-    # asked about the visit before the latest too (REVISIT_BACK), opens it.
+    # Online the travel into 5 is closed when 5 arrives; the sweep after the
+    # last visit opens it (test_the_sweep_opens_the_travel_out_of_a_revisit).
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None, consts=consts)
     assert run.result.map.place_of == expected and not run.cuts
     assert sorted(m.atom() for m in run.result.map.misperceived) == wrong
+
+
+@pytest.mark.parametrize("sweep, joined", [(True, True), (False, False)])
+def test_the_sweep_opens_the_travel_out_of_a_revisit(monkeypatch, sweep: bool, joined: bool) -> None:
+    # Online, the travel into 5 (out of the revisit 4) is closed when 5
+    # arrives, and 4 is judged unrecognised only at visit 6 (5 may be a
+    # phantom while it is the latest visit), too late for open_for_revisit
+    # asked about the latest two visits; the sweep after the last visit
+    # opens it. Without the sweep the revisit stays unrecognised.
+    monkeypatch.setattr(online, "SWEEP", sweep)
+    obs = parse_text(BESIDE)
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None,
+                        consts={**ON, "pos_pass_cost": 1})
+    assert run.result.map.place_of == (JOINED if joined else APART)
