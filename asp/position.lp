@@ -169,7 +169,7 @@ mp(T,misread(I))    :- step(T), pos_realigned(T,_), node(T,I,P,D), law(T,I,L), n
 % so), perception misses a place on about half the passes (pass recall
 % 0.37-0.56 on the develop logs), and the passed travel is what joins the
 % revisit to the unrecognised places before and after it (the forced merges
-% of docs/results/issue11-session7.md need one such travel).  Only where the
+% of docs/results/real-logs.md (session 7) need one such travel).  Only where the
 % map does recognise the revisit, so it never buys a merge the scans do not
 % support.  Off (3, the default): every answer unchanged.
 % -----------------------------------------------------------------------------

@@ -153,14 +153,14 @@ def unrecognised(result: Result, visit: int) -> bool:
 
 #: How many of the latest travels open_for_revisit may open to M7 at most
 #: (8 in session 6; with P6's cheaper passes the 8-travel solve took up to
-#: 86 s on Intel, docs/results/issue11-session7.md).
+#: 86 s on Intel, docs/results/real-logs.md (session 7)).
 REVISIT_OPEN_MOST = 4
 
 #: How many of the latest visits open_for_revisit is asked about after each
 #: visit: the latest, and the one before it, whose revisit a passed travel
 #: *out of* it may be what keeps apart (a place missed on the way on: Intel's
 #: kept-apart revisits that one opened travel frees are the one into the
-#: revisit or the one out of it; docs/results/issue11-session7.md). 1: the
+#: revisit or the one out of it; docs/results/real-logs.md (session 7)). 1: the
 #: latest only (session 6).
 REVISIT_BACK = 2
 
@@ -227,7 +227,7 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
     coincides with). Online, the travel out of a revisit is closed before a
     later visit shows that a place was passed on it; of Intel's kept-apart
     revisits, one opened travel next to the revisit is what most forced
-    merges need (docs/results/issue11-session7.md). A no-op without positions."""
+    merges need (docs/results/real-logs.md (session 7)). A no-op without positions."""
     if result.map is None:
         return result
     partners: dict[int, set[int]] = {}

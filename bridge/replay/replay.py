@@ -76,7 +76,7 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
 
 
 #: What replay adds with positions on (docs/SPEC-extensions.md P4-P6; chosen
-#: on the develop logs, docs/results/issue11-session7.md).
+#: on the develop logs, docs/results/real-logs.md (session 7)).
 POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1}
 
 
