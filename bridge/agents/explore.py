@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from typing import Callable, TextIO
+from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
@@ -32,6 +32,7 @@ from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUO
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason, next_departure,
                                      no_departure_reason, seen_dstates, travel_budget)
+from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
@@ -115,11 +116,16 @@ def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
                        f"to the place it left, twice")
 
 
-def _stop_reason(result, topo) -> str:
-    """Why nothing is left to drive: :func:`no_departure_reason`, and when the
-    preferred map is not unique, that first (a run that ends ambiguous says so,
-    never that it is done)."""
+def _stop_reason(result, topo, visits: Sequence[VisitRecord] = ()) -> str:
+    """Why nothing is left to drive: :func:`no_departure_reason`; a map that
+    would be complete but keeps apart ``visits`` that stood at one spot with
+    one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
+    and when the preferred map is not unique, that first (a run that ends
+    ambiguous or untrusted says so, never that it is done)."""
     reason = no_departure_reason(topo)
+    missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
+    if missed:
+        reason = missed_revisit_reason(missed)
     if result.unique:
         return reason
     return STOP_AMBIGUOUS if reason == STOP_DONE else f"{reason}; and {STOP_AMBIGUOUS}"
@@ -133,7 +139,7 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
     topo = result.map
     tell = None if result.unique else ambiguity_departure(result.optimal, v)
     if tell is None:
-        run.stopped = _stop_reason(result, topo)
+        run.stopped = _stop_reason(result, topo, run.visits)
         return None
     if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
         run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
