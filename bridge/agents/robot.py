@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from bridge.agents.lookaround import arrived_on, needs_look, second_look
+from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
@@ -346,26 +346,6 @@ class SimRobotAgent:
                     return star
         return None
 
-    def _into_core(self, axis: float) -> None:
-        """Drive into the core of the place whose star was read before the
-        visit is recorded: to the star's centre (from a hall's far wall, or
-        from where the detector fired metres short of a dead end's end), and
-        read the star again there when the robot moved more than RECENTRE_M,
-        keeping the new one when it is a place it can have arrived on. A visit
-        is at the place's distinctive state, not wherever a travel stopped:
-        at drift 0.03 a robot stopped 6.1 m down an 8 m dead end read the dead
-        end's star there, its centre 2.2 m further on (an in-sample sweep run)."""
-        o = self.robot.odom
-        if math.dist((o.x, o.y), self.star.center) <= RECENTRE_M:
-            return
-        self.goto(self.star.center)
-        self.record()
-        again = star_from_scans(self.buffer, self.star.center, axis, star_config())
-        if ((is_place(again, star_config()) or (self.walled and again is not None
-                                                and again.ends_in_open_space()))
-                and arrived_on(again, axis, ARRIVAL_TOL)):
-            self.star = again
-
     def _arrived(self, axis: float) -> bool:
         """After a stop: when the place core lies on the travel's axis, go into
         the neighbourhood and read its star; True (the star kept) when it is
@@ -389,7 +369,8 @@ class SimRobotAgent:
         elif self.walled:
             self.star = self._place_at_wall(axis)
         if self.star is not None:
-            self._into_core(axis)
+            if math.dist((self.robot.odom.x, self.robot.odom.y), self.star.center) > RECENTRE_M:
+                self.star = into_core(self, self.star, axis, star_config(), ARRIVAL_TOL, self.walled)
             if needs_look(self.star):   # a hall: look around before its star is believed
                 self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
