@@ -1,20 +1,15 @@
-"""Issue 13, session 7: a visit is recorded at the place's core, and a map
-that keeps apart two visits that stood at one spot with one star says it may
-have missed a revisit instead of "done" (``bridge/agents/revisit.py``)."""
+"""Issue 13, session 7: a map that keeps apart two visits that stood at one
+spot with one star says it may have missed a revisit instead of "done"
+(``bridge/agents/revisit.py``)."""
 from __future__ import annotations
 
 import math
 from types import SimpleNamespace
 
-import pytest
-
 from bridge.abduce.topomap import Result, Segment, TopoMap, path_classes
-from bridge.agents.explore import _stop_reason, explore_world
+from bridge.agents.explore import _stop_reason
 from bridge.agents.navigation import STOP_DONE
 from bridge.agents.revisit import STOP_MISSED_REVISIT, missed_revisits, same_star
-from bridge.report.truth import partition_is_true, visit_true_places
-from sim.noise import SimNoise
-from sim.worlds import load
 
 
 def _star(degrees: list[float], laws: list[str]):
@@ -68,18 +63,3 @@ def test_a_complete_map_with_a_missed_revisit_is_not_done() -> None:
     reason = _stop_reason(result, topo, apart)
     assert reason.startswith(STOP_MISSED_REVISIT) and "0 and 1" in reason
     assert not reason.startswith(STOP_DONE)
-
-
-@pytest.mark.parametrize("seed, knob", [(3, {"odometry_drift": 0.03}), (4, {"range_noise": 0.05})])
-def test_the_visit_is_recorded_at_the_place_core(seed: int, knob: dict) -> None:
-    """In-sample sweep runs of session 6 (tmaze): at drift 0.03 the robot read
-    a dead end's star 2.2 m short of its centre (that visit at no true place);
-    at range noise 0.05 it read the T 1.5 m short, one arm as `none`, and the
-    map had 3 places for 4. Driven into the star's centre, both are the true map."""
-    world = load("tmaze")
-    run = explore_world(world, seed=seed, max_travels=40, count=False, out=None, noise=SimNoise(**knob))
-    topo = run.results[-1].map
-    truth = visit_true_places(world, [v.true_xy for v in run.visits])
-    assert None not in truth
-    assert partition_is_true(topo, truth) and topo.num_places == 4
-    assert run.stopped == STOP_DONE

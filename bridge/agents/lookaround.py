@@ -63,30 +63,8 @@ def second_look(agent, star, axis: float, config, tol: float):
     for xy in look_points(star) + [star.center]:
         agent.goto(xy)
         agent.record()
-    return _read_again(agent, star, axis, config, tol, open_ok=True)
-
-
-def _read_again(agent, star, axis: float, config, tol: float, open_ok: bool):
-    """The star read again at ``star``'s centre from all of ``agent``'s
-    scans when it is a place (or, ``open_ok``, a path ending in open space)
-    the robot can have arrived on along ``axis``; else ``star``."""
     again = star_from_scans(agent.buffer, star.center, axis, config)
-    if again is not None and (is_place(again, config) or (open_ok and again.ends_in_open_space())) \
+    if again is not None and (is_place(again, config) or again.ends_in_open_space()) \
             and arrived_on(again, axis, tol):
         return again
     return star
-
-
-def into_core(agent, star, axis: float, config, tol: float, open_ok: bool):
-    """Drive ``agent`` into the core of the place whose ``star`` it read (to
-    the star's centre) before the visit is recorded, and read the star again
-    there (:func:`_read_again`). A visit is at the place's distinctive state,
-    not wherever the travel stopped: from a hall's far wall, or from where
-    the detector fired metres short of a dead end's end (an in-sample sweep
-    run: at odometry drift 0.03 a robot 6.1 m down an 8 m dead end read the
-    dead end's star there, its centre 2.2 m further on; at range noise 0.05
-    one read a T 1.5 m short of it, one arm as ``none``). ``open_ok``: the
-    travel ended at a wall, where a path ending in open space is a place."""
-    agent.goto(star.center)
-    agent.record()
-    return _read_again(agent, star, axis, config, tol, open_ok)

@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
+from bridge.agents.lookaround import arrived_on, needs_look, second_look
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
@@ -369,8 +369,9 @@ class SimRobotAgent:
         elif self.walled:
             self.star = self._place_at_wall(axis)
         if self.star is not None:
-            if math.dist((self.robot.odom.x, self.robot.odom.y), self.star.center) > RECENTRE_M:
-                self.star = into_core(self, self.star, axis, star_config(), ARRIVAL_TOL, self.walled)
+            if self.walled:
+                self.goto(self.star.center)    # from the far wall into the place it bounds
+                self.record()
             if needs_look(self.star):   # a hall: look around before its star is believed
                 self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
