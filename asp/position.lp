@@ -42,6 +42,8 @@
 #const pos_cost = 2.   % [1..3] P2: the cost of a revisit not recognised (priority 4, as misperception.lp's items)
 #const pos_coincide = 0. % [0..1] P4: 0 off, 1 coincide/2 facts (scans agree as posed) lift P2's drift allowance
 #const pos_seen_cost = 2. % [0..6] P4: what a revisit not recognised costs more when the scans coincide (priority 4)
+#const pos_pass_cost = 3. % [1..3] P6: what a passed travel (M7) next to a revisit the scans confirm costs (3: as M7, off)
+#const pos_nearest = 0. % [0..1] P5: P3 matches dstates 0 every pair within tolerance (session 5), 1 mutual nearest in heading
 
 #defined position/3.
 #defined coincide/2.
@@ -114,9 +116,30 @@ mp(T,unrecognised) :- step(T), pos_close(T,U), at_place(U,P,_), not pos_at(T,P).
 pos_heads(T,I,U,J,C,N) :- step(T), pos_close(T,U), pos(T,A0), pos(U,B0), N = A0-B0,
                           hd(T,I,A), hd(U,J,B),
                           C = 180 - |(|A-B|) - 180|.
-pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
-pos_match(T,I,U,J) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
-                      (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
+pos_within(T,I,U,J,C) :- step(T), pos_heads(T,I,U,J,C,_), C <= head_tol.
+pos_within(T,I,U,J,C) :- step(T), pos_heads(T,I,U,J,C,N), C > head_tol,
+                         (C-head_tol)*(C-head_tol) <= head_drift*head_drift*N.
+pos_match(T,I,U,J) :- step(T), pos_within(T,I,U,J,_), pos_nearest = 0.
+
+% -----------------------------------------------------------------------------
+% P5 nearest matching (pos_nearest = 1): P3 as above matches every pair of
+% dstates within the tolerance, and a dstate matched twice makes the
+% realignment impossible (the matching must be one to one).  The tolerance
+% grows with the travels between the two visits (A7's drift), so far-apart
+% visits of one place, a 4-star each, almost always have a dstate within it
+% of two others (Intel: 7 of the 14 revisits the map keeps apart, each with a
+% clean match a few degrees off beside it), and P3 never applied to them.
+% With P5 T's dstate I is U's dstate J only when each is the other's nearest
+% in heading among the dstates within the tolerance (ties: the lower index):
+% one to one by construction, no choice, and a dstate with no mutual nearest
+% is unmatched (one item, as P3 says).  Off (0, the default): P3 as before.
+% -----------------------------------------------------------------------------
+pos_t_best(T,I,U,M) :- step(T), pos_nearest = 1, pos_within(T,I,U,_,_),
+                       M = #min{ C*32+J : pos_within(T,I,U,J,C) }.
+pos_u_best(T,U,J,M) :- step(T), pos_nearest = 1, pos_within(T,_,U,J,_),
+                       M = #min{ C*32+I : pos_within(T,I,U,J,C) }.
+pos_match(T,I,U,J)  :- step(T), pos_within(T,I,U,J,C), pos_t_best(T,I,U,C*32+J),
+                       pos_u_best(T,U,J,C*32+I).
 mp_option(T,realign(U)) :- step(T), mp_on, pos_close(T,U), pos_match(T,_,U,_).
 pos_realigned(T,U)  :- step(T), mp_choice(T,realign(U)).
 at_place(T,P,0)     :- step(T), pos_realigned(T,U), at_place(U,P,_).
@@ -135,3 +158,22 @@ mp(T,missed(D))     :- step(T), pos_realigned(T,_), at_place(T,P,_), law(P,D,_),
 mp(T,misread(I))    :- step(T), pos_realigned(T,_), node(T,I,P,D), law(T,I,L), not law(P,D,L).
 :- step(T), pos_realigned(T,_), came_by(T,J), not pos_node(T,J).
 :- step(T), pos_realigned(V,_), left_by(T,V,I), not pos_node(V,I).
+
+% -----------------------------------------------------------------------------
+% P6 passed beside a confirmed revisit (pos_pass_cost < 3): M7 costs 3, more
+% than any other kind, because dropping enough travels explains anything.
+% Next to a revisit the scans confirm that bound is not needed: when T is at
+% the place of a visit U its scans coincide with (P4's pos_seen), the travel
+% into T and the travel out of T that pass a place unseen (M7) cost
+% pos_pass_cost each instead: the robot stood at U's place (the scans say
+% so), perception misses a place on about half the passes (pass recall
+% 0.37-0.56 on the develop logs), and the passed travel is what joins the
+% revisit to the unrecognised places before and after it (the forced merges
+% of docs/results/real-logs.md (session 7) need one such travel).  Only where the
+% map does recognise the revisit, so it never buys a merge the scans do not
+% support.  Off (3, the default): every answer unchanged.
+% -----------------------------------------------------------------------------
+pos_joined(T)   :- step(T), pos_seen(T,U), at_place(U,P,_), at_place(T,P,_), pos_pass_cost < 3.
+pos_cheap(T)    :- step(T), mp(T,passed), pos_joined(T).
+pos_cheap(T)    :- step(T), mp(T,passed), arr(T,V,_,_), pos_joined(V).
+#minimize { pos_pass_cost-3@4,T,passed_cheap : pos_cheap(T), step(T) }.
