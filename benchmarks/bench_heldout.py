@@ -26,6 +26,10 @@ score and lowers the held-out one does not land.
   3 m), drawn by the lead in session 6 after that session's explorer changes
   were frozen and scored, before any of them was explored: a third
   held-out list, for the changes the other two lists had already seen.
+- ``FRESH7``: random offices of sizes 3 to 6 with seeds 9001-9002 and wild
+  offices of sizes 3 and 4 with seed 9001 (both widths), drawn by the lead
+  at the start of session 7, run once on that session's starting state
+  (before) and once on its merged main (after), nothing looked at between.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -60,8 +64,10 @@ DEV = (tuple(f"random-office:3:{seed}" for seed in range(3001, 3013))
 FRESH = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (4001, 4002))
 FRESH6 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (7001, 7002))
           + tuple(f"wild-office:{size}:7001{cap}" for cap in ("", ":3") for size in (3, 4)))
+FRESH7 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (9001, 9002))
+          + tuple(f"wild-office:{size}:9001{cap}" for cap in ("", ":3") for size in (3, 4)))
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
-        "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6}
+        "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7}
 
 
 #: How a run ended, in a few words, from the start of its status line.
