@@ -55,8 +55,13 @@ def test_nearest_matching_bites_on_the_command_line(nearest: int, expected: dict
 
 @pytest.mark.parametrize("nearest, expected, wrong", [(0, OPEN, KEPT_APART), (1, LOOP, ITEMS)])
 def test_nearest_matching_bites_on_the_library_path(nearest: int, expected: dict, wrong: list) -> None:
-    obs = parse_text(DOORS)
-    consts = {**ON, "pos_nearest": nearest}
+    _same_map_single_shot_and_online(DOORS, {**ON, "pos_nearest": nearest}, expected, wrong)
+
+
+def _same_map_single_shot_and_online(facts: str, consts: dict, expected: dict, wrong: list) -> None:
+    """The library's single-shot map and the online one (on one Control, no
+    trace split) put every visit at ``expected`` and judge ``wrong`` misread."""
+    obs = parse_text(facts)
     result = solve(obs, consts=consts)
     assert result.map.place_of == expected and result.unique
     assert sorted(m.atom() for m in result.map.misperceived) == wrong
@@ -106,16 +111,9 @@ def test_passed_beside_a_revisit_bites_on_the_command_line(cost: int, expected: 
 @pytest.mark.parametrize("cost, expected, wrong", [(3, APART, ["misperceived(4,unrecognised)"]),
                                                    (1, JOINED, PASSED)])
 def test_passed_beside_a_revisit_bites_on_the_library_path(cost: int, expected: dict, wrong: list) -> None:
-    obs = parse_text(BESIDE)
-    consts = {**ON, "pos_pass_cost": cost}
-    result = solve(obs, consts=consts)
-    assert result.map.place_of == expected and result.unique
-    assert sorted(m.atom() for m in result.map.misperceived) == wrong
     # Online the travel into 5 is closed when 5 arrives; the sweep after the
     # last visit opens it (test_the_sweep_opens_the_travel_out_of_a_revisit).
-    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, out=None, consts=consts)
-    assert run.result.map.place_of == expected and not run.cuts
-    assert sorted(m.atom() for m in run.result.map.misperceived) == wrong
+    _same_map_single_shot_and_online(BESIDE, {**ON, "pos_pass_cost": cost}, expected, wrong)
 
 
 @pytest.mark.parametrize("sweep, joined", [(True, True), (False, False)])
