@@ -33,6 +33,7 @@ from collections import deque
 from typing import NamedTuple
 
 from bridge.abduce.topomap import TopoMap
+from bridge.agents.navigation import STOP_DONE
 from bridge.facts.schema import TRAVEL_LAWS
 
 #: Why a run ends when equally preferred maps remain and no travel through
@@ -54,6 +55,17 @@ class Departure(NamedTuple):
     dstate: int          # the visit's own dstate index
     travels: int         # travels until the maps' predictions differ
     sure: bool           # True: the maps predict different stars (one is refuted)
+
+    def why(self) -> str:
+        """What the maps predict differently, for the run's progress line."""
+        kind = "a different star" if self.sure else "a segment only one of them has"
+        return f"the maps predict {kind} {self.travels} travel(s) on"
+
+
+def not_unique_reason(reason: str, ambiguous: str = STOP_AMBIGUOUS) -> str:
+    """The stop reason of a run whose preferred map is not unique: ``ambiguous``
+    instead of STOP_DONE, or after any other ``reason`` (never "done")."""
+    return ambiguous if reason == STOP_DONE else f"{reason}; and {ambiguous}"
 
 
 _State = tuple[int, int, int, int]     # (place A, arrival dstate A, place B, arrival dstate B)

@@ -27,8 +27,8 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET,
-                                        ambiguity_departure)
+from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS_BUDGET, ambiguity_departure,
+                                        not_unique_reason)
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason, next_departure,
                                      no_departure_reason, seen_dstates, travel_budget)
@@ -126,9 +126,7 @@ def _stop_reason(result, topo, visits: Sequence[VisitRecord] = ()) -> str:
     missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
     if missed:
         reason = missed_revisit_reason(missed)
-    if result.unique:
-        return reason
-    return STOP_AMBIGUOUS if reason == STOP_DONE else f"{reason}; and {STOP_AMBIGUOUS}"
+    return reason if result.unique else not_unique_reason(reason)
 
 
 def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None:
@@ -146,9 +144,8 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
         return None
     run.telling += 1
     if out:
-        kind = "a different star" if tell.sure else "a segment only one of them has"
         print(f"visit {v}: the preferred map is not unique; leaving along dstate {tell.dstate}: "
-              f"the maps predict {kind} {tell.travels} travel(s) on", file=out)
+              f"{tell.why()}", file=out)
     return tell.dstate
 
 

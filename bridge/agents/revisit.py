@@ -29,10 +29,11 @@ import math
 from typing import Mapping, Sequence
 
 from perception.angles import angle_diff
+from perception.coincide import CoincideConfig
 
 #: Metres: two visits' centres this close (odometry) stood in one place
-#: neighbourhood (CoincideConfig.near_m's 1.5 m, the pairs replay compares).
-NEAR_M = 1.5
+#: neighbourhood (the pairs replay compares, CoincideConfig.near_m: 1.5 m).
+NEAR_M = CoincideConfig().near_m
 #: Radians: dstate headings this close (A7's head_tol, 30 degrees) point the same way.
 ALIGN_RAD = math.radians(30.0)
 #: Why the run ends when the map would be complete but keeps such visits apart.

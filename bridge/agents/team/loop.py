@@ -22,7 +22,7 @@ from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET,
-                                        Departure, ambiguity_departure)
+                                        ambiguity_departure, not_unique_reason)
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (STOP_DONE, budget_reason, first_step, known_segment, map_graph,
@@ -55,9 +55,8 @@ def _done_reason(result: Result, verified: bool, telling: int) -> str:
     spent, or none that tells the maps apart), never "done"."""
     reason = no_departure_reason(result.map)
     if not result.unique:
-        ambiguous = (STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
-                     if telling >= MAX_DISAMBIGUATING_TRAVELS else STOP_AMBIGUOUS)
-        return ambiguous if reason == STOP_DONE else f"{reason}; and {ambiguous}"
+        return not_unique_reason(reason, STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
+                                 if telling >= MAX_DISAMBIGUATING_TRAVELS else STOP_AMBIGUOUS)
     if reason != STOP_DONE:
         return reason
     return STOP_DONE + (" and every segment was travelled by two traces" if verified else "")
@@ -269,21 +268,15 @@ class Team:
         if (result.unique or run.telling >= MAX_DISAMBIGUATING_TRAVELS
                 or self.travels >= max_travels):
             return False
-        best: tuple[tuple[int, bool, int], TeamMember, Departure] | None = None
-        for m in run.members:
-            if m.busy or m.lost or m.visit is None:
-                continue
-            tell = ambiguity_departure(result.optimal, m.visit)
-            if tell is not None and (best is None or (tell.travels, not tell.sure, m.index) < best[0]):
-                best = ((tell.travels, not tell.sure, m.index), m, tell)
-        if best is None:
+        found = [(tell, m) for m in run.members if not (m.busy or m.lost or m.visit is None)
+                 and (tell := ambiguity_departure(result.optimal, m.visit)) is not None]
+        if not found:
             return False
-        _, m, tell = best
+        tell, m = min(found, key=lambda f: (f[0].travels, not f[0].sure, f[1].index))
         run.telling += 1
         if self.out:
-            kind = "a different star" if tell.sure else "a segment only one of them has"
             print(f"visit {m.visit}: the preferred map is not unique; robot {m.index} leaves along dstate "
-                  f"{tell.dstate}: the maps predict {kind} {tell.travels} travel(s) on", file=self.out)
+                  f"{tell.dstate}: {tell.why()}", file=self.out)
         topo = result.map
         self._go(m, topo, topo.place_dstate(m.visit, tell.dstate), (m.visit, tell.dstate), now)
         return True
