@@ -64,17 +64,16 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         result = abducer.cut(v)
         part = dataclasses.replace(part, travels=[], lengths=[])
         split = True
-    n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
-    result.candidates, result.capped = n, capped
+    _count(abducer, result, count, cap)
     if out:
         topo = result.map
         if topo is None:
             step_line(out, f"step {v:3d}: no map explains the observations")
         else:
-            more = "+" if capped else ""
+            more = "+" if result.capped else ""
             wrong = f", {len(topo.misperceived)} misperceived" if topo.misperceived else ""
             step_line(out, f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
-                           f"{topo.num_segments} segments{wrong}, candidates {n}{more}"
+                           f"{topo.num_segments} segments{wrong}, candidates {result.candidates}{more}"
                            + ("" if result.unique else " (preferred map not unique)"))
     return result, part, split
 
@@ -294,9 +293,14 @@ def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: in
     result = sweep_revisits(abducer, before, run.obs.coincides, out)
     if result is before:
         return
-    n, capped = abducer.count(cap) if count and result.map is not None else (None, False)
-    result.candidates, result.capped = n, capped
-    run.result, run.counts[-1], run.capped[-1] = result, n, capped
+    _count(abducer, result, count, cap)
+    run.result, run.counts[-1], run.capped[-1] = result, result.candidates, result.capped
+
+
+def _count(abducer: IncrementalAbducer, result: Result, count: bool, cap: int) -> None:
+    """``result``'s candidate count (up to ``cap``) when ``count`` and it has a map, else none."""
+    result.candidates, result.capped = (abducer.count(cap) if count and result.map is not None
+                                        else (None, False))
 
 
 def interruption(stop: Callable[[], str] | None, visit: int) -> str:

@@ -152,7 +152,17 @@ def read_log_or_report(args) -> tuple[list, str] | None:
     input error (it names the file)."""
     try:
         mount = parse_mount(args.laser_mount) if args.laser_mount else None
-        return read_input(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return None
+    return read_input_or_report(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount))
+
+
+def read_input_or_report(spec: ReplayInput) -> tuple[list, str] | None:
+    """:func:`bridge.replay.inputs.read_input`, or None after printing its
+    one-line input error."""
+    try:
+        return read_input(spec)
     except ValueError as exc:
         print(f"input error: {exc}", file=sys.stderr)
         return None

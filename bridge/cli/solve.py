@@ -27,13 +27,13 @@ def cmd_solve(args: argparse.Namespace) -> int:
         print(f"input error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     if obs.mode == "views":
-        if getattr(args, "online", False):
+        if args.online:
             print(f"input error: {args.facts}: --online is for local-topology facts, not views",
                   file=sys.stderr)
             return EXIT_INPUT
         return print_solution(obs, count=args.count, cap=args.count_cap,
                                             consts=consts)
-    result = (_solve_online(obs, args.count, args.count_cap, consts) if getattr(args, "online", False)
+    result = (_solve_online(obs, args.count, args.count_cap, consts) if args.online
               else solve(obs, count=args.count, cap=args.count_cap, consts=consts))
     if result.map is None:
         bad = earliest_failure(obs, consts)

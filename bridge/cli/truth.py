@@ -17,10 +17,12 @@ import os
 import sys
 from pathlib import Path
 
-from bridge.cli.common import EXIT_INPUT, add_log_arguments, read_log_or_report
+from bridge.cli.common import EXIT_INPUT, add_log_arguments, read_input_or_report, read_log_or_report
+from bridge.replay.inputs import ReplayInput
 from bridge.replay.truthfile import draw_log, draw_truth, truth_report, truth_template
 from bridge.report.outputs import OutputFolder, out_folder_problem
 from perception.logtruth import LogTruth, TruthFormatError, load_truth
+from perception.runmap import build_run_map
 
 TEMPLATE = "truth.template.json"
 
@@ -41,8 +43,7 @@ def _reference_records(args: argparse.Namespace, truth: LogTruth) -> tuple[list,
         return read_log_or_report(args)
     reference = Path(args.log).parent / truth.reference_log
     print(f"{args.truth}: the places are in the frame of {truth.reference_log}; checking against {reference}")
-    return read_log_or_report(argparse.Namespace(log=str(reference), scan_topic=None, odom_topic=None,
-                                                 laser_mount=None))
+    return read_input_or_report(ReplayInput(str(reference)))
 
 
 def run_truth(args: argparse.Namespace) -> int:
@@ -58,21 +59,20 @@ def run_truth(args: argparse.Namespace) -> int:
         return EXIT_INPUT
     records, what = read
     print(what)
-    os.makedirs(args.out, exist_ok=True)
+    written = ["log.png", TEMPLATE if truth is None else "truth.png"]
+    grid = build_run_map(records)
     with OutputFolder(args.out) as folder:
-        draw_log(records, os.path.join(folder.staging, "log.png"),
+        draw_log(grid, records, os.path.join(folder.staging, "log.png"),
                  f"{os.path.basename(args.log)}: {len(records)} scans, the route (blue), a 1 m grid")
         if truth is None:
             with open(os.path.join(folder.staging, TEMPLATE), "w", encoding="utf-8") as handle:
                 json.dump(truth_template(args.log), handle, indent=1)
                 handle.write("\n")
         else:
-            draw_truth(records, truth, os.path.join(folder.staging, "truth.png"))
+            draw_truth(grid, records, truth, os.path.join(folder.staging, "truth.png"))
             for line in truth_report(truth, [r.pose[:2] for r in records]):
                 print(line)
-    names = sorted(os.listdir(args.out))
-    written = ["log.png", TEMPLATE if truth is None else "truth.png"]
-    print(f"wrote {args.out}/: " + " ".join(n for n in written if n in names))
+    print(f"wrote {args.out}/: " + " ".join(written))
     if truth is None:
         print(f"next: put place centres (x, y in metres off log.png) and segments into "
               f"{os.path.join(args.out, TEMPLATE)} (docs/log-truth.md), then run this again with --truth")

@@ -15,7 +15,8 @@ import os
 from collections import Counter
 
 from perception.logtruth import LogTruth, path_count, route_passes, route_places, route_segments
-from perception.runmap import TruthOverlay, build_run_map, draw_replay_map, draw_run_map
+from perception.lpm import LocalPerceptualModel
+from perception.runmap import TruthOverlay, draw_replay_map, draw_run_map
 
 #: Default radius of a place in a new truth file (metres), as the shared logs' truths use.
 TEMPLATE_RADIUS_M = 1.5
@@ -77,13 +78,14 @@ def truth_report(truth: LogTruth, trajectory_xy) -> list[str]:
     return lines
 
 
-def draw_log(records, path: str, title: str) -> None:
-    """The log's scans as one occupancy grid with the route and a metre grid."""
-    draw_run_map(build_run_map(records), records, path, title=title, tick_m=GRID_M)
+def draw_log(grid: LocalPerceptualModel, records, path: str, title: str) -> None:
+    """The log's map (``grid``: perception.runmap.build_run_map of its
+    scans) with the route and a metre grid."""
+    draw_run_map(grid, records, path, title=title, tick_m=GRID_M)
 
 
-def draw_truth(records, truth: LogTruth, path: str) -> None:
+def draw_truth(grid: LocalPerceptualModel, records, truth: LogTruth, path: str) -> None:
     """The truth over the log's map: places (T<id>, radius circles) and segments."""
     overlay = TruthOverlay(tuple((p.x, p.y, p.radius_m) for p in truth.places), tuple(sorted(truth.segments)))
-    draw_replay_map(build_run_map(records), records, path, [], [], truth=overlay,
+    draw_replay_map(grid, records, path, [], [], truth=overlay,
                     title=f"truth: {len(truth.places)} places (green T), {len(truth.segments)} segments")
