@@ -28,6 +28,8 @@ from typing import NamedTuple
 import cv2
 import numpy as np
 
+from perception.segment import stay_indices
+
 
 class CoincideConfig(NamedTuple):
     """gather_m: the scans taken within this of a visit's centre are its scans.
@@ -79,16 +81,6 @@ def scan_points(records, indices, centre, reach_m: float) -> np.ndarray:
         chunks.append(np.stack([pose.x + r * np.cos(a), pose.y + r * np.sin(a)], axis=1))
     pts = np.concatenate(chunks) if chunks else np.zeros((0, 2))
     return pts[np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1]) <= reach_m]
-
-
-def stay_indices(xy: np.ndarray, first: int, last: int, centre, gather_m: float) -> list[int]:
-    """The records of the stretch of trajectory around first..last within gather_m of centre."""
-    lo, hi = first, last
-    while lo > 0 and math.dist(xy[lo - 1], centre) <= gather_m:
-        lo -= 1
-    while hi + 1 < len(xy) and math.dist(xy[hi + 1], centre) <= gather_m:
-        hi += 1
-    return [i for i in range(lo, hi + 1) if math.dist(xy[i], centre) <= gather_m]
 
 
 class _Field(NamedTuple):

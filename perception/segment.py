@@ -156,6 +156,19 @@ def merge_turn_backs(raw, same_place_m: float):
     return [(f, l, c) for f, l, c, _ in merged]
 
 
+def stay_indices(xy, first: int, last: int, centre, gather_m: float) -> list[int]:
+    """The gather rule: the records of the stretch of trajectory (``xy``, one
+    (x, y) per record) around records first..last that stays within
+    ``gather_m`` of ``centre``, and of them those within ``gather_m``: a
+    visit's stay with its approach and departure."""
+    lo, hi = first, last
+    while lo > 0 and math.dist(xy[lo - 1], centre) <= gather_m:
+        lo -= 1
+    while hi + 1 < len(xy) and math.dist(xy[hi + 1], centre) <= gather_m:
+        hi += 1
+    return [i for i in range(lo, hi + 1) if math.dist(xy[i], centre) <= gather_m]
+
+
 def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: list[str]):
     """(first, last, centre, star) of each span whose star, read from every scan of the
     stay and of the approach and departure within gather_m, is a place; consecutive
@@ -164,12 +177,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     run = make_run(records, config.passes) if config.passes is not None else None
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
-        lo, hi = first, last
-        while lo > 0 and math.dist(xy[lo - 1], core) <= config.gather_m:
-            lo -= 1
-        while hi + 1 < len(records) and math.dist(xy[hi + 1], core) <= config.gather_m:
-            hi += 1
-        near = [i for i in range(lo, hi + 1) if math.dist(xy[i], core) <= config.gather_m]
+        near = stay_indices(xy, first, last, core, config.gather_m)
         arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         if config.passes is None:
             star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,

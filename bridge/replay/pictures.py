@@ -3,7 +3,6 @@ skeleton, gateways and the star the segmentation read, as explore draws them,
 so that the map viewer of a replay shows a picture for every place."""
 from __future__ import annotations
 
-import math
 import os
 
 from bridge.abduce.topomap import TopoMap
@@ -11,24 +10,16 @@ from perception.draw import draw_lpm
 from perception.lpm import build_lpm
 from perception.passes import make_run
 from perception.passes import visit_scans as pass_scans
-from perception.segment import SegmentConfig
+from perception.segment import SegmentConfig, stay_indices
 from perception.skeleton import build_skeleton_graph
 
 
-def visit_scans(records, visit, gather_m: float):
+def visit_scans(records, xy, visit, gather_m: float):
     """(scan, pose) of the visit's stay and of its approach and departure
-    while within ``gather_m`` of its place centre (the segmentation's rule)."""
-    core = visit.core_xy
-
-    def near(i: int) -> bool:
-        return math.dist(records[i].pose[:2], core) <= gather_m
-
-    lo, hi = visit.first, visit.last
-    while lo > 0 and near(lo - 1):
-        lo -= 1
-    while hi + 1 < len(records) and near(hi + 1):
-        hi += 1
-    return [(records[i].scan, records[i].pose) for i in range(lo, hi + 1) if near(i)]
+    while within ``gather_m`` of its place centre (the segmentation's gather
+    rule, perception.segment.stay_indices; ``xy``: each record's position)."""
+    return [(records[i].scan, records[i].pose)
+            for i in stay_indices(xy, visit.first, visit.last, visit.core_xy, gather_m)]
 
 
 def draw_replay_lpms(records, seg, topo: TopoMap, folder: str,
@@ -36,10 +27,11 @@ def draw_replay_lpms(records, seg, topo: TopoMap, folder: str,
     """lpm_<place>.png for every place of ``topo`` (named by its first visit), from the
     scans its star was read from (the pass, perception.passes; else the gather rule)."""
     run = make_run(records, config.passes) if config.passes is not None else None
+    xy = [r.pose[:2] for r in records]
     for v, visit in enumerate(seg.visits):
         if topo.place_of.get(v) != v:
             continue
-        scans = (visit_scans(records, visit, config.gather_m) if run is None
+        scans = (visit_scans(records, xy, visit, config.gather_m) if run is None
                  else pass_scans(run, visit.first, visit.last, visit.core_xy, config.passes)[2])
         lpm = build_lpm(scans, visit.core_xy, config.detector.lpm)
         graph = build_skeleton_graph(lpm.occupancy(), lpm.resolution, config.detector.skeleton)
