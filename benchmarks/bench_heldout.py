@@ -30,6 +30,9 @@ score and lowers the held-out one does not land.
   offices of sizes 3 and 4 with seed 9001 (both widths), drawn by the lead
   at the start of session 7, run once on that session's starting state
   (before) and once on its merged main (after), nothing looked at between.
+- ``FRESH8``: random offices of sizes 3 to 6 with seeds 10001-10002 and wild
+  offices of sizes 3 and 4 with seed 10001 (both widths), drawn by the lead
+  at the start of session 8 the same way, before any of them was explored.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -66,8 +69,11 @@ FRESH6 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed
           + tuple(f"wild-office:{size}:7001{cap}" for cap in ("", ":3") for size in (3, 4)))
 FRESH7 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (9001, 9002))
           + tuple(f"wild-office:{size}:9001{cap}" for cap in ("", ":3") for size in (3, 4)))
+FRESH8 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (10001, 10002))
+          + tuple(f"wild-office:{size}:10001{cap}" for cap in ("", ":3") for size in (3, 4)))
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
-        "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7}
+        "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7,
+        "fresh held-out 8": FRESH8}
 
 
 #: How a run ended, in a few words, from the start of its status line.
