@@ -69,12 +69,17 @@ dn_one_way :- a1 = 1, a3 = 1, misperception = 0.
 dn_way(0).
 dn_way(1) :- not dn_one_way.
 
+dn_directed :- a1 = 1, a2 = 1, a3 = 1, a5 = 1, misperception = 0.
 dn_cand(B,P,F) :- dn_frag(P,F), dn_bits(B).
 dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D), dn_way(X).
-dn_zero_obs(L,T,X) :- dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D), dn_way(X).
+dn_zero_obs(L,T,X) :- not dn_directed, dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D), dn_way(X).
+dn_zero_obs(L,T,X) :- not dn_directed, dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D), dn_way(X).
 dn_zero(L,P,F) :- dn_zero_obs(L,T,X), src(T,X,P,D), dn_fr(P,D,F).
 dn_zero(L,P,F) :- dn_zero_obs(L,T,X), dst(T,X,P,D), dn_fr(P,D,F).
+dn_fw(L,P,D) :- dn_directed, dn_cand(L+1,P,F), dn_bit(P,F,L,0), dn_fr(P,D,F).
+dn_fw_obs(L,T,X) :- dn_fw(L,P,D), src(T,X,P,D).
+dn_fw(L,Q,E) :- dn_fw_obs(L,T,X), dst(T,X,Q,E).
+dn_zero(L,P,F) :- dn_fw(L,P,D), dn_fr(P,D,F).
 dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
 dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,1), not dn_zero(L,P,F).
 dn_root(P,F) :- dn_cand(0,P,F).
@@ -83,12 +88,18 @@ dn_root(P,F) :- dn_cand(0,P,F).
 % kept along segments, flipped by reverses.  A node that gets both faces
 % both ways along its path (A4, topology.lp, forbids it; with -c a4=0 both
 % atoms are shown, as SPEC section 4 reads).
-dn_sign(P,F,pos) :- dn_root(P,F).
-dn_sign_obs(T,X,S) :- dn_sign(P,D,S), src(T,X,P,D), dn_way(X).
-dn_sign_obs(T,X,S) :- dn_sign(P,D,S), dst(T,X,P,D), dn_way(X).
+dn_sign(P,F,pos) :- not dn_directed, dn_root(P,F).
+dn_sign_obs(T,X,S) :- not dn_directed, dn_sign(P,D,S), src(T,X,P,D), dn_way(X).
+dn_sign_obs(T,X,S) :- not dn_directed, dn_sign(P,D,S), dst(T,X,P,D), dn_way(X).
+dn_pfw(P,F,pos) :- dn_directed, dn_root(P,F).
+dn_pfw(P,F2,neg) :- dn_directed, dn_root(P,F), rev(P,F,F2).
+dn_pfw_obs(T,X,S) :- dn_pfw(P,D,S), src(T,X,P,D).
+dn_pfw(Q,E,S) :- dn_pfw_obs(T,X,S), dst(T,X,Q,E).
+dn_sign(P,D,S) :- dn_pfw(P,D,S).
+dn_sign(P,D2,S2) :- dn_pfw(P,D,S), rev(P,D,D2), flip(S,S2).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), src(T,X,P,D).
 dn_sign(P,D,S) :- dn_sign_obs(T,X,S), dst(T,X,P,D).
-dn_sign(P,D2,S2) :- dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
+dn_sign(P,D2,S2) :- not dn_directed, dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
 
 % Naming the root: the name is found once per fragment (P,F) and shown for
 % both its nodes.  dn_lbit(P,F,L,X) is bit L of the label of (P,F).  The
