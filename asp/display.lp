@@ -43,18 +43,26 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % maps; README, issue 12).  The default, 1, prints SPEC section 4.
 #const display_paths = 1.  % [0..1] on_path/4 on the command line: 1 shown (SPEC section 4), 0 left out (faster)
 
-% (dn_fr, dn_value, dn_bits and dn_bit are functions of the facts: every
-% visit could name a place.)  dn_fr(P,D,F): node (P,D) is of fragment F.
+% (dn_fr, dn_root_ok, dn_value, dn_bits and dn_bit are functions of the
+% facts.)  dn_fr(P,D,F): node (P,D) is of fragment F.
 dn_fr(P,D,D) :- rev(P,D,D2), D < D2.
 dn_fr(P,D2,D) :- rev(P,D,D2), D < D2.
 dn_frag(P,F) :- display_paths = 1, new_place(P), rev(P,F,F2), F < F2.
-% A fragment's number within its place, dn_rank (0, 1, ...: fragments in
-% the order of their smaller dstates), orders the fragments of a place as
-% their dstates do, with one bit fewer than the dstate.
-dn_rank(P,F,R) :- dn_fr(P,F,F), R = #count{ G : dn_fr(P,G,G), G < F }.
-dn_kspan(2**B) :- display_paths = 1, B = #min{ X : X = 0..5, 2**X >= M },
-                  M = #max{ R+1 : dn_rank(_,_,R) }.
-dn_value(P,F,V) :- dn_rank(P,F,R), dn_kspan(S), V = P*S + R.
+% Possible roots: a fragment of a visit that may name a place (name_of,
+% local.lp), other than the fragment its travel arrived on.  That one is
+% joined to the place the travel left, an earlier one, so it is never the
+% smallest of its class (with misperception on, a travel may make no
+% segment, and every fragment may be a root).  The class minimum is
+% always a possible root, so only possible roots take part in the minimum
+% (dn_cand), and only they are numbered: dn_value(P,F,V), V the rank of
+% (P,F) among the possible roots, orders them as (P,F) does.
+dn_arrival(P,F) :- misperception = 0, arr(P,_,_,J), dn_fr(P,J,F).
+dn_root_ok(P,F) :- display_paths = 1, name_of(P,P), dn_fr(P,F,F), not dn_arrival(P,F).
+dn_value(P,F,V) :- dn_root_ok(P,F), V = #count{ P2,F2 : dn_root_ok(P2,F2), (P2,F2) < (P,F) }.
+% dn_bound(P,F,V): no root of fragment (P,F) has a value above V (a root
+% is never after the fragments it names).
+dn_bound(P,F,V-1) :- name_of(P,P), dn_fr(P,F,F), display_paths = 1,
+                     V = #count{ P2,F2 : dn_root_ok(P2,F2), (P2,F2) <= (P,F) }.
 dn_bits(B) :- B = #min{ X : X = 1..30, 2**X > M }, M = #max{ V : dn_value(_,_,V) }.
 dn_level(L) :- dn_bits(B), L = 0..B-1.
 dn_bit(P,F,L,(V/(2**L))\2) :- dn_value(P,F,V), dn_level(L).
@@ -70,7 +78,7 @@ dn_way(0).
 dn_way(1) :- not dn_one_way.
 
 dn_directed :- a1 = 1, a2 = 1, a3 = 1, a5 = 1, misperception = 0.
-dn_cand(B,P,F) :- dn_frag(P,F), dn_bits(B).
+dn_cand(B,P,F) :- dn_frag(P,F), dn_root_ok(P,F), dn_bits(B).
 dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
 dn_zero_obs(L,T,X) :- not dn_directed, dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D), dn_way(X).
 dn_zero_obs(L,T,X) :- not dn_directed, dn_zero(L,P,F), dn_fr(P,D,F), dst(T,X,P,D), dn_way(X).
@@ -118,13 +126,13 @@ dn_low(P,F,0,0) :- dn_frag(P,F).
 dn_low(P,F,L+1,W+X*(2**L)) :- dn_low(P,F,L,W), dn_lbit(P,F,L,X), dn_half(H), L < H.
 dn_high(P,F,B,0) :- dn_frag(P,F), dn_bits(B).
 dn_high(P,F,L,2*W+X) :- dn_high(P,F,L+1,W), dn_lbit(P,F,L,X), dn_half(H), L >= H,
-                        dn_value(P,F,V), 2*W+X <= V/(2**L).
-dn_root_key(P0,F0,V0/(2**H),V0\(2**H)) :- dn_value(P0,F0,V0), dn_half(H), not dn_arrival(P0,F0).
-% The fragment a travel arrives on at a new place is joined to the place the
-% travel left, an earlier one: it is never the smallest of its class.
-dn_arrival(P,F) :- arr(P,_,_,J), dn_fr(P,J,F).
-dn_named(P,F,(P0,F0),S) :- dn_half(H), dn_high(P,F,H,W), dn_root_key(P0,F0,W,X),
-                           (P0,F0) <= (P,F), dn_low(P,F,H,X), dn_sign(P,F,S).
+                        dn_bound(P,F,V), 2*W+X <= V/(2**L).
+% The high half with the direction of the fragment's smaller node, so that
+% naming a root tests two atoms.
+dn_high_sign(P,F,W,S) :- dn_half(H), dn_high(P,F,H,W), dn_sign(P,F,S).
+dn_root_key(P0,F0,V0/(2**H),V0\(2**H)) :- dn_value(P0,F0,V0), dn_half(H).
+dn_named(P,F,(P0,F0),S) :- dn_high_sign(P,F,W,S), dn_root_key(P0,F0,W,X),
+                           (P0,F0) <= (P,F), dn_half(H), dn_low(P,F,H,X).
 #show on_path(P,F,R,S) : dn_named(P,F,R,S).
 #show on_path(P,F2,R,S2) : dn_named(P,F,R,S), rev(P,F,F2), flip(S,S2).
 
