@@ -11,7 +11,9 @@ Cases:
 
 Paths, each in a child process (wall time, peak RSS of that child from
 ``os.wait4``, killed after ``--timeout`` seconds, address space capped at
-``--memory-gb``):
+``--memory-gb``; "cpu s" is the CPU time of the measured work alone, the
+solve in the worker or the clingo child, which a loaded machine changes
+less than the wall time):
 
 - ``cli``: ``python -m clingo asp/ssh.lp FACTS.lp --stats`` to a proven
   optimum (ground = clingo's total time minus its solving time);
@@ -107,7 +109,14 @@ def _is_true(place_of: dict[int, int], segments: int, case: Case) -> bool:
 
 # ------------------------------------------------------------------ workers
 
+def _cpu(who: int = resource.RUSAGE_SELF) -> float:
+    """CPU seconds (user + system) of this process or of its waited-for children."""
+    usage = resource.getrusage(who)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _work_library(case: Case) -> dict:
+    cpu = _cpu()
     start = time.perf_counter()
     ctl = make_control(None)
     load_program(ctl, online=False, extra=SHOW)
@@ -119,7 +128,7 @@ def _work_library(case: Case) -> dict:
     result = _solve_preferred(ctl, decoder)
     total = time.perf_counter() - start
     m = result.map
-    return {"seconds": total, "ground": ground, "solve": total - ground,
+    return {"seconds": total, "ground": ground, "solve": total - ground, "cpu": _cpu() - cpu,
             "places": None if m is None else m.num_places, "unique": result.unique,
             "true": m is not None and _is_true(m.place_of, m.num_segments, case)}
 
@@ -141,10 +150,12 @@ def _work_cli(case: Case) -> dict:
     with tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False) as handle:
         handle.write(case.run.obs.to_text())
     try:
+        cpu = _cpu(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), handle.name,
                                "--stats", "--warn=none"], capture_output=True, text=True, cwd=ROOT)
         total = time.perf_counter() - start
+        cpu = _cpu(resource.RUSAGE_CHILDREN) - cpu
     finally:
         os.unlink(handle.name)
     lines = done.stdout.splitlines()
@@ -154,7 +165,7 @@ def _work_cli(case: Case) -> dict:
     segments = sum(1 for a in atoms if a.startswith("segment(")) // 2
     stats = next((x for x in lines if x.startswith("Time")), "")
     solving = float(stats.split("Solving:")[1].split("s")[0]) if "Solving:" in stats else 0.0
-    return {"seconds": total, "ground": total - solving, "solve": solving,
+    return {"seconds": total, "ground": total - solving, "solve": solving, "cpu": cpu,
             "places": len(set(place_of.values())) if place_of else None,
             "optimum": "OPTIMUM FOUND" in done.stdout,
             "true": bool(place_of) and _is_true(place_of, segments, case)}
@@ -233,9 +244,10 @@ def _row(name: str, path: str, m: Measured) -> str:
     if path == "online":
         med = f"{statistics.median(m.steps):.3f}" if m.steps else "-"
         mx = f"{max(m.steps):.3f}" if m.steps else "-"
-        body = f"{'-':>8} {'-':>8} {'-':>8} {med:>8} {mx:>8} {len(m.steps):>6}"
+        body = f"{'-':>8} {'-':>8} {'-':>8} {med:>8} {mx:>8} {len(m.steps):>6} {'-':>7}"
     else:
-        body = f"{num('seconds'):>8} {num('ground'):>8} {num('solve'):>8} {'-':>8} {'-':>8} {'-':>6}"
+        body = (f"{num('seconds'):>8} {num('ground'):>8} {num('solve'):>8} {'-':>8} {'-':>8} {'-':>6}"
+                f" {num('cpu'):>7}")
     places = r.get("places", "-")
     true = str(r.get("true", "-")) if r else "-"
     return (f"{name:<13} {path:<8} {body} {m.peak_mb:>8.0f} {str(places):>6} {true:>5} "
@@ -272,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
             (args.write_facts / f"{name}.lp").write_text(make_case(name, args.office_seed).run.obs.to_text())
         return 0
     print(f"{'case':<13} {'path':<8} {'total s':>8} {'ground s':>8} {'solve s':>8} "
-          f"{'step med':>8} {'step max':>8} {'steps':>6} {'peak MB':>8} {'places':>6} {'true':>5} status")
+          f"{'step med':>8} {'step max':>8} {'steps':>6} {'cpu s':>7} {'peak MB':>8} {'places':>6} {'true':>5} status")
     for name in args.cases:
         visits = len(make_case(name, args.office_seed).run.place_of)
         print(f"# {name}: {visits} visits", flush=True)
