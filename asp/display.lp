@@ -15,27 +15,42 @@ segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
 % A path is a class of place nodes (P,D) joined by segments (direction kept)
 % and reverses (direction flipped), named by its smallest node.  Both nodes
 % of a fragment are in one class, so the classes are computed over
-% fragments (P,F), F the smaller dstate of the fragment: fragment (P,F) has
-% the value P*dn_kspan + its rank at P, and the smallest node of a class is
-% the smaller node of its smallest fragment.  A closure "fragment reached from fragment"
-% grounds every pair of them times every possible segment.  Instead, the
-% smallest fragment of each class is found one bit at a time, from the most
-% significant bit down, with only one-argument propagations over the class:
+% fragments (P,F), F the smaller dstate of the fragment, and the smallest
+% node of a class is the smaller node of its smallest fragment.  A closure
+% "fragment reached from fragment" grounds every pair of them times every
+% possible segment.  Instead, the smallest fragment of each class is found
+% one bit at a time, from the most significant bit down, with only
+% one-argument propagations over the class:
 %
-%   dn_value(P,F,V)  the fragment's value (orders fragments as (P,F) does);
+%   dn_value(P,F,V)  the value of a possible root (orders them as (P,F));
 %   dn_cand(L,P,F)   (P,F) agrees with the class minimum on every bit >= L
-%                    (dn_cand(dn_bits,...) holds for every fragment);
+%                    (dn_cand(dn_bits,...) holds for every possible root);
 %   dn_zero(L,P,F)   some candidate of level L+1 in (P,F)'s class has bit L
 %                    equal to 0, so the minimum has bit L = 0.
 %
-% dn_zero is spread over the class by segments, through the observations
-% that make them (linear in src/dst).  Each level is a positive closure of
-% a unary predicate, and levels depend on higher levels only (stratified),
-% so the atoms are a function of the map.  The class minimum is the one
-% fragment left at level 0 (dn_root); its bits at every fragment of the
-% class are the label (bit L is 1 iff not dn_zero(L,...)).  The ground size
-% is bits x (src + dst + fragments), plus the join that names each
-% fragment's root (one rule per fragment, possible root and direction).
+% Each level is a positive closure of a unary predicate, and levels depend
+% on higher levels only (stratified), so the atoms are a function of the
+% map.  The class minimum is the one fragment left at level 0 (dn_root);
+% its bits at every fragment of the class are the label (bit L is 1 iff
+% not dn_zero(L,...)).  The ground size is bits x (src + dst + fragments),
+% plus the join that names each fragment's root (one rule per fragment,
+% possible root and direction).
+%
+% How a level is spread.  With A1, A2, A3 and A5 on (and misperception
+% off) the segments form node chains: every node has at most one segment
+% out and one in, no chain is a cycle, and a chain C comes with its
+% reverse chain C' (the reverses of C's nodes, backwards); C and C' hold
+% the two nodes of every fragment of one path.  Then spreading forward
+% along the segments alone (src -> dst, dn_fw) from both nodes of a seed
+% reaches a node of every fragment of the class: a fragment after the
+% seed on C by C, one before it by C' (its other node comes after the
+% seed's other node).  A forward closure along chains that have no cycle
+% has no positive loop in any model, which the solver checks far more
+% cheaply than the closure through src and dst both ways (kept for the
+% axiom switches, dn_zero_obs: the 10x10 office solves in about half the
+% CPU time, docs/results/issue12-session8.md).  The direction is spread
+% the same way (dn_pfw: pos from the root's smaller node, neg from its
+% other node).
 % -----------------------------------------------------------------------------
 % Switch: `-c display_paths=0` shows place/2, rotation/2 and segment/4 only,
 % with no on_path/4 (an extension for speed: the classes and their naming
@@ -77,6 +92,8 @@ dn_one_way :- a1 = 1, a3 = 1, misperception = 0.
 dn_way(0).
 dn_way(1) :- not dn_one_way.
 
+% Forward along chains (dn_fw) with A1, A2, A3, A5 on and misperception
+% off; else through src and dst both ways (dn_zero_obs).
 dn_directed :- a1 = 1, a2 = 1, a3 = 1, a5 = 1, misperception = 0.
 dn_cand(B,P,F) :- dn_frag(P,F), dn_root_ok(P,F), dn_bits(B).
 dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
@@ -93,7 +110,8 @@ dn_cand(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,1), not dn_zero(L,P,F).
 dn_root(P,F) :- dn_cand(0,P,F).
 
 % Direction: pos at the root (the smaller node of the smallest fragment),
-% kept along segments, flipped by reverses.  A node that gets both faces
+% kept along segments, flipped by reverses (dn_pfw forward along chains
+% from both nodes of the root, as dn_fw).  A node that gets both faces
 % both ways along its path (A4, topology.lp, forbids it; with -c a4=0 both
 % atoms are shown, as SPEC section 4 reads).
 dn_sign(P,F,pos) :- not dn_directed, dn_root(P,F).
@@ -112,13 +130,13 @@ dn_sign(P,D2,S2) :- not dn_directed, dn_sign(P,D,S), rev(P,D,D2), flip(S,S2).
 % Naming the root: the name is found once per fragment (P,F) and shown for
 % both its nodes.  dn_lbit(P,F,L,X) is bit L of the label of (P,F).  The
 % label is cut into its high bits (>= dn_half) and low bits, each built up
-% one bit at a time (dn_high: values not above the fragment's own value,
-% since a root is never after the fragments it names), so that joining a
-% fragment with a possible root tests two atoms.  The join is the one part
-% that grows with fragments x possible roots (one rule each and direction of
-% the fragment's smaller node; there is no recursion in it); the shown
-% on_path/4 of both nodes has that one atom as its condition, so showing
-% adds nothing to solve.
+% one bit at a time (dn_high: values not above dn_bound, since a root is
+% never after the fragments it names); the high half is joined with the
+% direction of the fragment's smaller node (dn_high_sign), so that naming a
+% root tests two atoms.  The join is the one part that grows with fragments
+% x possible roots (one rule each and direction; there is no recursion in
+% it); the shown on_path/4 of both nodes has that one atom as its
+% condition, so showing adds nothing to solve.
 dn_lbit(P,F,L,0) :- dn_zero(L,P,F).
 dn_lbit(P,F,L,1) :- dn_frag(P,F), dn_level(L), not dn_zero(L,P,F).
 dn_half(H) :- dn_bits(B), H = B/2.
@@ -127,8 +145,6 @@ dn_low(P,F,L+1,W+X*(2**L)) :- dn_low(P,F,L,W), dn_lbit(P,F,L,X), dn_half(H), L <
 dn_high(P,F,B,0) :- dn_frag(P,F), dn_bits(B).
 dn_high(P,F,L,2*W+X) :- dn_high(P,F,L+1,W), dn_lbit(P,F,L,X), dn_half(H), L >= H,
                         dn_bound(P,F,V), 2*W+X <= V/(2**L).
-% The high half with the direction of the fragment's smaller node, so that
-% naming a root tests two atoms.
 dn_high_sign(P,F,W,S) :- dn_half(H), dn_high(P,F,H,W), dn_sign(P,F,S).
 dn_root_key(P0,F0,V0/(2**H),V0\(2**H)) :- dn_value(P0,F0,V0), dn_half(H).
 dn_named(P,F,(P0,F0),S) :- dn_high_sign(P,F,W,S), dn_root_key(P0,F0,W,X),
