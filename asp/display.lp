@@ -7,7 +7,13 @@
 % =============================================================================
 place(T,P)    :- at_place(T,P,_).
 rotation(T,R) :- at_place(T,_,R).
-segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E).
+% segment/4: the nodes of every observation.  With A1 and A3 on (and
+% misperception off) the implied observation (T,1) runs between the
+% reverses of the nodes of (T,0) (dn_one_way below), so its segment is the
+% reverse of (T,0)'s: half the join of src with dst candidates (about
+% 70,000 rules fewer on the 14x14 office).
+segment(P,D,Q,E) :- src(T,X,P,D), dst(T,X,Q,E), dn_way(X).
+segment(Q,E2,P,D2) :- dn_one_way, segment(P,D,Q,E), rev(P,D,D2), rev(Q,E,E2).
 
 % -----------------------------------------------------------------------------
 % Path classes (A4) without a closure over node pairs.
