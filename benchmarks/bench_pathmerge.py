@@ -56,6 +56,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from bridge.abduce.abducer import solve  # noqa: E402
+from bridge.agents.team.loop import explore_team  # noqa: E402
+from bridge.cli.common import load_world  # noqa: E402
 from bridge.merge.features import view_sequences  # noqa: E402
 from bridge.merge.pathmerge import MergeParams, merge_paths  # noqa: E402
 from bridge.synthetic.graphrun import Run, simulate  # noqa: E402
@@ -145,8 +147,6 @@ def sim_team_run(world_name: str, robots: int, seed: int, max_travels: int,
     frames, market allocation, appearance facts as ``appearance``) as a
     :class:`Run` whose truth is the true place
     of each visit (a visit at no true place gets a place of its own)."""
-    from bridge.agents.team.loop import explore_team
-    from bridge.cli.common import load_world
     team = explore_team(load_world(world_name), robots, seed=seed, max_travels=max_travels,
                         appearance=appearance, out=None)
     n = len(team.true_place_of)

@@ -32,16 +32,17 @@ from concurrent.futures import ProcessPoolExecutor
 
 from tqdm import tqdm
 
+from bridge.agents.team.loop import explore_team
+from bridge.agents.team.scoring import score
+from bridge.cli.common import load_world
+from bridge.facts.appearance import fact_accuracy
+
 WORLDS = ("aces", "random-office:3:11")
 QUICK_WORLDS = ("tmaze", "around-the-block")
 
 
 def one(job: tuple[str, int, str, int, int, str]) -> dict:
     """One team run, scored (in a worker process)."""
-    from bridge.agents.team.loop import explore_team
-    from bridge.agents.team.scoring import score
-    from bridge.cli.common import load_world
-    from bridge.facts.appearance import fact_accuracy
     name, robots, start, seed, max_travels, appearance = job
     world = load_world(name)
     began = time.perf_counter()

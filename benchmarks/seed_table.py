@@ -20,6 +20,7 @@ import time
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.views import solve_views
+from bridge.facts.schema import parse_text
 from bridge.report.pictures import draw_counts
 from bridge.synthetic.examples import ACES_ROUTE, examples
 from bridge.synthetic.viewgen import ACES_NAMES, aces_world
@@ -64,7 +65,6 @@ def view_counts(cap: int) -> tuple[list[int], list[bool], list[bool]]:
 
 
 def prefix_obs(trace):
-    from bridge.facts.schema import parse_text
     return parse_text(trace.to_text())
 
 

@@ -14,8 +14,10 @@ from typing import Iterable, Sequence
 
 import clingo
 
+from bridge.abduce.abducer import solve
 from bridge.abduce.constants import DEFAULT_CONSTS
 from bridge.abduce.program import ASP_DIR, load_program
+from bridge.facts.schema import parse_text
 
 Assignment = dict[int, tuple[int, int]]
 
@@ -81,8 +83,6 @@ def has_map(facts: str, assignment: Assignment, **consts: int) -> bool:
 
 def preferred_places(facts: str, **consts: int) -> int | None:
     """Number of places of the preferred map (None when no map exists)."""
-    from bridge.abduce.abducer import solve
-    from bridge.facts.schema import parse_text
     result = solve(parse_text(facts), consts=consts)
     return None if result.map is None else result.map.num_places
 

@@ -7,11 +7,14 @@ events to descriptor 4, each message JSON ending in a NUL byte.
 """
 from __future__ import annotations
 
+import argparse
 import base64
 import json
 import os
+import pathlib
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 from typing import Any
@@ -140,9 +143,6 @@ class Browser:
 def main(argv: list[str] | None = None) -> int:
     """``python tests/browser.py PAGE.html OUT.png [--click PLACE]``: a screenshot
     of a viewer page after clicking a place (the README's picture)."""
-    import argparse
-    import pathlib
-    import sys
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("page")
     parser.add_argument("png")

@@ -4,17 +4,17 @@ example files give the answers asp/README.md states."""
 from __future__ import annotations
 
 import pytest
-from asp_cases import run_clingo
+from asp_cases import crossing, run_clingo
 
 from bridge.abduce.abducer import IncrementalAbducer, solve
-from bridge.facts.schema import Observations, parse_file
+from bridge.abduce.program import ASP_DIR
+from bridge.facts.schema import Observations, parse_file, parse_text
 from bridge.synthetic.examples import examples
 
 EXAMPLE_NAMES = ["tmaze", "around_block", "two_robots", "aces_route"]
 
 
 def _load(name: str) -> Observations:
-    from bridge.abduce.program import ASP_DIR
     return parse_file(str(ASP_DIR / "examples" / f"{name}.lp"))
 
 
@@ -79,9 +79,7 @@ def test_cut_starts_a_new_trace_after_a_kidnapping() -> None:
 
 
 def test_candidate_count_cap() -> None:
-    from asp_cases import crossing
 
-    from bridge.facts.schema import parse_text
     obs = parse_text(crossing(0) + crossing(1) + crossing(2))
     assert solve(obs, count=True).candidates == 29
     capped = solve(obs, count=True, cap=10)
@@ -103,7 +101,6 @@ def test_examples_give_their_documented_answers(name, places, paths, segments, c
 
 
 def test_generated_examples_are_up_to_date() -> None:
-    from bridge.abduce.program import ASP_DIR
     for ex in examples():
         text = (ASP_DIR / "examples" / f"{ex.name}.lp").read_text()
         assert ex.run.obs.to_text() in text, f"run `python -m bridge.synthetic.examples` ({ex.name})"
@@ -120,5 +117,4 @@ def test_clingo_command_line_counts_and_prefers() -> None:
 
 
 def _example_path(name: str):
-    from bridge.abduce.program import ASP_DIR
     return ASP_DIR / "examples" / f"{name}.lp"

@@ -13,6 +13,7 @@ from asp_cases import candidate_maps, crossing, has_map
 
 import bridge.abduce.program as program
 from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.online import add_visit_online
 from bridge.abduce.program import ASP_DIR
 from bridge.facts.appearance import (
     AppearanceConfig,
@@ -29,6 +30,7 @@ from bridge.synthetic.appearance_runs import aces_place_map, run_appearance
 from bridge.synthetic.examples import ACES_ROUTE, examples
 from bridge.synthetic.graphrun import Run, simulate
 from perception.radial import signature
+from sim.worlds import load
 
 EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
 
@@ -192,7 +194,6 @@ def test_tracker_judges_pairs_of_equal_star_size_only() -> None:
 
 
 def test_panoramas_on_aces_unfold_the_fold_without_headings() -> None:
-    from sim.worlds import load
     sim = load("aces")
     mapping = aces_place_map(sim)
     assert mapping == {3 * row + col: 3 * (2 - row) + col for row in range(3) for col in range(3)}
@@ -217,7 +218,6 @@ def test_online_drops_looks_different_that_leave_no_map_before_splitting() -> No
     wrong looks_different(0,2) leaves no map in hard mode; the online driver
     drops exactly that fact (the fewest that allow a map) instead of
     splitting the trace, and keeps the right ones."""
-    from bridge.abduce.online import add_visit_online
     run = simulate(aces_grid(), [(0, 1, 0)], seed=0)
     obs = with_appearance(run.obs, AppearanceFacts([], [LooksDifferent(0, 1), LooksDifferent(0, 2)]))
     assert solve(obs, consts={"appearance": 1}).map is None

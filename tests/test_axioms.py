@@ -11,6 +11,8 @@ dstate 0 out (midline) and 1 in (deadend), a corridor place two midlines.
 """
 from __future__ import annotations
 
+import tempfile
+
 from asp_cases import (
     candidate_maps,
     corridor_place,
@@ -21,6 +23,11 @@ from asp_cases import (
     run_clingo,
     visit,
 )
+
+from bridge.abduce.abducer import solve
+from bridge.abduce.program import ASP_DIR
+from bridge.synthetic.examples import examples, t_world
+from bridge.synthetic.graphrun import simulate
 
 # ----------------------------------------------------------------- A1 local topology
 
@@ -180,8 +187,6 @@ def _plus_tour(ends: int, turn_per_return: int) -> str:
     """A crossing with four dead-end arms: from the crossing out to an arm
     end and back, ``ends`` times; the odometry frame turns by
     ``turn_per_return`` degrees between successive visits of the crossing."""
-    from bridge.synthetic.examples import t_world
-    from bridge.synthetic.graphrun import simulate
     route = [0]
     for arm in range(ends):
         route += [1 + arm % 4, 0]
@@ -214,8 +219,6 @@ def test_a7_tolerance_grows_with_the_distance_between_visits() -> None:
 
 def test_a7_does_not_compare_visits_of_different_traces() -> None:
     # Two robots with frames 90 degrees apart still merge (asp/examples).
-    from bridge.abduce.abducer import solve
-    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["two_robots"]
     result = solve(ex.run.obs)
     assert result.unique
@@ -227,8 +230,6 @@ def test_a7_rules_out_the_aces_fold() -> None:
     # SPEC section 2: on the symmetric ACES floor with the 14-travel route,
     # A1-A6 alone fold the floor to 5 places; A7 makes the true map the
     # unique preferred map among 16 candidate maps.
-    from bridge.abduce.abducer import solve
-    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["aces_route"]
     folded = solve(ex.run.obs, consts={"a7": 0})
     assert folded.map.num_places == 5
@@ -244,8 +245,6 @@ def test_a7_rules_out_the_aces_fold() -> None:
 def test_preference_fewer_places_wins() -> None:
     # Around the block: closing the loop (4 places) against never closing it
     # (6 places); both are candidate maps, the 4-place map is preferred.
-    from bridge.abduce.abducer import solve
-    from bridge.synthetic.examples import examples
     ex = {e.name: e for e in examples()}["around_block"]
     maps = candidate_maps(ex.run.obs.to_text())
     sizes = sorted(len({p for p, _ in m.values()}) for m in maps)
@@ -267,7 +266,6 @@ def test_each_answer_set_is_one_candidate_map() -> None:
 # ------------------------------------------------------------------- helpers
 
 def _write(text: str) -> str:
-    import tempfile
     handle = tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False)
     handle.write(text)
     handle.close()
@@ -281,5 +279,4 @@ def _models(clingo_output: str) -> int:
 
 
 def _example(name: str) -> str:
-    from bridge.abduce.program import ASP_DIR
     return str(ASP_DIR / "examples" / f"{name}.lp")

@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 from bridge.abduce.program import ASP_DIR
+from bridge.synthetic.viewgen import aces_exploration
 
 
 def _solve(*args: str) -> subprocess.CompletedProcess:
@@ -57,7 +58,6 @@ def test_solve_constants_are_checked() -> None:
 
 
 def test_solve_runs_the_classic_view_mode_on_view_facts(tmp_path) -> None:
-    from bridge.synthetic.viewgen import aces_exploration
     facts = tmp_path / "views.lp"
     facts.write_text(aces_exploration().prefix(3).to_text())
     proc = _solve(str(facts), "--count", "--count-cap", "1000")

@@ -10,8 +10,10 @@ from pathlib import Path
 import clingo
 import pytest
 
+from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.constants import CONSTANTS, DEFAULT_CONSTS, check_consts, read_constants
 from bridge.abduce.program import ASP_DIR
+from bridge.facts.schema import parse_file
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -77,8 +79,6 @@ def test_commands_taking_c_reject_bad_constants(command: str, const: str, messag
 
 
 def test_the_library_rejects_bad_constants_too() -> None:
-    from bridge.abduce.abducer import IncrementalAbducer, solve
-    from bridge.facts.schema import parse_file
     obs = parse_file(str(ASP_DIR / "examples" / "tmaze.lp"))
     with pytest.raises(ValueError, match="appearance must be in 0..3"):
         solve(obs, consts={"appearance": 7})

@@ -6,9 +6,14 @@ import json
 import subprocess
 import sys
 
+from bridge.abduce.abducer import solve
+from bridge.abduce.program import ASP_DIR
 from bridge.agents.explore import explore_world
 from bridge.agents.navigation import next_departure, unexplored
 from bridge.cli.common import load_world
+from bridge.facts.appearance import EXPLORE_CONFIG, judge
+from bridge.facts.schema import parse_file
+from bridge.facts.validate import validate
 
 
 def test_tmaze_exploration_gives_the_true_map_and_stops_by_itself() -> None:
@@ -70,9 +75,6 @@ def test_explore_rejects_an_unknown_world(tmp_path) -> None:
 
 
 def test_next_departure_goes_to_the_nearest_unexplored_dstate() -> None:
-    from bridge.abduce.abducer import solve
-    from bridge.abduce.program import ASP_DIR
-    from bridge.facts.schema import parse_file
     obs = parse_file(str(ASP_DIR / "examples" / "tmaze.lp"))
     partial = obs.__class__(**{k: [f for f in getattr(obs, k) if getattr(f, 'visit', getattr(f, 'step', 0)) <= 2]
                                for k in ("dstates", "reverses", "headings")})
@@ -116,7 +118,6 @@ def test_exploration_with_a_camera_writes_appearance_facts() -> None:
     # Extension A9: panoramas at the visits give looks_same / looks_different
     # pairs; as a preference (soft) they keep the true map of the T-maze.
     world = load_world("tmaze")
-    from bridge.facts.appearance import EXPLORE_CONFIG, judge
     run = explore_world(world, seed=0, out=None, count=False, appearance="soft")
     assert run.appearance_scores           # pairs of visits with equal star sizes were compared
     # Every compared pair outside the margin got its fact, none inside it.
@@ -124,7 +125,6 @@ def test_exploration_with_a_camera_writes_appearance_facts() -> None:
         verdict = judge(value, EXPLORE_CONFIG)
         assert (pair in run.obs.looks_same) == (verdict == "same")
         assert (pair in run.obs.looks_different) == (verdict == "different")
-    from bridge.facts.validate import validate
     assert validate(run.obs) == []
     topo = run.results[-1].map
     assert (topo.num_places, topo.num_paths, topo.num_segments) == (4, 2, 3)

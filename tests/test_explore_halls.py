@@ -14,8 +14,10 @@ import math
 import numpy as np
 import pytest
 
+from bridge.abduce.topomap import Segment, TopoMap
+from bridge.agents.navigation import STOP_DONE, STOP_UNTRAVELABLE, no_departure_reason, untravelable
 from bridge.agents.robot import SimRobotAgent, detector_config, star_config
-from perception.detector import star_from_scans
+from perception.detector import DetectorConfig, star_from_scans
 from perception.gateways import GridFrame
 from perception.lpm import build_lpm
 from perception.places import PlaceCoreConfig, find_place_cores
@@ -109,7 +111,6 @@ def test_a_corridor_into_unexplored_space_is_no_dead_end() -> None:
 
 def test_defaults_keep_the_old_perception() -> None:
     """The new rules are configuration fields off by default (log replay shares these modules)."""
-    from perception.detector import DetectorConfig
     base = DetectorConfig()
     assert base.hall_ratio == 0.0 and not base.cores.deadend_ahead
     assert base.skeleton.min_frontier_m == 0.0
@@ -121,7 +122,6 @@ def test_defaults_keep_the_old_perception() -> None:
 
 def _two_place_map(far_star: tuple[str, ...], reverses: dict) -> "TopoMap":
     """Place 0 (a dead end) joined to place 1 by one segment along dstate 1 of each."""
-    from bridge.abduce.topomap import Segment, TopoMap
     return TopoMap(place_of={0: 0, 1: 1}, rotation={0: 0, 1: 0},
                    segments=(Segment(0, 1, 1, 1), Segment(1, 1, 0, 1)), paths=(),
                    stars={0: ("deadend", "midline"), 1: far_star},
@@ -131,7 +131,6 @@ def _two_place_map(far_star: tuple[str, ...], reverses: dict) -> "TopoMap":
 def test_a_run_left_with_fragments_no_law_follows_does_not_say_it_is_done() -> None:
     """A star reading ``none`` both ways along a fragment (a corridor wider than
     the law band) leaves the map possibly incomplete: the stop says so."""
-    from bridge.agents.navigation import STOP_DONE, STOP_UNTRAVELABLE, no_departure_reason, untravelable
     wide = _two_place_map(("none", "midline", "none", "deadend"),
                           {(1, 0): 2, (1, 2): 0, (1, 1): 3, (1, 3): 1})
     assert untravelable(wide) == [(1, 0), (1, 2)]

@@ -4,6 +4,7 @@ local-topology (LPM) mode on the same run."""
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import math
 import subprocess
@@ -123,7 +124,6 @@ def test_aces_views_exceed_five_thousand_before_the_eighth_travel() -> None:
 
 
 def test_view_facts_are_deterministic_and_independent_of_the_ground_truth() -> None:
-    import copy
     world = load_world("tmaze")
     blind = copy.copy(world)
     object.__setattr__(blind, "truth", None)

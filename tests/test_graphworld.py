@@ -6,10 +6,13 @@ import math
 
 import pytest
 
+from bridge.abduce.abducer import solve
 from bridge.facts.schema import TRAVEL_LAWS, Observations, parse_text
+from bridge.facts.validate import validate
 from bridge.synthetic.acesgrid import aces_grid, aces_routes, covering_routes
 from bridge.synthetic.graphrun import multi_route_facts, route_facts, simulate
 from bridge.synthetic.graphworld import GraphWorld, Place, corridor
+from bridge.synthetic.gridoffice import frontier_route, office
 
 
 def spec_violations(obs: Observations) -> list[str]:
@@ -210,7 +213,6 @@ def test_circular_path_is_rejected() -> None:
 
 
 # ------------------------------------------------------------ grid offices
-from bridge.synthetic.gridoffice import frontier_route, office  # noqa: E402
 
 
 @pytest.mark.parametrize("n, seed, visits", [(5, 2, 55), (8, 1, 150)])
@@ -243,7 +245,6 @@ def test_frontier_route_only_moves_along_corridors() -> None:
 
 
 def test_generated_facts_pass_the_project_validator() -> None:
-    from bridge.facts.validate import validate
     world, route = office(5, 2)
     assert validate(simulate(world, [route], seed=0).obs) == []
     two = simulate(aces_grid(), [[0, 1, 2, 5], [8, 7, 6]], schedule="round_robin", seed=2)
@@ -254,7 +255,6 @@ def test_aces_route_true_map_is_unique_preferred_with_headings_only() -> None:
     """SPEC A7 on generated facts: with headings the true 9-place map is the
     unique preferred map of this 14-travel route; without them the floor folds
     onto its 180-degree image (5 places)."""
-    from bridge.abduce.abducer import solve
     route = (1, 0, 3, 4, 1, 2, 5, 4, 7, 4, 5, 8, 7, 6, 3)
     run = simulate(aces_grid(), [route], seed=0)
     with_headings = solve(run.obs, count=True)

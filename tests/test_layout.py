@@ -83,6 +83,22 @@ def test_no_import_inside_a_function() -> None:
     assert nested == []
 
 
+def _imports_inside_functions(path: Path) -> list[int]:
+    """Lines of every import (of any module) made inside a function or class."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    scopes = [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))]
+    return sorted({sub.lineno for scope in scopes for sub in ast.walk(scope)
+                   if isinstance(sub, (ast.Import, ast.ImportFrom))})
+
+
+def test_tests_and_benchmarks_import_at_module_level() -> None:
+    """The tests and benchmarks follow the same rule: every import at the top, where
+    a reader sees what a file depends on."""
+    files = sorted(p for top in ("tests", "benchmarks") for p in (ROOT / top).rglob("*.py"))
+    nested = [(str(p.relative_to(ROOT)), lines) for p in files if (lines := _imports_inside_functions(p))]
+    assert nested == []
+
+
 def test_top_level_packages_import_only_downstream() -> None:
     bad = [(m, t) for m, (imports, _) in GRAPH.items() for t in imports
            if t.split(".")[0] != m.split(".")[0] and t.split(".")[0] not in TOP_ALLOWED[m.split(".")[0]]]

@@ -25,13 +25,14 @@ from pathlib import Path
 from typing import NamedTuple
 
 import pytest
-
 from asp_cases import entry_without, visit
+
 from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
 from bridge.abduce.online import abduce_online, add_visit_online
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
 from bridge.facts.schema import parse_file, parse_text
+from bridge.report.mapjson import map_json
 
 EXAMPLES = sorted(p.stem for p in (ASP_DIR / "examples").glob("*.lp"))
 LPM_EXAMPLES = [e for e in EXAMPLES if not e.startswith("views")]
@@ -339,7 +340,6 @@ def test_aligned_visits_map_their_dstates_through_the_fragment() -> None:
 # ----------------------------------------------------------------- outputs
 
 def test_map_json_lists_what_the_map_judged_wrong() -> None:
-    from bridge.report.mapjson import map_json
     result = solve(parse_text(CASES["unseen"].facts), consts={"misperception": 1})
     data = map_json(result, visits=5, travels=4)
     assert data["misperceived"] == [{"visit": 3, "kind": "unseen", "place_dstate": 1}]

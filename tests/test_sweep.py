@@ -1,9 +1,6 @@
 """python -m bridge sweep: tasks, the table, the Dask engine (same seeds, same table)."""
 from __future__ import annotations
 
-import argparse
-import os
-
 import pytest
 
 from bridge.sweep.engine import INLINE, run_tasks

@@ -5,6 +5,7 @@ import argparse
 import json
 import math
 
+import numpy as np
 import pytest
 
 from bridge.agents.team.loop import explore_team
@@ -75,7 +76,6 @@ def test_same_seed_same_run() -> None:
 
 
 def test_start_places_and_errors() -> None:
-    import numpy as np
     world = load_world("aces")
     places = start_places(world, 4, "dispersed", np.random.default_rng(0))
     assert len(set(places)) == 4

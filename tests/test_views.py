@@ -21,7 +21,7 @@ import pytest
 
 from bridge.synthetic.viewgen import ACES_ROUTE, aces_exploration, aces_world, grid_view
 from bridge.synthetic.viewmeasure import measure
-from bridge.synthetic.viewworld import classic_exploration, plan_turns
+from bridge.synthetic.viewworld import ViewWorldError, classic_exploration, plan_turns
 
 VIEWS_LP = "asp/views.lp"
 SWITCHES = [f"v{i}" for i in range(1, 10)]
@@ -336,6 +336,5 @@ def test_full_aces_route_reaches_the_cap() -> None:
 
 
 def test_bad_route_is_refused() -> None:
-    from bridge.synthetic.viewworld import ViewWorldError
     with pytest.raises(ViewWorldError):
         classic_exploration(aces_world(), ["sw", "c"], "n")

@@ -8,11 +8,24 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rosbags.highlevel import AnyReader
+from rosbags.rosbag1 import Writer
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from perception.carmen import LaserRecord, read_laser
 from perception.lpm import Pose, make_scan
-from perception.rosbag import BagError, Mount, choose_topics, is_bag, main, read_bag
-from perception.rosbag_write import write_bag
+from perception.rosbag import (
+    BagError,
+    Mount,
+    _series,
+    choose_topics,
+    decimal_degrees,
+    decimal_ranges,
+    is_bag,
+    main,
+    read_bag,
+)
+from perception.rosbag_write import TF_MSG, _transform, write_bag
 from sim.robot import Robot
 from sim.worlds import load
 
@@ -132,14 +145,10 @@ def test_a_second_odometry_topic_is_chosen_by_flag(tmp_path, carmen_records):
 
 def _tilted_bag(tmp_path, records):
     """A bag whose laser leans 30 degrees forward (a pitch about y)."""
-    from rosbags.rosbag1 import Writer
-    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
-    from perception.rosbag_write import TF_MSG, _transform
     bag = write_bag(records, tmp_path / "level.bag", laser_frame="base_link")   # no tf_static
     store = get_typestore(Stores.ROS1_NOETIC)
     store.register(get_types_from_msg(TF_MSG, "tf2_msgs/msg/TFMessage"))
     out = tmp_path / "tilted.bag"
-    from rosbags.highlevel import AnyReader
     half = math.radians(15)
     with AnyReader([bag]) as reader, Writer(out) as writer:
         conns = {c.topic: writer.add_connection(c.topic, c.msgtype, typestore=store) for c in reader.connections}
@@ -183,7 +192,6 @@ def test_not_a_bag_and_missing_bag(tmp_path, capsys):
 def test_float32_ranges_read_back_as_their_shortest_decimal():
     """2.35 m stored as float32 is 2.3499999 m; the reader gives 2.35 back (a log in
     centimetres has many beam ends exactly on LPM cell boundaries)."""
-    from perception.rosbag import decimal_degrees, decimal_ranges
     src = np.array([2.35, 81.83, 0.05, 12.345678, np.inf, 1 / 3])
     got = decimal_ranges(src.astype(np.float32))
     assert np.array_equal(got[:5], src[:5])
@@ -211,7 +219,6 @@ def test_scans_outside_the_odometry_span_are_left_out(tmp_path, carmen_records):
     assert len(got) == 6 and choice.scans_outside_odometry == 0
     a, b = carmen_records[0], carmen_records[1]
     mid = Pose((a.pose.x + b.pose.x) / 2, (a.pose.y + b.pose.y) / 2, 0)
-    from perception.rosbag import _series
     series = _series([(r.timestamp, *r.pose) for r in carmen_records[:2]])
     half = series.at((a.timestamp + b.timestamp) / 2)
     assert half.x == pytest.approx(mid.x) and half.y == pytest.approx(mid.y)
