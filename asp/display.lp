@@ -101,6 +101,10 @@ dn_way(1) :- not dn_one_way.
 % Forward along chains (dn_fw) with A1, A2, A3, A5 on and misperception
 % off; else through src and dst both ways (dn_zero_obs).
 dn_directed :- a1 = 1, a2 = 1, a3 = 1, a5 = 1, misperception = 0.
+% The labels (dn_lbit below) are then those of the classes in every map
+% that satisfies A1, A2 and A3, whatever A5 says, so topology.lp checks
+% A5's case (c) on them (c5_by_display) instead of grounding its own.
+c5_by_display :- dn_directed, a5_by_chain, display_paths = 1.
 dn_cand(B,P,F) :- dn_frag(P,F), dn_root_ok(P,F), dn_bits(B).
 dn_zero(L,P,F) :- dn_cand(L+1,P,F), dn_bit(P,F,L,0).
 dn_zero_obs(L,T,X) :- not dn_directed, dn_zero(L,P,F), dn_fr(P,D,F), src(T,X,P,D), dn_way(X).

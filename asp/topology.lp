@@ -128,11 +128,22 @@ c5_obs_started(T,X) :- src(T,X,P,D), c5_from_start(P,D).
 c5_from_start(Q,E) :- c5_obs_started(T,X), dst(T,X,Q,E).
 :- c5_node(P,D), not c5_from_start(P,D).
 % (c): the label is the start's value, bit by bit.
-c5_label(P,D,L)  :- c5_start(P,D), c5_one(P,D,L).
+% From the command line with on_path/4 shown, display.lp already labels
+% every fragment by its class's smallest possible root (c5_by_display):
+% two fragments of one place are on one path exactly when those labels
+% are equal, so (c) is checked on them and the chain-start labels are not
+% ground (one set of label closures instead of two; the same maps,
+% tests/test_display.py and tests/test_agreement.py).  The library and
+% the online abducer do not load display.lp and use the labels below.
+#defined c5_by_display/0.
+c5_label(P,D,L)  :- not c5_by_display, c5_start(P,D), c5_one(P,D,L).
 c5_obs_label(T,X,L) :- src(T,X,P,D), c5_label(P,D,L).
 c5_label(Q,E,L)  :- c5_obs_label(T,X,L), dst(T,X,Q,E).
 c5_pair(P,A,B)   :- a5_by_chain, rev(P,A,A2), A < A2, rev(P,B1,B2), B1 < B2, A < B1,
                     B = (B1;B2).
 c5_apart(P,A,B)  :- c5_pair(P,A,B), c5_label(P,A,L), not c5_label(P,B,L).
 c5_apart(P,A,B)  :- c5_pair(P,A,B), c5_label(P,B,L), not c5_label(P,A,L).
-:- c5_pair(P,A,B), new_place(P), not c5_apart(P,A,B).
+:- not c5_by_display, c5_pair(P,A,B), new_place(P), not c5_apart(P,A,B).
+c5_fpair(P,A,B)  :- c5_by_display, rev(P,A,A2), A < A2, rev(P,B,B2), B < B2, A < B.
+c5_fapart(P,A,B) :- c5_fpair(P,A,B), dn_lbit(P,A,L,X), dn_lbit(P,B,L,1-X).
+:- c5_fpair(P,A,B), new_place(P), not c5_fapart(P,A,B).
