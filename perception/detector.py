@@ -15,7 +15,7 @@ gathered there and returns its star: what a driver calls on leaving a place.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import cv2
 import numpy as np
@@ -90,10 +90,14 @@ def inside_place_region(graph: SkeletonGraph, frame: GridFrame, star: Star, xy) 
 
 
 class PlaceDetector:
-    """Feed it scans and poses; it says when the robot is in a place neighbourhood."""
+    """Feed it scans and poses; it says when the robot is in a place neighbourhood.
+    ``refine``: applied to each core's star before the place test (a log replay
+    adds the doors its route crosses, perception.crossed); None: the star as read."""
 
-    def __init__(self, config: DetectorConfig = DetectorConfig()):
+    def __init__(self, config: DetectorConfig = DetectorConfig(),
+                 refine: Callable[[Star], Star] | None = None):
         self.config = config
+        self.refine = refine
         self.lpm: LocalPerceptualModel | None = None
         self._since_analysis = math.inf
         self._last_xy: tuple[float, float] | None = None
@@ -124,7 +128,7 @@ class PlaceDetector:
         graph, frame = _graph_of(self.lpm, cfg)
         anchor = prev.core_xy if prev.in_place else robot_xy
         reach = cfg.keep_core_m if prev.in_place else cfg.core_reach_m
-        for core, star in _place_stars_near(graph, frame, anchor, reach, cfg):
+        for core, star in _place_stars_near(graph, frame, anchor, reach, cfg, self.refine):
             if inside_place_region(graph, frame, star, robot_xy):
                 return True, core.xy, star
             if prev.in_place:
@@ -165,11 +169,13 @@ def _cores_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: float,
 
 
 def _place_stars_near(graph: SkeletonGraph, frame: GridFrame, anchor, reach_m: float,
-                      config: DetectorConfig):
+                      config: DetectorConfig, refine: Callable[[Star], Star] | None = None):
     """(core, star) of the place cores within ``reach_m`` of ``anchor`` whose
-    star is a place, nearest first."""
+    star (after ``refine``, when given) is a place, nearest first."""
     for core in _cores_near(graph, frame, anchor, reach_m, config):
         star = star_at(graph, frame, core.node, None, config.gateway, config.star)
+        if refine is not None:
+            star = refine(star)
         if is_place(star, config):
             yield core, star
 

@@ -30,6 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.crossed import CrossedConfig, RouteCrossings, with_crossed_doors
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
 from perception.passes import PassConfig, detect_places, make_run, visit_star
@@ -47,7 +48,10 @@ class SegmentConfig(NamedTuple):
     motion_window_m: the stretch of trajectory that gives the direction of leaving / arriving.
     tie_tolerance_deg: a travel leaves along (arrives on) a dstate at most this far from
         the direction of motion, or the visit is dropped as a misread place.
-    min_separation_deg: two fragments of a star pointing closer than this: one is dropped."""
+    min_separation_deg: two fragments of a star pointing closer than this: one is dropped.
+    crossed: a door (a gateway that opens no fragment) opens one, ending at the place, on
+        every pass when the log's route crosses it somewhere (perception.crossed), both in
+        the place test and in the visit's star; None: the gateway rule alone."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -57,6 +61,7 @@ class SegmentConfig(NamedTuple):
     tie_tolerance_deg: float = 60.0
     min_separation_deg: float = 15.0
     passes: PassConfig | None = None
+    crossed: CrossedConfig | None = None
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -119,9 +124,11 @@ def _motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> f
     return math.atan2(float(d[1]), float(d[0]))
 
 
-def raw_visits(records, config: DetectorConfig = DetectorConfig()) -> list[tuple[int, int, tuple[float, float]]]:
-    """(first, last, core) of each run of records the detector finds in a place neighbourhood."""
-    det = PlaceDetector(config)
+def raw_visits(records, config: DetectorConfig = DetectorConfig(),
+               refine=None) -> list[tuple[int, int, tuple[float, float]]]:
+    """(first, last, core) of each run of records the detector finds in a place neighbourhood
+    (``refine``: PlaceDetector's, applied to each star before the place test)."""
+    det = PlaceDetector(config, refine)
     out = []
     start = None
     cores = []
@@ -175,6 +182,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     ones at one place (centres within same_place_m) are one visit."""
     tol = math.radians(config.min_separation_deg)
     run = make_run(records, config.passes) if config.passes is not None else None
+    route = route_of(records, config)
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
         near = stay_indices(xy, first, last, core, config.gather_m)
@@ -184,6 +192,8 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
                                    config.detector)
         else:
             star = visit_star(run, first, last, core, arrival, config.passes, config.detector.lpm)
+        if star is not None:
+            star = with_crossed_doors(star, route, config.crossed or CrossedConfig())
         if star is None or not star.is_place():
             continue
         star, fixes = tidy_star(star, tol)
@@ -247,9 +257,31 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
     Every travel between consecutive visits is tied to a dstate at both ends: a visit
     whose star offers none in the direction of motion is dropped (a misread place) and
     said in ``notes``, as are the repairs of perception.startidy."""
+    found = (raw_visits(records, config.detect, door_refiner(records, config)) if config.passes is None
+             else detect_places(records, config.passes))
+    return segment_found(records, found, config)
+
+
+def route_of(records, config: SegmentConfig) -> RouteCrossings | None:
+    """The log's route as perception.crossed asks it, when ``config.crossed`` is on."""
+    if config.crossed is None:
+        return None
+    return RouteCrossings([r.pose[:2] for r in records])
+
+
+def door_refiner(records, config: SegmentConfig):
+    """The detector's star refinement: the doors the route crosses (None when off)."""
+    route = route_of(records, config)
+    if route is None:
+        return None
+    return lambda star: with_crossed_doors(star, route, config.crossed)
+
+
+def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Segmentation:
+    """segment_run's steps 2-4 on the place detections ``found`` ((first, last, core)
+    of each, as raw_visits gives them): what a diagnosis that traces the detector calls."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     notes: list[str] = []
-    found = raw_visits(records, config.detect) if config.passes is None else detect_places(records, config.passes)
     spans = merge_turn_backs(found, config.same_place_m)
     visits = _repair_ties(_read_visits(records, xy, spans, config, notes), xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
