@@ -37,6 +37,7 @@ from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
+from perception.crossed import CrossedConfig  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
 from perception.segment import DETECTORS, segment_run  # noqa: E402
@@ -96,14 +97,14 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
           misperception: bool = True, detector: str = "lpm", position: bool = True,
-          consts: dict[str, int] | None = None) -> list[str]:
+          consts: dict[str, int] | None = None, crossed: str = "default") -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
-                             config=DETECTORS[detector], consts=consts)
+                             config=with_crossed(DETECTORS[detector], crossed), consts=consts)
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -138,7 +139,15 @@ def role(log: str) -> str:
     return "held-out" if log in HELD_OUT else "develop"
 
 
-def bench_perception(log: str, details: bool = False, detector: str = "lpm") -> list[str]:
+def with_crossed(config, crossed: str):
+    """The segmentation ``config`` with perception.crossed's door rule on or off
+    (``default``: as the configuration has it)."""
+    if crossed == "default":
+        return config
+    return config._replace(crossed=CrossedConfig() if crossed == "on" else None)
+
+
+def bench_perception(log: str, details: bool = False, detector: str = "lpm", crossed: str = "default") -> list[str]:
     """Perception alone (no abducer): visits, visits at no true place, pass recall, passes
     read as several visits, star agreement, perception's time. ``detector``: ``lpm``
     (replay's default) or ``passes`` (perception.passes, pass by pass), for comparison."""
@@ -146,7 +155,7 @@ def bench_perception(log: str, details: bool = False, detector: str = "lpm") -> 
     records = read_laser(path)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     start = time.perf_counter()
-    config = DETECTORS[detector]
+    config = with_crossed(DETECTORS[detector], crossed)
     seg = segment_run(records, config)
     elapsed = time.perf_counter() - start
     ps = score_perception(truth, seg, records, str(path))
@@ -191,6 +200,8 @@ def main(argv=None) -> int:
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
                     help="perception's place detector: lpm (replay's default) or passes (perception.passes)")
+    ap.add_argument("--crossed", choices=["on", "off", "default"], default="default",
+                    help="doors the route crosses open a fragment on every pass (perception.crossed)")
     args = ap.parse_args(argv)
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
@@ -200,11 +211,11 @@ def main(argv=None) -> int:
     print("|" + "---|" * len(head))
     for log in args.logs:
         if args.perception_only:
-            row = bench_perception(os.path.basename(log), args.details, args.detector)
+            row = bench_perception(os.path.basename(log), args.details, args.detector, args.crossed)
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
-                        {k: int(v) for k, v in (c.split("=", 1) for c in args.const)})
+                        {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed)
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 
