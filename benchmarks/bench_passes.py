@@ -206,6 +206,8 @@ def main(argv=None) -> int:
     ap.add_argument("--detail", action="store_true", help="one line per missed pass (stderr)")
     ap.add_argument("--crossed", choices=["on", "off"], default="off",
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
+    ap.add_argument("--crossed-reach", type=float, default=CrossedConfig().reach_m, metavar="M",
+                    help="perception.crossed's reach_m: doors this close to a place's centre are its own")
     args = ap.parse_args(argv)
     print("| log | visits | passes | " + " | ".join(REASONS)
           + " | pass recall | star agreement | missed with a door at a near core |")
@@ -217,7 +219,7 @@ def main(argv=None) -> int:
             return 2
         records = read_laser(LOGS_DIR / log)
         truth = load_truth(TRUTH_DIR / (log.split(".")[0] + ".truth.json"))
-        config = SegmentConfig(crossed=CrossedConfig() if args.crossed == "on" else None)
+        config = SegmentConfig(crossed=CrossedConfig(reach_m=args.crossed_reach) if args.crossed == "on" else None)
         passes, seg, truth_of = diagnose(records, truth, config)
         count = Counter(r for *_, r, _ in passes)
         doors = sum(d for *_, r, d in passes if r != "seen")

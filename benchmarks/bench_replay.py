@@ -38,6 +38,7 @@ from bridge.replay.truth import score_perception, score_replay, visit_record  # 
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
+from perception.drift import Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
 from perception.segment import DETECTORS, segment_run  # noqa: E402
@@ -97,11 +98,10 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
           misperception: bool = True, detector: str = "lpm", position: bool = True,
-          consts: dict[str, int] | None = None, crossed: str = "default") -> list[str]:
+          consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
-    records = read_laser(path)
-    truth = load_truth(TRUTH_DIR / truth_name(log))
+    records, truth = read_log(log, drift)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              config=with_crossed(DETECTORS[detector], crossed), consts=consts)
@@ -137,6 +137,19 @@ HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")  # never look
 def role(log: str) -> str:
     """develop (perception was designed on it) or held-out (scored only, frozen defaults)."""
     return "held-out" if log in HELD_OUT else "develop"
+
+
+def read_log(log: str, drift: int | None = None):
+    """The log's records and truth; with ``drift`` (a seed), the records with odometry
+    drift added (perception.drift, a develop proxy for raw odometry), scored against
+    the log's truth through the scans they share with the log (as raw Intel is)."""
+    records = read_laser(LOGS_DIR / log)
+    truth = load_truth(TRUTH_DIR / truth_name(log))
+    if drift is None:
+        return records, truth
+    if truth.reference_log is not None or log in HELD_OUT:
+        raise SystemExit(f"bench_replay: {log}: --drift is for corrected develop logs only")
+    return drifted(records, Drift(seed=drift)), truth._replace(reference_log=log)
 
 
 def with_crossed(config, crossed: str):
@@ -202,6 +215,8 @@ def main(argv=None) -> int:
                     help="perception's place detector: lpm (replay's default) or passes (perception.passes)")
     ap.add_argument("--crossed", choices=["on", "off", "default"], default="default",
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
+    ap.add_argument("--drift", type=int, metavar="SEED",
+                    help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
     args = ap.parse_args(argv)
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
@@ -215,7 +230,10 @@ def main(argv=None) -> int:
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
-                        {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed)
+                        {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
+                        args.drift)
+        if args.drift is not None:
+            row[0] += f" + drift seed {args.drift}"
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

@@ -29,7 +29,7 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.star import Star
-from perception.startidy import with_ending_fragment
+from perception.startidy import with_travel_dstate
 
 
 class CrossedConfig(NamedTuple):
@@ -37,12 +37,13 @@ class CrossedConfig(NamedTuple):
         (a door down the corridor belongs to the place in front of it).
     widen_m: the gateway's line is lengthened by this at both ends (pose noise at a door).
     min_opening_m: narrower openings are not doors a robot drives through.
-    separation_deg: a door fragment closer than this to a dstate of the star is not added."""
+    pair_deg: a door within this of a dstate's heading is that dstate's fragment (or,
+        for an inward dstate, the door is where its fragment goes on through the place)."""
 
     reach_m: float = 2.5
     widen_m: float = 0.1
     min_opening_m: float = 0.5
-    separation_deg: float = 15.0
+    pair_deg: float = 45.0
 
 
 class RouteCrossings:
@@ -108,14 +109,15 @@ def crossed_doors(star: Star, route: RouteCrossings, config: CrossedConfig = Cro
 
 def with_crossed_doors(star: Star, route: RouteCrossings | None,
                        config: CrossedConfig = CrossedConfig()) -> Star:
-    """The star with a fragment ending at the place through each door the route crosses
-    (crossed_doors), leaving along the gateway's outward heading; a door that would put two
-    dstates in one direction is left out. ``route`` None: the star unchanged."""
+    """The star with a path fragment through each door the route crosses (crossed_doors),
+    as the robot's own motion through it would give (perception.startidy.with_travel_dstate,
+    leaving along the gateway's outward heading): nothing when a fragment already leaves
+    within ``pair_deg`` of it; a fragment said to end here whose inward dstate points at the
+    door goes through it (a corridor across the place from the door); else a fragment
+    ending at the place. ``route`` None: the star unchanged."""
     if route is None:
         return star
-    tol = math.radians(config.separation_deg)
+    tol = math.radians(config.pair_deg)
     for g in sorted(crossed_doors(star, route, config), key=lambda g: (g.outward_rad, g.point)):
-        added = with_ending_fragment(star, g.outward_rad, tol, g)
-        if added is not None:
-            star = added
+        star, _ = with_travel_dstate(star, g.outward_rad, tol, False, g)
     return star

@@ -98,13 +98,15 @@ def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]],
     return star._replace(dstates=tuple(dstates))
 
 
-def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool) -> tuple[Star, str | None]:
+def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool,
+                       gateway: Gateway | None = None) -> tuple[Star, str | None]:
     """The star repaired so that a travel along ``heading`` (leaving) or arriving facing
     ``heading`` has a usable dstate within ``tol``: the robot's own motion shows a path
     fragment there. A fragment said to end here (inward dstate on the robot's line) is a
     through fragment instead; a fragment seen nowhere on that line is added as one that
     ends here. Returns the star unchanged and None when it needs no repair or when a
-    repair would put two dstates in one direction."""
+    repair would put two dstates in one direction. ``gateway``: the added fragment's
+    (default: a point gateway at the centre)."""
     out_heading = heading + math.pi if arriving else heading  # the way the fragment leaves
     if dstate_near(star.dstates, heading, tol, arriving) is not None:
         return star, None
@@ -114,7 +116,7 @@ def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool) -
             items[k] = (d.heading_rad, MIDLINE, True, d.fragment, d.reverse_index)
             return _renumbered(star, items), (f"the fragment at {math.degrees(d.heading_rad) % 360:.0f} deg "
                                               "goes through: the robot drove along it")
-    added = with_ending_fragment(star, out_heading, tol)
+    added = with_ending_fragment(star, out_heading, tol, gateway)
     if added is None:
         return star, None
     return added, (f"added a path fragment at {math.degrees(out_heading) % 360:.0f} deg: "

@@ -66,3 +66,15 @@ def test_every_pass_by_a_door_the_robot_once_went_through_is_a_visit_with_one_st
         assert len(v.star.dstates) == 4 and v.star.num_fragments == 2
         assert sum(not d.outward for d in v.star.dstates) == 1
     assert len(on.travels) == len(on.visits) - 1
+
+
+def test_a_crossed_door_opposite_a_branch_makes_the_branch_go_through():
+    """A T junction with a door opposite its stem: the stem's fragment, read as ending at
+    the place, goes on through the door when the route crosses it (a crossing, 2 through
+    fragments), instead of a second fragment pointing almost where the stem's inward dstate does."""
+    world = syn.World([(-10, -1, 10, 1), (-1, -10, 1, 1), (-0.45, 0.9, 0.45, 1.25), (-2, 1.25, 2, 5.25)])
+    by = syn.drive(world, [(-6.0, 0.0), (6.0, 0.0)], **FRONT)
+    star = star_from_scans([(r.scan, r.pose) for r in by if abs(r.pose.x) <= 4.0], (0.0, 0.0), 0.0)
+    assert star is not None and len(star.dstates) == 4 and sum(not d.outward for d in star.dstates) == 1
+    new = with_crossed_doors(star, RouteCrossings([(0.0, 0.0), (0.0, 3.0)]))
+    assert len(new.dstates) == 4 and new.num_fragments == 2 and all(d.outward for d in new.dstates)
