@@ -231,7 +231,9 @@ def main(argv=None) -> int:
         if args.detail:
             for place, first, last, reason, door in passes:
                 if reason != "seen":
-                    print(f"  T{place} scans {first}-{last}: {reason}{' (door)' if door else ''}", file=sys.stderr)
+                    kind = truth.places[place].kind
+                    print(f"  T{place} ({kind}) scans {first}-{last}: {reason}{' (door)' if door else ''}",
+                          file=sys.stderr)
         if args.detail:
             print_stars(seg, truth_of)
         if args.picture:

@@ -104,6 +104,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     records, truth = read_log(log, drift)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
+                             progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
                              config=with_crossed(DETECTORS[detector], crossed), consts=consts)
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]

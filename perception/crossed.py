@@ -34,13 +34,15 @@ from perception.startidy import with_travel_dstate
 
 class CrossedConfig(NamedTuple):
     """reach_m: a door gateway further than this from the place's centre is not the place's
-        (a door down the corridor belongs to the place in front of it).
+        (a door down the corridor belongs to the place in front of it; docs/log-truth.md:
+        doors within about 1.5 m of each other share one junction; 2.5 m, measured on the
+        develop logs: more visits, Intel 81 against 75).
     widen_m: the gateway's line is lengthened by this at both ends (pose noise at a door).
     min_opening_m: narrower openings are not doors a robot drives through.
     pair_deg: a door within this of a dstate's heading is that dstate's fragment (or,
         for an inward dstate, the door is where its fragment goes on through the place)."""
 
-    reach_m: float = 2.5
+    reach_m: float = 1.5
     widen_m: float = 0.1
     min_opening_m: float = 0.5
     pair_deg: float = 45.0
