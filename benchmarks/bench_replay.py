@@ -149,7 +149,8 @@ def read_log(log: str, drift: int | None = None):
     if drift is None:
         return records, truth
     if truth.reference_log is not None or log in HELD_OUT:
-        raise SystemExit(f"bench_replay: {log}: --drift is for corrected develop logs only")
+        print(f"bench_replay: {log}: --drift is for corrected develop logs only", file=sys.stderr)
+        raise SystemExit(2)
     return drifted(records, Drift(seed=drift)), truth._replace(reference_log=log)
 
 
