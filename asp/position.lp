@@ -1,5 +1,5 @@
 % =============================================================================
-% position.lp -- P1-P3: where the visits were, SSH's metrical layer as
+% position.lp -- P1-P7: where the visits were, SSH's metrical layer as
 % evidence for recognising places (extension P, docs/SPEC-extensions.md).
 %
 % Input (extension fact, optional): position(V,X,Y), visit V's position in
@@ -44,6 +44,7 @@
 #const pos_seen_cost = 2. % [0..6] P4: what a revisit not recognised costs more when the scans coincide (priority 4)
 #const pos_pass_cost = 3. % [1..3] P6: what a passed travel (M7) next to a revisit the scans confirm costs (3: as M7, off)
 #const pos_nearest = 0. % [0..1] P5: P3 matches dstates 0 every pair within tolerance (session 5), 1 mutual nearest in heading
+#const pos_tiebreak = 0. % [0..1] P7: 0 off, 1 of maps equal at every other priority prefer revisits nearest (cm) to an earlier visit of their place (priority -1)
 
 #defined position/3.
 #defined coincide/2.
@@ -177,3 +178,34 @@ pos_joined(T)   :- step(T), pos_seen(T,U), at_place(U,P,_), at_place(T,P,_), pos
 pos_cheap(T)    :- step(T), mp(T,passed), pos_joined(T).
 pos_cheap(T)    :- step(T), mp(T,passed), arr(T,V,_,_), pos_joined(V).
 #minimize { pos_pass_cost-3@4,T,passed_cheap : pos_cheap(T), step(T) }.
+
+% -----------------------------------------------------------------------------
+% P7 tie-break (pos_tiebreak = 1): SSH's metrical layer chooses among maps
+% the topology (and every cost above) cannot tell apart.  When several maps
+% are preferred at every other priority (a revisit that must be at *some*
+% earlier place, at the same cost whichever), the one printed was the first
+% optimum clingo met, which depends on the solving history (online: the
+% revisit search's extra solves).  P7 adds, at priority -1, below every
+% other level (misperception 4, A9 repair 3, places 2, paths/segments 1,
+% soft A9 0), for each visit T at the place of an earlier visit U of its
+% trace, the distance in cm from T to the nearest such U (ties: the lower
+% U).  So of the tied optima the one whose revisits agree best with
+% odometry is preferred; maps optimal at the levels above are unchanged
+% (a lower level never changes them).  The distance is the "alpha max plus
+% beta min" estimate 0.960*max(dx,dy) + 0.398*min(dx,dy) (within 4 % of
+% Euclidean; no square root in ASP); "nearest" compares pos_pair's exact
+% squared distances.  Only pairs P1 does not keep apart (the others are
+% never one place).  The library judges `unique` and counts candidates on
+% the levels above -1 only (bridge/abduce/abducer.py), so P7 never makes a
+% tied map look unique.  Off (0, the default) or without position/3 facts:
+% no atom, every answer unchanged.
+% -----------------------------------------------------------------------------
+pos_tb_pair(T,U,D2) :- step(T), pos_tiebreak = 1, pos_pair(T,U,D2,_), not pos_apart(T,U).
+pos_tb_cm(T,U,C)    :- step(T), pos_tb_pair(T,U,_), position(T,X,Y), position(U,X2,Y2),
+                       A = |X-X2|, B = |Y-Y2|, A >= B, C = (960*A + 398*B)/1000.
+pos_tb_cm(T,U,C)    :- step(T), pos_tb_pair(T,U,_), position(T,X,Y), position(U,X2,Y2),
+                       A = |X-X2|, B = |Y-Y2|, A < B, C = (960*B + 398*A)/1000.
+pos_tb_with(T,U)    :- step(T), pos_tb_pair(T,U,_), at_place(T,P,_), at_place(U,P,_).
+pos_tb_nearer(T,U)  :- step(T), pos_tb_pair(T,U,D2), pos_tb_with(T,U2), pos_tb_pair(T,U2,E2), E2 < D2.
+pos_tb_nearer(T,U)  :- step(T), pos_tb_pair(T,U,D2), pos_tb_with(T,U2), pos_tb_pair(T,U2,D2), U2 < U.
+#minimize { C@-1,T,pos_tiebreak : pos_tb_with(T,U), pos_tb_cm(T,U,C), not pos_tb_nearer(T,U), step(T) }.

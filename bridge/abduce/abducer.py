@@ -31,8 +31,15 @@ from bridge.abduce.topomap import Decoder, Result, TopoMap
 from bridge.facts.schema import Observations
 
 
+#: The priority of P7's tie-break in asp/position.lp (below every other level).
+TIEBREAK_PRIORITY = -1
+
+
 def _solve_preferred(ctl: clingo.Control, decoder: Decoder) -> Result:
-    """Optimal models: the preferred map and whether it is unique."""
+    """Optimal models: the preferred map and whether it is unique. With P7's
+    tie-break on, uniqueness is judged on the levels above it
+    (:func:`_tied_above`): the tie-break picks the map, it does not make it
+    the only one."""
     ctl.configuration.solve.opt_mode = "optN"
     ctl.configuration.solve.models = 0
     optimal: list[TopoMap] = []
@@ -47,8 +54,26 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder) -> Result:
                     break
     if not optimal:
         return Result(map=None)
+    if TIEBREAK_PRIORITY in priority:
+        optimal = optimal[:1] + _tied_above(ctl, decoder, optimal[0], cost, priority)
     return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost,
                   priority=priority)
+
+
+def _tied_above(ctl: clingo.Control, decoder: Decoder, preferred: TopoMap,
+                cost: tuple[int, ...], priority: tuple[int, ...]) -> list[TopoMap]:
+    """A second model with ``preferred``'s costs at every level above P7's
+    tie-break (opt-mode enum bounded by them: the lower level is left free),
+    as a map, or none: what the preference alone cannot tell apart, counted
+    in models as without the tie-break."""
+    above = [str(c) for c, p in zip(cost, priority) if p > TIEBREAK_PRIORITY]
+    ctl.configuration.solve.opt_mode = "enum," + ",".join(above) if above else "ignore"
+    ctl.configuration.solve.models = 2
+    with ctl.solve(yield_=True) as handle:
+        found = [decoder.decode(model.symbols(shown=True)) for model in handle]
+    if len(found) < 2:
+        return []
+    return [found[1] if found[0] == preferred else found[0]]
 
 
 #: The priority of misperceptions in asp/misperception.lp (above everything).
