@@ -75,14 +75,15 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
     return obs, notes
 
 
-#: What replay adds with positions on (docs/SPEC-extensions.md P4-P6; chosen
-#: on the develop logs, docs/results/real-logs.md (session 7)).
-POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1}
+#: What replay adds with positions on (docs/SPEC-extensions.md P4-P7; chosen
+#: on the develop logs, docs/results/real-logs.md (session 7); P7's tie-break
+#: on the drifted develop proxy, docs/results/issue11b-session8.md).
+POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1, "pos_tiebreak": 1}
 
 
 def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
     """The encoding constants replay runs with (and records in facts.lp):
-    misperception M1-M7, visit positions P1-P3 and with them P4-P6."""
+    misperception M1-M7, visit positions P1-P3 and with them P4-P7."""
     consts = {"misperception": 1 if misperception else 0, "position": 1 if position else 0}
     if position:
         consts.update(POSITION_CONSTS)
