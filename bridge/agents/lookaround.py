@@ -63,8 +63,31 @@ def second_look(agent, star, axis: float, config, tol: float):
     for xy in look_points(star) + [star.center]:
         agent.goto(xy)
         agent.record()
+    return _read_again(agent, star, axis, config, tol, open_ok=True)
+
+
+def _read_again(agent, star, axis: float, config, tol: float, open_ok: bool):
+    """The star read again at ``star``'s centre from all of ``agent``'s
+    scans when it is a place (or, ``open_ok``, a path ending in open space)
+    the robot can have arrived on along ``axis``; else ``star``."""
     again = star_from_scans(agent.buffer, star.center, axis, config)
-    if again is not None and (is_place(again, config) or again.ends_in_open_space()) \
+    if again is not None and (is_place(again, config) or (open_ok and again.ends_in_open_space())) \
             and arrived_on(again, axis, tol):
         return again
     return star
+
+
+def into_core(agent, star, axis: float, config, tol: float):
+    """Drive ``agent`` to the centre of the place whose ``star`` it read, and
+    read the star again there from all its scans (:func:`_read_again`): the
+    visit is recorded at the place, not where the travel stopped. Called when
+    the robot stopped further from the star's centre than a travel that has
+    reached a place ever is (``bridge.agents.robot.INTO_CORE_M``). Two
+    in-sample sweep runs (``tmaze``, robot seeds 3 and 4): at odometry drift
+    0.03 the robot read a dead end's star 2.2 m short of its centre (that
+    visit stood at no true place); at range noise 0.05 it read a T 1.5 m
+    short of its centre with the far arm as ``none`` (its walls beyond the
+    law band from there), and the arm was never driven."""
+    agent.goto(star.center)
+    agent.record()
+    return _read_again(agent, star, axis, config, tol, open_ok=False)

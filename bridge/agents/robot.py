@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from bridge.agents.lookaround import arrived_on, needs_look, second_look
+from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
@@ -32,6 +32,9 @@ RECENTRE_M = 0.5
 #: Metres: a travel passing this close to the arrival centre (beyond the
 #: closest it gets) has reached it, for its length (see centre_to_centre).
 CENTRE_PASS_M = 1.0
+#: Metres: a robot stopped further than this from its star's centre has not
+#: reached the place (CENTRE_PASS_M's rule): it goes there (lookaround.into_core).
+INTO_CORE_M = CENTRE_PASS_M
 #: A travel blocked within this many metres of its start did not start well.
 START_BLOCKED_M = 1.0
 #: A wall this close straight ahead (metres, robot's own scan) ends a travel.
@@ -372,6 +375,8 @@ class SimRobotAgent:
             if self.walled:
                 self.goto(self.star.center)    # from the far wall into the place it bounds
                 self.record()
+            elif math.dist(self.robot.odom[:2], self.star.center) > INTO_CORE_M:
+                self.star = into_core(self, self.star, axis, star_config(), ARRIVAL_TOL)
             if needs_look(self.star):   # a hall: look around before its star is believed
                 self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
