@@ -77,7 +77,7 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
 
 #: What replay adds with positions on (docs/SPEC-extensions.md P4-P7; chosen
 #: on the develop logs, docs/results/real-logs.md (session 7); P7's tie-break
-#: on the drifted develop proxy, docs/results/issue11b-session8.md).
+#: on the drifted develop proxy, docs/results/real-logs.md, "P7, a position tie-break").
 POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1, "pos_tiebreak": 1}
 
 
