@@ -1,27 +1,48 @@
-"""The one rule that names the control law of a path fragment.
+"""The rule that names the control law of a path fragment, and its two bands.
 
-Both the robot (from its own scan, :func:`sim.control.scan_law`) and the
-built-in worlds' ground truth (from the geometry, :func:`geometric_law`) name
-a fragment's law with :func:`law_rule`, over the same window along the
-fragment's axis:
+One rule (:func:`law_rule` over :func:`law_from_support`), applied with two
+*bands* (:class:`LawBand`) that are chosen for different reasons:
+
+- the **ground truth** (:func:`geometric_law` with :data:`BUILDING_BAND`)
+  names a fragment by what the building is there, fixed by geometry alone:
+  a *corridor* is a passage at most ``CORRIDOR_MAX_WIDTH_M`` = 5 m wide
+  (walls within 2.5 m of its axis), an *open space* (a hall) is wider
+  (``HALL_MIN_WIDTH_M`` = 6 m: walls 3 m or more from a line through it),
+  and a fragment ends at a wall (``deadend``) when a robot-wide sweep along
+  it meets a wall within the corridor half-width (the end wall of a
+  corridor stands half its width beyond its last place). It does not change
+  with what the robot senses or how far its control laws reach;
+- the **robot** (:func:`sim.scanview.scan_law`, on the walls of its own
+  scan, and perception's star) uses the band of its control laws
+  (:mod:`perception.lawband`): how far beside the axis its midline and
+  wall-following laws look for walls. The simulated robot's laws reach
+  the building band (its laser sees 10 m; :data:`ROBOT_BAND`), so what it
+  can travel and what the truth calls a corridor agree; a robot whose laws
+  reached less would find fragments the truth calls corridors untravelable,
+  and the truth would say so rather than follow it.
+
+The true *topology* (places, segments, paths: :func:`sim.truth.truth_from_graph`)
+comes from the world's place graph and never from a band; the band only
+names the laws.
+
+The rule, for a band ``(wall_m, open_m, block_m)``:
 
 - the fragment is *blocked* (``deadend``) when a robot-wide sweep from the
-  place along it meets a wall within ``BLOCK_RANGE``;
+  place along it meets a wall within ``block_m``;
 - otherwise look along the axis from ``WINDOW[0]`` to ``WINDOW[1]`` metres
   past the start of wall support (the first axis point, within
-  ``SUPPORT_SEARCH`` m, with a wall within ``LAW_WALL_M`` of the axis on
+  ``SUPPORT_SEARCH`` m, with a wall within ``wall_m`` of the axis on
   either side; so a fragment leaving a round atrium is judged on the hallway
-  it enters): a side *has a wall* when at least half the samples there see a
-  wall within ``LAW_WALL_M`` = 1.5 m of the axis on that side (both numbers of
-  the band come from :mod:`perception.lawband`, shared with perception's star);
+  it enters): a side *has a wall* when at least half the samples there see
+  a wall within ``wall_m`` of the axis on that side;
 - ``midline`` with walls on both sides, ``leftwall`` / ``rightwall`` with a
   wall on that side only, ``none`` with walls on neither side (open space);
 - a band against borderline widths: a wall-following law also needs the
-  other side clearly open (no wall within ``LAW_OPEN_M`` = 2.0 m on at
-  least half the samples); a corridor with one wall within 1.5 m and the
-  other within 2.0 m is ``midline``. (Without it a 3 m corridor, walls at
-  1.5 m give or take the sensor's noise, read midline at one visit and
-  leftwall at the next, and the two visits could not be one place.)
+  other side clearly open (no wall within ``open_m`` on at least half the
+  samples); a corridor with one wall within ``wall_m`` and the other within
+  ``open_m`` is ``midline``. (Without it a corridor whose walls sit at the
+  band's edge, give or take the sensor's noise, read midline at one visit
+  and leftwall at the next, and the two visits could not be one place.)
 
 Names follow the facts of SPEC section 1 (and Beeson et al. 2005, section 4.3,
 paper 000: Midline, LeftWall, RightWall, DeadEnd, None).
@@ -29,15 +50,35 @@ paper 000: Midline, LeftWall, RightWall, DeadEnd, None).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-from perception.lawband import LAW_OPEN_M, LAW_WALL_M
+from perception.lawband import WIDE_LAW_BLOCK_M, WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 
 from .geometry import cast_rays
 
-#: A fragment is blocked when a robot-wide sweep along it meets a wall this close.
-BLOCK_RANGE = 1.5
+
+class LawBand(NamedTuple):
+    """How far from a fragment's axis walls count (metres): ``wall_m`` a wall
+    this close supports a law on its side; ``open_m`` the other side is open
+    (for a wall-following law) only with no wall this close; ``block_m`` a
+    wall this close straight ahead blocks the fragment (``deadend``)."""
+
+    wall_m: float
+    open_m: float
+    block_m: float
+
+
+#: Widest passage (m) the ground truth calls a corridor (walls on both sides).
+CORRIDOR_MAX_WIDTH_M = 5.0
+#: Narrowest open space (m) the ground truth calls a hall: no corridor walls across it.
+HALL_MIN_WIDTH_M = 6.0
+#: The ground truth's band: the building's geometry (see the module text).
+BUILDING_BAND = LawBand(CORRIDOR_MAX_WIDTH_M / 2, HALL_MIN_WIDTH_M / 2, CORRIDOR_MAX_WIDTH_M / 2)
+#: The simulated robot's band: its control laws' reach (:mod:`perception.lawband`).
+ROBOT_BAND = LawBand(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M, WIDE_LAW_BLOCK_M)
+
 #: Axis window (metres past the start of wall support) over which the sides are judged.
 WINDOW = (0.0, 3.0)
 #: How far along the axis the start of wall support is looked for (then: open space).
@@ -58,9 +99,9 @@ def law_rule(left_wall: bool, right_wall: bool, blocked: bool,
              left_near: bool | None = None, right_near: bool | None = None) -> str:
     """The control law of a fragment from its wall support (see the module text).
 
-    ``left_wall`` / ``right_wall``: a wall within LAW_WALL_M on that side;
-    ``left_near`` / ``right_near``: a wall within LAW_OPEN_M (default: the
-    same as within LAW_WALL_M, the rule without the band).
+    ``left_wall`` / ``right_wall``: a wall within the band's ``wall_m`` on that
+    side; ``left_near`` / ``right_near``: a wall within its ``open_m`` (default:
+    the same as within ``wall_m``, the rule without the open band).
 
     >>> law_rule(True, False, False), law_rule(True, False, False, True, True)
     ('leftwall', 'midline')
@@ -78,27 +119,28 @@ def law_rule(left_wall: bool, right_wall: bool, blocked: bool,
     return "none"
 
 
-def law_from_support(free_ahead: float, axis: np.ndarray, left: np.ndarray, right: np.ndarray) -> str:
-    """:func:`law_rule` over sampled support.
+def law_from_support(free_ahead: float, axis: np.ndarray, left: np.ndarray, right: np.ndarray,
+                     band: LawBand = BUILDING_BAND) -> str:
+    """:func:`law_rule` over sampled support, with ``band``.
 
     ``free_ahead``: free distance of the robot-wide sweep along the fragment;
     ``axis``: increasing axis distances of the samples; ``left`` / ``right``:
     lateral distance to the nearest wall on each side at each sample (inf: none).
     Samples beyond the free distance are ignored.
     """
-    if free_ahead < BLOCK_RANGE:
+    if free_ahead < band.block_m:
         return "deadend"
     axis, left, right = map(np.asarray, (axis, left, right))
     ok = (axis >= AXIS_START) & (axis <= free_ahead - SWEEP_HALF_WIDTH)
-    axis, lw, rw = axis[ok], left[ok] <= LAW_WALL_M, right[ok] <= LAW_WALL_M
+    axis, lw, rw = axis[ok], left[ok] <= band.wall_m, right[ok] <= band.wall_m
     support = np.flatnonzero((lw | rw) & (axis <= AXIS_START + SUPPORT_SEARCH))
     if len(support) == 0:
         return law_rule(False, False, False)
     s0 = axis[support[0]]
     win = (axis >= s0 + WINDOW[0]) & (axis <= s0 + WINDOW[1])
     return law_rule(bool(lw[win].mean() >= 0.5), bool(rw[win].mean() >= 0.5), False,
-                    bool((left[ok][win] <= LAW_OPEN_M).mean() >= 0.5),
-                    bool((right[ok][win] <= LAW_OPEN_M).mean() >= 0.5))
+                    bool((left[ok][win] <= band.open_m).mean() >= 0.5),
+                    bool((right[ok][win] <= band.open_m).mean() >= 0.5))
 
 
 def axis_samples() -> np.ndarray:
@@ -108,9 +150,10 @@ def axis_samples() -> np.ndarray:
 
 
 def geometric_law(segments: np.ndarray, x: float, y: float, heading: float,
-                  sweep: float = SWEEP_HALF_WIDTH) -> str:
+                  sweep: float = SWEEP_HALF_WIDTH, band: LawBand = BUILDING_BAND) -> str:
     """The law of the fragment leaving (x, y) along ``heading``, from the walls
-    themselves: what the ground truth of the built-in worlds stores."""
+    ``segments`` themselves, by ``band`` (default the building's: what the
+    ground truth of the built-in worlds stores)."""
     c, s = math.cos(heading), math.sin(heading)
     nx, ny = -s, c                                     # left normal
     offsets = (-sweep, 0.0, sweep)
@@ -122,4 +165,4 @@ def geometric_law(segments: np.ndarray, x: float, y: float, heading: float,
                      for px, py in zip(pts_x, pts_y)])
     right = np.array([cast_rays((px, py), np.array([heading - math.pi / 2]), segments)[0]
                       for px, py in zip(pts_x, pts_y)])
-    return law_from_support(free, axis, left, right)
+    return law_from_support(free, axis, left, right, band)

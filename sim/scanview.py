@@ -17,7 +17,7 @@ import numpy as np
 
 from perception.lawband import LAW_WALL_M
 
-from .laws import SWEEP_HALF_WIDTH, geometric_law
+from .laws import ROBOT_BAND, SWEEP_HALF_WIDTH, geometric_law
 from .lidar import Scan
 
 
@@ -110,4 +110,4 @@ def scan_law(scan: Scan, direction: float = 0.0) -> str:
     radians), from the scan alone: the same rule and the same measurement as
     the ground truth (:func:`sim.laws.geometric_law`), made on the walls the
     scan shows (:meth:`Scan.walls`) instead of the world's."""
-    return geometric_law(scan.walls(), 0.0, 0.0, direction)
+    return geometric_law(scan.walls(), 0.0, 0.0, direction, band=ROBOT_BAND)

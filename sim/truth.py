@@ -26,7 +26,7 @@ import numpy as np
 
 from perception.angles import TAU, angle_diff
 
-from .laws import geometric_law
+from .laws import BUILDING_BAND, LawBand, geometric_law
 
 
 class TrueDstate(NamedTuple):
@@ -148,7 +148,7 @@ def outward_headings(nodes: Sequence[tuple[float, float]],
 def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
                      edges: Sequence[tuple[int, int]],
                      fragments: dict[int, Sequence[float]] | None = None,
-                     pair_tol: float = 1e-3) -> GroundTruth:
+                     pair_tol: float = 1e-3, band: LawBand = BUILDING_BAND) -> GroundTruth:
     """Ground truth of a world whose places are ``nodes`` joined by straight
     ``edges`` (segments). At each node, every edge gives an outward dstate;
     two outward headings within ``pair_tol`` radians of opposite are one
@@ -158,7 +158,9 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
     inward dstate of a fragment ending there, at its opposite heading.
     ``fragments`` adds untravelled outward headings at a node (a fragment
     no segment uses). Laws come from the geometry
-    (:func:`sim.laws.geometric_law`)."""
+    (:func:`sim.laws.geometric_law` with ``band``, default the building's);
+    the band names the laws only: places, stars' headings and reverses,
+    segments and paths come from the graph alone."""
     headings = outward_headings(nodes, edges)
     for n, extra in (fragments or {}).items():
         headings[n].extend(extra)
@@ -175,10 +177,10 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
             if partner is None:                # the fragment ends here: its inward dstate
                 opp = (h + math.pi) % TAU
                 seen.append(opp)
-                entries.append((h, geometric_law(walls, x, y, h), opp))
-                entries.append((opp, geometric_law(walls, x, y, opp), h))
+                entries.append((h, geometric_law(walls, x, y, h, band=band), opp))
+                entries.append((opp, geometric_law(walls, x, y, opp, band=band), h))
             else:
-                entries.append((h, geometric_law(walls, x, y, h), partner))
+                entries.append((h, geometric_law(walls, x, y, h, band=band), partner))
         places.append(TruePlace(i, float(x), float(y), clockwise_star(entries)))
     segs = []
     for a, b in edges:

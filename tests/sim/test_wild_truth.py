@@ -74,13 +74,80 @@ def test_diagonal_corridor_between_two_dead_ends():
     assert t.num_paths() == 1 and t.num_segments() == 1
 
 
-def test_corridor_wider_than_three_metres_reads_none_by_the_law_rule():
-    # walls 2 m from the axis: beyond the rule's 1.5 m reach on both sides; the
-    # end wall 2 m behind the place (corridors extend half their width): not blocked
+def test_four_metre_corridor_is_a_corridor_whatever_the_robot_band():
+    # walls 2 m from the axis: within the building band's 2.5 m (a corridor is at
+    # most 5 m wide); the end wall 2 m behind each place (corridors extend half
+    # their width): blocked. By hand: two dead ends, each (midline out, deadend in).
     w = network_world("wide", [(0.0, 0.0), (12.0, 0.0)], [(0, 1)], widths=4.0)
-    assert _laws(w.truth, 0) == ["none", "none"]
+    assert [sorted(_laws(w.truth, p)) for p in (0, 1)] == [["deadend", "midline"]] * 2
     w = network_world("narrow", [(0.0, 0.0), (12.0, 0.0)], [(0, 1)], widths=1.2)
-    assert sorted(_laws(w.truth, 0)) == ["deadend", "midline"]
+    assert [sorted(_laws(w.truth, p)) for p in (0, 1)] == [["deadend", "midline"]] * 2
+
+
+def test_four_metre_l_corner_blocks_both_inward_dstates():
+    nodes = [(0.0, 0.0), (14.0, 0.0), (14.0, 12.0)]
+    w = network_world("wide-l", nodes, [(0, 1), (1, 2)], widths=4.0)
+    # by hand: the corner (place 1) ends both corridors; each inward dstate runs
+    # 2 m into the other corridor's far wall
+    assert sorted(_laws(w.truth, 1)) == ["deadend", "deadend", "midline", "midline"]
+
+
+def _hall_world(hall: float, width: float = 2.0) -> World:
+    """A ``width`` m corridor from (0, 0) east into a ``hall`` m square hall centred at (12, 0)."""
+    free = [corridor((0.0, 0.0), (12.0, 0.0), width),
+            np.array([[12 - hall / 2, -hall / 2], [12 + hall / 2, -hall / 2],
+                      [12 + hall / 2, hall / 2], [12 - hall / 2, hall / 2]])]
+    walls = union_boundary(free)
+    nodes, edges = [(0.0, 0.0), (12.0, 0.0)], [(0, 1)]
+    return World("hall", walls, Pose(0.0, 0.0, 0.0), truth_from_graph(walls, nodes, edges), {})
+
+
+@pytest.mark.parametrize("hall", [6.0, 8.0])
+def test_hall_at_a_corridor_end_is_open_space(hall):
+    # by hand: the hall's far wall is half the hall (3-4 m) beyond its centre, its
+    # side walls as far: beyond the corridor band, so the inward dstate is none;
+    # the way back out is the 2 m corridor: midline
+    t = _hall_world(hall).truth
+    star = {round(math.degrees(d.heading)) % 360: d.law for d in t.places[1].star}
+    assert star == {0: "none", 180: "midline"}
+
+
+def test_passage_wider_than_a_corridor_reads_none():
+    # 5.6 m between walls: 2.8 m each side, beyond the building's 2.5 m corridor
+    # band (wider than any corridor, as wide as a small hall): open space
+    w = network_world("wider", [(0.0, 0.0), (14.0, 0.0)], [(0, 1)], widths=5.6)
+    assert "none" in _laws(w.truth, 0) and not set(_laws(w.truth, 0)) & set(TRAVEL_LAWS)
+
+
+def test_corridor_along_a_hall_side_follows_its_one_wall():
+    # a 2 m corridor whose north wall opens over 8 m into a 10 m deep hall: for
+    # the stretch beside the hall only the south wall is near (leftwall heading
+    # west: the wall on the left is south). By hand from the place at (0, 0)
+    # heading east: support from 1 m, the hall from x = 1.5: the south wall is on
+    # the right, the north side open beyond 3 m: rightwall.
+    free = [corridor((0.0, 0.0), (16.0, 0.0), 2.0),
+            np.array([[1.5, 0.5], [9.5, 0.5], [9.5, 10.5], [1.5, 10.5]])]
+    walls = union_boundary(free)
+    t = truth_from_graph(walls, [(0.0, 0.0), (16.0, 0.0)], [(0, 1)])
+    east = min(t.places[0].star, key=lambda d: abs((d.heading + math.pi) % (2 * math.pi) - math.pi))
+    assert east.law == "rightwall"
+
+
+def test_truth_topology_does_not_depend_on_the_law_band():
+    # the same world under a narrow (1.5 m) and the building (2.5 m) band: the
+    # same places, star headings, reverses and segments; only the laws may differ
+    from sim.laws import BUILDING_BAND, LawBand
+    world = wild_office(3, 3001)
+    nodes = [(p.x, p.y) for p in world.truth.places]
+    edges = [(a, b) for a, _, b, _ in world.truth.segments]
+    solid = np.concatenate([world.walls, world.glass])
+    narrow = truth_from_graph(solid, nodes, edges, pair_tol=math.radians(PAIR_DEG), band=LawBand(1.5, 2.0, 1.5))
+    wide = truth_from_graph(solid, nodes, edges, pair_tol=math.radians(PAIR_DEG), band=BUILDING_BAND)
+    assert narrow.segments == wide.segments
+    assert [[(d.heading, d.reverse) for d in p.star] for p in narrow.places] == \
+        [[(d.heading, d.reverse) for d in p.star] for p in wide.places]
+    assert narrow.num_paths() == wide.num_paths() and narrow.num_segments() == wide.num_segments()
+    assert [d.law for p in narrow.places for d in p.star] != [d.law for p in wide.places for d in p.star]
 
 
 def test_loop_larger_than_the_lpm():
