@@ -40,11 +40,11 @@ from perception.angles import wrap_angle
 from perception.lawband import LAW_WALL_M
 
 from .geometry import Pose
-from .laws import TRAVEL_LAWS
+from .laws import ROBOT_BAND, TRAVEL_LAWS
 from .lidar import Scan
 from .placecue import PlaceCue
 from .robot import Robot
-from .scanview import Wall, fit_walls, free_ahead, scan_law
+from .scanview import Wall, fit_walls, fit_walls_wide, free_ahead, scan_law
 from .worlds import load
 
 #: Odometric distance a travel covers before its stop test may end it ...
@@ -77,19 +77,19 @@ class LawFollower:
     gain_heading: float = 2.5
     smoothing: float = 0.2
     max_axis_change: float = 0.35
+    wide: bool = True                      # follow walls up to the robot band (2.5 m), not 1.5 m only
 
     def __post_init__(self):
         if self.law not in TRAVEL_LAWS:
             raise ValueError(f"not a travel law: {self.law!r} (one of {', '.join(TRAVEL_LAWS)})")
 
     def command(self, scan: Scan, odom: Pose) -> tuple[float, float]:
-        walls = fit_walls(scan)
-        left, right = (w if w is not None and w.distance < LAW_WALL_M + 0.3 else None for w in walls)
+        left, right, reach = self._walls(scan)
         if self.axis is None:
             self.axis = odom.theta
         # corridor direction seen from the walls (the walls' angles are relative to the
         # heading); only straight walls close to the held axis count, parallel if two
-        seen = [w.angle for w in (left, right) if w is not None and w.distance < LAW_WALL_M]
+        seen = [w.angle for w, r in zip((left, right), reach) if w is not None and w.distance < r]
         if len(seen) == 2 and abs(seen[0] - seen[1]) > 0.1:
             seen = []
         if seen:
@@ -108,6 +108,21 @@ class LawFollower:
         front = free_ahead(scan)
         v = min(self.speed, 0.6 * max(front - 0.4, 0.0)) * max(0.0, math.cos(err)) ** 2
         return v, omega
+
+    def _walls(self, scan: Scan) -> tuple[Wall | None, Wall | None, tuple[float, float]]:
+        """The walls the law follows, and per side how far a wall may be to give
+        the corridor's direction: the narrow band's (walls within LAW_WALL_M +
+        0.3 m, direction from those within LAW_WALL_M, as always) and, on a side
+        where it sees none, the robot band's (:data:`sim.laws.ROBOT_BAND`, 2.5 m:
+        a corridor wider than about 3.5 m, or a robot off the axis of a 3-4 m one)."""
+        narrow = [w if w is not None and w.distance < LAW_WALL_M + 0.3 else None for w in fit_walls(scan)]
+        if not self.wide or None not in narrow:
+            return narrow[0], narrow[1], (LAW_WALL_M, LAW_WALL_M)
+        wide = [w if w is not None and w.distance < ROBOT_BAND.wall_m + 0.3 else None
+                for w in fit_walls_wide(scan)]
+        walls = [n if n is not None else w for n, w in zip(narrow, wide)]
+        reach = tuple(LAW_WALL_M if n is not None else ROBOT_BAND.wall_m for n in narrow)
+        return walls[0], walls[1], reach  # type: ignore[return-value]
 
     def _offset(self, left: Wall | None, right: Wall | None) -> float:
         if self.law == "leftwall" and left is not None:

@@ -31,10 +31,12 @@ The rule, for a band ``(wall_m, open_m, block_m)``:
   place along it meets a wall within ``block_m``;
 - otherwise look along the axis from ``WINDOW[0]`` to ``WINDOW[1]`` metres
   past the start of wall support (the first axis point, within
-  ``SUPPORT_SEARCH`` m, with a wall within ``wall_m`` of the axis on
-  either side; so a fragment leaving a round atrium is judged on the hallway
-  it enters): a side *has a wall* when at least half the samples there see
-  a wall within ``wall_m`` of the axis on that side;
+  ``SUPPORT_SEARCH`` m, with a wall within ``wall_m`` of the axis on both
+  sides, or failing one, on either side; so a fragment leaving a round atrium
+  is judged on the hallway it enters, and one leaving a sharp junction of
+  wide corridors on its own corridor, not beside the other's mouth): a side
+  *has a wall* when at least half the samples there see a wall within
+  ``wall_m`` of the axis on that side;
 - ``midline`` with walls on both sides, ``leftwall`` / ``rightwall`` with a
   wall on that side only, ``none`` with walls on neither side (open space);
 - a band against borderline widths: a wall-following law also needs the
@@ -43,6 +45,12 @@ The rule, for a band ``(wall_m, open_m, block_m)``:
   ``open_m`` is ``midline``. (Without it a corridor whose walls sit at the
   band's edge, give or take the sensor's noise, read midline at one visit
   and leftwall at the next, and the two visits could not be one place.)
+
+The inward dstate of a fragment that *ends* at a place (:func:`inward_law`)
+is never travelable: ``deadend`` when the way on meets a wall across
+corridor-wide space (every point on the way within ``wall_m`` of a wall: the
+far wall of the corridor the fragment ends in, at any angle), ``none`` when
+the way on crosses open space (a hall, an atrium).
 
 Names follow the facts of SPEC section 1 (and Beeson et al. 2005, section 4.3,
 paper 000: Midline, LeftWall, RightWall, DeadEnd, None).
@@ -56,7 +64,7 @@ import numpy as np
 
 from perception.lawband import WIDE_LAW_BLOCK_M, WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 
-from .geometry import cast_rays
+from .geometry import cast_rays, point_segment_distance
 
 
 class LawBand(NamedTuple):
@@ -133,10 +141,11 @@ def law_from_support(free_ahead: float, axis: np.ndarray, left: np.ndarray, righ
     axis, left, right = map(np.asarray, (axis, left, right))
     ok = (axis >= AXIS_START) & (axis <= free_ahead - SWEEP_HALF_WIDTH)
     axis, lw, rw = axis[ok], left[ok] <= band.wall_m, right[ok] <= band.wall_m
-    support = np.flatnonzero((lw | rw) & (axis <= AXIS_START + SUPPORT_SEARCH))
-    if len(support) == 0:
+    near = axis <= AXIS_START + SUPPORT_SEARCH
+    both, either = np.flatnonzero(lw & rw & near), np.flatnonzero((lw | rw) & near)
+    if len(either) == 0:
         return law_rule(False, False, False)
-    s0 = axis[support[0]]
+    s0 = axis[both[0] if len(both) else either[0]]
     win = (axis >= s0 + WINDOW[0]) & (axis <= s0 + WINDOW[1])
     return law_rule(bool(lw[win].mean() >= 0.5), bool(rw[win].mean() >= 0.5), False,
                     bool((left[ok][win] <= band.open_m).mean() >= 0.5),
@@ -166,3 +175,20 @@ def geometric_law(segments: np.ndarray, x: float, y: float, heading: float,
     right = np.array([cast_rays((px, py), np.array([heading - math.pi / 2]), segments)[0]
                       for px, py in zip(pts_x, pts_y)])
     return law_from_support(free, axis, left, right, band)
+
+
+def inward_law(segments: np.ndarray, x: float, y: float, heading: float, band: LawBand = BUILDING_BAND,
+               step: float = AXIS_STEP) -> str:
+    """The law of the inward dstate of a fragment ending at (x, y), facing
+    ``heading`` (see the module text): ``deadend`` when the way on is blocked
+    within ``band.block_m``, or meets a wall with every point before it within
+    ``band.wall_m`` of some wall (corridor-wide space); else ``none``. (As
+    perception projects an inward gateway: Beeson et al. 2005, footnote 4.)"""
+    free = float(cast_rays((x, y), np.array([heading]), segments)[0])
+    if free < band.block_m:
+        return "deadend"
+    if not math.isfinite(free):
+        return "none"
+    t = np.arange(0.0, free, step)
+    pts = np.stack([x + t * math.cos(heading), y + t * math.sin(heading)], axis=1)
+    return "deadend" if bool((point_segment_distance(pts, segments) <= band.wall_m).all()) else "none"

@@ -46,8 +46,8 @@ def _line_fit2(x: np.ndarray, y: np.ndarray, w: np.ndarray) -> tuple[np.ndarray,
     return ym - b * xm, b
 
 
-#: The last fit, keyed by the scan object itself (the controller and the stop test share it).
-_last_fit: dict = {"scan": None, "args": None, "walls": None}
+#: The fits of the last scan, keyed by their arguments (the controller and the stop test share them).
+_last_fit: dict = {"scan": None, "walls": {}}
 
 
 def fit_walls(scan: Scan, ahead: float = 2.5, behind: float = 1.5, reach: float = LAW_WALL_M + 0.6,
@@ -60,8 +60,10 @@ def fit_walls(scan: Scan, ahead: float = 2.5, behind: float = 1.5, reach: float 
     axis (at the bin's centre), those within 0.3 m of their median kept, a
     least-squares line through them, the returns within 0.1 m of it refitted."""
     args = (ahead, behind, reach, bin_size, min_bins, min_span)
-    if _last_fit["scan"] is scan and _last_fit["args"] == args:
-        return _last_fit["walls"]
+    if _last_fit["scan"] is not scan:
+        _last_fit.update(scan=scan, walls={})
+    if args in _last_fit["walls"]:
+        return _last_fit["walls"][args]
     pts = scan.points()
     x, y = pts[:, 0], pts[:, 1]
     ay = np.abs(y)
@@ -91,8 +93,21 @@ def fit_walls(scan: Scan, ahead: float = 2.5, behind: float = 1.5, reach: float 
         ang = math.atan(float(slope[i]))
         out.append(Wall(float(a[i]) * math.cos(ang), sign * ang))
     walls = Walls(*out)
-    _last_fit.update(scan=scan, args=args, walls=walls)
+    _last_fit["walls"][args] = walls
     return walls
+
+
+def fit_walls_wide(scan: Scan, reach: float = ROBOT_BAND.wall_m + 0.6) -> Walls:
+    """:func:`fit_walls` as it always was, and for a side where it finds no wall
+    (a corridor wider than 3 m: its walls beyond 2.1 m), the wall within the
+    robot band's wider ``reach``. A side found by the narrow fit keeps it, so
+    corridors of the comfort band are followed exactly as before."""
+    narrow = fit_walls(scan)
+    if narrow.left is not None and narrow.right is not None:
+        return narrow
+    wide = fit_walls(scan, reach=reach)
+    return Walls(narrow.left if narrow.left is not None else wide.left,
+                 narrow.right if narrow.right is not None else wide.right)
 
 
 def free_ahead(scan: Scan, direction: float = 0.0, half_width: float = SWEEP_HALF_WIDTH) -> float:

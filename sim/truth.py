@@ -26,7 +26,7 @@ import numpy as np
 
 from perception.angles import TAU, angle_diff
 
-from .laws import BUILDING_BAND, LawBand, geometric_law
+from .laws import BUILDING_BAND, LawBand, geometric_law, inward_law
 
 
 class TrueDstate(NamedTuple):
@@ -158,7 +158,8 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
     inward dstate of a fragment ending there, at its opposite heading.
     ``fragments`` adds untravelled outward headings at a node (a fragment
     no segment uses). Laws come from the geometry
-    (:func:`sim.laws.geometric_law` with ``band``, default the building's);
+    (:func:`sim.laws.geometric_law` with ``band``, default the building's;
+    an inward dstate by :func:`sim.laws.inward_law`, never travelable);
     the band names the laws only: places, stars' headings and reverses,
     segments and paths come from the graph alone."""
     headings = outward_headings(nodes, edges)
@@ -178,7 +179,7 @@ def truth_from_graph(walls: np.ndarray, nodes: Sequence[tuple[float, float]],
                 opp = (h + math.pi) % TAU
                 seen.append(opp)
                 entries.append((h, geometric_law(walls, x, y, h, band=band), opp))
-                entries.append((opp, geometric_law(walls, x, y, opp, band=band), h))
+                entries.append((opp, inward_law(walls, x, y, opp, band=band), h))
             else:
                 entries.append((h, geometric_law(walls, x, y, h, band=band), partner))
         places.append(TruePlace(i, float(x), float(y), clockwise_star(entries)))

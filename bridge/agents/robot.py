@@ -13,6 +13,7 @@ from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
 from perception.detector import (DetectorConfig, PlaceDetector, is_place, place_centre, star_from_scans,
                                  stars_near)
+from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise
@@ -69,9 +70,12 @@ def detector_config() -> DetectorConfig:
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
-    a hall the path runs straight through is a place (``hall_ratio``)."""
+    a hall the path runs straight through is a place (``hall_ratio``); and
+    fragments are named by the wide law band its control laws reach
+    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled)."""
     base = DetectorConfig()
     return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M),
                          skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
                                                          frontier_wall_m=FRONTIER_WALL_M))
 

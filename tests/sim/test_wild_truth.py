@@ -92,6 +92,23 @@ def test_four_metre_l_corner_blocks_both_inward_dstates():
     assert sorted(_laws(w.truth, 1)) == ["deadend", "deadend", "midline", "midline"]
 
 
+def test_wide_stem_meeting_a_wide_corridor_at_50_degrees_ends_at_its_far_wall():
+    # a 4 m corridor west-east through a junction at (0, 0); a 4 m stem leaves it
+    # to the south-west, 50 degrees from the west arm. By hand: west-east is one
+    # path through; the stem ends here, its inward dstate (north-east, 50 deg)
+    # crosses the through corridor to its north wall 2 / sin(50) = 2.6 m away:
+    # beyond the 2.5 m blocked range, but every point on the way lies within 2 m
+    # of that wall (corridor-wide space): deadend, not a travelable fragment
+    stem = (10 * math.cos(math.radians(230)), 10 * math.sin(math.radians(230)))
+    nodes = [(0.0, 0.0), (-12.0, 0.0), (12.0, 0.0), stem]
+    edges = [(0, 1), (0, 2), (0, 3)]
+    w = network_world("wide-y", nodes, edges, widths=4.0)
+    truth = truth_from_graph(w.walls, nodes, edges, pair_tol=math.radians(PAIR_DEG))
+    star = {round(math.degrees(d.heading)) % 360: d.law for d in truth.places[0].star}
+    assert star == {0: "midline", 180: "midline", 230: "midline", 50: "deadend"}
+    assert truth.num_paths() == 2 and truth.num_segments() == 3
+
+
 def _hall_world(hall: float, width: float = 2.0) -> World:
     """A ``width`` m corridor from (0, 0) east into a ``hall`` m square hall centred at (12, 0)."""
     free = [corridor((0.0, 0.0), (12.0, 0.0), width),
