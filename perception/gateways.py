@@ -51,6 +51,9 @@ class GatewayConfig(NamedTuple):
     max_gateway_dist_m: gateways are looked for no further than this from the core.
     plan_ratio, plan_window_m: floor-plan doorways need a maximum of at least plan_ratio times
         the constriction on both sides within plan_window_m.
+    through_junctions: an edge from the core that reaches another junction before any
+        constriction is walked on into that junction's other edges (False: the old rule, such
+        an edge gives no gateway).
     """
 
     drop_ratio: float = 1.0
@@ -66,6 +69,7 @@ class GatewayConfig(NamedTuple):
     max_gateway_dist_m: float = 6.0
     plan_ratio: float = 1.3
     plan_window_m: float = 1.5
+    through_junctions: bool = False
 
 
 class Gateway(NamedTuple):
@@ -246,18 +250,10 @@ def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
 def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
                    config: GatewayConfig = GatewayConfig()) -> list[Gateway]:
     """Gateways around the place whose core is skeleton node `core`, one per edge leaving it
-    (two for a self-loop edge, one from each end), in no particular order."""
-    half = max(1, int(config.tangent_m / graph.resolution))
-    core_clear = graph.node_clearance(core)
-
-    def constriction(path: np.ndarray, far: int) -> tuple[np.ndarray, int | None]:
-        """Clearance along ``path`` (from the core to node ``far``) and its first constriction."""
-        open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
-            graph.nodes[far], graph.node_clearance(far))
-        clear, arc = _profile(graph, path)
-        trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
-        return clear, first_constriction(clear, arc, core_clear, config, graph.resolution, trim)
-
+    (two for a self-loop edge, one from each end), in no particular order. With
+    ``config.through_junctions``, an edge that reaches another junction before any
+    constriction is walked on into each of that junction's other edges (a wide junction
+    whose medial axis has two branch points: the corridors leaving the second one)."""
     out: list[Gateway] = []
     seen_loops: set[int] = set()
     for eid in graph.incident(core):
@@ -271,31 +267,68 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             paths = [graph.path_from(eid, core)]
             far = graph.other_end(eid, core)
         for path in paths:
-            clear, i = constriction(path, far)
+            walks = [(path, pieces, far)]
+            clear, i = _constriction(graph, core, path, far, config)
             if i is None and far != core and graph.degree(far) == 2:
                 # no constriction before a sharp-turn node: look on beyond it
-                path, pieces, far = _through_turns(graph, eid, core)
-                clear, i = constriction(path, far)
-            if i is None:
-                continue
-            # the direction of leaving: along the corridor beyond the gateway, not across the core
-            ahead = path[i:min(len(path), i + 3 * half)]
-            heading = _direction(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else _direction(path, i, half)
-            gw_clear = float(clear[i])
-            # the edge (piece) the constriction lies on, and its index there
-            eid_i, from_i, offset = max((p for p in pieces if p[2] <= i), key=lambda p: p[2])
-            local = path if offset == 0 else graph.path_from(eid_i, from_i)
-            length, open_end = _continuation_path(graph, eid_i, from_i, local, i - offset, gw_clear, config)
-            ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
-            if ray_length > length:
-                length, open_end = ray_length, ray_open
-            beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
-            opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
-                     and gw_clear >= config.min_gateway_halfwidth_m
-                     and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
-            out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
-                               heading, gw_clear, bool(opens), eid_i, int(i - offset)))
+                walks = [_through_turns(graph, eid, core)]
+            elif i is None and far != core and config.through_junctions and graph.degree(far) >= 3:
+                walks = _beyond_junction(graph, eid, core, path, far)
+            for path_w, pieces_w, far_w in walks:
+                gw = _gateway_on(graph, frame, core, path_w, pieces_w, far_w, config)
+                if gw is not None and not (config.through_junctions
+                                           and any(math.dist(gw.point, g.point) < 0.5 for g in out)):
+                    out.append(gw)
     return out
+
+
+def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
+                  config: GatewayConfig) -> tuple[np.ndarray, int | None]:
+    """Clearance along ``path`` (from the core to node ``far``) and its first constriction."""
+    open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
+        graph.nodes[far], graph.node_clearance(far))
+    clear, arc = _profile(graph, path)
+    trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+    return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution, trim)
+
+
+def _beyond_junction(graph: SkeletonGraph, eid: int, core: int, path: np.ndarray, junction: int):
+    """The walks from ``core`` along ``eid`` to ``junction`` and on into each other edge there
+    (not back to the core): (path, pieces, far node) each, as :func:`_through_turns` gives."""
+    walks = []
+    for nxt in graph.incident(junction):
+        if nxt == eid or graph.other_end(nxt, junction) == core:
+            continue
+        walks.append((np.concatenate([path, graph.path_from(nxt, junction)[1:]]),
+                      [(eid, core, 0), (nxt, junction, len(path) - 1)], graph.other_end(nxt, junction)))
+    return walks
+
+
+def _gateway_on(graph: SkeletonGraph, frame: GridFrame, core: int, path: np.ndarray, pieces, far: int,
+                config: GatewayConfig) -> Gateway | None:
+    """The gateway at the first constriction of ``path`` (from the core), if any, and whether
+    it opens a path fragment (see the module text)."""
+    half = max(1, int(config.tangent_m / graph.resolution))
+    clear, i = _constriction(graph, core, path, far, config)
+    if i is None:
+        return None
+    # the direction of leaving: along the corridor beyond the gateway, not across the core
+    ahead = path[i:min(len(path), i + 3 * half)]
+    heading = _direction(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else _direction(path, i, half)
+    gw_clear = float(clear[i])
+    # the edge (piece) the constriction lies on, and its index there
+    eid_i, from_i, offset = max((p for p in pieces if p[2] <= i), key=lambda p: p[2])
+    local = path if offset == 0 else graph.path_from(eid_i, from_i)
+    length, open_end = _continuation_path(graph, eid_i, from_i, local, i - offset, gw_clear, config)
+    ray_length, ray_open = _ray_continuation(graph, path[i], heading, gw_clear, config)
+    if ray_length > length:
+        length, open_end = ray_length, ray_open
+    beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
+    opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
+             and gw_clear >= config.min_gateway_halfwidth_m
+             and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
+    return Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
+                   heading, gw_clear, bool(opens), eid_i, int(i - offset))
 
 
 def _through_turns(graph: SkeletonGraph, eid: int, core: int) -> tuple[np.ndarray, list[tuple[int, int, int]], int]:

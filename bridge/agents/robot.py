@@ -62,6 +62,26 @@ FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
+#: Metres: the longest skeleton spur (a branch into a wall corner) pruned at a
+#: wide junction: a corner of a junction of 4 m corridors lies about 1.5 times
+#: the junction's 2-2.5 m clearance from its centre, beyond perception's 2 m
+#: cap (kept for log replay); below 1.3 m of clearance the cap does not bite.
+SPUR_MAX_M = 3.5
+#: Square metres: an obstacle standing alone in free space, with the shadow the
+#: scans leave behind it, up to this size is clutter (a box, a bin: at most
+#: 0.8 m a side), filled in before the skeleton, so it makes no loop of
+#: medial axis around it and no gateway beside it (perception's 0.02 m2 is
+#: noise-sized, kept for log replay).
+CLUTTER_FILL_M2 = 1.5
+#: Degrees: two gateways share a path fragment (the path continues through the
+#: place) when their outward headings are within this of opposite. A path
+#: continues through a place when it bends by at most 15 degrees there (the
+#: ground truth's rule, ``sim.wildoffice.PAIR_DEG``) and two paths meet at 40
+#: degrees or more from straight (``APART_DEG``): the robot's threshold lies
+#: midway, 12.5 degrees from each for the error of a gateway's heading.
+#: (Perception's 45 degrees, kept for log replay, pairs a junction 40-45
+#: degrees from straight as one path through it.)
+PAIR_ANGLE_DEG = 27.5
 
 
 def detector_config() -> DetectorConfig:
@@ -72,12 +92,18 @@ def detector_config() -> DetectorConfig:
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
     fragments are named by the wide law band its control laws reach
-    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled)."""
+    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled); a
+    wide junction's medial axis, which branches more than once and runs
+    round clutter, is read through (``through_junctions``, ``spur_max_m``,
+    ``obstacle_fill_m2``)."""
     base = DetectorConfig()
     return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M),
+                         gateway=base.gateway._replace(through_junctions=True),
+                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
+                                                 pair_angle_deg=PAIR_ANGLE_DEG),
                          skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
-                                                         frontier_wall_m=FRONTIER_WALL_M))
+                                                         frontier_wall_m=FRONTIER_WALL_M, spur_max_m=SPUR_MAX_M,
+                                                         obstacle_fill_m2=CLUTTER_FILL_M2))
 
 
 def star_config() -> DetectorConfig:
