@@ -8,12 +8,12 @@ from typing import Sequence
 import numpy as np
 
 from bridge.agents.lookaround import arrived_on, needs_look, second_look
+from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import (DetectorConfig, PlaceDetector, is_place, place_centre, star_from_scans,
+from perception.detector import (PlaceDetector, is_place, place_centre, star_from_scans,
                                  stars_near)
-from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise
@@ -49,69 +49,6 @@ WALL_PLACE_M = 5.0
 WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
-#: Side of the LPM a place's star is read from (metres): large enough that the
-#: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
-STAR_LPM_M = 16.0
-#: Metres: a frontier piece shorter than this is a gap in a wall seen at a
-#: grazing angle, not unexplored space a path leaves through (no fragment
-#: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
-MIN_FRONTIER_M = 1.0
-#: Metres: a frontier piece wholly this close to seen walls is a wall seen in
-#: bits at a grazing angle (below the narrowest gateway's 0.55 m half-width).
-FRONTIER_WALL_M = 0.4
-#: A corridor running straight through a core this many times as far from the
-#: walls as its gateways crosses a hall: a place (gateways bound it).
-HALL_RATIO = 1.5
-#: Metres: the longest skeleton spur (a branch into a wall corner) pruned at a
-#: wide junction: a corner of a junction of 4 m corridors lies about 1.5 times
-#: the junction's 2-2.5 m clearance from its centre, beyond perception's 2 m
-#: cap (kept for log replay); below 1.3 m of clearance the cap does not bite.
-SPUR_MAX_M = 3.5
-#: Square metres: an obstacle standing alone in free space, with the shadow the
-#: scans leave behind it, up to this size is clutter (a box, a bin: at most
-#: 0.8 m a side), filled in before the skeleton, so it makes no loop of
-#: medial axis around it and no gateway beside it (perception's 0.02 m2 is
-#: noise-sized, kept for log replay).
-CLUTTER_FILL_M2 = 1.5
-#: Degrees: two gateways share a path fragment (the path continues through the
-#: place) when their outward headings are within this of opposite. A path
-#: continues through a place when it bends by at most 15 degrees there (the
-#: ground truth's rule, ``sim.wildoffice.PAIR_DEG``) and two paths meet at 40
-#: degrees or more from straight (``APART_DEG``): the robot's threshold lies
-#: midway, 12.5 degrees from each for the error of a gateway's heading.
-#: (Perception's 45 degrees, kept for log replay, pairs a junction 40-45
-#: degrees from straight as one path through it.)
-PAIR_ANGLE_DEG = 27.5
-
-
-def detector_config() -> DetectorConfig:
-    """perception's detector configuration as the robot uses it: a dead end is
-    where the robot's scans saw the end wall ahead of the medial axis' end
-    (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
-    it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
-    (``min_frontier_m``, ``frontier_wall_m``); and
-    a hall the path runs straight through is a place (``hall_ratio``); and
-    fragments are named by the wide law band its control laws reach
-    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled); a
-    wide junction's medial axis, which branches more than once and runs
-    round clutter, is read through (``through_junctions``, ``spur_max_m``,
-    ``obstacle_fill_m2``)."""
-    base = DetectorConfig()
-    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         gateway=base.gateway._replace(through_junctions=True),
-                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
-                                                 pair_angle_deg=PAIR_ANGLE_DEG),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
-                                                         frontier_wall_m=FRONTIER_WALL_M, spur_max_m=SPUR_MAX_M,
-                                                         obstacle_fill_m2=CLUTTER_FILL_M2))
-
-
-def star_config() -> DetectorConfig:
-    """:func:`detector_config` with the LPM size for reading stars."""
-    base = detector_config()
-    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
-
-
 class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
 

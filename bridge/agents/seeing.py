@@ -1,0 +1,66 @@
+"""perception's configuration as the simulated robot uses it: what it sees as
+a place, a gateway, a fragment and its law (``detector_config``,
+``star_config``). The shared perception modules keep their old defaults (log
+replay is unchanged); every field the robot sets differently is named here,
+with why."""
+from __future__ import annotations
+
+from perception.detector import DetectorConfig
+from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
+
+#: Side of the LPM a place's star is read from (metres): large enough that the
+#: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
+STAR_LPM_M = 16.0
+#: Metres: a frontier piece shorter than this is a gap in a wall seen at a
+#: grazing angle, not unexplored space a path leaves through (no fragment
+#: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
+MIN_FRONTIER_M = 1.0
+#: Metres: a frontier piece wholly this close to seen walls is a wall seen in
+#: bits at a grazing angle (below the narrowest gateway's 0.55 m half-width).
+FRONTIER_WALL_M = 0.4
+#: A corridor running straight through a core this many times as far from the
+#: walls as its gateways crosses a hall: a place (gateways bound it).
+HALL_RATIO = 1.5
+#: Square metres: an obstacle standing alone in free space, with the shadow the
+#: scans leave behind it, up to this size is clutter (a box, a bin: at most
+#: 0.8 m a side), filled in before the skeleton, so it makes no loop of
+#: medial axis around it and no gateway beside it (perception's 0.02 m2 is
+#: noise-sized, kept for log replay).
+CLUTTER_FILL_M2 = 1.5
+#: Degrees: two gateways share a path fragment (the path continues through the
+#: place) when their outward headings are within this of opposite. A path
+#: continues through a place when it bends by at most 15 degrees there (the
+#: ground truth's rule, ``sim.wildoffice.PAIR_DEG``) and two paths meet at 40
+#: degrees or more from straight (``APART_DEG``): the robot's threshold lies
+#: midway, 12.5 degrees from each for the error of a gateway's heading.
+#: (Perception's 45 degrees, kept for log replay, pairs a junction 40-45
+#: degrees from straight as one path through it.)
+PAIR_ANGLE_DEG = 27.5
+
+
+def detector_config() -> DetectorConfig:
+    """perception's detector configuration as the robot uses it: a dead end is
+    where the robot's scans saw the end wall ahead of the medial axis' end
+    (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
+    it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
+    (``min_frontier_m``, ``frontier_wall_m``); and
+    a hall the path runs straight through is a place (``hall_ratio``); and
+    fragments are named by the wide law band its control laws reach
+    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled); a
+    wide junction's medial axis, which branches more than once and runs
+    round clutter, is read through (``through_junctions``,
+    ``obstacle_fill_m2``)."""
+    base = DetectorConfig()
+    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+                         gateway=base.gateway._replace(through_junctions=True),
+                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
+                                                 pair_angle_deg=PAIR_ANGLE_DEG),
+                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
+                                                         frontier_wall_m=FRONTIER_WALL_M,
+                                                         obstacle_fill_m2=CLUTTER_FILL_M2))
+
+
+def star_config() -> DetectorConfig:
+    """:func:`detector_config` with the LPM size for reading stars."""
+    base = detector_config()
+    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
