@@ -12,7 +12,7 @@ import pytest
 
 from sim.corridors import corridor, network_world
 from sim.geometry import Pose, union_boundary
-from sim.laws import TRAVEL_LAWS
+from sim.laws import BUILDING_BAND, TRAVEL_LAWS, LawBand
 from sim.robot import Robot
 from sim.truth import truth_from_graph
 from sim.wildoffice import APART_DEG, PAIR_DEG, _angles_ok, wild_office
@@ -153,7 +153,6 @@ def test_corridor_along_a_hall_side_follows_its_one_wall():
 def test_truth_topology_does_not_depend_on_the_law_band():
     # the same world under a narrow (1.5 m) and the building (2.5 m) band: the
     # same places, star headings, reverses and segments; only the laws may differ
-    from sim.laws import BUILDING_BAND, LawBand
     world = wild_office(3, 3001)
     nodes = [(p.x, p.y) for p in world.truth.places]
     edges = [(a, b) for a, _, b, _ in world.truth.segments]
