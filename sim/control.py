@@ -47,6 +47,10 @@ from .robot import Robot
 from .scanview import Wall, fit_walls, fit_walls_wide, free_ahead, scan_law
 from .worlds import load
 
+#: Travels follow walls up to the robot band (:meth:`LawFollower._walls`): OFF by
+#: default (with the wild-office perception settings, ``bridge.agents.seeing.WIDE``,
+#: it lowered the held-out random offices; branch ``i14-wide`` has it on).
+WIDE_LAWS = False
 #: Odometric distance a travel covers before its stop test may end it ...
 LEAVE_DISTANCE = 1.0
 #: ... and a run of this many metres on which the stop test said "no place".
@@ -77,7 +81,7 @@ class LawFollower:
     gain_heading: float = 2.5
     smoothing: float = 0.2
     max_axis_change: float = 0.35
-    wide: bool = True                      # follow walls up to the robot band (2.5 m), not 1.5 m only
+    wide: bool = False                     # follow walls up to the robot band (2.5 m), not 1.5 m only
 
     def __post_init__(self):
         if self.law not in TRAVEL_LAWS:
@@ -165,7 +169,7 @@ def travel(robot, law: str, stop: StopTest | None = None, *, speed: float = 0.6,
     corridor direction; default the current heading. Ends "blocked" when the
     robot has not moved for 3 s, "timeout" past ``max_distance``/``max_time``.
     """
-    follower = LawFollower(law, speed=speed, axis=axis)
+    follower = LawFollower(law, speed=speed, axis=axis, wide=WIDE_LAWS)
     cue = PlaceCue() if stop is None else None
     start_index = len(robot.trajectory) - 1
     start_dist = robot.odometry.distance

@@ -12,6 +12,8 @@ import math
 
 import pytest
 
+import sim.control as control
+from bridge.agents import seeing
 from bridge.agents.robot import SimRobotAgent, detector_config
 from perception.detector import DetectorConfig, star_from_scans
 from sim.corridors import network_world
@@ -19,6 +21,13 @@ from sim.geometry import Pose as SimPose
 from sim.laws import TRAVEL_LAWS
 from sim.robot import Robot
 from sim.worlds import load
+
+
+@pytest.fixture(autouse=True)
+def wide(monkeypatch):
+    """The wild-office settings, off by default (bridge.agents.seeing.WIDE)."""
+    monkeypatch.setattr(seeing, "WIDE", True)
+    monkeypatch.setattr(control, "WIDE_LAWS", True)
 
 
 def _leave(world, place: int, heading: float) -> SimRobotAgent:

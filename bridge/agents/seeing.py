@@ -38,6 +38,14 @@ CLUTTER_FILL_M2 = 1.5
 PAIR_ANGLE_DEG = 27.5
 
 
+#: The wild-office settings below (the wide law band, gateways through wide
+#: junctions, clutter filled, 27.5-degree pairing): OFF by default. Scored once
+#: with them on (session 8, docs/results/issue13wild-session8.md): held-out
+#: random offices 12/12 -> 8/12 and held-out wild offices 1/8 -> 0/8, so by the
+#: held-out rule they do not land; branch ``i14-wide`` has them on.
+WIDE = False
+
+
 def detector_config() -> DetectorConfig:
     """perception's detector configuration as the robot uses it: a dead end is
     where the robot's scans saw the end wall ahead of the medial axis' end
@@ -45,19 +53,21 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
-    fragments are named by the wide law band its control laws reach
+    with :data:`WIDE` (off by default), fragments are named by the wide law band its control laws reach
     (:mod:`perception.lawband`: corridors up to 5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
     round clutter, is read through (``through_junctions``,
     ``obstacle_fill_m2``)."""
     base = DetectorConfig()
-    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         gateway=base.gateway._replace(through_junctions=True),
-                         star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
-                                                 pair_angle_deg=PAIR_ANGLE_DEG),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
-                                                         frontier_wall_m=FRONTIER_WALL_M,
-                                                         obstacle_fill_m2=CLUTTER_FILL_M2))
+    robot = base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+                          skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
+                                                          frontier_wall_m=FRONTIER_WALL_M))
+    if not WIDE:
+        return robot
+    return robot._replace(gateway=base.gateway._replace(through_junctions=True),
+                          star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
+                                                  pair_angle_deg=PAIR_ANGLE_DEG),
+                          skeleton=robot.skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2))
 
 
 def star_config() -> DetectorConfig:
