@@ -8,10 +8,11 @@ from typing import Sequence
 import numpy as np
 
 from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
+from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import (DetectorConfig, PlaceDetector, is_place, place_centre, star_from_scans,
+from perception.detector import (PlaceDetector, is_place, place_centre, star_from_scans,
                                  stars_near)
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
@@ -51,40 +52,6 @@ WALL_PLACE_M = 5.0
 WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
-#: Side of the LPM a place's star is read from (metres): large enough that the
-#: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
-STAR_LPM_M = 16.0
-#: Metres: a frontier piece shorter than this is a gap in a wall seen at a
-#: grazing angle, not unexplored space a path leaves through (no fragment
-#: opens through less than a 1.1 m gateway, 2 x min_gateway_halfwidth_m).
-MIN_FRONTIER_M = 1.0
-#: Metres: a frontier piece wholly this close to seen walls is a wall seen in
-#: bits at a grazing angle (below the narrowest gateway's 0.55 m half-width).
-FRONTIER_WALL_M = 0.4
-#: A corridor running straight through a core this many times as far from the
-#: walls as its gateways crosses a hall: a place (gateways bound it).
-HALL_RATIO = 1.5
-
-
-def detector_config() -> DetectorConfig:
-    """perception's detector configuration as the robot uses it: a dead end is
-    where the robot's scans saw the end wall ahead of the medial axis' end
-    (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
-    it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
-    (``min_frontier_m``, ``frontier_wall_m``); and
-    a hall the path runs straight through is a place (``hall_ratio``)."""
-    base = DetectorConfig()
-    return base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
-                         skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
-                                                         frontier_wall_m=FRONTIER_WALL_M))
-
-
-def star_config() -> DetectorConfig:
-    """:func:`detector_config` with the LPM size for reading stars."""
-    base = detector_config()
-    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
-
-
 class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
 
