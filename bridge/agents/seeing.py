@@ -40,7 +40,7 @@ PAIR_ANGLE_DEG = 27.5
 
 #: The wild-office settings below (the wide law band, gateways through wide
 #: junctions, clutter filled, 27.5-degree pairing): OFF by default. Scored once
-#: with them on (session 8, docs/results/issue13wild-session8.md): held-out
+#: with them on (session 8, docs/results/heldout-and-noise.md, "Issue 13 (wild offices), session 8"): held-out
 #: random offices 12/12 -> 8/12 and held-out wild offices 1/8 -> 0/8, so by the
 #: held-out rule they do not land; branch ``i14-wide`` has them on.
 WIDE = False
