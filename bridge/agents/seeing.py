@@ -40,9 +40,10 @@ PAIR_ANGLE_DEG = 27.5
 
 #: The wild-office settings below (the wide law band, gateways through wide
 #: junctions, clutter filled, 27.5-degree pairing): OFF by default. Scored once
-#: with them on (session 8, docs/results/heldout-and-noise.md, "Issue 13 (wild offices), session 8"): held-out
-#: random offices 12/12 -> 8/12 and held-out wild offices 1/8 -> 0/8, so by the
-#: held-out rule they do not land; branch ``i14-wide`` has them on.
+#: with them on (session 8; docs/results/heldout-and-noise.md, "Issue 13 (wild
+#: offices), session 8"): held-out random offices 12/12 -> 8/12 and held-out
+#: wild offices 1/8 -> 0/8, so by the held-out rule they do not land; branch
+#: ``i14-wide`` has them on.
 WIDE = False
 
 
@@ -53,8 +54,9 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
-    with :data:`WIDE` (off by default), fragments are named by the wide law band its control laws reach
-    (:mod:`perception.lawband`: corridors up to 5 m wide are travelled); a
+    with :data:`WIDE` (off by default), fragments are named by the wide law
+    band its control laws reach (:mod:`perception.lawband`: corridors up to
+    5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
     round clutter, is read through (``through_junctions``,
     ``obstacle_fill_m2``)."""
