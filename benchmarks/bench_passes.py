@@ -49,11 +49,18 @@ import numpy as np  # noqa: E402
 
 from benchmarks.bench_replay import star_agreement  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
+from perception.crossed import CrossedConfig  # noqa: E402
 from perception.detector import PlaceDetector, _cores_near, _graph_of, inside_place_region, is_place  # noqa: E402
 from perception.logtruth import load_truth, place_of_visit, route_passes  # noqa: E402
 from perception.runmap import build_run_map  # noqa: E402
-from perception.crossed import CrossedConfig  # noqa: E402
-from perception.segment import SegmentConfig, _read_visits, door_refiner, merge_turn_backs, segment_found  # noqa: E402
+from perception.segment import (  # noqa: E402
+    SegmentConfig,
+    _read_visits,
+    door_refiner,
+    merge_turn_backs,
+    runs_in_place,
+    segment_found,
+)
 from perception.star import star_at  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
@@ -111,19 +118,7 @@ def traced_raw_visits(records, config: SegmentConfig):
     """segment.raw_visits with the tracing detector: (first, last, core) of each run of
     records in a place neighbourhood, and the detector's trace."""
     det = TracingDetector(config.detect, door_refiner(records, config))
-    out, start, cores = [], None, []
-    for k, rec in enumerate(records):
-        st = det.update(rec.scan, rec.pose)
-        if st.in_place:
-            if start is None:
-                start, cores = k, []
-            cores.append(st.core_xy)
-        elif start is not None:
-            out.append((start, k - 1, tuple(np.median(np.array(cores), axis=0))))
-            start = None
-    if start is not None:
-        out.append((start, len(records) - 1, tuple(np.median(np.array(cores), axis=0))))
-    return out, det.trace
+    return runs_in_place(records, det), det.trace
 
 
 def diagnose(records, truth, config: SegmentConfig = SegmentConfig()):

@@ -128,7 +128,12 @@ def raw_visits(records, config: DetectorConfig = DetectorConfig(),
                refine=None) -> list[tuple[int, int, tuple[float, float]]]:
     """(first, last, core) of each run of records the detector finds in a place neighbourhood
     (``refine``: PlaceDetector's, applied to each star before the place test)."""
-    det = PlaceDetector(config, refine)
+    return runs_in_place(records, PlaceDetector(config, refine))
+
+
+def runs_in_place(records, det: PlaceDetector) -> list[tuple[int, int, tuple[float, float]]]:
+    """(first, last, core) of each run of records that ``det`` (a PlaceDetector, or one
+    that traces it) finds in a place neighbourhood, the core the median of the run's."""
     out = []
     start = None
     cores = []
