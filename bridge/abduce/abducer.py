@@ -35,33 +35,46 @@ from bridge.facts.schema import Observations
 TIEBREAK_PRIORITY = -1
 
 
-def _solve_preferred(ctl: clingo.Control, decoder: Decoder) -> Result:
+#: The atoms of the encoding's choices (causal.lp, misperception.lp): a
+#: model's true ones fix the map and its explanation (``Result.chosen``,
+#: what bridge.abduce.settle holds fixed for visits it settles).
+CHOICE_NAMES = frozenset({"at_place", "mp_choice", "mp_depart", "mp_arrive", "mp_passed"})
+
+Assumptions = list[tuple[clingo.Symbol, bool]]
+
+
+def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumptions = ()) -> Result:
     """Optimal models: the preferred map and whether it is unique. With P7's
     tie-break on, uniqueness is judged on the levels above it
     (:func:`_tied_above`): the tie-break picks the map, it does not make it
-    the only one."""
+    the only one. ``assumptions``: literals every model must agree with
+    (the settled past online, bridge.abduce.settle)."""
     ctl.configuration.solve.opt_mode = "optN"
     ctl.configuration.solve.models = 0
     optimal: list[TopoMap] = []
     cost: tuple[int, ...] = ()
     priority: tuple[int, ...] = ()
-    with ctl.solve(yield_=True) as handle:
+    chosen: frozenset[clingo.Symbol] = frozenset()
+    with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         for model in handle:
             if model.optimality_proven:
-                optimal.append(decoder.decode(model.symbols(shown=True)))
+                shown = model.symbols(shown=True)
+                optimal.append(decoder.decode(shown))
                 cost, priority = tuple(model.cost), tuple(model.priority)
+                chosen = chosen or frozenset(s for s in shown if s.name in CHOICE_NAMES)
                 if len(optimal) >= 2:
                     break
     if not optimal:
         return Result(map=None)
     if TIEBREAK_PRIORITY in priority:
-        optimal = optimal[:1] + _tied_above(ctl, decoder, optimal[0], cost, priority)
+        optimal = optimal[:1] + _tied_above(ctl, decoder, optimal[0], cost, priority, assumptions)
     return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost,
-                  priority=priority)
+                  priority=priority, chosen=chosen)
 
 
 def _tied_above(ctl: clingo.Control, decoder: Decoder, preferred: TopoMap,
-                cost: tuple[int, ...], priority: tuple[int, ...]) -> list[TopoMap]:
+                cost: tuple[int, ...], priority: tuple[int, ...],
+                assumptions: Assumptions = ()) -> list[TopoMap]:
     """A second model with ``preferred``'s costs at every level above P7's
     tie-break (opt-mode enum bounded by them: the lower level is left free),
     as a map, or none: what the preference alone cannot tell apart, counted
@@ -69,7 +82,7 @@ def _tied_above(ctl: clingo.Control, decoder: Decoder, preferred: TopoMap,
     above = [str(c) for c, p in zip(cost, priority) if p > TIEBREAK_PRIORITY]
     ctl.configuration.solve.opt_mode = "enum," + ",".join(above) if above else "ignore"
     ctl.configuration.solve.models = 2
-    with ctl.solve(yield_=True) as handle:
+    with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         found = [decoder.decode(model.symbols(shown=True)) for model in handle]
     if len(found) < 2:
         return []
@@ -88,7 +101,8 @@ def misperception_bound(result: Result | None) -> int | None:
     return result.cost[result.priority.index(MISPERCEPTION_PRIORITY)]
 
 
-def count_models(ctl: clingo.Control, cap: int, bound: int | None = None) -> tuple[int, bool]:
+def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
+                 assumptions: Assumptions = ()) -> tuple[int, bool]:
     """Every consistent candidate map (opt-mode ignore), up to ``cap``. With
     misperception on, ``bound`` is the preferred map's misperception cost:
     then the candidates are the maps that explain the facts with no more
@@ -97,7 +111,7 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None) -> tup
     ctl.configuration.solve.opt_mode = "ignore" if bound is None else f"enum,{bound}"
     ctl.configuration.solve.models = cap + 1
     n = 0
-    with ctl.solve(yield_=True) as handle:
+    with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         for _ in handle:
             n += 1
             if n > cap:
@@ -159,6 +173,9 @@ class IncrementalAbducer:
         self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
         self.externals: dict[clingo.Symbol, bool] = {}  # values set by assign, kept on rebuilds
         self.last: Result | None = None
+        #: Literals every later solve and count must agree with (online: the
+        #: settled past, bridge.abduce.settle); [] = none.
+        self.assumptions: Assumptions = []
 
     @property
     def consts(self) -> dict[str, int]:
@@ -196,8 +213,7 @@ class IncrementalAbducer:
         self.visits.append(v)
         if not solve:
             return None
-        self.last = _solve_preferred(self._ctl, self._decoder)
-        return self.last
+        return self.preferred()
 
     def cut(self, visit: int) -> Result:
         """Drop the travel arriving at ``visit``: the visit starts a new trace
@@ -258,7 +274,7 @@ class IncrementalAbducer:
                                    lengths=[x for x in obs.lengths if x.visit in sources])
 
     def preferred(self) -> Result:
-        self.last = _solve_preferred(self._ctl, self._decoder)
+        self.last = _solve_preferred(self._ctl, self._decoder, self.assumptions)
         return self.last
 
     def preferred_if(self, name: str, rules: str) -> Result:
@@ -281,7 +297,7 @@ class IncrementalAbducer:
         """Candidate maps of the visits so far (capped count, and whether capped);
         with misperception on, those with no more misperceptions than the
         last preferred map (:func:`count_models`)."""
-        return count_models(self._ctl, cap, misperception_bound(self.last))
+        return count_models(self._ctl, cap, misperception_bound(self.last), self.assumptions)
 
 
 def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:

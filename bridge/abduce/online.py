@@ -18,6 +18,7 @@ import clingo
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import DEFAULT_CAP
 from bridge.abduce.progress import step_line
+from bridge.abduce.settle import Settle, hold, hold_around, observe, release
 from bridge.abduce.topomap import Result
 from bridge.facts.schema import Observations
 
@@ -37,7 +38,8 @@ class OnlineRun:
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
                      cap: int, out: TextIO | None,
-                     so_far: Observations | None = None) -> tuple[Result, Observations, bool]:
+                     so_far: Observations | None = None,
+                     settle: Settle | None = None) -> tuple[Result, Observations, bool]:
     """Add one visit to the online abducer; when no map explains it, first
     drop the fewest looks_different facts that allow one
     (:meth:`IncrementalAbducer.repair_appearance`; the dropped facts of
@@ -46,15 +48,19 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     place unseen (kind M7, :func:`open_passes`), and when a travel arrives at
     it and there is still no map, split the trace there (a kidnapping;
     never with misperception on). Counts the candidate maps when ``count``
-    and prints the progress line. Returns the result, the visit's facts as
-    kept, and whether the trace was split."""
+    and prints the progress line. With ``settle``, the visits it settles
+    keep their choices (bridge.abduce.settle), released when no map explains
+    the visit under them. Returns the result, the visit's facts as kept,
+    and whether the trace was split."""
     v = part.visits()[0]
+    if settle is not None:
+        hold(settle, abducer)
     result = add_visit_closed(abducer, part)
     split = False
     if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
         result, part = _repair_appearance(abducer, part, so_far, out)
     if result.map is None:
-        result = open_passes(abducer, v, out)
+        result = _open_passes_settled(abducer, v, settle, out)
     for back in range(min(REVISIT_BACK, len(abducer.visits))):
         result = open_for_revisit(abducer, abducer.visits[-1 - back], result, out)
     if result.map is None and part.travels:
@@ -64,6 +70,8 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         result = abducer.cut(v)
         part = dataclasses.replace(part, travels=[], lengths=[])
         split = True
+    if settle is not None:
+        observe(settle, result, abducer.visits)
     _count(abducer, result, count, cap)
     if out:
         topo = result.map
@@ -72,6 +80,7 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         else:
             more = "+" if result.capped else ""
             wrong = f", {len(topo.misperceived)} misperceived" if topo.misperceived else ""
+            wrong += f", settled to visit {settle.upto}" if settle is not None and settle.upto >= 0 else ""
             step_line(out, f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
                            f"{topo.num_segments} segments{wrong}, candidates {result.candidates}{more}"
                            + ("" if result.unique else " (preferred map not unique)"))
@@ -145,6 +154,27 @@ def open_passes(abducer: IncrementalAbducer, visit: int, out: TextIO | None = No
     return abducer.preferred()
 
 
+def _open_passes_settled(abducer: IncrementalAbducer, visit: int, settle: Settle | None,
+                         out: TextIO | None) -> Result:
+    """:func:`open_passes` under the settled past; when even that leaves no
+    map, the travels it opened are closed again and the settled past is
+    released (bridge.abduce.settle.release: first the window before it, then
+    all of it) before opening passes again."""
+    closed = _closed_travels(abducer)
+    result = open_passes(abducer, visit, out)
+    while result.map is None and settle is not None and abducer.assumptions:
+        for u in closed:
+            abducer.assign(_closed(u), True)
+        upto = release(settle, abducer, visit)
+        if out:
+            print(f"visit {visit}: no map with the settled past; now settled to visit {upto}"
+                  if upto >= 0 else f"visit {visit}: no map with the settled past; released it", file=out)
+        result = abducer.preferred()
+        if result.map is None:
+            result = open_passes(abducer, visit, out)
+    return result
+
+
 def unrecognised(result: Result, visit: int) -> bool:
     """The preferred map says ``visit`` is a revisit it did not recognise (P2/P4)."""
     return any(m.visit == visit and m.kind == "unrecognised" for m in result.map.misperceived)
@@ -216,7 +246,7 @@ def _reopen(abducer: IncrementalAbducer, visit: int, result: Result, tries: list
 
 
 def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequence[tuple[int, int]] = (),
-                   out: TextIO | None = None) -> Result:
+                   out: TextIO | None = None, settle: Settle | None = None) -> Result:
     """After the last visit: every visit the preferred map still leaves an
     unrecognised revisit (P2/P4), and with SWEEP_PAIRS every later visit of a
     ``coincide`` pair (U, T) that the map keeps apart from U, earliest first,
@@ -226,7 +256,9 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
     coincides with). Online, the travel out of a revisit is closed before a
     later visit shows that a place was passed on it; of Intel's kept-apart
     revisits, one opened travel next to the revisit is what most forced
-    merges need (docs/results/real-logs.md (session 7)). A no-op without positions."""
+    merges need (docs/results/real-logs.md (session 7)). A no-op without
+    positions. With ``settle``, each revisit is tried with the visits
+    further than the settle window from it held as the map has them."""
     if result.map is None:
         return result
     partners: dict[int, set[int]] = {}
@@ -246,6 +278,8 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
         closed = set(_closed_travels(abducer))
         near = [u for u in (visit, visit + 1) if u in closed]
         tries = [[u] for u in near] + ([near] if len(near) == 2 else [])
+        if settle is not None:
+            hold_around(abducer, result, visit, settle.window)
         result = _reopen(abducer, visit, result, tries, lambda tried, v=visit: recognised(tried, v), out)
     return result
 
@@ -253,16 +287,17 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
                   consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
                   on_step: Callable[[int, Result], None] | None = None,
-                  stop: Callable[[], str] | None = None) -> OnlineRun:
+                  stop: Callable[[], str] | None = None, settle: Settle | None = None) -> OnlineRun:
     """Add each visit's facts in turn; after each, the preferred map and (when
     ``count``) the candidate count. A visit no map explains starts a new trace.
     ``stop``, asked after each visit, returns why to stop early (a signal) or
-    "": the run then ends there, with ``interrupted`` set."""
+    "": the run then ends there, with ``interrupted`` set. ``settle``: settle
+    the past (bridge.abduce.settle; None, the default: every visit stays free)."""
     abducer = IncrementalAbducer(consts)
     run = OnlineRun()
     for part in visits:
         result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out,
-                                               so_far=run.obs)
+                                               so_far=run.obs, settle=settle)
         v = part.visits()[0]
         if split:
             run.cuts.append(v)
@@ -276,7 +311,7 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         if run.interrupted:
             break
     if SWEEP and run.result is not None and not run.interrupted:
-        _sweep_end(abducer, run, count, cap, out)
+        _sweep_end(abducer, run, count, cap, out, settle)
     return run
 
 
@@ -287,10 +322,10 @@ SWEEP_PAIRS = True
 
 
 def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: int,
-               out: TextIO | None) -> None:
+               out: TextIO | None, settle: Settle | None = None) -> None:
     """The last visit's result after :func:`sweep_revisits`, recounted when it changed."""
     before = run.result
-    result = sweep_revisits(abducer, before, run.obs.coincides, out)
+    result = sweep_revisits(abducer, before, run.obs.coincides, out, settle)
     if result is before:
         return
     _count(abducer, result, count, cap)

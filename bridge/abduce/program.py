@@ -88,7 +88,11 @@ def load_program(ctl: clingo.Control, *, online: bool, extra: str = "") -> None:
 
 #: What the decoder reads (misperception.lp also shows misperceived/2, and
 #: mp_node/4: the dstates of a visit whose star is aligned by a fragment).
-SHOW = "#show at_place/3. #show src/4. #show dst/4. #show mp_node/4."
+#: The choices misperception.lp adds are shown too (the online driver's
+#: settled past, bridge.abduce.settle, holds them fixed); showing them
+#: changes no answer set and no count.
+SHOW = ("#show at_place/3. #show src/4. #show dst/4. #show mp_node/4. "
+        "#show mp_choice/2. #show mp_depart/2. #show mp_arrive/2. #show mp_passed/1.")
 
 
 def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = ()) -> clingo.Control:

@@ -161,6 +161,8 @@ class Result:
     priority: tuple[int, ...] = ()          # the priority of each cost level
     candidates: int | None = None
     capped: bool = False
+    #: The true choice atoms of the preferred model (abducer.CHOICE_NAMES).
+    chosen: frozenset = field(default_factory=frozenset, compare=False, repr=False)
 
     @property
     def satisfiable(self) -> bool:
@@ -186,7 +188,8 @@ class Decoder:
     def _parts(self, s: clingo.Symbol) -> tuple[str, tuple[int, ...]]:
         got = self._read.get(s)
         if got is None:
-            got = (s.name, tuple(x.number for x in s.arguments) if s.name != "misperceived" else ())
+            got = (s.name, tuple(x.number for x in s.arguments)
+                   if s.name not in ("misperceived", "mp_choice") else ())
             self._read[s] = got
         return got
 

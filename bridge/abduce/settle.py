@@ -1,0 +1,126 @@
+"""The settled past: an online step whose cost does not grow with the log.
+
+With misperception on, every online step re-optimises the explanation of
+*every* visit so far: each visit's choice (a new place, an earlier place
+under a rotation, or a misperception alternative: causal.lp's choice,
+misperception.lp's ``mp_choice``, ``mp_depart``, ``mp_arrive``,
+``mp_passed``) stays free, so the proof that no explanation with fewer
+misread items exists grows with the number of items the map carries
+(Intel with the crossed-doors rule: 4-40 s a step from visit 55 on, 40
+items; docs/results/issue11-session9.md).
+
+A visit older than ``window`` visits whose choices have been the same in
+the preferred map of the last ``stable`` steps is *settled*: later solves
+take its choices as assumptions (every ground choice atom of that visit
+true or false as that map had it), so they search only the recent visits.
+Settling is a contiguous prefix (visits 0..S), so it is said in one line.
+A step whose facts leave no map under the settled past releases it (the
+step is solved with the whole past free, as without settling) and the
+run says so; later steps settle again. Only the online driver settles:
+the encoding, single-shot solving and ``solve`` are unchanged, and with
+``Settle`` off (None) the online driver is as before. The preferred map
+of a settled run is optimal *given the settled choices*, not necessarily
+the optimum of the whole log; the candidate count is the count under them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import clingo
+
+from bridge.abduce.abducer import CHOICE_NAMES, Assumptions, IncrementalAbducer
+from bridge.abduce.topomap import Result
+
+
+@dataclass
+class Settle:
+    """When a visit's choices are settled: older than ``window`` visits
+    behind the latest, and the same in the preferred map of the last
+    ``stable`` steps."""
+
+    window: int = 20
+    stable: int = 3
+    #: visit -> (its true choice atoms, steps they have stayed the same)
+    seen: dict[int, tuple[frozenset, int]] = field(default_factory=dict)
+    upto: int = -1          # the settled prefix: visits 0..upto
+    releases: list[int] = field(default_factory=list)   # steps that released it
+
+
+def _by_visit(chosen: frozenset) -> dict[int, frozenset]:
+    """The true choice atoms of a model, by the visit (first argument) they are about."""
+    out: dict[int, set] = {}
+    for s in chosen:
+        out.setdefault(s.arguments[0].number, set()).add(s)
+    return {v: frozenset(a) for v, a in out.items()}
+
+
+def observe(settle: Settle, result: Result, visits: list[int]) -> None:
+    """Record the preferred map after a step: how long each visit's choices
+    have stayed as they are."""
+    if result.map is None:
+        return
+    now = _by_visit(result.chosen)
+    for v in visits:
+        mine = now.get(v, frozenset())
+        before = settle.seen.get(v)
+        settle.seen[v] = (mine, before[1] + 1 if before and before[0] == mine else 1)
+
+
+def settled_prefix(settle: Settle, visits: list[int]) -> int:
+    """The last visit of the longest prefix of ``visits`` that may be settled
+    (older than the window, stable long enough), or -1."""
+    upto = -1
+    if len(visits) <= settle.window:
+        return upto
+    for v in visits[:len(visits) - settle.window]:
+        if settle.seen.get(v, (None, 0))[1] < settle.stable:
+            break
+        upto = v
+    return upto
+
+
+def choice_literals(ctl: clingo.Control, chosen: dict[int, frozenset],
+                    fixed: set[int]) -> Assumptions:
+    """Every ground choice atom of the visits ``fixed``, true when ``chosen``
+    (by visit) has it, else false."""
+    lits: Assumptions = []
+    for sig in ctl.symbolic_atoms.signatures:
+        name, arity, positive = sig
+        if name not in CHOICE_NAMES or not positive:
+            continue
+        for atom in ctl.symbolic_atoms.by_signature(name, arity):
+            v = atom.symbol.arguments[0].number
+            if v in fixed:
+                lits.append((atom.symbol, atom.symbol in chosen.get(v, frozenset())))
+    return lits
+
+
+def hold(settle: Settle, abducer: IncrementalAbducer) -> int:
+    """Before a step's solve: set the abducer's assumptions to the settled
+    prefix's choices (each visit's as recorded). Returns its last visit, -1 for none."""
+    settle.upto = settled_prefix(settle, abducer.visits)
+    fixed = {v for v in abducer.visits if v <= settle.upto}
+    chosen = {v: settle.seen[v][0] for v in fixed}
+    abducer.assumptions = choice_literals(abducer._ctl, chosen, fixed) if fixed else []  # noqa: SLF001
+    return settle.upto
+
+
+def release(settle: Settle, abducer: IncrementalAbducer, visit: int) -> int:
+    """No map under the settled past: settle a window less of it (all of it
+    when that is nothing). Returns the new settled prefix's last visit, -1
+    when everything is free."""
+    settle.releases.append(visit)
+    keep = [v for v in abducer.visits if v <= settle.upto - settle.window]
+    settle.upto = keep[-1] if keep else -1
+    fixed = set(keep)
+    chosen = {v: settle.seen[v][0] for v in fixed}
+    abducer.assumptions = choice_literals(abducer._ctl, chosen, fixed) if fixed else []  # noqa: SLF001
+    return settle.upto
+
+
+def hold_around(abducer: IncrementalAbducer, result: Result, visit: int, window: int) -> None:
+    """For the end sweep: every visit further than ``window`` from ``visit``
+    fixed to ``result``'s choices (always satisfiable: ``result`` is a model),
+    the visits around it free."""
+    fixed = {v for v in abducer.visits if abs(v - visit) > window}
+    abducer.assumptions = choice_literals(abducer._ctl, _by_visit(result.chosen), fixed)  # noqa: SLF001
