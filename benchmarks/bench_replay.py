@@ -33,6 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bridge.abduce import online  # noqa: E402
+from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -98,14 +99,17 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
           misperception: bool = True, detector: str = "lpm", position: bool = True,
-          consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None) -> list[str]:
+          consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None,
+          settle: Settle | None | bool = None) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records, truth = read_log(log, drift)
+    if isinstance(settle, Settle):      # a fresh one per log: it records the run
+        settle = Settle(settle.window, settle.stable)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
-                             config=with_crossed(DETECTORS[detector], crossed), consts=consts)
+                             config=with_crossed(DETECTORS[detector], crossed), consts=consts, settle=settle)
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -219,7 +223,12 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
+    ap.add_argument("--settle", metavar="W,K|off|default", default="default",
+                    help="the online abducer settles visits older than W visits, stable K steps "
+                         "(bridge.abduce.settle); default: as replay")
     args = ap.parse_args(argv)
+    settle = (None if args.settle == "default" else False if args.settle == "off"
+              else Settle(*map(int, args.settle.split(","))))
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
@@ -233,7 +242,7 @@ def main(argv=None) -> int:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
                         {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
-                        args.drift)
+                        args.drift, settle)
         if args.drift is not None:
             row[0] += f" + drift seed {args.drift}"
         print("| " + " | ".join(row) + " |", flush=True)

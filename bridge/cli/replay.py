@@ -66,7 +66,8 @@ def run_replay(args: argparse.Namespace) -> int:
             rep = replay_records(records, cap=args.count_cap, out=out, stop=stop.reason,
                                  progress=lambda line: print(line, file=out, flush=True),
                                  misperception=args.misperception == "on",
-                                 position=args.position == "on", config=DETECTORS[args.detector])
+                                 position=args.position == "on", config=DETECTORS[args.detector],
+                                 settle=None if args.settle is None else args.settle == "on")
     except PerceptionError as exc:
         finish(out)
         print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
@@ -153,4 +154,8 @@ def register(sub) -> None:
                    help="the visits' positions as facts, used by the abducer (asp/position.lp: far-apart "
                         "visits are two places, a new place where an earlier visit stood costs, more when "
                         "their scans coincide (P4); default on)")
+    p.add_argument("--settle", choices=["on", "off"], default=None,
+                   help="the online abducer holds the choices of visits older than a window that stayed "
+                        "the same for a few steps, released when no map explains a visit under them "
+                        "(bridge.abduce.settle; default: bridge.replay.replay.SETTLE)")
     p.set_defaults(run=run_replay)

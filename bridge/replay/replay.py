@@ -18,6 +18,7 @@ import time
 from typing import Callable, NamedTuple
 
 from bridge.abduce.online import OnlineRun, abduce_online
+from bridge.abduce.settle import Settle
 from bridge.facts.errors import describe_errors
 from bridge.facts.schema import TRAVEL_LAWS, Coincide, Observations, Position, Travel, TravelLength
 from bridge.facts.validate import validate
@@ -92,11 +93,15 @@ def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
     return consts
 
 
+#: Whether replay settles the past online (bridge.abduce.settle) unless told.
+SETTLE = False
+
+
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
                    stop: Callable[[], str] | None = None, misperception: bool = True,
                    position: bool = True, config: SegmentConfig = SegmentConfig(),
-                   consts: dict[str, int] | None = None) -> Replay:
+                   consts: dict[str, int] | None = None, settle: Settle | None | bool = None) -> Replay:
     """Segment a log's records, check the facts (PerceptionError when they break SPEC
     section 1) and abduce the map online, timing each step; ``stop``, asked after
     each visit, returns why to stop early (a signal) or "". ``misperception``: the
@@ -105,7 +110,9 @@ def replay_records(records, *, cap: int, out=None,
     visits' positions are facts and the abducer uses them (asp/position.lp:
     far-apart visits are two places, a new place where an earlier visit stood
     is a revisit not recognised). ``config``: perception's segmentation
-    (perception.segment.DETECTORS). ``consts``: more encoding constants (-c)."""
+    (perception.segment.DETECTORS). ``consts``: more encoding constants (-c).
+    ``settle``: the online abducer settles the past (bridge.abduce.settle):
+    a Settle, True (its defaults), False, or None (SETTLE)."""
     start = time.perf_counter()
     seg = segment_run(records, config)
     segment_s = time.perf_counter() - start
@@ -122,8 +129,10 @@ def replay_records(records, *, cap: int, out=None,
         now = time.perf_counter()
         steps.append(now - last[0])
         last[0] = now
+    settle = SETTLE if settle is None else settle
+    settle = Settle() if settle is True else settle or None
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
-                       stop=stop, consts={**replay_consts(misperception, position), **(consts or {})})
+                       stop=stop, settle=settle, consts={**replay_consts(misperception, position), **(consts or {})})
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
