@@ -105,7 +105,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     path = LOGS_DIR / log
     records, truth = read_log(log, drift)
     if isinstance(settle, Settle):      # a fresh one per log: it records the run
-        settle = Settle(settle.window, settle.stable)
+        settle = Settle(settle.window, settle.stable, settle.opt_strategy)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
@@ -223,12 +223,13 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
-    ap.add_argument("--settle", metavar="W,K|off|default", default="default",
-                    help="the online abducer settles visits older than W visits, stable K steps "
+    ap.add_argument("--settle", metavar="W,K[,STRATEGY]|off|default", default="default",
+                    help="the online abducer settles visits older than W visits, stable K steps, "
+                         "solving with clasp's opt-strategy STRATEGY (usc) "
                          "(bridge.abduce.settle); default: as replay")
     args = ap.parse_args(argv)
     settle = (None if args.settle == "default" else False if args.settle == "off"
-              else Settle(*map(int, args.settle.split(","))))
+              else Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")]))
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")

@@ -87,7 +87,8 @@ def main(argv=None) -> int:
     ap.add_argument("--from", dest="start", type=int, default=0)
     ap.add_argument("--stop-after", type=float, default=None)
     ap.add_argument("--count", action="store_true", help="count candidates as replay does (cap 1000)")
-    ap.add_argument("--settle", metavar="W,K", help="settle the past: window W visits, stable K steps")
+    ap.add_argument("--settle", metavar="W,K[,STRATEGY]",
+                    help="settle the past: window W visits, stable K steps (opt-strategy, default usc)")
     ap.add_argument("--write", metavar="LOG", help="write the facts of a develop log and stop")
     ap.add_argument("--crossed", choices=["on", "off"], default="off")
     ap.add_argument("--out", default="out/profile", help="folder for --write")
@@ -105,7 +106,8 @@ def main(argv=None) -> int:
         make = abducer_mod.make_control
         abducer_mod.make_control = lambda c, extra=(): make(c, [*extra, *args.clingo])
     abd = IncrementalAbducer(consts)
-    settle = Settle(*map(int, args.settle.split(","))) if args.settle else None
+    settle = (Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")])
+              if args.settle else None)
     total, slow = [], 0
     for v in obs.visits():
         timer.phase.clear()

@@ -40,6 +40,10 @@ class Settle:
 
     window: int = 20
     stable: int = 3
+    #: clasp's optimisation strategy for the settled run's solves (core-guided
+    #: "usc" proves the fewest misread items far faster than the default
+    #: branch-and-bound "bb" on the develop logs; the same optima)
+    opt_strategy: str = "usc"
     #: visit -> (its true choice atoms, steps they have stayed the same)
     seen: dict[int, tuple[frozenset, int]] = field(default_factory=dict)
     upto: int = -1          # the settled prefix: visits 0..upto
@@ -97,7 +101,9 @@ def choice_literals(ctl: clingo.Control, chosen: dict[int, frozenset],
 
 def hold(settle: Settle, abducer: IncrementalAbducer) -> int:
     """Before a step's solve: set the abducer's assumptions to the settled
-    prefix's choices (each visit's as recorded). Returns its last visit, -1 for none."""
+    prefix's choices (each visit's as recorded) and its optimisation
+    strategy. Returns the prefix's last visit, -1 for none."""
+    abducer._ctl.configuration.solver.opt_strategy = settle.opt_strategy  # noqa: SLF001
     settle.upto = settled_prefix(settle, abducer.visits)
     fixed = {v for v in abducer.visits if v <= settle.upto}
     chosen = {v: settle.seen[v][0] for v in fixed}
