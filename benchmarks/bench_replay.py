@@ -105,7 +105,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     path = LOGS_DIR / log
     records, truth = read_log(log, drift)
     if isinstance(settle, Settle):      # a fresh one per log: it records the run
-        settle = Settle(settle.window, settle.stable, settle.opt_strategy)
+        settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
@@ -223,9 +223,9 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
-    ap.add_argument("--settle", metavar="W,K[,STRATEGY]|off|default", default="default",
+    ap.add_argument("--settle", metavar="W,K[,STRATEGY[,SWEEP]]|off|default", default="default",
                     help="the online abducer settles visits older than W visits, stable K steps, "
-                         "solving with clasp's opt-strategy STRATEGY (usc) "
+                         "solving with clasp's opt-strategy STRATEGY (bb), the end sweep freeing SWEEP visits around a revisit "
                          "(bridge.abduce.settle); default: as replay")
     args = ap.parse_args(argv)
     settle = (None if args.settle == "default" else False if args.settle == "off"

@@ -88,7 +88,7 @@ def main(argv=None) -> int:
     ap.add_argument("--stop-after", type=float, default=None)
     ap.add_argument("--count", action="store_true", help="count candidates as replay does (cap 1000)")
     ap.add_argument("--settle", metavar="W,K[,STRATEGY]",
-                    help="settle the past: window W visits, stable K steps (opt-strategy, default usc)")
+                    help="settle the past: window W visits, stable K steps (opt-strategy, default bb)")
     ap.add_argument("--write", metavar="LOG", help="write the facts of a develop log and stop")
     ap.add_argument("--crossed", choices=["on", "off"], default="off")
     ap.add_argument("--out", default="out/profile", help="folder for --write")

@@ -40,10 +40,13 @@ class Settle:
 
     window: int = 20
     stable: int = 3
-    #: clasp's optimisation strategy for the settled run's solves (core-guided
-    #: "usc" proves the fewest misread items far faster than the default
-    #: branch-and-bound "bb" on the develop logs; the same optima)
-    opt_strategy: str = "usc"
+    #: clasp's optimisation strategy for the run's solves: "bb" (clasp's
+    #: default, branch and bound) or "usc" (core-guided: with nothing settled
+    #: it proved develop Intel's optima (crossed doors) in half the time, the
+    #: same optima; settled, the replay was no faster: 167 s against 145 s)
+    opt_strategy: str = "bb"
+    #: the end sweep frees the visits this close to the revisit it tries
+    sweep_window: int = 5
     #: visit -> (its true choice atoms, steps they have stayed the same)
     seen: dict[int, tuple[frozenset, int]] = field(default_factory=dict)
     upto: int = -1          # the settled prefix: visits 0..upto
