@@ -27,12 +27,19 @@ class Drift(NamedTuple):
     """heading_deg_per_m: heading bias per metre driven (degrees, counter-clockwise).
     length_scale: every step's length is multiplied by this.
     noise_deg_per_m: standard deviation of a step's heading noise per square root of metre.
-    seed: the noise's seed."""
+    seed: the noise's seed.
+    turn_scale: every step's turn is multiplied by this (wheel odometry misjudges turns)."""
 
     heading_deg_per_m: float = 0.05
     length_scale: float = 1.01
     noise_deg_per_m: float = 0.3
     seed: int = 0
+    turn_scale: float = 1.0
+
+
+#: A harder proxy (session 9, perception.scanmatch): a heading bias ten times the
+#: default's, 3 % long steps, noise three times the default's, turns 2 % too large.
+STRONG = Drift(heading_deg_per_m=0.5, length_scale=1.03, noise_deg_per_m=1.0, turn_scale=1.02)
 
 
 def drifted(records, drift: Drift = Drift()):
@@ -47,7 +54,7 @@ def drifted(records, drift: Drift = Drift()):
         c, s = math.cos(p.theta), math.sin(p.theta)
         dx, dy = q.x - p.x, q.y - p.y
         fwd, side = c * dx + s * dy, -s * dx + c * dy          # the step in the robot's frame
-        turn = float(wrap_angle(q.theta - p.theta))
+        turn = float(wrap_angle(q.theta - p.theta)) * drift.turn_scale
         step = math.hypot(fwd, side)
         turn += math.radians(drift.heading_deg_per_m * step
                              + drift.noise_deg_per_m * math.sqrt(step) * rng.standard_normal())

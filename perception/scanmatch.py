@@ -1,0 +1,316 @@
+"""Scan matching: correct a log's drifting odometry poses from its own scans (issue 11).
+
+Perception builds its occupancy grids and stars from the log's poses; with raw
+wheel odometry (headings and lengths drift) the scans of one place smear. This
+module re-estimates every pose, scan by scan, by matching the scan against a
+*local map* of the latest keyframe scans, with the odometry increment as the
+prior:
+
+1. The prior of scan k is the corrected pose of scan k-1 moved by the log's
+   own increment from pose k-1 to pose k (what the wheels said).
+2. The scan's beam ends (returns within ``max_range_m``, thinned to one per
+   ``voxel_m`` cell) are matched to the local map by point-to-line ICP: each
+   beam end is paired with its nearest map point within a shrinking radius,
+   and the residual is its distance along that map point's normal (a wall
+   constrains only across itself). Each Gauss-Newton step minimises these
+   residuals (Huber-weighted, so people and glass count less) plus the prior
+   (the odometry increment, with a spread that grows with the step), so a
+   direction the walls do not constrain, along a featureless corridor, stays
+   where the odometry put it instead of jumping.
+3. A match is kept only when enough beam ends agree with the map and the
+   correction is plausible for one step; otherwise the prior is kept (the
+   scan is "unmatched": odometry alone, as without this module).
+4. The scan becomes a keyframe of the local map when the robot moved
+   ``keyframe_m`` or turned ``keyframe_deg`` since the last one; the map holds
+   the latest ``map_keyframes`` keyframes (their beam ends and normals, at
+   their corrected poses).
+
+Loops are not closed here: the corrected trajectory still drifts, slowly; the
+topological abducer closes the big loops. What this gives is right local
+geometry. Deterministic (no randomness; numpy and scipy's cKDTree). Metres and
+radians, the log's frame (the first pose is kept). Imports nothing from sim
+or bridge.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import NamedTuple, Sequence
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from perception.angles import wrap_angle
+from perception.lpm import Pose
+
+
+class MatchConfig(NamedTuple):
+    """min_range_m / max_range_m: beam ends used (far ends are sparse and noisy).
+    voxel_m: one beam end per cell of this side (near walls would dominate otherwise).
+    normal_gap_m: neighbouring beam ends farther apart than this give no wall direction.
+    map_keyframes: keyframes in the local map; keyframe_m / keyframe_deg: motion since
+        the last keyframe that makes a scan a keyframe.
+    iterations: most Gauss-Newton steps; pair_m: the pairing radius, first and last
+        (halved each step down to the last; then steps until the pose settles); huber_m: residuals beyond this count linearly.
+    hit_sigma_m: the spread of a residual (weights the data against the prior).
+    prior_m, prior_m_per_m: the prior's positional spread, fixed and per metre stepped;
+    prior_deg, prior_deg_per_m, prior_deg_per_deg: its heading spread, fixed, per
+        metre stepped and per degree turned.
+    min_inliers: least share of beam ends within inlier_m of the map for a match.
+    max_shift_m / max_turn_deg: a match moving the prior farther than this is refused."""
+
+    min_range_m: float = 0.1
+    max_range_m: float = 20.0
+    voxel_m: float = 0.05
+    normal_gap_m: float = 0.3
+    map_keyframes: int = 24
+    keyframe_m: float = 0.3
+    keyframe_deg: float = 10.0
+    iterations: int = 15
+    pair_m: tuple[float, float] = (0.5, 0.15)
+    huber_m: float = 0.05
+    hit_sigma_m: float = 0.05
+    prior_m: float = 0.02
+    prior_m_per_m: float = 0.1
+    prior_deg: float = 0.5
+    prior_deg_per_m: float = 2.0
+    prior_deg_per_deg: float = 0.05
+    min_inliers: float = 0.3
+    inlier_m: float = 0.1
+    max_shift_m: float = 0.5
+    max_turn_deg: float = 10.0
+
+
+class MatchReport(NamedTuple):
+    """scans: records read; matched: scans whose match was kept (the rest kept the prior);
+    step_shift_mean_m / step_shift_max_m, step_turn_mean_deg / step_turn_max_deg: how far
+        matching moved each scan from its prior (the odometry increment);
+    moved_mean_m / moved_max_m, turned_mean_deg / turned_max_deg: how far each output
+        pose lies from the log's pose (accumulated corrections);
+    seconds: the matcher's own time."""
+
+    scans: int
+    matched: int
+    step_shift_mean_m: float
+    step_shift_max_m: float
+    step_turn_mean_deg: float
+    step_turn_max_deg: float
+    moved_mean_m: float
+    moved_max_m: float
+    turned_mean_deg: float
+    turned_max_deg: float
+    seconds: float
+
+    def line(self) -> str:
+        """One line for a user."""
+        return (f"scan matching: {self.matched} of {self.scans} scans matched in {self.seconds:.1f} s; "
+                f"per scan moved {100 * self.step_shift_mean_m:.1f} cm / {self.step_turn_mean_deg:.2f} deg "
+                f"on average (max {100 * self.step_shift_max_m:.0f} cm / {self.step_turn_max_deg:.1f} deg) "
+                f"from the odometry step; poses moved {self.moved_mean_m:.2f} m / {self.turned_mean_deg:.1f} deg "
+                f"on average (max {self.moved_max_m:.2f} m / {self.turned_max_deg:.1f} deg) from the log's")
+
+
+# --- poses as (x, y, theta) arrays -------------------------------------------------
+
+def relative(a, b) -> np.ndarray:
+    """Pose b in the frame of pose a."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy, float(wrap_angle(b[2] - a[2]))])
+
+
+def compose(a, rel) -> np.ndarray:
+    """Pose a moved by ``rel`` (given in a's frame)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return np.array([a[0] + c * rel[0] - s * rel[1], a[1] + s * rel[0] + c * rel[1],
+                     float(wrap_angle(a[2] + rel[2]))])
+
+
+def transform(points: np.ndarray, pose) -> np.ndarray:
+    """Points (N x 2) of a robot frame, in the world frame of ``pose``."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return points @ np.array([[c, s], [-s, c]]) + np.array([pose[0], pose[1]])
+
+
+# --- a scan's beam ends and wall directions -------------------------------------------
+
+def scan_points(scan, config: MatchConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Beam ends (N x 2, robot frame), thinned to one per voxel, and their wall normals
+    (N x 2, unit; NaN where too few ends lie near to tell a wall's direction)."""
+    r = np.asarray(scan.ranges, dtype=float)
+    ok = np.isfinite(r) & (r < scan.max_range) & (r >= config.min_range_m) & (r <= config.max_range_m)
+    a = np.asarray(scan.angles, dtype=float)[ok]
+    pts = np.column_stack((r[ok] * np.cos(a), r[ok] * np.sin(a)))
+    cells = np.floor(pts / config.voxel_m).astype(np.int64)
+    _, first = np.unique(cells, axis=0, return_index=True)
+    pts = pts[np.sort(first)]
+    return pts, wall_normals(pts, config.normal_gap_m)
+
+
+def wall_normals(pts: np.ndarray, radius: float, k: int = 8) -> np.ndarray:
+    """Each point's wall normal: the least spread direction of its nearest points within
+    ``radius`` (at least 3, lying along a line); NaN where there is no such wall."""
+    normals = np.full_like(pts, np.nan)
+    if len(pts) < 3:
+        return normals
+    dist, idx = cKDTree(pts).query(pts, k=min(k, len(pts)), distance_upper_bound=radius)
+    near = np.isfinite(dist)
+    count = near.sum(axis=1)
+    nb = pts[np.minimum(idx, len(pts) - 1)] * near[..., None]
+    mean = nb.sum(axis=1) / count[:, None]
+    d = (pts[np.minimum(idx, len(pts) - 1)] - mean[:, None, :]) * near[..., None]
+    sxx, syy, sxy = (d[..., 0] ** 2).sum(1), (d[..., 1] ** 2).sum(1), (d[..., 0] * d[..., 1]).sum(1)
+    angle = 0.5 * np.arctan2(2 * sxy, sxx - syy)          # the direction of most spread
+    spread = np.hypot(sxx - syy, 2 * sxy)
+    lam_min, lam_max = (sxx + syy - spread) / 2, (sxx + syy + spread) / 2
+    line = (count >= 3) & (lam_min <= 0.05 * np.maximum(lam_max, 1e-12))
+    normals[line] = np.column_stack((-np.sin(angle[line]), np.cos(angle[line])))
+    return normals
+
+
+def rotate(vectors: np.ndarray, theta: float) -> np.ndarray:
+    c, s = math.cos(theta), math.sin(theta)
+    return vectors @ np.array([[c, s], [-s, c]])
+
+
+# --- the local map --------------------------------------------------------------
+
+class LocalMap:
+    """Beam ends with wall normals of the latest keyframes, in the corrected frame."""
+
+    def __init__(self, config: MatchConfig):
+        self.config = config
+        self.frames: list[tuple[np.ndarray, np.ndarray]] = []
+        self.last_pose: np.ndarray | None = None
+        self.points = np.zeros((0, 2))
+        self.normals = np.zeros((0, 2))
+        self.tree: cKDTree | None = None
+
+    def wants(self, pose: np.ndarray) -> bool:
+        """Is a scan at ``pose`` a new keyframe (far enough from the last one)?"""
+        if self.last_pose is None:
+            return True
+        step = relative(self.last_pose, pose)
+        return (math.hypot(step[0], step[1]) >= self.config.keyframe_m
+                or abs(step[2]) >= math.radians(self.config.keyframe_deg))
+
+    def add(self, points: np.ndarray, normals: np.ndarray, pose: np.ndarray) -> None:
+        """Add a scan's beam ends at ``pose`` (only those with a wall direction)."""
+        has = np.isfinite(normals[:, 0])
+        self.frames.append((transform(points[has], pose), rotate(normals[has], pose[2])))
+        self.frames = self.frames[-self.config.map_keyframes:]
+        self.last_pose = pose
+        self.points = np.concatenate([f[0] for f in self.frames])
+        self.normals = np.concatenate([f[1] for f in self.frames])
+        self.tree = cKDTree(self.points) if len(self.points) else None
+
+
+# --- matching one scan ------------------------------------------------------------
+
+def prior_information(step: np.ndarray, config: MatchConfig) -> np.ndarray:
+    """Inverse variances (x, y, theta) of the odometry prior for one step."""
+    dist = math.hypot(step[0], step[1])
+    sigma_m = config.prior_m + config.prior_m_per_m * dist
+    sigma_deg = (config.prior_deg + config.prior_deg_per_m * dist
+                 + config.prior_deg_per_deg * abs(math.degrees(step[2])))
+    return np.array([sigma_m ** -2, sigma_m ** -2, math.radians(sigma_deg) ** -2])
+
+
+def icp(points: np.ndarray, local: LocalMap, prior: np.ndarray, info: np.ndarray,
+        config: MatchConfig) -> np.ndarray:
+    """Point-to-line Gauss-Newton from the prior: the pose minimising the Huber-weighted
+    distances of the beam ends to the map's walls plus the prior's term."""
+    pose = prior.copy()
+    inv_var = config.hit_sigma_m ** -2
+    first, last = config.pair_m
+    for it in range(config.iterations):
+        radius = max(last, first * 0.5 ** it)
+        world = transform(points, pose)
+        dist, idx = local.tree.query(world, distance_upper_bound=radius)
+        paired = np.isfinite(dist)
+        if paired.sum() < 3:
+            break
+        q, n = world[paired], local.normals[idx[paired]]
+        resid = np.einsum("ij,ij->i", n, q - local.points[idx[paired]])
+        arm = q - pose[:2]
+        jac = np.column_stack((n[:, 0], n[:, 1], n[:, 1] * arm[:, 0] - n[:, 0] * arm[:, 1]))
+        weight = inv_var * np.minimum(1.0, config.huber_m / np.maximum(np.abs(resid), 1e-9))
+        off = pose - prior
+        off[2] = wrap_angle(off[2])
+        hessian = (jac * weight[:, None]).T @ jac + np.diag(info)
+        gradient = jac.T @ (weight * resid) + info * off
+        delta = -np.linalg.solve(hessian, gradient)
+        pose = pose + delta
+        pose[2] = wrap_angle(pose[2])
+        if abs(delta[0]) + abs(delta[1]) < 1e-3 and abs(delta[2]) < 1e-3 and radius == last:
+            break
+    return pose
+
+
+def inlier_share(points: np.ndarray, local: LocalMap, pose: np.ndarray, config: MatchConfig) -> float:
+    """Share of the beam ends within ``inlier_m`` of a map point at ``pose``."""
+    dist, _ = local.tree.query(transform(points, pose), distance_upper_bound=config.inlier_m)
+    return float(np.isfinite(dist).mean()) if len(points) else 0.0
+
+
+def match_one(points: np.ndarray, local: LocalMap, prior: np.ndarray, step: np.ndarray,
+              config: MatchConfig) -> tuple[np.ndarray, bool]:
+    """The scan's corrected pose and whether the match was kept (else the prior)."""
+    if local.tree is None or len(points) < 10:
+        return prior, False
+    pose = icp(points, local, prior, prior_information(step, config), config)
+    shift = math.hypot(pose[0] - prior[0], pose[1] - prior[1])
+    turn = abs(float(wrap_angle(pose[2] - prior[2])))
+    if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg)
+            or inlier_share(points, local, pose, config) < config.min_inliers):
+        return prior, False
+    return pose, True
+
+
+# --- the whole log --------------------------------------------------------------
+
+def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchConfig()
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Corrected poses (N x 3) of a run's scans, and which scans were matched (N, bool)."""
+    n = len(poses)
+    out = np.zeros((n, 3))
+    matched = np.zeros(n, dtype=bool)
+    if n == 0:
+        return out, matched
+    local = LocalMap(config)
+    out[0] = np.asarray(poses[0][:3], dtype=float)
+    for k in range(n):
+        points, normals = scan_points(scans[k], config)
+        if k > 0:
+            step = relative(poses[k - 1], poses[k])
+            prior = compose(out[k - 1], step)
+            out[k], matched[k] = match_one(points, local, prior, step, config)
+        if local.wants(out[k]):
+            local.add(points, normals, out[k])
+    return out, matched
+
+
+def scan_matched(records, config: MatchConfig = MatchConfig()):
+    """The records with scan-matched poses (scans, odometry and timestamps kept),
+    and a MatchReport of what it did."""
+    start = time.perf_counter()
+    poses = [tuple(r.pose) for r in records]
+    fixed, matched = match_poses(poses, [r.scan for r in records], config)
+    out = [r._replace(pose=Pose(float(x), float(y), float(th))) for r, (x, y, th) in zip(records, fixed)]
+    return out, report(np.array(poses).reshape(-1, 3), fixed, matched, time.perf_counter() - start)
+
+
+def report(before: np.ndarray, after: np.ndarray, matched: np.ndarray, seconds: float) -> MatchReport:
+    """How much matching moved the poses, per step and in all."""
+    if len(before) == 0:
+        return MatchReport(0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, seconds)
+    shifts, turns = [0.0], [0.0]
+    for k in range(1, len(before)):
+        prior = compose(after[k - 1], relative(before[k - 1], before[k]))
+        shifts.append(math.hypot(*(after[k, :2] - prior[:2])))
+        turns.append(abs(math.degrees(float(wrap_angle(after[k, 2] - prior[2])))))
+    moved = np.hypot(*(after[:, :2] - before[:, :2]).T)
+    turned = np.degrees(np.abs(wrap_angle(after[:, 2] - before[:, 2])))
+    return MatchReport(len(before), int(matched.sum()), float(np.mean(shifts)), float(np.max(shifts)),
+                       float(np.mean(turns)), float(np.max(turns)), float(moved.mean()), float(moved.max()),
+                       float(turned.mean()), float(turned.max()), seconds)
