@@ -1,7 +1,7 @@
 """Replay every shared laser log against its hand-drawn truth (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
-        [--position on|off] [-c NAME=V ...]
+        [--position on|off] [-c NAME=V ...] [--scan-match on|off] [--drift SEED [--drift-kind default|strong]]
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
 
 LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
@@ -15,8 +15,9 @@ visit pairs, segment precision and recall, exact partition, star agreement
 (of the visit pairs at one true place, the share whose perceived stars agree:
 same laws and reverses under a rotation, one heading offset within 30
 degrees; perception alone, before the abducer), the online
-step's median and maximum time, perception's time and the whole replay's
-time (reading the log, perception, abduction; not the pictures). Truths:
+step's median and maximum time, perception's time, the scan matcher's time
+(perception.scanmatch, ``--scan-match on``; "-" when off) and the whole replay's
+time (reading the log, scan matching, perception, abduction; not the pictures). Truths:
 tests/data/truth/<log>.truth.json (docs/log-truth.md). Same defaults for every log.
 """
 from __future__ import annotations
@@ -33,14 +34,16 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bridge.abduce import online  # noqa: E402
+from bridge.cli.replay import SCAN_MATCH_DEFAULT  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
-from perception.drift import Drift, drifted  # noqa: E402
+from perception.drift import STRONG, Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
+from perception.scanmatch import scan_matched  # noqa: E402
 from perception.segment import DETECTORS, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
@@ -98,10 +101,16 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
           misperception: bool = True, detector: str = "lpm", position: bool = True,
-          consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None) -> list[str]:
+          consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None,
+          scan_match: bool = False, drift_kind: str = "default") -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
-    records, truth = read_log(log, drift)
+    records, truth = read_log(log, drift, drift_kind)
+    match_s = "-"
+    if scan_match:
+        records, report = scan_matched(records)
+        match_s = f"{report.seconds:.0f}"
+        print(f"  {log}: {report.line()}", file=sys.stderr, flush=True)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
@@ -129,7 +138,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
             f"{s.visits_at_no_place}", fmt(scored.pass_recall), fmt(s.place_recall), fmt(s.same_precision), fmt(s.same_recall),
             fmt(s.segment_precision), fmt(s.segment_recall), "yes" if scored.exact else "no",
             fmt(star_agreement(seg, scored.place_of_visit)),
-            f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", f"{elapsed:.0f}"]
+            f"{statistics.median(steps):.2f}/{max(steps):.2f}", f"{rep.segment_s:.0f}", match_s, f"{elapsed:.0f}"]
 
 
 HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")  # never looked at while designing
@@ -140,10 +149,14 @@ def role(log: str) -> str:
     return "held-out" if log in HELD_OUT else "develop"
 
 
-def read_log(log: str, drift: int | None = None):
+DRIFT_KINDS = {"default": Drift(), "strong": STRONG}
+
+
+def read_log(log: str, drift: int | None = None, kind: str = "default"):
     """The log's records and truth; with ``drift`` (a seed), the records with odometry
-    drift added (perception.drift, a develop proxy for raw odometry), scored against
-    the log's truth through the scans they share with the log (as raw Intel is)."""
+    drift added (perception.drift, a develop proxy for raw odometry; ``kind``: the
+    default drift or drift.STRONG), scored against the log's truth through the scans
+    they share with the log (as raw Intel is)."""
     records = read_laser(LOGS_DIR / log)
     truth = load_truth(TRUTH_DIR / truth_name(log))
     if drift is None:
@@ -151,7 +164,7 @@ def read_log(log: str, drift: int | None = None):
     if truth.reference_log is not None or log in HELD_OUT:
         print(f"bench_replay: {log}: --drift is for corrected develop logs only", file=sys.stderr)
         raise SystemExit(2)
-    return drifted(records, Drift(seed=drift)), truth._replace(reference_log=log)
+    return drifted(records, DRIFT_KINDS[kind]._replace(seed=drift)), truth._replace(reference_log=log)
 
 
 def with_crossed(config, crossed: str):
@@ -189,7 +202,7 @@ PERCEPTION_HEAD = ["log", "role", "detector", "scans", "visits", "visits at no p
 
 HEAD = ["log", "role", "scans", "visits", "travels", "splits", "places/paths/segs", "truth places met",
         "visits at no place", "pass recall", "place recall", "same P", "same R", "seg P", "seg R", "exact", "star agreement",
-        "step median/max s", "perception s", "time s"]
+        "step median/max s", "perception s", "match s", "time s"]
 
 
 def main(argv=None) -> int:
@@ -219,6 +232,10 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
+    ap.add_argument("--drift-kind", choices=sorted(DRIFT_KINDS), default="default",
+                    help="with --drift: the default drift or perception.drift.STRONG")
+    ap.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
+                    help="correct the poses by scan matching first (perception.scanmatch), as replay's flag")
     args = ap.parse_args(argv)
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
@@ -233,9 +250,9 @@ def main(argv=None) -> int:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
                         {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
-                        args.drift)
+                        args.drift, args.scan_match == "on", args.drift_kind)
         if args.drift is not None:
-            row[0] += f" + drift seed {args.drift}"
+            row[0] += f" + {'strong ' if args.drift_kind == 'strong' else ''}drift seed {args.drift}"
         print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

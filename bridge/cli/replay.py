@@ -25,6 +25,9 @@ from perception.runmap import build_run_map
 from perception.segment import DETECTORS
 
 MAX_NOTES_SHOWN = 12
+#: Scan matching before perception (perception.scanmatch): chosen on the develop
+#: logs, docs/results/issue11raw-session9.md.
+SCAN_MATCH_DEFAULT = "off"
 
 
 def _inputs(args: argparse.Namespace):
@@ -153,4 +156,7 @@ def register(sub) -> None:
                    help="the visits' positions as facts, used by the abducer (asp/position.lp: far-apart "
                         "visits are two places, a new place where an earlier visit stood costs, more when "
                         "their scans coincide (P4); default on)")
+    p.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
+                   help="correct the log's poses first by matching each scan against the latest ones "
+                        f"(perception.scanmatch; for drifting wheel odometry; default {SCAN_MATCH_DEFAULT})")
     p.set_defaults(run=run_replay)

@@ -1,6 +1,8 @@
 """What replay reads: a CARMEN log or a ROS bag, by its name, as perception's
 laser records (:class:`perception.carmen.LaserRecord`), so everything after
-the reading is the same for both."""
+the reading is the same for both. With ``scan_match``, the records' poses are
+corrected by matching each scan against the latest ones (perception.scanmatch)
+before anything else sees them."""
 from __future__ import annotations
 
 import math
@@ -8,15 +10,18 @@ from typing import NamedTuple
 
 from perception.carmen import CarmenFormatError, read_laser
 from perception.rosbag import BagError, Mount, describe, is_bag, read_bag
+from perception.scanmatch import scan_matched
 
 
 class ReplayInput(NamedTuple):
-    """How to read the input: topics and the laser mount matter for bags only."""
+    """How to read the input: topics and the laser mount matter for bags only;
+    ``scan_match``: correct the poses by scan matching (either input)."""
 
     path: str
     scan_topic: str | None = None
     odom_topic: str | None = None
     laser_mount: Mount | None = None
+    scan_match: bool = False
 
 
 def parse_mount(text: str) -> Mount:
@@ -33,8 +38,17 @@ def parse_mount(text: str) -> Mount:
 
 
 def read_input(spec: ReplayInput) -> tuple[list, str]:
-    """The laser records of a log or bag and one line on what was read;
-    ValueError (one line, naming the file) when it cannot be read."""
+    """The laser records of a log or bag (scan-matched when asked) and one line on
+    what was read; ValueError (one line, naming the file) when it cannot be read."""
+    records, what = _read(spec)
+    if not spec.scan_match:
+        return records, what
+    matched, report = scan_matched(records)
+    return matched, f"{what}; {report.line()}"
+
+
+def _read(spec: ReplayInput) -> tuple[list, str]:
+    """The laser records of a log or bag as recorded, and one line on what was read."""
     if is_bag(spec.path):
         try:
             records, choice = read_bag(spec.path, scan_topic=spec.scan_topic, odom_topic=spec.odom_topic,
