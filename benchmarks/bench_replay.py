@@ -43,7 +43,7 @@ from perception.crossed import CrossedConfig  # noqa: E402
 from perception.drift import STRONG, Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
-from perception.scanmatch import scan_matched  # noqa: E402
+from perception.scanmatch import MatchConfig, scan_matched  # noqa: E402
 from perception.segment import DETECTORS, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
@@ -102,14 +102,17 @@ def draw(folder: str, log: str, records, truth, seg, map_of, segs, frame_is_log:
 def bench(log: str, cap: int, details: bool = False, pictures: str | None = None,
           misperception: bool = True, detector: str = "lpm", position: bool = True,
           consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None,
-          scan_match: bool = False, drift_kind: str = "default") -> list[str]:
+          scan_match: bool = False, drift_kind: str = "default",
+          match_config: MatchConfig = MatchConfig()) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records, truth = read_log(log, drift, drift_kind)
     match_s = "-"
     if scan_match:
-        records, report = scan_matched(records)
+        records, report = scan_matched(records, match_config)
         match_s = f"{report.seconds:.0f}"
+        if truth.reference_log is None:   # the truth is in the log's own frame: carried as a drifting log's
+            truth = truth._replace(reference_log=log)
         print(f"  {log}: {report.line()}", file=sys.stderr, flush=True)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
@@ -236,7 +239,11 @@ def main(argv=None) -> int:
                     help="with --drift: the default drift or perception.drift.STRONG")
     ap.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                     help="correct the poses by scan matching first (perception.scanmatch), as replay's flag")
+    ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
+                    help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. min_gain=0.02")
     args = ap.parse_args(argv)
+    match_config = MatchConfig()._replace(**{k: type(getattr(MatchConfig(), k))(v)
+                                             for k, v in (m.split("=", 1) for m in args.match)})
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
@@ -250,7 +257,7 @@ def main(argv=None) -> int:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
                         {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
-                        args.drift, args.scan_match == "on", args.drift_kind)
+                        args.drift, args.scan_match == "on", args.drift_kind, match_config)
         if args.drift is not None:
             row[0] += f" + {'strong ' if args.drift_kind == 'strong' else ''}drift seed {args.drift}"
         print("| " + " | ".join(row) + " |", flush=True)

@@ -57,6 +57,9 @@ class MatchConfig(NamedTuple):
     prior_deg, prior_deg_per_m, prior_deg_per_deg: its heading spread, fixed, per
         metre stepped and per degree turned.
     min_inliers: least share of beam ends within inlier_m of the map for a match.
+    min_gain: the match must put this much more of the beam ends within inlier_m of the
+        map than the prior does, or the prior is kept (odometry that agrees with the
+        scans is left as it is; drift is corrected once it shows against the map).
     max_shift_m / max_turn_deg: a match moving the prior farther than this is refused."""
 
     min_range_m: float = 0.1
@@ -77,6 +80,7 @@ class MatchConfig(NamedTuple):
     prior_deg_per_deg: float = 0.05
     min_inliers: float = 0.3
     inlier_m: float = 0.1
+    min_gain: float = 0.0
     max_shift_m: float = 0.5
     max_turn_deg: float = 10.0
 
@@ -261,8 +265,9 @@ def match_one(points: np.ndarray, local: LocalMap, prior: np.ndarray, step: np.n
     pose = icp(points, local, prior, prior_information(step, config), config)
     shift = math.hypot(pose[0] - prior[0], pose[1] - prior[1])
     turn = abs(float(wrap_angle(pose[2] - prior[2])))
-    if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg)
-            or inlier_share(points, local, pose, config) < config.min_inliers):
+    share = inlier_share(points, local, pose, config)
+    if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg) or share < config.min_inliers
+            or share - inlier_share(points, local, prior, config) < config.min_gain):
         return prior, False
     return pose, True
 

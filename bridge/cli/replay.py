@@ -44,6 +44,10 @@ def _inputs(args: argparse.Namespace):
         except TruthFormatError as exc:
             print(f"input error: {exc}", file=sys.stderr)
             return None, None, 2
+        if args.scan_match == "on" and truth.reference_log is None:
+            # matching moved the poses off the log's frame, which the truth is in: carry them
+            # back through the log's own scans, as a drifting log's (perception.logtruth)
+            truth = truth._replace(reference_log=os.path.basename(args.log))
     return records, truth, 0
 
 
