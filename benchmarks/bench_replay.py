@@ -240,7 +240,7 @@ def main(argv=None) -> int:
     ap.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                     help="correct the poses by scan matching first (perception.scanmatch), as replay's flag")
     ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
-                    help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. min_gain=0.02")
+                    help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. keep_deg=0.5")
     args = ap.parse_args(argv)
     match_config = MatchConfig()._replace(**{k: type(getattr(MatchConfig(), k))(v)
                                              for k, v in (m.split("=", 1) for m in args.match)})

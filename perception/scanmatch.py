@@ -6,24 +6,30 @@ module re-estimates every pose, scan by scan, by matching the scan against a
 *local map* of the latest keyframe scans, with the odometry increment as the
 prior:
 
-1. The prior of scan k is the corrected pose of scan k-1 moved by the log's
-   own increment from pose k-1 to pose k (what the wheels said).
+1. A scan is matched when the odometry says the robot moved ``keyframe_m`` or
+   turned ``keyframe_deg`` since the last keyframe; its prior is the corrected
+   pose of that keyframe moved by the log's own increment between the two
+   (what the wheels said). The scans in between follow the odometry from the
+   last keyframe (drift over a few decimetres is small, and matching fewer
+   scans accumulates less of the matcher's own noise).
 2. The scan's beam ends (returns within ``max_range_m``, thinned to one per
    ``voxel_m`` cell) are matched to the local map by point-to-line ICP: each
    beam end is paired with its nearest map point within a shrinking radius,
    and the residual is its distance along that map point's normal (a wall
-   constrains only across itself). Each Gauss-Newton step minimises these
-   residuals (Huber-weighted, so people and glass count less) plus the prior
-   (the odometry increment, with a spread that grows with the step), so a
-   direction the walls do not constrain, along a featureless corridor, stays
-   where the odometry put it instead of jumping.
+   constrains only across itself; normals from the map point's neighbours).
+   Each Gauss-Newton step minimises these residuals (Huber-weighted, so people
+   and glass count less) plus the prior (the odometry increment, with a spread
+   that grows with the step), so a direction the walls do not constrain, along
+   a featureless corridor, stays where the odometry put it instead of jumping.
 3. A match is kept only when enough beam ends agree with the map and the
-   correction is plausible for one step; otherwise the prior is kept (the
-   scan is "unmatched": odometry alone, as without this module).
-4. The scan becomes a keyframe of the local map when the robot moved
-   ``keyframe_m`` or turned ``keyframe_deg`` since the last one; the map holds
-   the latest ``map_keyframes`` keyframes (their beam ends and normals, at
-   their corrected poses).
+   correction is plausible for one step; otherwise the prior is kept (the scan
+   is "unmatched": odometry alone, as without this module). A correction
+   within the matcher's own noise (``keep_m``, ``keep_deg``) is not applied:
+   odometry that agrees with the scans is left as it is, so a log whose poses
+   are already right (SLAM-corrected) is hardly changed.
+4. The matched scan becomes a keyframe of the local map, which holds the latest
+   ``map_keyframes`` keyframes (their beam ends and normals, at their
+   corrected poses).
 
 Loops are not closed here: the corrected trajectory still drifts, slowly; the
 topological abducer closes the big loops. What this gives is right local
@@ -57,10 +63,12 @@ class MatchConfig(NamedTuple):
     prior_deg, prior_deg_per_m, prior_deg_per_deg: its heading spread, fixed, per
         metre stepped and per degree turned.
     min_inliers: least share of beam ends within inlier_m of the map for a match.
-    min_gain: the match must put this much more of the beam ends within inlier_m of the
-        map than the prior does, or the prior is kept (odometry that agrees with the
-        scans is left as it is; drift is corrected once it shows against the map).
-    max_shift_m / max_turn_deg: a match moving the prior farther than this is refused."""
+    keep_m / keep_deg: a correction smaller than both is not applied: odometry that
+        agrees with the map this well is kept as it is (the matcher's own noise is of
+        this size); drift below it builds up against the map until it shows, and is
+        then corrected, so the local error stays about this small.
+    max_shift_m / max_turn_deg: a match moving the prior farther than this is refused.
+    every_scan: match every scan (not only each keyframe's)."""
 
     min_range_m: float = 0.1
     max_range_m: float = 20.0
@@ -80,9 +88,11 @@ class MatchConfig(NamedTuple):
     prior_deg_per_deg: float = 0.05
     min_inliers: float = 0.3
     inlier_m: float = 0.1
-    min_gain: float = 0.0
+    keep_m: float = 0.05
+    keep_deg: float = 1.0
     max_shift_m: float = 0.5
     max_turn_deg: float = 10.0
+    every_scan: bool = False
 
 
 class MatchReport(NamedTuple):
@@ -107,7 +117,8 @@ class MatchReport(NamedTuple):
 
     def line(self) -> str:
         """One line for a user."""
-        return (f"scan matching: {self.matched} of {self.scans} scans matched in {self.seconds:.1f} s; "
+        return (f"scan matching: {self.matched} of {self.scans} scans matched in {self.seconds:.1f} s "
+                f"(the others follow the odometry from the last matched one); "
                 f"per scan moved {100 * self.step_shift_mean_m:.1f} cm / {self.step_turn_mean_deg:.2f} deg "
                 f"on average (max {100 * self.step_shift_max_m:.0f} cm / {self.step_turn_max_deg:.1f} deg) "
                 f"from the odometry step; poses moved {self.moved_mean_m:.2f} m / {self.turned_mean_deg:.1f} deg "
@@ -265,10 +276,11 @@ def match_one(points: np.ndarray, local: LocalMap, prior: np.ndarray, step: np.n
     pose = icp(points, local, prior, prior_information(step, config), config)
     shift = math.hypot(pose[0] - prior[0], pose[1] - prior[1])
     turn = abs(float(wrap_angle(pose[2] - prior[2])))
-    share = inlier_share(points, local, pose, config)
-    if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg) or share < config.min_inliers
-            or share - inlier_share(points, local, prior, config) < config.min_gain):
+    if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg)
+            or inlier_share(points, local, pose, config) < config.min_inliers):
         return prior, False
+    if shift < config.keep_m and turn < math.radians(config.keep_deg):
+        return prior, True
     return pose, True
 
 
@@ -276,7 +288,11 @@ def match_one(points: np.ndarray, local: LocalMap, prior: np.ndarray, step: np.n
 
 def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchConfig()
                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Corrected poses (N x 3) of a run's scans, and which scans were matched (N, bool)."""
+    """Corrected poses (N x 3) of a run's scans, and which scans were matched (N, bool).
+
+    Only a scan whose prior lies a keyframe's step from the last keyframe is matched
+    (and joins the map); the scans between follow the odometry from the last keyframe
+    (``every_scan``: each scan is matched, its prior taken from the scan before)."""
     n = len(poses)
     out = np.zeros((n, 3))
     matched = np.zeros(n, dtype=bool)
@@ -284,14 +300,19 @@ def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchCon
         return out, matched
     local = LocalMap(config)
     out[0] = np.asarray(poses[0][:3], dtype=float)
-    for k in range(n):
+    local.add(*scan_points(scans[0], config), out[0])
+    base = 0          # the scan whose corrected pose the odometry step starts from
+    for k in range(1, n):
+        step = relative(poses[base], poses[k])
+        prior = compose(out[base], step)
+        if not (config.every_scan or local.wants(prior)):
+            out[k] = prior
+            continue
         points, normals = scan_points(scans[k], config)
-        if k > 0:
-            step = relative(poses[k - 1], poses[k])
-            prior = compose(out[k - 1], step)
-            out[k], matched[k] = match_one(points, local, prior, step, config)
-        if local.wants(out[k]):
+        out[k], matched[k] = match_one(points, local, prior, step, config)
+        if not config.every_scan or local.wants(out[k]):
             local.add(points, normals, out[k])
+        base = k
     return out, matched
 
 
