@@ -240,9 +240,10 @@ def main(argv=None) -> int:
     ap.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                     help="correct the poses by scan matching first (perception.scanmatch), as replay's flag")
     ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
-                    help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. keep_deg=0.5")
+                    help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. trust_deg=-1 (never keep the log's poses)")
     args = ap.parse_args(argv)
-    match_config = MatchConfig()._replace(**{k: type(getattr(MatchConfig(), k))(v)
+    match_config = MatchConfig()._replace(**{k: v in ("1", "true", "on") if isinstance(getattr(MatchConfig(), k), bool)
+                                             else type(getattr(MatchConfig(), k))(v)
                                              for k, v in (m.split("=", 1) for m in args.match)})
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",

@@ -10,7 +10,9 @@ itself). Per row, before and after matching: the relative pose error over 5 m
 of path (translation m and rotation degrees, median and 95th percentile: what
 smears one place's scans) and the absolute position error (mean and max; the
 first pose is shared, nothing is aligned), plus how many scans were matched and
-the matcher's time.
+the matcher's time. The "after" columns are the matched poses even where replay
+keeps the log's (its "replay uses" column: perception.scanmatch step 5, the log's
+poses kept when they agree with the matched ones within trust_m / trust_deg).
 
 Held-out logs (raw Intel, CSAIL) are refused unless ``--held-out`` is given
 (score them once, after freezing the matcher). A drifting log has no truth
@@ -45,7 +47,7 @@ from perception.carmen import read_laser  # noqa: E402
 from perception.drift import drifted  # noqa: E402
 from perception.logtruth import load_truth, scan_anchors  # noqa: E402
 from perception.runmap import build_run_map  # noqa: E402
-from perception.scanmatch import relative, scan_matched  # noqa: E402
+from perception.scanmatch import MatchConfig, relative, scan_matched  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
 WINDOW_M = 5.0
@@ -119,7 +121,10 @@ def bench(log: str, seed: int | None, kind: str, pictures: str | None) -> list[s
     true_xy, index = truth_poses(log, records)
     if seed is not None:
         records = drifted(records, DRIFT_KINDS[kind]._replace(seed=seed))
-    matched, report = scan_matched(records)
+    matched, report = scan_matched(records, MatchConfig()._replace(trust_m=-1.0, trust_deg=-1.0))
+    config = MatchConfig()
+    verdict = ("matched" if report.agree_m > config.trust_m or report.agree_deg > config.trust_deg
+               else "log kept")
     before = np.array([records[i].pose for i in index])
     after = np.array([matched[i].pose for i in index])
     absolute = len(index) == len(records)
@@ -130,11 +135,13 @@ def bench(log: str, seed: int | None, kind: str, pictures: str | None) -> list[s
              f"{name}: {report.matched} of {report.scans} scans matched in {report.seconds:.1f} s")
     return [name, "held-out" if log in HELD_OUT else "develop", str(len(records)), str(len(pairs)),
             *cells(true_xy, before, pairs, absolute), *cells(true_xy, after, pairs, absolute),
-            f"{report.matched}", f"{report.moved_mean_m:.2f}/{report.moved_max_m:.2f}", f"{report.seconds:.1f}"]
+            f"{report.matched}", f"{report.moved_mean_m:.2f}/{report.moved_max_m:.2f}",
+            f"{report.agree_m:.2f}/{report.agree_deg:.1f}", verdict, f"{report.seconds:.1f}"]
 
 
 HEAD = ["log", "role", "scans", "pairs", "RPE m before (med/p95)", "RPE deg before", "abs m before (mean/max)",
-        "RPE m after", "RPE deg after", "abs m after", "matched", "moved m (mean/max)", "matcher s"]
+        "RPE m after", "RPE deg after", "abs m after", "matched", "moved m (mean/max)",
+        "log vs matched (m/deg per 5 m)", "replay uses", "matcher s"]
 
 
 def main(argv=None) -> int:

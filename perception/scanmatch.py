@@ -23,13 +23,16 @@ prior:
    a featureless corridor, stays where the odometry put it instead of jumping.
 3. A match is kept only when enough beam ends agree with the map and the
    correction is plausible for one step; otherwise the prior is kept (the scan
-   is "unmatched": odometry alone, as without this module). A correction
-   within the matcher's own noise (``keep_m``, ``keep_deg``) is not applied:
-   odometry that agrees with the scans is left as it is, so a log whose poses
-   are already right (SLAM-corrected) is hardly changed.
+   is "unmatched": odometry alone, as without this module).
 4. The matched scan becomes a keyframe of the local map, which holds the latest
    ``map_keyframes`` keyframes (their beam ends and normals, at their
    corrected poses).
+
+5. The whole log is judged last: when its own poses agree with the matched ones
+   over every few metres of path (median relative pose, ``trust_*``), the log's
+   poses are already consistent with its scans (SLAM-corrected, or good
+   odometry) and are kept as they are; matching would only add its own noise
+   and, lacking loop closure, a slow drift. Otherwise the matched poses are used.
 
 Loops are not closed here: the corrected trajectory still drifts, slowly; the
 topological abducer closes the big loops. What this gives is right local
@@ -63,12 +66,16 @@ class MatchConfig(NamedTuple):
     prior_deg, prior_deg_per_m, prior_deg_per_deg: its heading spread, fixed, per
         metre stepped and per degree turned.
     min_inliers: least share of beam ends within inlier_m of the map for a match.
-    keep_m / keep_deg: a correction smaller than both is not applied: odometry that
-        agrees with the map this well is kept as it is (the matcher's own noise is of
-        this size); drift below it builds up against the map until it shows, and is
-        then corrected, so the local error stays about this small.
     max_shift_m / max_turn_deg: a match moving the prior farther than this is refused.
-    every_scan: match every scan (not only each keyframe's)."""
+    every_scan: match every scan (not only each keyframe's).
+    trust_window_m, trust_m, trust_deg: the log's poses are kept as they are when, over
+        stretches of trust_window_m of path, they agree with the matched poses within
+        trust_m and trust_deg (medians): odometry already consistent with its scans (a
+        SLAM-corrected log), to which matching could only add its own noise and drift
+        (negative: never kept). Chosen on the develop logs (per 5 m of path): 0.1 m, twice
+        the matcher's median disagreement with a SLAM-corrected log (0.05 m, 0.5-0.6
+        degrees); 1.5 degrees, above the default drift proxy's 0.6-0.9 (which matching
+        does not improve) and below the strong proxy's 3.4-3.7 (drift.STRONG)."""
 
     min_range_m: float = 0.1
     max_range_m: float = 20.0
@@ -88,11 +95,12 @@ class MatchConfig(NamedTuple):
     prior_deg_per_deg: float = 0.05
     min_inliers: float = 0.3
     inlier_m: float = 0.1
-    keep_m: float = 0.05
-    keep_deg: float = 1.0
     max_shift_m: float = 0.5
     max_turn_deg: float = 10.0
     every_scan: bool = False
+    trust_window_m: float = 5.0
+    trust_m: float = 0.1
+    trust_deg: float = 1.5
 
 
 class MatchReport(NamedTuple):
@@ -101,6 +109,9 @@ class MatchReport(NamedTuple):
         matching moved each scan from its prior (the odometry increment);
     moved_mean_m / moved_max_m, turned_mean_deg / turned_max_deg: how far each output
         pose lies from the log's pose (accumulated corrections);
+    agree_m / agree_deg: median disagreement of the log's and the matched relative poses
+        over trust_window_m of path;
+    used: the matched poses were used (False: the log's poses agreed and were kept);
     seconds: the matcher's own time."""
 
     scans: int
@@ -113,16 +124,23 @@ class MatchReport(NamedTuple):
     moved_max_m: float
     turned_mean_deg: float
     turned_max_deg: float
+    agree_m: float
+    agree_deg: float
+    used: bool
     seconds: float
 
     def line(self) -> str:
         """One line for a user."""
-        return (f"scan matching: {self.matched} of {self.scans} scans matched in {self.seconds:.1f} s "
-                f"(the others follow the odometry from the last matched one); "
-                f"per scan moved {100 * self.step_shift_mean_m:.1f} cm / {self.step_turn_mean_deg:.2f} deg "
-                f"on average (max {100 * self.step_shift_max_m:.0f} cm / {self.step_turn_max_deg:.1f} deg) "
-                f"from the odometry step; poses moved {self.moved_mean_m:.2f} m / {self.turned_mean_deg:.1f} deg "
-                f"on average (max {self.moved_max_m:.2f} m / {self.turned_max_deg:.1f} deg) from the log's")
+        verdict = ("matched poses used" if self.used else
+                   "the log's poses agree with its scans: kept as they are")
+        return (f"scan matching ({self.seconds:.1f} s): {verdict}; the log's and the matched poses differ by "
+                f"{100 * self.agree_m:.0f} cm / {self.agree_deg:.1f} deg per 5 m of path (median); "
+                f"{self.matched} of {self.scans} scans matched (the others follow the odometry from the "
+                f"last matched one), each moved {100 * self.step_shift_mean_m:.1f} cm / "
+                f"{self.step_turn_mean_deg:.2f} deg on average (max {100 * self.step_shift_max_m:.0f} cm / "
+                f"{self.step_turn_max_deg:.1f} deg) from its odometry step; matched poses lie "
+                f"{self.moved_mean_m:.2f} m / {self.turned_mean_deg:.1f} deg from the log's on average "
+                f"(max {self.moved_max_m:.2f} m / {self.turned_max_deg:.1f} deg)")
 
 
 # --- poses as (x, y, theta) arrays -------------------------------------------------
@@ -279,8 +297,6 @@ def match_one(points: np.ndarray, local: LocalMap, prior: np.ndarray, step: np.n
     if (shift > config.max_shift_m or turn > math.radians(config.max_turn_deg)
             or inlier_share(points, local, pose, config) < config.min_inliers):
         return prior, False
-    if shift < config.keep_m and turn < math.radians(config.keep_deg):
-        return prior, True
     return pose, True
 
 
@@ -317,19 +333,40 @@ def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchCon
 
 
 def scan_matched(records, config: MatchConfig = MatchConfig()):
-    """The records with scan-matched poses (scans, odometry and timestamps kept),
-    and a MatchReport of what it did."""
+    """The records with scan-matched poses (scans, odometry and timestamps kept; the
+    records themselves when their poses agree with the matched ones, step 5), and a
+    MatchReport of what it did."""
     start = time.perf_counter()
-    poses = [tuple(r.pose) for r in records]
+    poses = np.array([tuple(r.pose) for r in records], dtype=float).reshape(-1, 3)
     fixed, matched = match_poses(poses, [r.scan for r in records], config)
+    agree_m, agree_deg = disagreement(poses, fixed, config.trust_window_m)
+    used = agree_m > config.trust_m or agree_deg > config.trust_deg
     out = [r._replace(pose=Pose(float(x), float(y), float(th))) for r, (x, y, th) in zip(records, fixed)]
-    return out, report(np.array(poses).reshape(-1, 3), fixed, matched, time.perf_counter() - start)
+    return (out if used else list(records),
+            report(poses, fixed, matched, (agree_m, agree_deg, used), time.perf_counter() - start))
 
 
-def report(before: np.ndarray, after: np.ndarray, matched: np.ndarray, seconds: float) -> MatchReport:
-    """How much matching moved the poses, per step and in all."""
+def disagreement(a: np.ndarray, b: np.ndarray, window_m: float) -> tuple[float, float]:
+    """Median difference (m, degrees) of the relative poses of two trajectories of one run
+    between each pose and the first pose window_m of a's path further on."""
+    if len(a) < 2:
+        return 0.0, 0.0
+    path = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(a[:, :2], axis=0).T))])
+    ahead = np.searchsorted(path, path + window_m)
+    trans, rot = [], []
+    for i, j in enumerate(ahead):
+        if j < len(a):
+            ra, rb = relative(a[i], a[j]), relative(b[i], b[j])
+            trans.append(math.hypot(ra[0] - rb[0], ra[1] - rb[1]))
+            rot.append(abs(math.degrees(float(wrap_angle(ra[2] - rb[2])))))
+    return (float(np.median(trans)), float(np.median(rot))) if trans else (0.0, 0.0)
+
+
+def report(before: np.ndarray, after: np.ndarray, matched: np.ndarray, verdict: tuple[float, float, bool],
+           seconds: float) -> MatchReport:
+    """How much matching moved the poses, per step and in all, and whether they were used."""
     if len(before) == 0:
-        return MatchReport(0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, seconds)
+        return MatchReport(0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, seconds)
     shifts, turns = [0.0], [0.0]
     for k in range(1, len(before)):
         prior = compose(after[k - 1], relative(before[k - 1], before[k]))
@@ -339,4 +376,4 @@ def report(before: np.ndarray, after: np.ndarray, matched: np.ndarray, seconds: 
     turned = np.degrees(np.abs(wrap_angle(after[:, 2] - before[:, 2])))
     return MatchReport(len(before), int(matched.sum()), float(np.mean(shifts)), float(np.max(shifts)),
                        float(np.mean(turns)), float(np.max(turns)), float(moved.mean()), float(moved.max()),
-                       float(turned.mean()), float(turned.max()), seconds)
+                       float(turned.mean()), float(turned.max()), *verdict, seconds)

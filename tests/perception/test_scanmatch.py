@@ -82,9 +82,13 @@ def test_drifting_odometry_is_corrected_and_true_odometry_kept():
     before, after = _error(truth, noisy), _error(truth, matched)
     assert before[0] > 1.0 and before[1] > 10.0          # the drift is large ...
     assert after[0] < 0.25 * before[0] and after[1] < 3.0  # ... and matching removes most of it
-    assert report.matched >= 0.9 * len(truth) and report.moved_max_m > 1.0
-    kept, _ = scan_matched(truth)
-    assert _error(truth, kept)[0] < 0.15                    # right odometry stays nearly as it was
+    assert report.used and report.matched >= 0.9 * len(truth) and report.moved_max_m > 1.0
+    assert report.agree_deg > MatchConfig().trust_deg      # the log's poses disagree with its scans
+    kept, same = scan_matched(truth)
+    assert not same.used and same.agree_deg < MatchConfig().trust_deg / 3
+    assert [r.pose for r in kept] == [r.pose for r in truth]      # right odometry is kept as it is
+    forced, _ = scan_matched(truth, MatchConfig(trust_m=-1.0, trust_deg=-1.0))
+    assert _error(truth, forced)[0] < 0.15                  # and matching it anyway would change it little
     again, _ = scan_matched(noisy)
     assert [r.pose for r in again] == [r.pose for r in matched]   # deterministic
 
@@ -92,7 +96,7 @@ def test_drifting_odometry_is_corrected_and_true_odometry_kept():
 def test_scans_odometry_and_times_are_kept_and_the_first_pose_too():
     records = _loop()[:12]
     moved = [r._replace(pose=Pose(r.pose.x + 0.02 * i, r.pose.y, r.pose.theta)) for i, r in enumerate(records)]
-    out, report = scan_matched(moved)
-    assert out[0].pose == moved[0].pose and report.scans == 12
+    out, report = scan_matched(moved, MatchConfig(trust_m=-1.0, trust_deg=-1.0))
+    assert out[0].pose == moved[0].pose and report.scans == 12 and report.used
     assert all(a.scan is b.scan and a.odom == b.odom and a.timestamp == b.timestamp for a, b in zip(out, moved))
     assert scan_matched([])[1].scans == 0
