@@ -27,7 +27,7 @@ from perception.segment import DETECTORS
 MAX_NOTES_SHOWN = 12
 #: Scan matching before perception (perception.scanmatch): chosen on the develop
 #: logs, docs/results/issue11raw-session9.md.
-SCAN_MATCH_DEFAULT = "off"
+SCAN_MATCH_DEFAULT = "on"
 
 
 def _inputs(args: argparse.Namespace):
