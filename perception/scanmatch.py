@@ -131,14 +131,11 @@ class MatchReport(NamedTuple):
 
     def line(self) -> str:
         """One line for a user."""
-        verdict = ("matched poses used" if self.used else
-                   "the log's poses agree with its scans: kept as they are")
-        return (f"scan matching ({self.seconds:.1f} s): {verdict}; the log's and the matched poses differ by "
-                f"{100 * self.agree_m:.0f} cm / {self.agree_deg:.1f} deg per 5 m of path (median); "
-                f"{self.matched} of {self.scans} scans matched (the others follow the odometry from the "
-                f"last matched one), each moved {100 * self.step_shift_mean_m:.1f} cm / "
-                f"{self.step_turn_mean_deg:.2f} deg on average (max {100 * self.step_shift_max_m:.0f} cm / "
-                f"{self.step_turn_max_deg:.1f} deg) from its odometry step; matched poses lie "
+        verdict = "differ: matched poses used" if self.used else "agree: the log's poses kept as they are"
+        return (f"scan matching ({self.seconds:.1f} s): the log's poses and its scans "
+                f"({100 * self.agree_m:.0f} cm / {self.agree_deg:.1f} deg per 5 m of path) {verdict}; "
+                f"{self.matched} of {self.scans} scans matched, each {100 * self.step_shift_mean_m:.1f} cm / "
+                f"{self.step_turn_mean_deg:.2f} deg from its odometry step on average; matched poses "
                 f"{self.moved_mean_m:.2f} m / {self.turned_mean_deg:.1f} deg from the log's on average "
                 f"(max {self.moved_max_m:.2f} m / {self.turned_max_deg:.1f} deg)")
 

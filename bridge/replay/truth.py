@@ -9,6 +9,7 @@ truth counts of map.json, and the score line replay prints.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import NamedTuple
 
@@ -77,8 +78,9 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
     counts = TruthCounts(len(met), path_count(truth, driven), len(driven))
     spans = [(v.first, v.last) for v in seg.visits]
     passes = pass_recall(route_passes(truth, trajectory), spans, truth_of)
-    return ReplayTruth(truth_of, counts, score, passes, partition_is_true(topo, truth_of),
-                       truth.reference_log is None)
+    own = [tuple(r.pose[:2]) for r in records]   # carried through the log's own scans unchanged: its frame
+    in_frame = truth.reference_log is None or all(math.dist(a, b) < 1e-6 for a, b in zip(trajectory, own))
+    return ReplayTruth(truth_of, counts, score, passes, partition_is_true(topo, truth_of), in_frame)
 
 
 class PerceptionScore(NamedTuple):

@@ -1,0 +1,44 @@
+"""``replay --scan-match on|off`` (issue 11, perception.scanmatch): the matcher's line,
+a corrected log kept as it is, a drifting log's matched poses scored in its truth's frame."""
+import subprocess
+import sys
+from pathlib import Path
+
+from bridge.replay.inputs import ReplayInput, read_input
+from bridge.replay.replay import replay_records
+from bridge.replay.truth import score_replay
+from perception.drift import STRONG, drifted
+from perception.logtruth import load_truth
+from perception.scanmatch import scan_matched
+
+ROOT = Path(__file__).resolve().parents[1]
+HEAD = ROOT / "tests" / "data" / "intel-head.log.gz"  # the first 31 scans of intel-corrected
+TRUTH = ROOT / "tests" / "data" / "truth" / "intel-corrected.truth.json"
+
+
+def test_matching_keeps_a_corrected_log_and_says_so():
+    plain, _ = read_input(ReplayInput(str(HEAD)))
+    matched, what = read_input(ReplayInput(str(HEAD), scan_match=True))
+    assert "scan matching" in what and "kept as they are" in what
+    assert [r.pose for r in matched] == [r.pose for r in plain]
+
+
+def test_replay_prints_the_matcher_line_only_when_on(tmp_path):
+    def run(flag):
+        return subprocess.run([sys.executable, "-m", "bridge", "replay", str(HEAD), "--out", str(tmp_path / flag),
+                               "--scan-match", flag], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    on, off = run("on"), run("off")
+    assert on.returncode == 0 and off.returncode == 0, on.stderr + off.stderr
+    assert "scan matching (" in on.stdout and "scan matching" not in off.stdout
+
+
+def test_a_drifted_logs_matched_poses_are_scored_in_the_truths_frame():
+    plain, _ = read_input(ReplayInput(str(HEAD)))
+    matched, report = scan_matched(drifted(plain, STRONG._replace(length_scale=1.2, heading_deg_per_m=3.0)))
+    assert report.used
+    truth = load_truth(TRUTH)
+    rep = replay_records(matched, cap=100)
+    carried = score_replay(truth._replace(reference_log=HEAD.name), rep.seg, matched, str(HEAD), rep.run.result.map)
+    assert not carried.in_log_frame            # the matched poses are not the log's: not drawn over its truth
+    own = score_replay(truth._replace(reference_log=HEAD.name), rep.seg, plain, str(HEAD), rep.run.result.map)
+    assert own.in_log_frame                    # carried through its own unchanged scans: the log's frame
