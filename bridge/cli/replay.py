@@ -25,9 +25,12 @@ from perception.runmap import build_run_map
 from perception.segment import DETECTORS
 
 MAX_NOTES_SHOWN = 12
-#: Scan matching before perception (perception.scanmatch): chosen on the develop
-#: logs, docs/results/issue11raw-session9.md.
-SCAN_MATCH_DEFAULT = "on"
+#: Scan matching before perception (perception.scanmatch). The develop logs chose
+#: "on" (corrected and mildly drifting logs kept as they are, strongly drifting
+#: proxies' same-place recall up, segments flat); held out, raw Intel's same-place
+#: scores rose but its segment scores fell, so it stays off by default
+#: (docs/results/issue11raw-session9.md).
+SCAN_MATCH_DEFAULT = "off"
 
 
 def _inputs(args: argparse.Namespace):
