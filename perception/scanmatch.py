@@ -16,7 +16,7 @@ prior:
    ``voxel_m`` cell) are matched to the local map by point-to-line ICP: each
    beam end is paired with its nearest map point within a shrinking radius,
    and the residual is its distance along that map point's normal (a wall
-   constrains only across itself; normals from the map point's neighbours).
+   constrains only across itself; a normal from the beam end's neighbours in its scan).
    Each Gauss-Newton step minimises these residuals (Huber-weighted, so people
    and glass count less) plus the prior (the odometry increment, with a spread
    that grows with the step), so a direction the walls do not constrain, along
@@ -27,7 +27,6 @@ prior:
 4. The matched scan becomes a keyframe of the local map, which holds the latest
    ``map_keyframes`` keyframes (their beam ends and normals, at their
    corrected poses).
-
 5. The whole log is judged last: when its own poses agree with the matched ones
    over every few metres of path (median relative pose, ``trust_*``), the log's
    poses are already consistent with its scans (SLAM-corrected, or good
@@ -56,7 +55,7 @@ from perception.lpm import Pose
 class MatchConfig(NamedTuple):
     """min_range_m / max_range_m: beam ends used (far ends are sparse and noisy).
     voxel_m: one beam end per cell of this side (near walls would dominate otherwise).
-    normal_gap_m: neighbouring beam ends farther apart than this give no wall direction.
+    normal_gap_m: a beam end's wall direction comes from its scan's beam ends within this.
     map_keyframes: keyframes in the local map; keyframe_m / keyframe_deg: motion since
         the last keyframe that makes a scan a keyframe.
     iterations: most Gauss-Newton steps; pair_m: the pairing radius, first and last
