@@ -31,6 +31,7 @@ asserts nothing and prints what it measures::
     python benchmarks/bench_abducer.py --write-facts DIR       # only write DIR/CASE.lp
     python benchmarks/bench_abducer.py --aliased               # aliased-office explored, counts on/off
     python benchmarks/bench_abducer.py --cases office8 --office-seed 7   # a held-out office
+    python benchmarks/bench_abducer.py --cases office14 --paths library --threads 2   # clasp portfolio
 """
 from __future__ import annotations
 
@@ -115,10 +116,10 @@ def _cpu(who: int = resource.RUSAGE_SELF) -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _work_library(case: Case) -> dict:
+def _work_library(case: Case, threads: int = 1) -> dict:
     cpu = _cpu()
     start = time.perf_counter()
-    ctl = make_control(None)
+    ctl = make_control(None, threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], case.run.obs.to_text())
     ctl.ground([("base", [])])
@@ -179,12 +180,15 @@ def _work_explore(world_name: str, count: bool) -> dict:
             "final_count": counts[-1] if counts else None, "capped": any(run.capped)}
 
 
-def _worker(path: str, name: str, office_seed: int | None) -> int:
+def _worker(path: str, name: str, office_seed: int | None, threads: int = 1) -> int:
     if path in ("explore", "explore-nocount"):
         print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
         return 0
     case = make_case(name, office_seed)
-    work = {"cli": _work_cli, "library": _work_library, "online": _work_online}[path]
+    if path == "library":
+        print("result", json.dumps(_work_library(case, threads)), flush=True)
+        return 0
+    work = {"cli": _work_cli, "online": _work_online}[path]
     print("result", json.dumps(work(case)), flush=True)
     return 0
 
@@ -200,12 +204,14 @@ class Measured(NamedTuple):
 
 
 def measure(path: str, name: str, timeout: float, memory_gb: float,
-            office_seed: int | None = None) -> Measured:
+            office_seed: int | None = None, threads: int = 1) -> Measured:
     """Run one worker in a child; its wall time and peak RSS (the cli path's
     clingo runs in the worker's own child, which wait4 includes)."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", path, "--cases", name]
     if office_seed is not None:
         cmd += ["--office-seed", str(office_seed)]
+    if threads > 1:
+        cmd += ["--threads", str(threads)]
 
     def limit() -> None:
         cap = int(memory_gb * 2**30)
@@ -265,11 +271,13 @@ def main(argv: list[str] | None = None) -> int:
                         help=f"only explore {ALIASED} in the simulator, with and without counts")
     parser.add_argument("--office-seed", type=int, metavar="S",
                         help="every office with seed S instead of its own (held-out offices)")
+    parser.add_argument("--threads", type=int, default=1, metavar="N",
+                        help="the library path with N clasp threads (a portfolio, make_control)")
     parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
-        return _worker(args.worker, args.cases[0], args.office_seed)
+        return _worker(args.worker, args.cases[0], args.office_seed, args.threads)
     if ALIASED in args.cases and not args.worker:
         parser.error(f"{ALIASED} is measured with --aliased")
     if args.aliased:
@@ -289,7 +297,7 @@ def main(argv: list[str] | None = None) -> int:
         visits = len(make_case(name, args.office_seed).run.place_of)
         print(f"# {name}: {visits} visits", flush=True)
         for path in args.paths:
-            m = measure(path, name, args.timeout, args.memory_gb, args.office_seed)
+            m = measure(path, name, args.timeout, args.memory_gb, args.office_seed, args.threads)
             print(_row(name, path, m), flush=True)
     return 0
 

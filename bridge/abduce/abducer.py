@@ -106,10 +106,12 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None) -> tup
 
 
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
-          consts: dict[str, int] | None = None) -> Result:
+          consts: dict[str, int] | None = None, threads: int = 1) -> Result:
     """Single-shot: ground all visits at once, find the preferred map, and
-    count the candidate maps when ``count``."""
-    ctl = make_control(consts)
+    count the candidate maps when ``count``. ``threads`` > 1 solves with
+    clasp's threads in a portfolio (:func:`make_control`: the same costs,
+    uniqueness and count; among equally good maps not deterministic)."""
+    ctl = make_control(consts, threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], obs.to_text())
     ctl.ground([("base", [])])

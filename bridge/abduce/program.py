@@ -91,12 +91,35 @@ def load_program(ctl: clingo.Control, *, online: bool, extra: str = "") -> None:
 SHOW = "#show at_place/3. #show src/4. #show dst/4. #show mp_node/4."
 
 
-def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = ()) -> clingo.Control:
+#: The optimisation strategy of each thread when solving with several
+#: (``threads`` > 1): model-guided descent in the first (clasp's default, its
+#: models give the upper bound), core-guided (unclasp's OLL) in the others
+#: (they raise the lower bound). Threads share the bounds and learnt
+#: nogoods, so the optimum is proven where the two meet: on the 14x14
+#: office the places level is proven in 64 s CPU of two threads, where one
+#: thread of either kind alone has no proof after 61 s CPU
+#: (docs/results/issue12-session9.md).
+PORTFOLIO = ("bb,lin", "usc,oll")
+
+
+def make_control(consts: dict[str, int] | None, extra_args: Sequence[str] = (),
+                 threads: int = 1) -> clingo.Control:
     """A Control with every constant of ``asp/`` set: the encoding's defaults
     (read from its ``#const`` lines), overridden by ``consts``. ValueError
-    names an unknown constant or a value outside its range."""
+    names an unknown constant or a value outside its range, or a thread
+    count below 1. With ``threads`` > 1 clasp runs :data:`PORTFOLIO` in
+    parallel: the same optimum, uniqueness and candidate count, but among
+    equally good maps which one comes first depends on the threads' timing
+    (not deterministic), so one thread is the default."""
     check_consts(consts or {})
-    args = ["--warn=none", *extra_args]
+    if threads < 1:
+        raise ValueError(f"threads must be at least 1, not {threads}")
+    args = ["--warn=none", *extra_args, *(["-t", str(threads)] if threads > 1 else [])]
     for name, value in {**DEFAULT_CONSTS, **(consts or {})}.items():
         args += ["-c", f"{name}={int(value)}"]
-    return clingo.Control(args)
+    ctl = clingo.Control(args)
+    if threads > 1:
+        ctl.configuration.solver[0].opt_strategy = PORTFOLIO[0]
+        for i in range(1, threads):
+            ctl.configuration.solver[i].opt_strategy = PORTFOLIO[1]
+    return ctl

@@ -1,0 +1,37 @@
+"""Solving with clasp's threads in a portfolio (issue 12, session 9):
+``solve(..., threads=2)`` runs model-guided and core-guided optimisation in
+parallel (``bridge.abduce.program.PORTFOLIO``). It must give the answers one
+thread gives: the same optimal cost, the same uniqueness, the same number of
+candidate maps, and, where the optimum is unique, the same preferred map
+(among equally good maps which one comes first is left to the threads'
+timing)."""
+from __future__ import annotations
+
+import pytest
+
+from bridge.abduce.abducer import solve
+from bridge.abduce.program import ASP_DIR, make_control
+from bridge.facts.schema import parse_file
+
+EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
+
+
+@pytest.mark.parametrize("switch", ["", "a5=0", "a7=0"])
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_two_threads_agree_with_one(name: str, switch: str) -> None:
+    obs = parse_file(str(ASP_DIR / "examples" / f"{name}.lp"))
+    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
+    one = solve(obs, count=True, consts=consts, cap=300)
+    two = solve(obs, count=True, consts=consts, cap=300, threads=2)
+    assert (two.cost, two.unique, two.candidates, two.capped) == \
+        (one.cost, one.unique, one.candidates, one.capped)
+    if one.map is None:
+        assert two.map is None
+        return
+    if one.unique:
+        assert two.map.key() == one.map.key()
+
+
+def test_thread_count_below_one_is_an_error() -> None:
+    with pytest.raises(ValueError, match="threads"):
+        make_control(None, threads=0)
