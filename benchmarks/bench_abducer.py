@@ -134,8 +134,8 @@ def _work_library(case: Case, threads: int = 1) -> dict:
             "true": m is not None and _is_true(m.place_of, m.num_segments, case)}
 
 
-def _work_online(case: Case) -> dict:
-    abducer = IncrementalAbducer()
+def _work_online(case: Case, threads: int = 1) -> dict:
+    abducer = IncrementalAbducer(threads=threads)
     obs = case.run.obs
     result = None
     for v in obs.visits():
@@ -185,11 +185,11 @@ def _worker(path: str, name: str, office_seed: int | None, threads: int = 1) -> 
         print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
         return 0
     case = make_case(name, office_seed)
-    if path == "library":
-        print("result", json.dumps(_work_library(case, threads)), flush=True)
+    if path in ("library", "online"):
+        work = {"library": _work_library, "online": _work_online}[path]
+        print("result", json.dumps(work(case, threads)), flush=True)
         return 0
-    work = {"cli": _work_cli, "online": _work_online}[path]
-    print("result", json.dumps(work(case)), flush=True)
+    print("result", json.dumps(_work_cli(case)), flush=True)
     return 0
 
 
@@ -272,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--office-seed", type=int, metavar="S",
                         help="every office with seed S instead of its own (held-out offices)")
     parser.add_argument("--threads", type=int, default=1, metavar="N",
-                        help="the library path with N clasp threads (a portfolio, make_control)")
+                        help="the library and online paths with N clasp threads (a portfolio, make_control)")
     parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)

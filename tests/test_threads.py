@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from bridge.abduce.abducer import solve
+from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.program import ASP_DIR, make_control
 from bridge.facts.schema import parse_file
 
@@ -35,3 +35,13 @@ def test_two_threads_agree_with_one(name: str, switch: str) -> None:
 def test_thread_count_below_one_is_an_error() -> None:
     with pytest.raises(ValueError, match="threads"):
         make_control(None, threads=0)
+
+
+def test_online_two_threads_agree_step_by_step() -> None:
+    """The online abducer with two threads: every step's cost and uniqueness
+    as with one (ACES route, 15 steps)."""
+    obs = parse_file(str(ASP_DIR / "examples" / "aces_route.lp"))
+    one, two = IncrementalAbducer(), IncrementalAbducer(threads=2)
+    for v in obs.visits():
+        a, b = one.add_visit(obs.for_visit(v)), two.add_visit(obs.for_visit(v))
+        assert (b.cost, b.unique) == (a.cost, a.unique), v

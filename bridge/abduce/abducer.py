@@ -143,13 +143,14 @@ class IncrementalAbducer:
     :meth:`cut` (a kidnapping), which rebuilds the Control once.
     """
 
-    def __init__(self, consts: dict[str, int] | None = None) -> None:
+    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1) -> None:
         self._consts = consts
+        self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
         self._history: list[Observations] = []
         # A5 as a walk from each step's segment and A2 by pairs of
         # observations: the chain labels and node bits of the single-shot
         # encoding change with every segment (topology.lp, causal.lp).
-        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1})
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1}, threads=threads)
         self._ctl.enable_cleanup = False
         self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
@@ -239,7 +240,7 @@ class IncrementalAbducer:
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
-        fresh = IncrementalAbducer(self._consts)
+        fresh = IncrementalAbducer(self._consts, self._threads)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
         for obs in history:
