@@ -98,7 +98,7 @@ SHOW = "#show at_place/3. #show src/4. #show dst/4. #show mp_node/4."
 #: nogoods, so the optimum is proven where the two meet: on the 14x14
 #: office the places level is proven in 64 s CPU of two threads, where one
 #: thread of either kind alone has no proof after 61 s CPU
-#: (docs/results/issue12-session9.md).
+#: (docs/results/scale.md, session 9).
 PORTFOLIO = ("bb,lin", "usc,oll")
 
 

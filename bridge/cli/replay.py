@@ -29,7 +29,7 @@ MAX_NOTES_SHOWN = 12
 #: "on" (corrected and mildly drifting logs kept as they are, strongly drifting
 #: proxies' same-place recall up, segments flat); held out, raw Intel's same-place
 #: scores rose but its segment scores fell, so it stays off by default
-#: (docs/results/issue11raw-session9.md).
+#: (docs/results/real-logs.md, session 9).
 SCAN_MATCH_DEFAULT = "off"
 
 
