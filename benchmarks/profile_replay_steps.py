@@ -104,7 +104,7 @@ def main(argv=None) -> int:
     install(timer)
     if args.clingo:
         make = abducer_mod.make_control
-        abducer_mod.make_control = lambda c, extra=(): make(c, [*extra, *args.clingo])
+        abducer_mod.make_control = lambda c, extra=(), **kw: make(c, [*extra, *args.clingo], **kw)
     abd = IncrementalAbducer(consts)
     settle = (Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")])
               if args.settle else None)
