@@ -34,6 +34,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bridge.abduce import online  # noqa: E402
+from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.cli.replay import SCAN_MATCH_DEFAULT  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
@@ -103,10 +104,12 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
           misperception: bool = True, detector: str = "lpm", position: bool = True,
           consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None,
           scan_match: bool = False, drift_kind: str = "default",
-          match_config: MatchConfig = MatchConfig()) -> list[str]:
+          match_config: MatchConfig = MatchConfig(), settle: Settle | None | bool = None) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
     records, truth = read_log(log, drift, drift_kind)
+    if isinstance(settle, Settle):      # a fresh one per log: it records the run
+        settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window)
     match_s = "-"
     if scan_match:
         records, report = scan_matched(records, match_config)
@@ -117,7 +120,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
-                             config=with_crossed(DETECTORS[detector], crossed), consts=consts)
+                             config=with_crossed(DETECTORS[detector], crossed), consts=consts, settle=settle)
     except PerceptionError as exc:
         return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
     elapsed = time.perf_counter() - start
@@ -235,6 +238,10 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
+    ap.add_argument("--settle", metavar="W,K[,STRATEGY[,SWEEP]]|off|default", default="default",
+                    help="the online abducer settles visits older than W visits, stable K steps, "
+                         "solving with clasp's opt-strategy STRATEGY (bb), the end sweep freeing SWEEP visits around a revisit "
+                         "(bridge.abduce.settle); default: as replay")
     ap.add_argument("--drift-kind", choices=sorted(DRIFT_KINDS), default="default",
                     help="with --drift: the default drift or perception.drift.STRONG")
     ap.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
@@ -245,6 +252,8 @@ def main(argv=None) -> int:
     match_config = MatchConfig()._replace(**{k: v in ("1", "true", "on") if isinstance(getattr(MatchConfig(), k), bool)
                                              else type(getattr(MatchConfig(), k))(v)
                                              for k, v in (m.split("=", 1) for m in args.match)})
+    settle = (None if args.settle == "default" else False if args.settle == "off"
+              else Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")]))
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
@@ -258,7 +267,7 @@ def main(argv=None) -> int:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
                         {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
-                        args.drift, args.scan_match == "on", args.drift_kind, match_config)
+                        args.drift, args.scan_match == "on", args.drift_kind, match_config, settle)
         if args.drift is not None:
             row[0] += f" + {'strong ' if args.drift_kind == 'strong' else ''}drift seed {args.drift}"
         print("| " + " | ".join(row) + " |", flush=True)
