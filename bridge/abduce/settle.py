@@ -7,7 +7,7 @@ misperception.lp's ``mp_choice``, ``mp_depart``, ``mp_arrive``,
 ``mp_passed``) stays free, so the proof that no explanation with fewer
 misread items exists grows with the number of items the map carries
 (Intel with the crossed-doors rule: 4-40 s a step from visit 55 on, 40
-items; docs/results/issue11-session9.md).
+items; docs/results/real-logs.md, session 9).
 
 A visit older than ``window`` visits whose choices have been the same in
 the preferred map of the last ``stable`` steps is *settled*: later solves
