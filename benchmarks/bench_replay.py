@@ -211,6 +211,12 @@ HEAD = ["log", "role", "scans", "visits", "travels", "splits", "places/paths/seg
         "step median/max s", "perception s", "match s", "time s"]
 
 
+def match_settings(settings: list[str]) -> MatchConfig:
+    """The matcher's config with NAME=V settings (booleans: 1, true or on)."""
+    return MatchConfig()._replace(**{k: v in ("1", "true", "on") if isinstance(getattr(MatchConfig(), k), bool)
+                                     else type(getattr(MatchConfig(), k))(v)
+                                     for k, v in (m.split("=", 1) for m in settings)})
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("logs", nargs="*", default=list(LOGS))
@@ -249,9 +255,7 @@ def main(argv=None) -> int:
     ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
                     help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. trust_deg=-1 (never keep the log's poses)")
     args = ap.parse_args(argv)
-    match_config = MatchConfig()._replace(**{k: v in ("1", "true", "on") if isinstance(getattr(MatchConfig(), k), bool)
-                                             else type(getattr(MatchConfig(), k))(v)
-                                             for k, v in (m.split("=", 1) for m in args.match)})
+    match_config = match_settings(args.match)
     settle = (None if args.settle == "default" else False if args.settle == "off"
               else Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")]))
     online.REVISIT_OPEN_MOST = args.revisit_open_most

@@ -1,7 +1,7 @@
 """Pose error of the scan matcher (perception.scanmatch) on the shared logs (issue 11).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_scanmatch.py [LOG ...] [--drift SEED ...]
-        [--drift-kind default|strong] [--pictures DIR] [--held-out]
+        [--drift-kind default|strong] [--match NAME=V ...] [--pictures DIR] [--held-out]
 
 Develop logs (the corrected Intel and Freiburg 079 logs): their SLAM-corrected
 poses are the truth; ``--drift SEED`` adds seeded odometry drift first
@@ -41,7 +41,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_replay import DRIFT_KINDS, HELD_OUT, LOGS_DIR, TRUTH_DIR, truth_name  # noqa: E402
+from benchmarks.bench_replay import DRIFT_KINDS, HELD_OUT, LOGS_DIR, TRUTH_DIR, match_settings, truth_name  # noqa: E402
 from perception.angles import wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.drift import drifted  # noqa: E402
@@ -115,13 +115,14 @@ def draw(folder: str, name: str, before, after, title: str) -> None:
     plt.close(fig)
 
 
-def bench(log: str, seed: int | None, kind: str, pictures: str | None) -> list[str]:
+def bench(log: str, seed: int | None, kind: str, pictures: str | None,
+          base: MatchConfig = MatchConfig()) -> list[str]:
     """One row: the log (drifted with ``seed``), before and after matching."""
     records = read_laser(LOGS_DIR / log)
     true_xy, index = truth_poses(log, records)
     if seed is not None:
         records = drifted(records, DRIFT_KINDS[kind]._replace(seed=seed))
-    matched, report = scan_matched(records, MatchConfig()._replace(trust_m=-1.0, trust_deg=-1.0))
+    matched, report = scan_matched(records, base._replace(trust_m=-1.0, trust_deg=-1.0))
     config = MatchConfig()
     verdict = ("matched" if report.agree_m > config.trust_m or report.agree_deg > config.trust_deg
                else "log kept")
@@ -151,6 +152,8 @@ def main(argv=None) -> int:
                     help="drift seeds for the develop logs ('none': the log as it is)")
     ap.add_argument("--drift-kind", choices=sorted(DRIFT_KINDS), default="default")
     ap.add_argument("--pictures", metavar="DIR", help="write scanmatch_<log>.png there")
+    ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
+                    help="a scan matcher setting (MatchConfig field), e.g. loop_close=on")
     ap.add_argument("--held-out", action="store_true", help="allow the held-out logs (score once, frozen)")
     args = ap.parse_args(argv)
     print("| " + " | ".join(HEAD) + " |")
@@ -161,7 +164,8 @@ def main(argv=None) -> int:
             return 2
         drifting = load_truth(TRUTH_DIR / truth_name(log)).reference_log is not None
         for seed in (["none"] if log in HELD_OUT or drifting else args.drift):
-            row = bench(log, None if seed == "none" else int(seed), args.drift_kind, args.pictures)
+            row = bench(log, None if seed == "none" else int(seed), args.drift_kind, args.pictures,
+                        match_settings(args.match))
             print("| " + " | ".join(row) + " |", flush=True)
     return 0
 

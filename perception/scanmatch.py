@@ -50,6 +50,7 @@ from scipy.spatial import cKDTree
 
 from perception.angles import wrap_angle
 from perception.lpm import Pose
+from perception.posegraph import Edges, chi2, relax
 
 
 class MatchConfig(NamedTuple):
@@ -74,7 +75,18 @@ class MatchConfig(NamedTuple):
         (negative: never kept). Chosen on the develop logs (per 5 m of path): 0.1 m, twice
         the matcher's median disagreement with a SLAM-corrected log (0.05 m, 0.5-0.6
         degrees); 1.5 degrees, above the default drift proxy's 0.6-0.9 (which matching
-        does not improve) and below the strong proxy's 3.4-3.7 (drift.STRONG)."""
+        does not improve) and below the strong proxy's 3.4-3.7 (drift.STRONG).
+    loop_close: after matching, close loops (step 6; off by default).
+    loop_radius_m / loop_min_path_m: a keyframe is matched against an earlier one lying
+        within loop_radius_m of it after at least loop_min_path_m of path in between;
+        loop_spacing_m: path between two keyframes tried; loop_pair_m: the pairing radius
+        of a loop match, first and last; loop_prior_m / loop_prior_deg: its prior's spread
+        (the estimated pose, weak: drift); loop_min_inliers: least share of beam ends
+        agreeing for a loop to be kept, loop_min_constraint: least spread of their walls'
+        directions (function constraint; a corridor's slide is refused); loop_sigma_m / loop_sigma_deg: a loop edge's spread;
+        chain_scale: a matched step's spread relative to its odometry prior's;
+        loop_chi2: a loop edge left this far out after relaxing is dropped (outlier);
+        loop_rounds: detect-and-relax rounds (each finds loops the last one brought near)."""
 
     min_range_m: float = 0.1
     max_range_m: float = 20.0
@@ -100,6 +112,20 @@ class MatchConfig(NamedTuple):
     trust_window_m: float = 5.0
     trust_m: float = 0.1
     trust_deg: float = 1.5
+    loop_close: bool = False
+    loop_radius_m: float = 3.0
+    loop_min_path_m: float = 10.0
+    loop_spacing_m: float = 1.0
+    loop_pair_m: tuple[float, float] = (1.0, 0.15)
+    loop_prior_m: float = 1.0
+    loop_prior_deg: float = 10.0
+    loop_min_inliers: float = 0.7
+    loop_min_constraint: float = 0.1
+    loop_sigma_m: float = 0.05
+    loop_sigma_deg: float = 1.0
+    chain_scale: float = 0.5
+    loop_chi2: float = 25.0
+    loop_rounds: int = 3
 
 
 class MatchReport(NamedTuple):
@@ -225,10 +251,15 @@ class LocalMap:
 
     def add(self, points: np.ndarray, normals: np.ndarray, pose: np.ndarray) -> None:
         """Add a scan's beam ends at ``pose`` (only those with a wall direction)."""
-        has = np.isfinite(normals[:, 0])
-        self.frames.append((transform(points[has], pose), rotate(normals[has], pose[2])))
+        self.fill([(points, normals, pose)])
+
+    def fill(self, scans: list) -> None:
+        """Add scans (beam ends, normals, pose), keeping the latest map_keyframes."""
+        for points, normals, pose in scans:
+            has = np.isfinite(normals[:, 0])
+            self.frames.append((transform(points[has], pose), rotate(normals[has], pose[2])))
+            self.last_pose = pose
         self.frames = self.frames[-self.config.map_keyframes:]
-        self.last_pose = pose
         self.points = np.concatenate([f[0] for f in self.frames])
         self.normals = np.concatenate([f[1] for f in self.frames])
         self.tree = cKDTree(self.points) if len(self.points) else None
@@ -304,7 +335,8 @@ def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchCon
 
     Only a scan whose prior lies a keyframe's step from the last keyframe is matched
     (and joins the map); the scans between follow the odometry from the last keyframe
-    (``every_scan``: each scan is matched, its prior taken from the scan before)."""
+    (``every_scan``: each scan is matched, its prior taken from the scan before).
+    With ``loop_close`` the loops are closed last (step 6, close_loops)."""
     n = len(poses)
     out = np.zeros((n, 3))
     matched = np.zeros(n, dtype=bool)
@@ -312,7 +344,9 @@ def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchCon
         return out, matched
     local = LocalMap(config)
     out[0] = np.asarray(poses[0][:3], dtype=float)
-    local.add(*scan_points(scans[0], config), out[0])
+    first = scan_points(scans[0], config)
+    local.add(*first, out[0])
+    keys = {0: first}  # the scans the odometry steps start from, with their beam ends and normals
     base = 0          # the scan whose corrected pose the odometry step starts from
     for k in range(1, n):
         step = relative(poses[base], poses[k])
@@ -325,7 +359,114 @@ def match_poses(poses: Sequence, scans: Sequence, config: MatchConfig = MatchCon
         if not config.every_scan or local.wants(out[k]):
             local.add(points, normals, out[k])
         base = k
+        keys[k] = (points, normals)
+    if config.loop_close:
+        out = close_loops(out, matched, keys, config)
     return out, matched
+
+
+# --- step 6: loop closure ----------------------------------------------------------
+
+def close_loops(out: np.ndarray, matched: np.ndarray, keys: dict, config: MatchConfig) -> np.ndarray:
+    """The matched poses with their loops closed: the key scans form a pose graph (a chain
+    of the matched steps); a key scan back near an earlier one, after enough path, is
+    matched against the earlier one's map (a loop edge, kept when confident); the graph is
+    relaxed (perception.posegraph), outlying loop edges dropped, and every scan follows its
+    key scan. Repeated loop_rounds times: each relaxation brings further revisits near."""
+    nodes = np.array(sorted(keys))
+    chain = chain_edges(out[nodes], matched[nodes], config)
+    graph = out[nodes].copy()
+    loops = Edges(*(np.zeros(0, dtype=int),) * 2, np.zeros((0, 3)), np.zeros((0, 3)))
+    for _ in range(config.loop_rounds):
+        found = find_loops(graph, [keys[k] for k in nodes], loops, config)
+        if len(found.i) == len(loops.i):
+            break
+        loops = found
+        graph = relax(out[nodes], join(chain, loops))
+        keep = chi2(graph, loops) <= config.loop_chi2
+        if not keep.all():
+            loops = Edges(*(a[keep] for a in loops))
+            graph = relax(out[nodes], join(chain, loops))
+    owner = nodes[np.searchsorted(nodes, np.arange(len(out)), side="right") - 1]
+    where = np.searchsorted(nodes, owner)
+    return np.array([compose(graph[w], relative(out[o], out[k]))
+                     for k, (o, w) in enumerate(zip(owner, where))])
+
+
+def join(a: Edges, b: Edges) -> Edges:
+    return Edges(*(np.concatenate([x, y]) for x, y in zip(a, b)))
+
+
+def chain_edges(keyposes: np.ndarray, matched: np.ndarray, config: MatchConfig) -> Edges:
+    """The edges between consecutive key scans: the matched step, with the odometry prior's
+    spread (chain_scale of it where the scan was matched)."""
+    z = np.array([relative(a, b) for a, b in zip(keyposes[:-1], keyposes[1:])]).reshape(-1, 3)
+    info = np.array([prior_information(step, config) for step in z]).reshape(-1, 3)
+    info[matched[1:]] /= config.chain_scale ** 2
+    idx = np.arange(len(z))
+    return Edges(idx, idx + 1, z, info)
+
+
+def find_loops(graph: np.ndarray, frames: list, loops: Edges, config: MatchConfig) -> Edges:
+    """The loop edges: ``loops`` plus, every loop_spacing_m of path, the key scan matched
+    against the map of the nearest earlier key scan within loop_radius_m and at least
+    loop_min_path_m of path back (its map: the key scans around it), when confident."""
+    path = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(graph[:, :2], axis=0).T))])
+    tree = cKDTree(graph[:, :2])
+    has = set(loops.j.tolist())
+    found = [tuple(a) for a in zip(*loops)]
+    tried = -np.inf
+    for b in range(len(graph)):
+        if path[b] - tried < config.loop_spacing_m or b in has:
+            continue
+        near = [j for j in tree.query_ball_point(graph[b, :2], config.loop_radius_m)
+                if path[b] - path[j] >= config.loop_min_path_m]
+        if not near:
+            continue
+        tried = path[b]
+        j = min(near, key=lambda c: (np.hypot(*(graph[c, :2] - graph[b, :2])), c))
+        edge = loop_match(graph, frames, j, b, path, config)
+        if edge is not None:
+            found.append((j, b, edge, np.array([config.loop_sigma_m ** -2, config.loop_sigma_m ** -2,
+                                                math.radians(config.loop_sigma_deg) ** -2])))
+    found.sort(key=lambda e: (e[1], e[0]))
+    if not found:
+        return loops
+    i, j, z, info = zip(*found)
+    return Edges(np.array(i), np.array(j), np.array(z), np.array(info))
+
+
+def loop_match(graph: np.ndarray, frames: list, j: int, b: int, path: np.ndarray,
+               config: MatchConfig) -> np.ndarray | None:
+    """Key scan b matched against the map of the key scans around j (at most
+    map_keyframes, all loop_min_path_m of path before b): b's pose in j's frame, or None
+    when the match is not confident (too few beam ends agree, or it moved too far)."""
+    half = config.map_keyframes // 2
+    around = [c for c in range(max(0, j - half), min(len(graph), j + half + 1))
+              if path[b] - path[c] >= config.loop_min_path_m]
+    local = LocalMap(config)
+    local.fill([(*frames[c], graph[c]) for c in around])
+    points = frames[b][0]
+    if local.tree is None or len(points) < 10:
+        return None
+    info = np.array([config.loop_prior_m ** -2, config.loop_prior_m ** -2, math.radians(config.loop_prior_deg) ** -2])
+    pose = icp(points, local, graph[b], info, config._replace(pair_m=config.loop_pair_m))
+    if (math.hypot(*(pose[:2] - graph[b, :2])) > config.loop_radius_m
+            or inlier_share(points, local, pose, config) < config.loop_min_inliers
+            or constraint(points, local, pose, config) < config.loop_min_constraint):
+        return None
+    return relative(graph[j], pose)
+
+
+def constraint(points: np.ndarray, local: LocalMap, pose: np.ndarray, config: MatchConfig) -> float:
+    """How well the walls met at ``pose`` fix a position in every direction: the smaller
+    eigenvalue of the mean n n' of the inliers' map normals (0: all walls parallel, a
+    corridor that lets the match slide along it; 0.5: walls both ways alike)."""
+    dist, idx = local.tree.query(transform(points, pose), distance_upper_bound=config.inlier_m)
+    n = local.normals[idx[np.isfinite(dist)]]
+    if len(n) < 3:
+        return 0.0
+    return float(np.linalg.eigvalsh(n.T @ n / len(n))[0])
 
 
 def scan_matched(records, config: MatchConfig = MatchConfig()):
