@@ -95,13 +95,10 @@ def relax(poses: np.ndarray, edges: Edges, iterations: int = 20, tol: float = 1e
     out = np.array(poses, dtype=float)
     if len(edges.i) == 0 or len(out) < 2:
         return out
-    anchor = np.zeros(3 * len(out))
-    anchor[:3] = 1e12                                # hold the first pose where it is
     for _ in range(iterations):
         hessian, g = normal_equations(out, edges)
-        hessian = hessian + coo_matrix((anchor, (np.arange(anchor.size), np.arange(anchor.size)))).tocsr()
-        delta = spsolve(hessian.tocsc(), -g).reshape(-1, 3)
-        out += delta
+        delta = spsolve(hessian[3:, 3:].tocsc(), -g[3:]).reshape(-1, 3)   # pose 0 held: not an unknown
+        out[1:] += delta
         out[:, 2] = wrap(out[:, 2])
         if np.abs(delta).max() < tol:
             break
