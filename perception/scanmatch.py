@@ -33,9 +33,24 @@ prior:
    odometry) and are kept as they are; matching would only add its own noise
    and, lacking loop closure, a slow drift. Otherwise the matched poses are used.
 
-Loops are not closed here: the corrected trajectory still drifts, slowly; the
-topological abducer closes the big loops. What this gives is right local
-geometry. Deterministic (no randomness; numpy and scipy's cKDTree). Metres and
+6. With ``loop_close`` (off by default), loops are closed last. The keyframes form a
+   pose graph: a chain of the matched steps (each with its odometry prior's spread,
+   ``chain_scale`` of it where the scan was matched). Every ``loop_spacing_m`` of path,
+   a keyframe that lies within ``loop_radius_m`` of an earlier keyframe with at least
+   ``loop_min_path_m`` of path in between is matched (the same ICP, a weak prior)
+   against the map of the keyframes around that earlier one; the match becomes a loop
+   edge only when confident: ``loop_min_inliers`` of its beam ends agree, and the walls
+   they meet run in enough directions (``loop_min_constraint``) that the match cannot
+   slide along a corridor. The graph is relaxed by Gauss-Newton
+   (perception.posegraph), loop edges left far out (``loop_chi2``) are dropped as
+   wrong, and the relaxed graph is searched again (``loop_rounds``): closing the early
+   loops brings the later revisits near enough to be found. Every scan then follows
+   its keyframe.
+
+Without step 6 the corrected trajectory still drifts, slowly (right local geometry,
+revisits built apart); the topological abducer closes the big loops.
+
+Deterministic (no randomness; numpy and scipy's cKDTree). Metres and
 radians, the log's frame (the first pose is kept). Imports nothing from sim
 or bridge.
 """
@@ -86,7 +101,10 @@ class MatchConfig(NamedTuple):
         directions (function constraint; a corridor's slide is refused); loop_sigma_m / loop_sigma_deg: a loop edge's spread;
         chain_scale: a matched step's spread relative to its odometry prior's;
         loop_chi2: a loop edge left this far out after relaxing is dropped (outlier);
-        loop_rounds: detect-and-relax rounds (each finds loops the last one brought near)."""
+        loop_rounds: detect-and-relax rounds (each finds loops the last one brought near).
+        Chosen on the develop Intel log with strong drift seed 0 only (tried: inliers 0.5 /
+        0.7 x constraint 0.1 / 0.2; 0.5 let 8-16 wrong loops of 100-350 in, 0.7 three);
+        the rest set once, not tuned."""
 
     min_range_m: float = 0.1
     max_range_m: float = 20.0
