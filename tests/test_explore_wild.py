@@ -26,7 +26,7 @@ from sim.worlds import load
 @pytest.fixture(autouse=True)
 def wide(monkeypatch):
     """The wild-office settings, off by default (bridge.agents.seeing.WIDE)."""
-    monkeypatch.setattr(seeing, "WIDE", True)
+    monkeypatch.setattr(seeing, "WIDE", frozenset(seeing.WIDE_SETTINGS))
     monkeypatch.setattr(control, "WIDE_LAWS", True)
 
 

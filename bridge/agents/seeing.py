@@ -38,13 +38,19 @@ CLUTTER_FILL_M2 = 1.5
 PAIR_ANGLE_DEG = 27.5
 
 
-#: The wild-office settings below (the wide law band, gateways through wide
-#: junctions, clutter filled, 27.5-degree pairing): OFF by default. Scored once
-#: with them on (session 8; docs/results/heldout-and-noise.md, "Issue 13 (wild
-#: offices), session 8"): held-out random offices 12/12 -> 8/12 and held-out
-#: wild offices 1/8 -> 0/8, so by the held-out rule they do not land; branch
-#: ``i14-wide`` has them on.
-WIDE = False
+#: The wild-office settings, each by name: ``band`` (the star's laws named by
+#: the wide law band, corridors up to 5 m travelled), ``junctions`` (gateways
+#: read through a wide junction's second branch point), ``pairing``
+#: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`). The law
+#: follower's wide fallback is ``sim.control.WIDE_LAWS``.
+WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
+#: The wild-office settings switched on: NONE by default. Scored once all on
+#: (session 8; docs/results/heldout-and-noise.md, "Issue 13 (wild offices),
+#: session 8"): held-out random offices 12/12 -> 8/12 and held-out wild offices
+#: 1/8 -> 0/8, so by the held-out rule they do not land; branch ``i14-wide``
+#: has them on. Session 9 ablates them one by one on development worlds
+#: (``benchmarks/ablate_wild.py``).
+WIDE: frozenset[str] = frozenset()
 
 
 def detector_config() -> DetectorConfig:
@@ -54,7 +60,7 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
-    with :data:`WIDE` (off by default), fragments are named by the wide law
+    with the settings named in :data:`WIDE` (none by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
@@ -64,12 +70,17 @@ def detector_config() -> DetectorConfig:
     robot = base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
                           skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
                                                           frontier_wall_m=FRONTIER_WALL_M))
-    if not WIDE:
-        return robot
-    return robot._replace(gateway=base.gateway._replace(through_junctions=True),
-                          star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
-                                                  pair_angle_deg=PAIR_ANGLE_DEG),
-                          skeleton=robot.skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2))
+    on = WIDE
+    star, skeleton, gateway = robot.star, robot.skeleton, robot.gateway
+    if "band" in on:
+        star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
+    if "pairing" in on:
+        star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
+    if "junctions" in on:
+        gateway = gateway._replace(through_junctions=True)
+    if "clutter" in on:
+        skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2)
+    return robot._replace(gateway=gateway, star=star, skeleton=skeleton)
 
 
 def star_config() -> DetectorConfig:
