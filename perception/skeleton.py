@@ -18,6 +18,8 @@ are kept apart so that a corridor running off the LPM is not a dead end.
 """
 from __future__ import annotations
 
+import math
+
 from typing import NamedTuple
 
 import numpy as np
@@ -32,6 +34,11 @@ class SkeletonConfig(NamedTuple):
 
     min_clearance_m: skeleton cells closer than this to an obstacle are dropped (too narrow to pass).
     obstacle_fill_m2: occupied blobs smaller than this inside free space are ignored (clutter, noise).
+    obstacle_min_side_m, obstacle_max_side_m: and, beyond the noise-sized default, only when the
+        blob is box-shaped: its occupied cells spread at least min and at most max metres along
+        both of their principal axes (sqrt(12) standard deviations: a solid rectangle's sides).
+        A wall seen from both sides (a room's front seen through its door) is a line, thinner
+        than min however short: never filled (0 and inf: the area alone, the old rule).
     unknown_fill_m2: unobserved pockets enclosed by free space up to this size count as free.
     loop_min_m: skeleton loops shorter than this (around a pillar or a speck) are cut.
     spur_factor, spur_max_m, spur_min_m: a leaf edge is a spur when shorter than
@@ -50,6 +57,8 @@ class SkeletonConfig(NamedTuple):
 
     min_clearance_m: float = 0.25
     obstacle_fill_m2: float = 0.02
+    obstacle_min_side_m: float = 0.0
+    obstacle_max_side_m: float = math.inf
     unknown_fill_m2: float = 0.5
     loop_min_m: float = 4.0
     spur_factor: float = 1.5
@@ -175,7 +184,8 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     # the fan of each scan already fills between beams; closing mends what is left
     free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((3, 3), bool)) & ~occupied
     filled = _fill_holes(free, occupied, int(config.obstacle_fill_m2 / resolution ** 2),
-                         int(config.unknown_fill_m2 / resolution ** 2))
+                         int(config.unknown_fill_m2 / resolution ** 2),
+                         (config.obstacle_min_side_m / resolution, config.obstacle_max_side_m / resolution))
     occupied = occupied & ~(filled & ~free)
     free = filled
     blocked = ~free if config.unknown_is_wall else occupied
@@ -184,19 +194,42 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
 
 
 def _fill_holes(free: np.ndarray, occupied: np.ndarray, max_obstacle_cells: int,
-                max_unknown_cells: int) -> np.ndarray:
+                max_unknown_cells: int, box_sides: tuple[float, float] = (0.0, math.inf)) -> np.ndarray:
     """free with its enclosed holes filled: small clutter (holes holding an obstacle, at most
-    max_obstacle_cells) and unobserved pockets (no obstacle, at most max_unknown_cells)."""
+    max_obstacle_cells, whose obstacle cells spread within ``box_sides`` cells along both
+    principal axes) and unobserved pockets (no obstacle, at most max_unknown_cells)."""
     labels, n = ndimage.label(~free)
     if n == 0:
         return free
     area = np.bincount(labels.ravel(), minlength=n + 1)
     has_obstacle = np.bincount(labels.ravel(), weights=occupied.ravel().astype(float), minlength=n + 1) > 0
     border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
-    fill = np.where(has_obstacle, area <= max_obstacle_cells, area <= max_unknown_cells)
+    clutter = area <= max_obstacle_cells
+    if box_sides != (0.0, math.inf):
+        minor, major = _obstacle_spread(labels, occupied, n)
+        clutter &= (minor >= box_sides[0]) & (major <= box_sides[1])
+    fill = np.where(has_obstacle, clutter, area <= max_unknown_cells)
     fill[0] = False
     fill[border] = False
     return free | fill[labels]
+
+
+def _obstacle_spread(labels: np.ndarray, occupied: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per label, the spread (cells) of its occupied cells along their minor and major
+    principal axes: sqrt(12) standard deviations, a solid rectangle's sides (0 without cells)."""
+    rows, cols = np.nonzero(occupied)
+    lab = labels[rows, cols]
+    count = np.maximum(np.bincount(lab, minlength=n + 1), 1).astype(float)
+
+    def mean(values: np.ndarray) -> np.ndarray:
+        return np.bincount(lab, weights=values, minlength=n + 1) / count
+
+    r, c = rows.astype(float), cols.astype(float)
+    mr, mc = mean(r), mean(c)
+    vrr, vcc, vrc = mean(r * r) - mr ** 2, mean(c * c) - mc ** 2, mean(r * c) - mr * mc
+    half_trace, root = (vrr + vcc) / 2, np.sqrt(np.maximum(((vrr - vcc) / 2) ** 2 + vrc ** 2, 0.0))
+    spread = lambda var: np.sqrt(12.0 * np.maximum(var, 0.0))   # noqa: E731
+    return spread(half_trace - root), spread(half_trace + root)
 
 
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,

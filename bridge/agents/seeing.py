@@ -27,6 +27,17 @@ HALL_RATIO = 1.5
 #: medial axis around it and no gateway beside it (perception's 0.02 m2 is
 #: noise-sized, kept for log replay).
 CLUTTER_FILL_M2 = 1.5
+#: Metres: and only a box-shaped one (``SkeletonConfig.obstacle_min_side_m``,
+#: ``obstacle_max_side_m``): its seen cells spread at least this across ...
+#: A wall seen from both sides (a room's front seen through its door, free on
+#: both sides of it) is a line, 0.14-0.19 m across after the skeleton's
+#: dilation; the wild offices' boxes seen from several sides spread 0.40-0.45 m
+#: (session 9, on develop random offices 3:3006 and wild office 3:3001). Filling
+#: such lines by area alone erased room fronts up to 5 m long and made develop
+#: random offices 3:3002, 3:3006, 3:3011 go wrong (session 9's ablation).
+CLUTTER_MIN_SIDE_M = 0.25
+#: ... and at most this along (a 0.8 m box, dilated, seen all round: 1.3 m).
+CLUTTER_MAX_SIDE_M = 1.5
 #: Degrees: two gateways share a path fragment (the path continues through the
 #: place) when their outward headings are within this of opposite. A path
 #: continues through a place when it bends by at most 15 degrees there (the
@@ -79,7 +90,8 @@ def detector_config() -> DetectorConfig:
     if "junctions" in on:
         gateway = gateway._replace(through_junctions=True)
     if "clutter" in on:
-        skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2)
+        skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2, obstacle_min_side_m=CLUTTER_MIN_SIDE_M,
+                                     obstacle_max_side_m=CLUTTER_MAX_SIDE_M)
     return robot._replace(gateway=gateway, star=star, skeleton=skeleton)
 
 
