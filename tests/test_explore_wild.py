@@ -15,6 +15,8 @@ import pytest
 import sim.control as control
 from bridge.agents import seeing
 from bridge.agents.robot import SimRobotAgent, detector_config
+from bridge.sweep.run import run_task
+from bridge.sweep.tasks import expand
 from perception.detector import DetectorConfig, star_from_scans
 from sim.corridors import network_world
 from sim.geometry import Pose as SimPose
@@ -88,3 +90,23 @@ def test_a_dev_wild_office_corridor_wider_than_three_metres_is_travelled() -> No
     pose = agent.robot.pose
     assert world.truth.place_at(pose.x, pose.y, 1.5) == 1
     assert _travelable(agent.star.laws) == _travelable(d.law for d in world.truth.places[1].star)
+
+
+@pytest.mark.slow
+def test_clutter_is_filled_only_when_box_shaped_on_a_develop_office(monkeypatch) -> None:
+    # random-office:3:3006 (development list, comfort band): with gateways read
+    # through junctions and clutter filled by area alone (session 8's rule), the
+    # room fronts the robot sees through their doors (lines of wall, free on both
+    # sides) are filled as clutter and the run ends after 6 places of 8 ("came
+    # back to the place it left, twice"); with the box-shape rule it is the true map
+    monkeypatch.setattr(seeing, "WIDE", frozenset({"clutter", "junctions"}))
+    monkeypatch.setattr(control, "WIDE_LAWS", False)
+
+    def correct() -> bool:
+        row = run_task(expand(["random-office:3:3006"], [0], [("default", 0.0)], [1], ["lpm"])[0])
+        return bool(row["correct"])
+
+    assert correct()
+    monkeypatch.setattr(seeing, "CLUTTER_MIN_SIDE_M", 0.0)
+    monkeypatch.setattr(seeing, "CLUTTER_MAX_SIDE_M", math.inf)
+    assert not correct()
