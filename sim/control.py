@@ -122,9 +122,10 @@ class LawFollower:
         narrow = [w if w is not None and w.distance < LAW_WALL_M + 0.3 else None for w in fit_walls(scan)]
         if not self.wide or None not in narrow:
             return narrow[0], narrow[1], (LAW_WALL_M, LAW_WALL_M)
-        wide = [w if w is not None and w.distance < ROBOT_BAND.wall_m + 0.3 else None
-                for w in fit_walls_wide(scan)]
-        walls = [n if n is not None else w for n, w in zip(narrow, wide)]
+        # fit_walls_wide keeps each side the narrow fit found (so a side kept above is
+        # the same wall here) and fits the others up to the robot band
+        walls = [w if w is not None and w.distance < ROBOT_BAND.wall_m + 0.3 else None
+                 for w in fit_walls_wide(scan)]
         reach = tuple(LAW_WALL_M if n is not None else ROBOT_BAND.wall_m for n in narrow)
         return walls[0], walls[1], reach  # type: ignore[return-value]
 
