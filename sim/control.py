@@ -47,10 +47,10 @@ from .robot import Robot
 from .scanview import Wall, fit_walls, fit_walls_wide, free_ahead, scan_law
 from .worlds import load
 
-#: Travels follow walls up to the robot band (:meth:`LawFollower._walls`): OFF by
-#: default (with the wild-office perception settings, ``bridge.agents.seeing.WIDE``,
-#: it lowered the held-out random offices; branch ``i14-wide`` has it on).
-WIDE_LAWS = False
+#: Travels follow walls up to the robot band (:meth:`LawFollower._walls`): on
+#: with the wild-office perception settings ``bridge.agents.seeing.WIDE``
+#: (session 9; session 8 had them all off after one held-out score).
+WIDE_LAWS = True
 #: Odometric distance a travel covers before its stop test may end it ...
 LEAVE_DISTANCE = 1.0
 #: ... and a run of this many metres on which the stop test said "no place".

@@ -55,13 +55,16 @@ PAIR_ANGLE_DEG = 27.5
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
 WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
-#: The wild-office settings switched on: NONE by default. Scored once all on
-#: (session 8; docs/results/heldout-and-noise.md, "Issue 13 (wild offices),
-#: session 8"): held-out random offices 12/12 -> 8/12 and held-out wild offices
-#: 1/8 -> 0/8, so by the held-out rule they do not land; branch ``i14-wide``
-#: has them on. Session 9 ablates them one by one on development worlds
-#: (``benchmarks/ablate_wild.py``).
-WIDE: frozenset[str] = frozenset()
+#: The wild-office settings switched on. Session 8 scored them all on once
+#: (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8: off). Session 9's
+#: ablation on development worlds (docs/results/issue13wild-session9.md): no
+#: setting alone broke a develop random office; every one of the four broken
+#: with all on came back with clutter off, and with clutter filled only when
+#: box-shaped (:data:`CLUTTER_MIN_SIDE_M`) all on broke none. ``junctions``
+#: changed comfort-band routes and added no develop wild office (3 of 11 with or
+#: without it), so it stays off; the other three (and the follower's wide
+#: fallback) are on, frozen before the held-out lists were scored.
+WIDE: frozenset[str] = frozenset({"band", "pairing", "clutter"})
 
 
 def detector_config() -> DetectorConfig:
