@@ -25,6 +25,12 @@ from perception.runmap import build_run_map
 from perception.segment import DETECTORS
 
 MAX_NOTES_SHOWN = 12
+#: Scan matching before perception (perception.scanmatch). The develop logs chose
+#: "on" (corrected and mildly drifting logs kept as they are, strongly drifting
+#: proxies' same-place recall up, segments flat); held out, raw Intel's same-place
+#: scores rose but its segment scores fell, so it stays off by default
+#: (docs/results/real-logs.md, session 9).
+SCAN_MATCH_DEFAULT = "off"
 
 
 def _inputs(args: argparse.Namespace):
@@ -41,6 +47,10 @@ def _inputs(args: argparse.Namespace):
         except TruthFormatError as exc:
             print(f"input error: {exc}", file=sys.stderr)
             return None, None, 2
+        if args.scan_match == "on" and truth.reference_log is None:
+            # matching moved the poses off the log's frame, which the truth is in: carry them
+            # back through the log's own scans, as a drifting log's (perception.logtruth)
+            truth = truth._replace(reference_log=os.path.basename(args.log))
     return records, truth, 0
 
 
@@ -153,4 +163,7 @@ def register(sub) -> None:
                    help="the visits' positions as facts, used by the abducer (asp/position.lp: far-apart "
                         "visits are two places, a new place where an earlier visit stood costs, more when "
                         "their scans coincide (P4); default on)")
+    p.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
+                   help="correct the log's poses first by matching each scan against the latest ones "
+                        f"(perception.scanmatch; for drifting wheel odometry; default {SCAN_MATCH_DEFAULT})")
     p.set_defaults(run=run_replay)
