@@ -55,16 +55,18 @@ PAIR_ANGLE_DEG = 27.5
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
 WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
-#: The wild-office settings switched on. Session 8 scored them all on once
-#: (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8: off). Session 9's
-#: ablation on development worlds (docs/results/issue13wild-session9.md): no
-#: setting alone broke a develop random office; every one of the four broken
-#: with all on came back with clutter off, and with clutter filled only when
-#: box-shaped (:data:`CLUTTER_MIN_SIDE_M`) all on broke none. ``junctions``
-#: changed comfort-band routes and added no develop wild office (3 of 11 with or
-#: without it), so it stays off; the other three (and the follower's wide
-#: fallback) are on, frozen before the held-out lists were scored.
-WIDE: frozenset[str] = frozenset({"band", "pairing", "clutter"})
+#: The wild-office settings switched on: NONE by default. Session 8 scored them
+#: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
+#: Session 9's ablation on development worlds
+#: (docs/results/issue13wild-session9.md): no setting alone broke a develop
+#: random office; the four broken with all on came back with clutter filled
+#: only when box-shaped (:data:`CLUTTER_MIN_SIDE_M`). Frozen then as band,
+#: pairing, clutter and the follower's wide fallback (develop wild offices
+#: 0 -> 3 of 11, develop random offices 14 of 14 kept), scored once on the
+#: held-out lists: random offices 10 -> 8 of the 10 scored
+#: (``random-office:4:2002``, ``6:2001`` lost), so by the held-out rule they
+#: do not land and stay off.
+WIDE: frozenset[str] = frozenset()
 
 
 def detector_config() -> DetectorConfig:
