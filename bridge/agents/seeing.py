@@ -34,7 +34,7 @@ CLUTTER_FILL_M2 = 1.5
 #: dilation; the wild offices' boxes seen from several sides spread 0.40-0.45 m
 #: (session 9, on develop random offices 3:3006 and wild office 3:3001). Filling
 #: such lines by area alone erased room fronts up to 5 m long and made develop
-#: random offices 3:3002, 3:3006, 3:3011 go wrong (session 9's ablation).
+#: random offices 3:3002, 3:3006, 3:3011, 4:3002 go wrong (session 9 ablation).
 CLUTTER_MIN_SIDE_M = 0.25
 #: ... and at most this along (a 0.8 m box, dilated, seen all round: 1.3 m).
 CLUTTER_MAX_SIDE_M = 1.5
