@@ -27,6 +27,17 @@ HALL_RATIO = 1.5
 #: medial axis around it and no gateway beside it (perception's 0.02 m2 is
 #: noise-sized, kept for log replay).
 CLUTTER_FILL_M2 = 1.5
+#: Metres: and only a box-shaped one (``SkeletonConfig.obstacle_min_side_m``,
+#: ``obstacle_max_side_m``): its seen cells spread at least this across ...
+#: A wall seen from both sides (a room's front seen through its door, free on
+#: both sides of it) is a line, 0.14-0.19 m across after the skeleton's
+#: dilation; the wild offices' boxes seen from several sides spread 0.40-0.45 m
+#: (session 9, on develop random offices 3:3006 and wild office 3:3001). Filling
+#: such lines by area alone erased room fronts up to 5 m long and made develop
+#: random offices 3:3002, 3:3006, 3:3011, 4:3002 go wrong (session 9 ablation).
+CLUTTER_MIN_SIDE_M = 0.25
+#: ... and at most this along (a 0.8 m box, dilated, seen all round: 1.3 m).
+CLUTTER_MAX_SIDE_M = 1.5
 #: Degrees: two gateways share a path fragment (the path continues through the
 #: place) when their outward headings are within this of opposite. A path
 #: continues through a place when it bends by at most 15 degrees there (the
@@ -38,13 +49,24 @@ CLUTTER_FILL_M2 = 1.5
 PAIR_ANGLE_DEG = 27.5
 
 
-#: The wild-office settings below (the wide law band, gateways through wide
-#: junctions, clutter filled, 27.5-degree pairing): OFF by default. Scored once
-#: with them on (session 8; docs/results/heldout-and-noise.md, "Issue 13 (wild
-#: offices), session 8"): held-out random offices 12/12 -> 8/12 and held-out
-#: wild offices 1/8 -> 0/8, so by the held-out rule they do not land; branch
-#: ``i14-wide`` has them on.
-WIDE = False
+#: The wild-office settings, each by name: ``band`` (the star's laws named by
+#: the wide law band, corridors up to 5 m travelled), ``junctions`` (gateways
+#: read through a wide junction's second branch point), ``pairing``
+#: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`). The law
+#: follower's wide fallback is ``sim.control.WIDE_LAWS``.
+WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
+#: The wild-office settings switched on: NONE by default. Session 8 scored them
+#: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
+#: Session 9's ablation on development worlds
+#: (docs/results/issue13wild-session9.md): no setting alone broke a develop
+#: random office; the four broken with all on came back with clutter filled
+#: only when box-shaped (:data:`CLUTTER_MIN_SIDE_M`). Frozen then as band,
+#: pairing, clutter and the follower's wide fallback (develop wild offices
+#: 0 -> 3 of 11, develop random offices 14 of 14 kept), scored once on the
+#: held-out lists: random offices 10 -> 8 of the 10 scored
+#: (``random-office:4:2002``, ``6:2001`` lost), so by the held-out rule they
+#: do not land and stay off.
+WIDE: frozenset[str] = frozenset()
 
 
 def detector_config() -> DetectorConfig:
@@ -54,7 +76,7 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
-    with :data:`WIDE` (off by default), fragments are named by the wide law
+    with the settings named in :data:`WIDE` (none by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
@@ -64,12 +86,18 @@ def detector_config() -> DetectorConfig:
     robot = base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
                           skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
                                                           frontier_wall_m=FRONTIER_WALL_M))
-    if not WIDE:
-        return robot
-    return robot._replace(gateway=base.gateway._replace(through_junctions=True),
-                          star=base.star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M,
-                                                  pair_angle_deg=PAIR_ANGLE_DEG),
-                          skeleton=robot.skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2))
+    on = WIDE
+    star, skeleton, gateway = robot.star, robot.skeleton, robot.gateway
+    if "band" in on:
+        star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
+    if "pairing" in on:
+        star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
+    if "junctions" in on:
+        gateway = gateway._replace(through_junctions=True)
+    if "clutter" in on:
+        skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2, obstacle_min_side_m=CLUTTER_MIN_SIDE_M,
+                                     obstacle_max_side_m=CLUTTER_MAX_SIDE_M)
+    return robot._replace(gateway=gateway, star=star, skeleton=skeleton)
 
 
 def star_config() -> DetectorConfig:
