@@ -58,7 +58,7 @@ WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
-#: (docs/results/issue13wild-session9.md): no setting alone broke a develop
+#: (docs/results/heldout-and-noise.md, wild offices, session 9): no setting alone broke a develop
 #: random office; the four broken with all on came back with clutter filled
 #: only when box-shaped (:data:`CLUTTER_MIN_SIDE_M`). Frozen then as band,
 #: pairing, clutter and the follower's wide fallback (develop wild offices
