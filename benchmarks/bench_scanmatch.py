@@ -46,8 +46,9 @@ from perception.angles import wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.drift import drifted  # noqa: E402
 from perception.logtruth import load_truth, scan_anchors  # noqa: E402
+from perception.poses import relative  # noqa: E402
 from perception.runmap import build_run_map  # noqa: E402
-from perception.scanmatch import MatchConfig, relative, scan_matched  # noqa: E402
+from perception.scanmatch import MatchConfig, scan_matched  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
 WINDOW_M = 5.0

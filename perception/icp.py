@@ -13,6 +13,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from perception.angles import wrap_angle
+from perception.poses import relative
 
 
 class MatchConfig(NamedTuple):
@@ -93,21 +94,7 @@ class MatchConfig(NamedTuple):
     loop_rounds: int = 3
 
 
-# --- poses as (x, y, theta) arrays -------------------------------------------------
-
-def relative(a, b) -> np.ndarray:
-    """Pose b in the frame of pose a."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy, float(wrap_angle(b[2] - a[2]))])
-
-
-def compose(a, rel) -> np.ndarray:
-    """Pose a moved by ``rel`` (given in a's frame)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return np.array([a[0] + c * rel[0] - s * rel[1], a[1] + s * rel[0] + c * rel[1],
-                     float(wrap_angle(a[2] + rel[2]))])
-
+# --- points of a robot frame in the world -----------------------------------------
 
 def transform(points: np.ndarray, pose) -> np.ndarray:
     """Points (N x 2) of a robot frame, in the world frame of ``pose``."""

@@ -31,6 +31,7 @@ import networkx as nx
 import numpy as np
 
 from perception.angles import wrap_angle
+from perception.poses import compose, relative
 
 PLACE_KINDS = ("junction", "turn", "end", "room", "hall")
 
@@ -281,18 +282,6 @@ def carry_to_reference(records, reference_records, indices: Sequence[int]) -> li
     for k in indices:
         n = int(np.abs(at - k).argmin())
         i, j = anchors[n]
-        out.append(_compose(reference_records[j].pose, _relative(records[i].pose, records[k].pose)))
+        out.append(tuple(float(v) for v in compose(reference_records[j].pose,
+                                                    relative(records[i].pose, records[k].pose))))
     return out
-
-
-def _relative(a, b) -> tuple[float, float, float]:
-    """Pose b in the frame of pose a."""
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (c * dx + s * dy, -s * dx + c * dy, float(wrap_angle(b[2] - a[2])))
-
-
-def _compose(a, rel) -> tuple[float, float, float]:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * rel[0] - s * rel[1], a[1] + s * rel[0] + c * rel[1],
-            float(wrap_angle(a[2] + rel[2])))

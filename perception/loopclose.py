@@ -12,17 +12,9 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
-from perception.icp import (
-    LocalMap,
-    MatchConfig,
-    compose,
-    icp,
-    inlier_share,
-    prior_information,
-    relative,
-    transform,
-)
+from perception.icp import LocalMap, MatchConfig, icp, inlier_share, prior_information, transform
 from perception.posegraph import Edges, chi2, relax
+from perception.poses import compose, relative
 
 # --- step 6: loop closure ----------------------------------------------------------
 

@@ -18,6 +18,8 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.linalg import spsolve
 
+from perception.angles import wrap_angle
+
 
 class Edges(NamedTuple):
     """E edges as arrays: i, j (E, int), z (E x 3), info (E x 3, inverse variances)."""
@@ -28,19 +30,14 @@ class Edges(NamedTuple):
     info: np.ndarray
 
 
-def wrap(a: np.ndarray) -> np.ndarray:
-    """Angles into [-pi, pi)."""
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def residuals(poses: np.ndarray, edges: Edges) -> np.ndarray:
     """e (E x 3): each edge's relative pose at ``poses`` minus its measurement."""
     pi, pj = poses[edges.i], poses[edges.j]
     c, s = np.cos(pi[:, 2]), np.sin(pi[:, 2])
     dx, dy = pj[:, 0] - pi[:, 0], pj[:, 1] - pi[:, 1]
-    rel = np.column_stack((c * dx + s * dy, -s * dx + c * dy, wrap(pj[:, 2] - pi[:, 2])))
+    rel = np.column_stack((c * dx + s * dy, -s * dx + c * dy, wrap_angle(pj[:, 2] - pi[:, 2])))
     e = rel - edges.z
-    e[:, 2] = wrap(e[:, 2])
+    e[:, 2] = wrap_angle(e[:, 2])
     return e
 
 
@@ -99,7 +96,7 @@ def relax(poses: np.ndarray, edges: Edges, iterations: int = 20, tol: float = 1e
         hessian, g = normal_equations(out, edges)
         delta = spsolve(hessian[3:, 3:].tocsc(), -g[3:]).reshape(-1, 3)   # pose 0 held: not an unknown
         out[1:] += delta
-        out[:, 2] = wrap(out[:, 2])
+        out[:, 2] = wrap_angle(out[:, 2])
         if np.abs(delta).max() < tol:
             break
     return out

@@ -63,9 +63,10 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from perception.angles import wrap_angle
-from perception.icp import LocalMap, MatchConfig, compose, match_one, relative, scan_points
+from perception.icp import LocalMap, MatchConfig, match_one, scan_points
 from perception.loopclose import close_loops
 from perception.lpm import Pose
+from perception.poses import compose, relative
 
 
 class MatchReport(NamedTuple):

@@ -19,7 +19,6 @@ are kept apart so that a corridor running off the LPM is not a dead end.
 from __future__ import annotations
 
 import math
-
 from typing import NamedTuple
 
 import numpy as np

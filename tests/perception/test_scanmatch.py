@@ -5,8 +5,10 @@ import numpy as np
 import pytest
 
 from perception.drift import Drift, drifted
+from perception.icp import LocalMap, MatchConfig, match_one, scan_points
 from perception.lpm import Pose, Scan
-from perception.scanmatch import LocalMap, MatchConfig, match_one, relative, scan_matched, scan_points
+from perception.poses import relative
+from perception.scanmatch import scan_matched
 from tests.perception import synthetic as syn
 
 FRONT = -math.pi / 2 + np.arange(180) * math.pi / 180      # a 180-degree front laser, 1 degree apart
