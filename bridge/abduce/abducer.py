@@ -276,6 +276,17 @@ class IncrementalAbducer:
         return dataclasses.replace(obs.without_different(self.dropped), travels=keep,
                                    lengths=[x for x in obs.lengths if x.visit in sources])
 
+    def choice_atoms(self) -> list[clingo.Symbol]:
+        """Every ground atom of the encoding's choices (:data:`CHOICE_NAMES`)
+        so far, in clingo's order (what bridge.abduce.settle fixes)."""
+        atoms = self._ctl.symbolic_atoms
+        return [atom.symbol for name, arity, positive in atoms.signatures
+                if positive and name in CHOICE_NAMES for atom in atoms.by_signature(name, arity)]
+
+    def set_opt_strategy(self, strategy: str) -> None:
+        """clasp's optimisation strategy for the next solves ("bb", "usc", ...)."""
+        self._ctl.configuration.solver.opt_strategy = strategy
+
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder, self.assumptions)
         return self.last

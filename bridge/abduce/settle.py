@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 import clingo
 
-from bridge.abduce.abducer import CHOICE_NAMES, Assumptions, IncrementalAbducer
+from bridge.abduce.abducer import Assumptions, IncrementalAbducer
 from bridge.abduce.topomap import Result
 
 
@@ -86,31 +86,29 @@ def settled_prefix(settle: Settle, visits: list[int]) -> int:
     return upto
 
 
-def choice_literals(ctl: clingo.Control, chosen: dict[int, frozenset],
+def choice_literals(atoms: list[clingo.Symbol], chosen: dict[int, frozenset],
                     fixed: set[int]) -> Assumptions:
-    """Every ground choice atom of the visits ``fixed``, true when ``chosen``
-    (by visit) has it, else false."""
-    lits: Assumptions = []
-    for sig in ctl.symbolic_atoms.signatures:
-        name, arity, positive = sig
-        if name not in CHOICE_NAMES or not positive:
-            continue
-        for atom in ctl.symbolic_atoms.by_signature(name, arity):
-            v = atom.symbol.arguments[0].number
-            if v in fixed:
-                lits.append((atom.symbol, atom.symbol in chosen.get(v, frozenset())))
-    return lits
+    """Every choice atom of ``atoms`` about the visits ``fixed``, true when
+    ``chosen`` (by visit) has it, else false."""
+    return [(atom, atom in chosen.get(atom.arguments[0].number, frozenset()))
+            for atom in atoms if atom.arguments[0].number in fixed]
+
+
+def _hold_prefix(settle: Settle, abducer: IncrementalAbducer) -> None:
+    """The abducer's assumptions: the choices of the settled prefix (visits
+    0..settle.upto), each visit's as recorded; none when nothing is settled."""
+    fixed = {v for v in abducer.visits if v <= settle.upto}
+    chosen = {v: settle.seen[v][0] for v in fixed}
+    abducer.assumptions = choice_literals(abducer.choice_atoms(), chosen, fixed) if fixed else []
 
 
 def hold(settle: Settle, abducer: IncrementalAbducer) -> int:
     """Before a step's solve: set the abducer's assumptions to the settled
     prefix's choices (each visit's as recorded) and its optimisation
     strategy. Returns the prefix's last visit, -1 for none."""
-    abducer._ctl.configuration.solver.opt_strategy = settle.opt_strategy  # noqa: SLF001
+    abducer.set_opt_strategy(settle.opt_strategy)
     settle.upto = settled_prefix(settle, abducer.visits)
-    fixed = {v for v in abducer.visits if v <= settle.upto}
-    chosen = {v: settle.seen[v][0] for v in fixed}
-    abducer.assumptions = choice_literals(abducer._ctl, chosen, fixed) if fixed else []  # noqa: SLF001
+    _hold_prefix(settle, abducer)
     return settle.upto
 
 
@@ -121,9 +119,7 @@ def release(settle: Settle, abducer: IncrementalAbducer, visit: int) -> int:
     settle.releases.append(visit)
     keep = [v for v in abducer.visits if v <= settle.upto - settle.window]
     settle.upto = keep[-1] if keep else -1
-    fixed = set(keep)
-    chosen = {v: settle.seen[v][0] for v in fixed}
-    abducer.assumptions = choice_literals(abducer._ctl, chosen, fixed) if fixed else []  # noqa: SLF001
+    _hold_prefix(settle, abducer)
     return settle.upto
 
 
@@ -132,4 +128,4 @@ def hold_around(abducer: IncrementalAbducer, result: Result, visit: int, window:
     fixed to ``result``'s choices (always satisfiable: ``result`` is a model),
     the visits around it free."""
     fixed = {v for v in abducer.visits if abs(v - visit) > window}
-    abducer.assumptions = choice_literals(abducer._ctl, _by_visit(result.chosen), fixed)  # noqa: SLF001
+    abducer.assumptions = choice_literals(abducer.choice_atoms(), _by_visit(result.chosen), fixed)
