@@ -186,8 +186,7 @@ def bench_perception(log: str, details: bool = False, detector: str = "lpm", cro
     read as several visits, star agreement, perception's time. ``detector``: ``lpm``
     (replay's default) or ``passes`` (perception.passes, pass by pass), for comparison."""
     path = LOGS_DIR / log
-    records = read_laser(path)
-    truth = load_truth(TRUTH_DIR / truth_name(log))
+    records, truth = read_log(log)
     start = time.perf_counter()
     config = with_crossed(DETECTORS[detector], crossed)
     seg = segment_run(records, config)
@@ -216,6 +215,7 @@ def match_settings(settings: list[str]) -> MatchConfig:
     return MatchConfig()._replace(**{k: v in ("1", "true", "on") if isinstance(getattr(MatchConfig(), k), bool)
                                      else type(getattr(MatchConfig(), k))(v)
                                      for k, v in (m.split("=", 1) for m in settings)})
+
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
