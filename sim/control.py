@@ -51,6 +51,9 @@ from .worlds import load
 #: default, with the wild-office perception settings ``bridge.agents.seeing.WIDE``
 #: (scored on held-out in sessions 8 and 9, each time lowering the random offices).
 WIDE_LAWS = False
+#: Radians: two walls found by the robot band bound one corridor only when this
+#: close to parallel (the heading filter of :meth:`LawFollower.command` uses 0.1 too).
+WIDE_PARALLEL_RAD = 0.1
 #: Odometric distance a travel covers before its stop test may end it ...
 LEAVE_DISTANCE = 1.0
 #: ... and a run of this many metres on which the stop test said "no place".
@@ -118,7 +121,8 @@ class LawFollower:
         the corridor's direction: the narrow band's (walls within LAW_WALL_M +
         0.3 m, direction from those within LAW_WALL_M, as always) and, on a side
         where it sees none, the robot band's (:data:`sim.laws.ROBOT_BAND`, 2.5 m:
-        a corridor wider than about 3.5 m, or a robot off the axis of a 3-4 m one)."""
+        a corridor wider than about 3.5 m, or a robot off the axis of a 3-4 m one),
+        only when that gives a wall on each side, parallel (:func:`wide_pair`)."""
         narrow = [w if w is not None and w.distance < LAW_WALL_M + 0.3 else None for w in fit_walls(scan)]
         if not self.wide or None not in narrow:
             return narrow[0], narrow[1], (LAW_WALL_M, LAW_WALL_M)
@@ -126,6 +130,8 @@ class LawFollower:
         # the same wall here) and fits the others up to the robot band
         walls = [w if w is not None and w.distance < ROBOT_BAND.wall_m + 0.3 else None
                  for w in fit_walls_wide(scan)]
+        if not wide_pair(walls[0], walls[1]):
+            return narrow[0], narrow[1], (LAW_WALL_M, LAW_WALL_M)
         reach = tuple(LAW_WALL_M if n is not None else ROBOT_BAND.wall_m for n in narrow)
         return walls[0], walls[1], reach  # type: ignore[return-value]
 
@@ -142,6 +148,16 @@ class LawFollower:
         if right is not None:
             return want - right.distance
         return 0.0
+
+
+def wide_pair(left: Wall | None, right: Wall | None) -> bool:
+    """Whether walls the robot band found are a wide corridor's two walls: one on
+    each side, parallel within :data:`WIDE_PARALLEL_RAD`. A single wall beyond the
+    narrow band (a 7 m hall's side crossed off its centre, the far side of an
+    opening) is no corridor to centre in: following it pulled the robot off a
+    comfort-band route (develop ``random-office:6:3002``, session 10)."""
+    return (left is not None and right is not None
+            and abs(wrap_angle(left.angle - right.angle)) <= WIDE_PARALLEL_RAD)
 
 
 def turn_to(robot, heading: float, tol: float = 0.02, gain: float = 3.0, max_steps: int = 200) -> int:
