@@ -54,6 +54,10 @@ class GatewayConfig(NamedTuple):
     through_junctions: an edge from the core that reaches another junction before any
         constriction is walked on into that junction's other edges (False: the old rule, such
         an edge gives no gateway).
+    min_walled_gateway_halfwidth_m: a gateway narrower than min_gateway_halfwidth_m still opens
+        a fragment when at least this wide and the corridor beyond it is *seen* walled for
+        min_corridor_m (not merely running into unexplored space, as a door's room may): a
+        narrow corridor, not a door or an alcove (None: min_gateway_halfwidth_m, the old rule).
     """
 
     drop_ratio: float = 1.0
@@ -70,6 +74,7 @@ class GatewayConfig(NamedTuple):
     plan_ratio: float = 1.3
     plan_window_m: float = 1.5
     through_junctions: bool = False
+    min_walled_gateway_halfwidth_m: float | None = None
 
 
 class Gateway(NamedTuple):
@@ -325,10 +330,21 @@ def _gateway_on(graph: SkeletonGraph, frame: GridFrame, core: int, path: np.ndar
         length, open_end = ray_length, ray_open
     beyond = clear[i:i + max(2, int(config.min_corridor_m / graph.resolution))]
     opens = (float(np.median(beyond)) >= config.min_fragment_halfwidth_m
-             and gw_clear >= config.min_gateway_halfwidth_m
+             and _wide_enough(gw_clear, length, open_end, config)
              and (length >= config.min_corridor_m or (open_end and length >= config.min_open_corridor_m)))
     return Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, gw_clear),
                    heading, gw_clear, bool(opens), eid_i, int(i - offset))
+
+
+def _wide_enough(gw_clear: float, length: float, open_end: bool, config: GatewayConfig) -> bool:
+    """Whether a gateway's opening is wide enough to open a fragment: at least
+    ``min_gateway_halfwidth_m``, or ``min_walled_gateway_halfwidth_m`` with a corridor
+    beyond it seen walled for ``min_corridor_m``."""
+    if gw_clear >= config.min_gateway_halfwidth_m:
+        return True
+    walled_min = config.min_walled_gateway_halfwidth_m
+    return (walled_min is not None and gw_clear >= walled_min and not open_end
+            and length >= config.min_corridor_m)
 
 
 def _through_turns(graph: SkeletonGraph, eid: int, core: int) -> tuple[np.ndarray, list[tuple[int, int, int]], int]:

@@ -47,14 +47,23 @@ CLUTTER_MAX_SIDE_M = 1.5
 #: (Perception's 45 degrees, kept for log replay, pairs a junction 40-45
 #: degrees from straight as one path through it.)
 PAIR_ANGLE_DEG = 27.5
+#: Metres: a gateway this wide (half-width) opens a fragment when the corridor
+#: beyond it is seen walled for 3 m (``GatewayConfig.min_walled_gateway_halfwidth_m``;
+#: perception's 0.55 m minimum stays for openings into unexplored space). The
+#: wild offices' narrowest corridor, 1.2 m, measures 0.51 m at a dead end (develop
+#: ``wild-office:3:5001``: no place at the start); a comfort-band alcove (1.0 m,
+#: about 0.45 measured) is 0.6 m deep and a door opens into a room that widens, so
+#: neither is walled for 3 m.
+WALLED_GATEWAY_HALFWIDTH_M = 0.45
 
 
 #: The wild-office settings, each by name: ``band`` (the star's laws named by
 #: the wide law band, corridors up to 5 m travelled), ``junctions`` (gateways
 #: read through a wide junction's second branch point), ``pairing``
-#: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`). The law
+#: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`), ``narrow``
+#: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter")
+WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter", "narrow")
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
@@ -94,6 +103,8 @@ def detector_config() -> DetectorConfig:
         star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
     if "junctions" in on:
         gateway = gateway._replace(through_junctions=True)
+    if "narrow" in on:
+        gateway = gateway._replace(min_walled_gateway_halfwidth_m=WALLED_GATEWAY_HALFWIDTH_M)
     if "clutter" in on:
         skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2, obstacle_min_side_m=CLUTTER_MIN_SIDE_M,
                                      obstacle_max_side_m=CLUTTER_MAX_SIDE_M)
