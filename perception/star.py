@@ -50,7 +50,10 @@ class StarConfig(NamedTuple):
     law_open_m: a side is open (for leftwall/rightwall on the other) only with no wall this close.
     pair_angle_deg: two gateways can share a fragment when their outward headings are at least
         180 - pair_angle_deg apart.
-    pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it."""
+    pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it.
+    wide_band_m: (law_wall_m, law_open_m) of a wider band, asked only where the band above finds
+        no wall on either side (``none``): a corridor wider than the band is named by the wide one,
+        every fragment the band above names keeps its law (None: no wider band)."""
 
     law_wall_m: float = LAW_WALL_M
     law_open_m: float = LAW_OPEN_M
@@ -58,6 +61,7 @@ class StarConfig(NamedTuple):
     law_search_m: float = 3.0
     pair_angle_deg: float = 45.0
     pair_margin_m: float = 0.3
+    wide_band_m: tuple[float, float] | None = None
 
 
 class StarDstate(NamedTuple):
@@ -138,6 +142,17 @@ def _wall_within(occupied: np.ndarray, frame: GridFrame, xy, heading: float, rea
 
 def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, heading: float,
                 config: StarConfig = StarConfig()) -> str:
+    """:func:`band_law` by the config's band, and where that finds no wall (``none``), by its
+    ``wide_band_m`` when it has one."""
+    law = band_law(occupied, frame, gateway, heading, config)
+    if law != NONE or config.wide_band_m is None:
+        return law
+    wall_m, open_m = config.wide_band_m
+    return band_law(occupied, frame, gateway, heading, config._replace(law_wall_m=wall_m, law_open_m=open_m))
+
+
+def band_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, heading: float,
+             config: StarConfig = StarConfig()) -> str:
     """The law for leaving through `gateway` along `heading`: walls beside the axis beyond it.
 
     The walls are judged from the first point along the axis (up to `law_search_m` beyond

@@ -58,12 +58,16 @@ WALLED_GATEWAY_HALFWIDTH_M = 0.45
 
 
 #: The wild-office settings, each by name: ``band`` (the star's laws named by
-#: the wide law band, corridors up to 5 m travelled), ``junctions`` (gateways
+#: the wide law band, corridors up to 5 m travelled), ``wider`` (the wide band
+#: asked only where the narrow one names a fragment ``none``: every law the
+#: narrow band names is kept, inward projections judged by it; session 10,
+#: because ``band`` changed comfort-band routes and lost develop
+#: ``random-office:6:3002``), ``junctions`` (gateways
 #: read through a wide junction's second branch point), ``pairing``
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`), ``narrow``
 #: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "junctions", "pairing", "clutter", "narrow")
+WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow")
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
@@ -99,6 +103,8 @@ def detector_config() -> DetectorConfig:
     star, skeleton, gateway = robot.star, robot.skeleton, robot.gateway
     if "band" in on:
         star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
+    elif "wider" in on:
+        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M))
     if "pairing" in on:
         star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
     if "junctions" in on:
