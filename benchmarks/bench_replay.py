@@ -3,6 +3,7 @@
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
         [--position on|off] [-c NAME=V ...] [--scan-match on|off] [--drift SEED [--drift-kind default|strong]]
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
+        [--scan-match on|off] [--match NAME=V ...] [--drift SEED [--drift-kind default|strong]]
 
 LOG: file names in ../shared/data/logs/ (default: all four). Each row says whether
 the log is one perception was developed on or held out (scored only at the end).
@@ -37,7 +38,7 @@ from bridge.abduce import online  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.cli.replay import SCAN_MATCH_DEFAULT  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
-from bridge.replay.truth import score_perception, score_replay, visit_record  # noqa: E402
+from bridge.replay.truth import score_perception, score_replay, truth_for_matched, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
@@ -107,16 +108,9 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
           match_config: MatchConfig = MatchConfig(), settle: Settle | None | bool = None) -> list[str]:
     start = time.perf_counter()
     path = LOGS_DIR / log
-    records, truth = read_log(log, drift, drift_kind)
+    records, truth, match_s = read_matched(log, drift, drift_kind, match_config if scan_match else None)
     if isinstance(settle, Settle):      # a fresh one per log: it records the run
         settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window)
-    match_s = "-"
-    if scan_match:
-        records, report = scan_matched(records, match_config)
-        match_s = f"{report.seconds:.0f}"
-        if truth.reference_log is None:   # the truth is in the log's own frame: carried as a drifting log's
-            truth = truth._replace(reference_log=log)
-        print(f"  {log}: {report.line()}", file=sys.stderr, flush=True)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
@@ -173,6 +167,20 @@ def read_log(log: str, drift: int | None = None, kind: str = "default"):
     return drifted(records, DRIFT_KINDS[kind]._replace(seed=drift)), truth._replace(reference_log=log)
 
 
+def read_matched(log: str, drift: int | None = None, kind: str = "default",
+                 match_config: MatchConfig | None = None):
+    """read_log's records and truth, then (with ``match_config``) scan-matched, the truth
+    carried through the log's own scans when matching moved the poses out of its frame
+    (bridge.replay.truth.truth_for_matched, as replay does); and the matcher's seconds
+    ("-" without matching)."""
+    records, truth = read_log(log, drift, kind)
+    if match_config is None:
+        return records, truth, "-"
+    records, report = scan_matched(records, match_config)
+    print(f"  {log}: {report.line()}", file=sys.stderr, flush=True)
+    return records, truth_for_matched(truth, log), f"{report.seconds:.0f}"
+
+
 def with_crossed(config, crossed: str):
     """The segmentation ``config`` with perception.crossed's door rule on or off
     (``default``: as the configuration has it)."""
@@ -181,12 +189,15 @@ def with_crossed(config, crossed: str):
     return config._replace(crossed=CrossedConfig() if crossed == "on" else None)
 
 
-def bench_perception(log: str, details: bool = False, detector: str = "lpm", crossed: str = "default") -> list[str]:
+def bench_perception(log: str, details: bool = False, detector: str = "lpm", crossed: str = "default",
+                     drift: int | None = None, drift_kind: str = "default",
+                     match_config: MatchConfig | None = None) -> list[str]:
     """Perception alone (no abducer): visits, visits at no true place, pass recall, passes
     read as several visits, star agreement, perception's time. ``detector``: ``lpm``
-    (replay's default) or ``passes`` (perception.passes, pass by pass), for comparison."""
+    (replay's default) or ``passes`` (perception.passes, pass by pass), for comparison;
+    ``drift``, ``drift_kind``, ``match_config``: the log drifted and scan-matched, as bench's."""
     path = LOGS_DIR / log
-    records, truth = read_log(log)
+    records, truth, _ = read_matched(log, drift, drift_kind, match_config)
     start = time.perf_counter()
     config = with_crossed(DETECTORS[detector], crossed)
     seg = segment_run(records, config)
@@ -266,7 +277,8 @@ def main(argv=None) -> int:
     print("|" + "---|" * len(head))
     for log in args.logs:
         if args.perception_only:
-            row = bench_perception(os.path.basename(log), args.details, args.detector, args.crossed)
+            row = bench_perception(os.path.basename(log), args.details, args.detector, args.crossed,
+                                   args.drift, args.drift_kind, match_config if args.scan_match == "on" else None)
         else:
             row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",

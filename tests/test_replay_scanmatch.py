@@ -6,7 +6,7 @@ from pathlib import Path
 
 from bridge.replay.inputs import ReplayInput, read_input
 from bridge.replay.replay import replay_records
-from bridge.replay.truth import score_replay
+from bridge.replay.truth import score_replay, truth_for_matched
 from perception.drift import STRONG, drifted
 from perception.logtruth import load_truth
 from perception.scanmatch import scan_matched
@@ -42,3 +42,12 @@ def test_a_drifted_logs_matched_poses_are_scored_in_the_truths_frame():
     assert not carried.in_log_frame            # the matched poses are not the log's: not drawn over its truth
     own = score_replay(truth._replace(reference_log=HEAD.name), rep.seg, plain, str(HEAD), rep.run.result.map)
     assert own.in_log_frame                    # carried through its own unchanged scans: the log's frame
+
+
+def test_the_truth_for_a_matched_log_is_carried_through_its_own_scans_once():
+    truth = load_truth(TRUTH)
+    assert truth.reference_log is None
+    own = truth_for_matched(truth, str(HEAD))
+    assert own.reference_log == HEAD.name and own.places == truth.places   # the log itself, by name
+    drifting = truth._replace(reference_log="intel-corrected.log.gz")
+    assert truth_for_matched(drifting, str(HEAD)) == drifting              # a reference already named: kept

@@ -16,7 +16,7 @@ from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.export.underlay import log_underlay
 from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import PerceptionError, draw_run, replay_consts, replay_records
-from bridge.replay.truth import score_line, score_replay, visit_poses
+from bridge.replay.truth import score_line, score_replay, truth_for_matched, visit_poses
 from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import misperceived_lines, summary_line
@@ -47,10 +47,8 @@ def _inputs(args: argparse.Namespace):
         except TruthFormatError as exc:
             print(f"input error: {exc}", file=sys.stderr)
             return None, None, 2
-        if args.scan_match == "on" and truth.reference_log is None:
-            # matching moved the poses off the log's frame, which the truth is in: carry them
-            # back through the log's own scans, as a drifting log's (perception.logtruth)
-            truth = truth._replace(reference_log=os.path.basename(args.log))
+        if args.scan_match == "on":
+            truth = truth_for_matched(truth, args.log)
     return records, truth, 0
 
 

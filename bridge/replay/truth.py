@@ -10,6 +10,7 @@ truth counts of map.json, and the score line replay prints.
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import NamedTuple
 
@@ -40,6 +41,17 @@ class ReplayTruth(NamedTuple):
     pass_recall: float | None  # passes of the route through truth places that got a visit
     exact: bool  # the map groups the visits as the truth does (the shared partition check)
     in_log_frame: bool  # the truth's places are in the replayed log's frame (drawable on run.png)
+
+
+def truth_for_matched(truth: LogTruth, log_path: str) -> LogTruth:
+    """The truth to score a scan-matched log against. Matching moves the poses out of
+    the log's own frame; a truth drawn in that frame (no reference log) gets the log
+    itself as its reference, so that the matched poses are carried back through the
+    log's own scans (perception.logtruth.carry_to_reference), as a drifting log's are.
+    A truth that already names a reference log is returned as it is."""
+    if truth.reference_log is not None:
+        return truth
+    return truth._replace(reference_log=os.path.basename(os.path.normpath(log_path)))
 
 
 def visit_record(seg, records, v: int) -> int:

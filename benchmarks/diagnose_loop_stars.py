@@ -1,0 +1,111 @@
+"""Why star agreement moves with loop closure: pose damage or segmentation (issue 11, session 10).
+
+A develop log is drifted (perception.drift) and scan-matched with loop closure off
+and on; perception segments each. For every visit the stars are read twice from
+the *same* scans (the gather rule around the visit, as perception.segment does):
+once at the run's poses (what replay sees) and once at the corrected log's poses
+carried to the visit's own pose (what a perfect trajectory would give). If loop
+closure bent the trajectory inside a visit (a pose jump, scans placed apart) the
+two stars differ; if it did not, a change of star agreement comes from which
+visits perception finds, not from the poses.
+
+Per run: visits; each visit's internal pose error (the run's poses against the
+corrected ones, relative to the visit's own pose, over its gathered scans: the
+median over visits of the largest per visit, and the largest of all; m / deg);
+star fidelity (share of visits whose star from the run's poses agrees with the
+one from the corrected poses: same_star of bench_replay); star agreement (pairs at
+one true place, bench_replay's) from the run's stars and from the corrected-pose
+stars of the same visits. Develop logs only. A benchmark: it asserts nothing.
+
+    PYTHONPATH=. .venv/bin/python benchmarks/diagnose_loop_stars.py intel-corrected.log.gz --drift 0 1 2 [--match NAME=V ...]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log, read_matched, same_star, star_agreement, match_settings  # noqa: E402
+from bridge.replay.truth import score_perception  # noqa: E402
+from perception.angles import wrap_angle  # noqa: E402
+from perception.detector import star_from_scans  # noqa: E402
+from perception.lpm import Pose  # noqa: E402
+from perception.poses import compose, relative  # noqa: E402
+from perception.segment import SegmentConfig, _motion_heading, segment_run, stay_indices  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+
+def carried(ref, run, anchor: int, i: int) -> Pose:
+    """Scan i's corrected pose, carried so that the visit's anchor scan sits at its run pose."""
+    return Pose(*compose(run[anchor].pose, relative(ref[anchor].pose, ref[i].pose)))
+
+
+def visit_rows(ref, run, seg, config: SegmentConfig):
+    """Per visit: (largest internal error m, deg, star from run poses, star from corrected poses)."""
+    xy = np.array([r.pose[:2] for r in run], dtype=float)
+    rows = []
+    for k, v in enumerate(seg.visits):
+        near = stay_indices(xy, v.first, v.last, v.core_xy, config.gather_m)
+        a = v.nearest_record(run)
+        err_m = err_deg = 0.0
+        for i in near:
+            p, q = run[i].pose, carried(ref, run, a, i)
+            err_m = max(err_m, math.hypot(p.x - q.x, p.y - q.y))
+            err_deg = max(err_deg, abs(math.degrees(float(wrap_angle(p.theta - q.theta)))))
+        arrival = _motion_heading(xy, v.first, False, config.motion_window_m) if k > 0 else None
+        own = star_from_scans([(run[i].scan, run[i].pose) for i in near], v.core_xy, arrival, config.detector)
+        fixed = star_from_scans([(run[i].scan, carried(ref, run, a, i)) for i in near], v.core_xy, arrival,
+                                config.detector)
+        rows.append((err_m, err_deg, own, fixed))
+    return rows
+
+
+def agreement(seg, truth_of, stars) -> float | None:
+    """star_agreement with the visits' stars replaced (None stars never agree)."""
+    visits = tuple(v._replace(star=s) if s is not None else v for v, s in zip(seg.visits, stars))
+    bad = {k for k, s in enumerate(stars) if s is None}
+    return star_agreement(seg._replace(visits=visits), [None if k in bad else t for k, t in enumerate(truth_of)])
+
+
+def run_row(log: str, seed: int, kind: str, match: list[str]) -> str:
+    ref, _ = read_log(log)
+    run, truth, _ = read_matched(log, seed, kind, match_settings(match))
+    config = SegmentConfig()
+    seg = segment_run(run, config)
+    truth_of = score_perception(truth, seg, run, str(LOGS_DIR / log)).place_of_visit
+    rows = visit_rows(ref, run, seg, config)
+    fidelity = [o is not None and f is not None and same_star(o, f) for _, _, o, f in rows]
+    fmt = lambda x: "-" if x is None else f"{x:.2f}"  # noqa: E731
+    return (f"| {log.split('.')[0]} {kind} drift {seed} | {' '.join(match) or '-'} | {len(seg.visits)} | "
+            f"{statistics.median(r[0] for r in rows):.2f} / {statistics.median(r[1] for r in rows):.1f} | "
+            f"{max(r[0] for r in rows):.2f} / {max(r[1] for r in rows):.1f} | "
+            f"{sum(fidelity) / len(fidelity):.2f} | {fmt(star_agreement(seg, truth_of))} | "
+            f"{fmt(agreement(seg, truth_of, [f for *_, f in rows]))} |")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("log")
+    ap.add_argument("--drift", type=int, nargs="+", default=[0])
+    ap.add_argument("--drift-kind", default="strong")
+    ap.add_argument("--match", action="append", default=[], metavar="NAME=V")
+    args = ap.parse_args(argv)
+    if args.log in HELD_OUT:
+        print(f"diagnose_loop_stars: {args.log} is held out", file=sys.stderr)
+        return 2
+    print("| run | matcher settings | visits | internal error median m / deg | max m / deg | star fidelity "
+          "| star agreement (run poses) | star agreement (corrected poses) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for seed in args.drift:
+        print(run_row(args.log, seed, args.drift_kind, args.match), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
