@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from bridge.replay import inputs
 from bridge.replay.inputs import ReplayInput, read_input
 from bridge.replay.replay import replay_records
 from bridge.replay.truth import score_replay, truth_for_matched
@@ -51,3 +52,22 @@ def test_the_truth_for_a_matched_log_is_carried_through_its_own_scans_once():
     assert own.reference_log == HEAD.name and own.places == truth.places   # the log itself, by name
     drifting = truth._replace(reference_log="intel-corrected.log.gz")
     assert truth_for_matched(drifting, str(HEAD)) == drifting              # a reference already named: kept
+
+
+def test_loop_close_reaches_the_matcher(monkeypatch):
+    seen = []
+
+    def spy(records, config):
+        seen.append(config.loop_close)
+        return scan_matched(records, config)
+    monkeypatch.setattr(inputs, "scan_matched", spy)
+    read_input(ReplayInput(str(HEAD), scan_match=True))
+    read_input(ReplayInput(str(HEAD), scan_match=True, loop_close=True))
+    assert seen == [False, True]
+
+
+def test_loop_close_without_scan_matching_is_an_input_error(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "bridge", "replay", str(HEAD), "--out", str(tmp_path / "o"),
+                          "--loop-close", "on"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert run.stderr.strip().count("\n") == 0 and "--scan-match on" in run.stderr and HEAD.name in run.stderr

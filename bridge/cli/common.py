@@ -156,7 +156,8 @@ def read_log_or_report(args) -> tuple[list, str] | None:
         print(f"input error: {exc}", file=sys.stderr)
         return None
     return read_input_or_report(ReplayInput(args.log, args.scan_topic, args.odom_topic, mount,
-                                            getattr(args, "scan_match", "off") == "on"))
+                                            getattr(args, "scan_match", "off") == "on",
+                                            getattr(args, "loop_close", "off") == "on"))
 
 
 def read_input_or_report(spec: ReplayInput) -> tuple[list, str] | None:

@@ -31,10 +31,18 @@ MAX_NOTES_SHOWN = 12
 #: scores rose but its segment scores fell, so it stays off by default
 #: (docs/results/real-logs.md, session 9).
 SCAN_MATCH_DEFAULT = "off"
+#: Loop closure after scan matching (perception.loopclose; MatchConfig.loop_close).
+#: Off: held out, raw Intel's star agreement fell and its replay took 770 s
+#: (docs/results/real-logs.md, "loop closure after scan matching").
+LOOP_CLOSE_DEFAULT = "off"
 
 
 def _inputs(args: argparse.Namespace):
     """The log's records and the truth (None without --truth); exit code 2 on bad input."""
+    if args.loop_close == "on" and args.scan_match != "on":
+        print(f"input error: {args.log}: --loop-close on closes the loops of scan-matched poses: "
+              f"it needs --scan-match on", file=sys.stderr)
+        return None, None, 2
     read = read_log_or_report(args)
     if read is None:
         return None, None, 2
@@ -169,4 +177,8 @@ def register(sub) -> None:
     p.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                    help="correct the log's poses first by matching each scan against the latest ones "
                         f"(perception.scanmatch; for drifting wheel odometry; default {SCAN_MATCH_DEFAULT})")
+    p.add_argument("--loop-close", choices=["on", "off"], default=LOOP_CLOSE_DEFAULT,
+                   help="with --scan-match on: close the loops of the matched poses (revisits matched "
+                        "against the earlier scans there, the pose graph relaxed; perception.loopclose; "
+                        f"default {LOOP_CLOSE_DEFAULT})")
     p.set_defaults(run=run_replay)

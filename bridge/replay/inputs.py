@@ -1,8 +1,8 @@
 """What replay reads: a CARMEN log or a ROS bag, by its name, as perception's
 laser records (:class:`perception.carmen.LaserRecord`), so everything after
 the reading is the same for both. With ``scan_match``, the records' poses are
-corrected by matching each scan against the latest ones (perception.scanmatch)
-before anything else sees them."""
+corrected by matching each scan against the latest ones (perception.scanmatch),
+with ``loop_close`` their loops closed too, before anything else sees them."""
 from __future__ import annotations
 
 import math
@@ -10,18 +10,21 @@ from typing import NamedTuple
 
 from perception.carmen import CarmenFormatError, read_laser
 from perception.rosbag import BagError, Mount, describe, is_bag, read_bag
+from perception.icp import MatchConfig
 from perception.scanmatch import scan_matched
 
 
 class ReplayInput(NamedTuple):
     """How to read the input: topics and the laser mount matter for bags only;
-    ``scan_match``: correct the poses by scan matching (either input)."""
+    ``scan_match``: correct the poses by scan matching (either input);
+    ``loop_close``: and close the loops after matching (perception.loopclose)."""
 
     path: str
     scan_topic: str | None = None
     odom_topic: str | None = None
     laser_mount: Mount | None = None
     scan_match: bool = False
+    loop_close: bool = False
 
 
 def parse_mount(text: str) -> Mount:
@@ -43,7 +46,7 @@ def read_input(spec: ReplayInput) -> tuple[list, str]:
     records, what = _read(spec)
     if not spec.scan_match:
         return records, what
-    matched, report = scan_matched(records)
+    matched, report = scan_matched(records, MatchConfig(loop_close=spec.loop_close))
     return matched, f"{what}; {report.line()}"
 
 
