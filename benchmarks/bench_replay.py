@@ -110,7 +110,7 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
     path = LOGS_DIR / log
     records, truth, match_s = read_matched(log, drift, drift_kind, match_config if scan_match else None)
     if isinstance(settle, Settle):      # a fresh one per log: it records the run
-        settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window)
+        settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window, settle.sweep_held)
     try:
         rep = replay_records(records, cap=cap, misperception=misperception, position=position,
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
@@ -255,9 +255,10 @@ def main(argv=None) -> int:
                     help="doors the route crosses open a fragment on every pass (perception.crossed)")
     ap.add_argument("--drift", type=int, metavar="SEED",
                     help="add seeded odometry drift to a develop log (perception.drift): a raw-odometry proxy")
-    ap.add_argument("--settle", metavar="W,K[,STRATEGY[,SWEEP]]|off|default", default="default",
+    ap.add_argument("--settle", metavar="W,K[,STRATEGY[,SWEEP[,HELD]]]|off|default", default="default",
                     help="the online abducer settles visits older than W visits, stable K steps, "
                          "solving with clasp's opt-strategy STRATEGY (bb), the end sweep freeing SWEEP visits around a revisit "
+                         "and holding HELD of the others (prefix: the settled prefix; all) "
                          "(bridge.abduce.settle); default: as replay")
     ap.add_argument("--drift-kind", choices=sorted(DRIFT_KINDS), default="default",
                     help="with --drift: the default drift or perception.drift.STRONG")

@@ -12,6 +12,8 @@ A benchmark, not a test: it asserts nothing.
 
     PYTHONPATH=. .venv/bin/python benchmarks/profile_replay_steps.py FACTS.lp [-c NAME=V ...]
     PYTHONPATH=. .venv/bin/python benchmarks/profile_replay_steps.py --write intel-corrected.log.gz --crossed on
+    PYTHONPATH=. .venv/bin/python benchmarks/profile_replay_steps.py --write intel-corrected.log.gz --drift 0 \
+        --drift-kind strong --scan-match on --match loop_close=on
 """
 from __future__ import annotations
 
@@ -24,17 +26,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.bench_replay import match_settings, read_matched  # noqa: E402
 from bridge.abduce import abducer as abducer_mod  # noqa: E402
 from bridge.abduce import online  # noqa: E402
 from bridge.abduce.abducer import IncrementalAbducer  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.facts.schema import parse_file  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
-from perception.carmen import read_laser  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
 from perception.segment import SegmentConfig, segment_run  # noqa: E402
 
-LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")
 
 
@@ -66,15 +67,20 @@ def install(timer: Timer) -> None:
     IncrementalAbducer.count = timer.wrap("count", IncrementalAbducer.count)
 
 
-def write_facts(log: str, crossed: bool, folder: Path) -> Path:
+def write_facts(log: str, crossed: bool, folder: Path, drift: int | None = None, kind: str = "default",
+                match: list[str] | None = None) -> Path:
+    """The facts replay makes of a develop log (``drift``: drifted, as bench_replay's;
+    ``match``: scan-matched with these MatchConfig settings, [] for the defaults)."""
     if log in HELD_OUT:
         print(f"profile_replay_steps: {log} is held out", file=sys.stderr)
         raise SystemExit(2)
-    records = read_laser(LOGS_DIR / log)
+    records, _, _ = read_matched(log, drift, kind, None if match is None else match_settings(match))
     config = SegmentConfig(crossed=CrossedConfig() if crossed else None)
     obs, _ = segmentation_facts(segment_run(records, config), records)
     folder.mkdir(parents=True, exist_ok=True)
-    out = folder / f"{log.split('.')[0]}-crossed-{'on' if crossed else 'off'}.lp"
+    tag = ("" if drift is None else f"-{kind}-drift{drift}") + ("" if match is None else "-matched" + "".join(
+        f"-{m}" for m in match))
+    out = folder / f"{log.split('.')[0]}{tag}-crossed-{'on' if crossed else 'off'}.lp"
     out.write_text(obs.to_text())
     print(f"{out}: {len(obs.visits())} visits, {len(obs.travels)} travels")
     return out
@@ -94,9 +100,14 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="out/profile", help="folder for --write")
     ap.add_argument("--clingo", action="append", default=[], metavar="OPTION",
                     help="a clingo option for the abducer's Control, e.g. --clingo=--opt-strategy=usc")
+    ap.add_argument("--drift", type=int, metavar="SEED", help="with --write: drift the log (bench_replay's)")
+    ap.add_argument("--drift-kind", default="default", help="with --drift: default or strong")
+    ap.add_argument("--scan-match", choices=["on", "off"], default="off", help="with --write: scan-match first")
+    ap.add_argument("--match", action="append", default=[], metavar="NAME=V", help="a MatchConfig setting")
     args = ap.parse_args(argv)
     if args.write:
-        write_facts(args.write, args.crossed == "on", Path(args.out))
+        write_facts(args.write, args.crossed == "on", Path(args.out), args.drift, args.drift_kind,
+                    args.match if args.scan_match == "on" else None)
         return 0
     consts = {**replay_consts(True, True), **{k: int(v) for k, v in (c.split("=", 1) for c in args.const)}}
     obs = parse_file(args.facts)

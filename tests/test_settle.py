@@ -10,7 +10,7 @@ import clingo
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.online import abduce_online, add_visit_online
 from bridge.abduce.program import ASP_DIR
-from bridge.abduce.settle import Settle, settled_prefix
+from bridge.abduce.settle import Settle, hold_around, settled_prefix
 from bridge.facts.schema import parse_file
 
 ACES = ASP_DIR / "examples" / "aces_route.lp"
@@ -93,3 +93,16 @@ def test_off_by_default_and_unchanged():
                          consts={"misperception": 1}, settle=Settle(window=2, stable=1))
     assert run.result.map.place_of == run2.result.map.place_of
     assert run.result.unique and run2.result.unique
+
+
+def test_the_end_sweep_holds_only_the_settled_prefix_unless_told_all():
+    obs = parse_file(str(ACES))
+    abducer, results = _online(obs, {"misperception": 1}, Settle(window=3, stable=1))
+    result = results[-1][0]
+    visits = abducer.visits
+    held = lambda: {atom.arguments[0].number for atom, _ in abducer.assumptions}  # noqa: E731
+    hold_around(abducer, result, visits[-1], 1)                       # session 9: every visit beyond the window
+    assert held() == {v for v in visits if v < visits[-1] - 1}
+    hold_around(abducer, result, visits[-1], 1, upto=4)               # the settled prefix 0..4 only
+    assert held() == {v for v in visits if v <= 4}
+    assert all(value == (atom in result.chosen) for atom, value in abducer.assumptions)   # as the map has them

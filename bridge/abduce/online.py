@@ -258,7 +258,8 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
     revisits, one opened travel next to the revisit is what most forced
     merges need (docs/results/real-logs.md (session 7)). A no-op without
     positions. With ``settle``, each revisit is tried with the visits
-    further than ``settle.sweep_window`` from it held as the map has them."""
+    further than ``settle.sweep_window`` from it held as the map has them
+    (``settle.sweep_held``: those of the settled prefix, or all of them)."""
     if result.map is None:
         return result
     partners: dict[int, set[int]] = {}
@@ -279,7 +280,8 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
         near = [u for u in (visit, visit + 1) if u in closed]
         tries = [[u] for u in near] + ([near] if len(near) == 2 else [])
         if settle is not None:
-            hold_around(abducer, result, visit, settle.sweep_window)
+            hold_around(abducer, result, visit, settle.sweep_window,
+                        settle.upto if settle.sweep_held == "prefix" else None)
         result = _reopen(abducer, visit, result, tries, lambda tried, v=visit: recognised(tried, v), out)
     return result
 

@@ -47,6 +47,12 @@ class Settle:
     opt_strategy: str = "bb"
     #: the end sweep frees the visits this close to the revisit it tries
     sweep_window: int = 5
+    #: which of the others the end sweep holds: "prefix", the visits the online
+    #: steps held at the end (the settled prefix); "all", every one (session 9:
+    #: on develop Freiburg with strong drift and loop closure that kept 6 revisits
+    #: apart that the free sweep merges, same-place recall 0.70 -> 0.09;
+    #: docs/results/issue11-session10-loop.md)
+    sweep_held: str = "prefix"
     #: visit -> (its true choice atoms, steps they have stayed the same)
     seen: dict[int, tuple[frozenset, int]] = field(default_factory=dict)
     upto: int = -1          # the settled prefix: visits 0..upto
@@ -123,9 +129,10 @@ def release(settle: Settle, abducer: IncrementalAbducer, visit: int) -> int:
     return settle.upto
 
 
-def hold_around(abducer: IncrementalAbducer, result: Result, visit: int, window: int) -> None:
+def hold_around(abducer: IncrementalAbducer, result: Result, visit: int, window: int,
+                upto: int | None = None) -> None:
     """For the end sweep: every visit further than ``window`` from ``visit``
-    fixed to ``result``'s choices (always satisfiable: ``result`` is a model),
-    the visits around it free."""
-    fixed = {v for v in abducer.visits if abs(v - visit) > window}
+    (and, given ``upto``, in the settled prefix 0..upto) fixed to ``result``'s
+    choices (always satisfiable: ``result`` is a model), the others free."""
+    fixed = {v for v in abducer.visits if abs(v - visit) > window and (upto is None or v <= upto)}
     abducer.assumptions = choice_literals(abducer.choice_atoms(), _by_visit(result.chosen), fixed)
