@@ -4,9 +4,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+from bridge.replay import inputs
 from bridge.replay.inputs import ReplayInput, read_input
 from bridge.replay.replay import replay_records
-from bridge.replay.truth import score_replay
+from bridge.replay.truth import score_replay, truth_for_matched
 from perception.drift import STRONG, drifted
 from perception.logtruth import load_truth
 from perception.scanmatch import scan_matched
@@ -42,3 +43,31 @@ def test_a_drifted_logs_matched_poses_are_scored_in_the_truths_frame():
     assert not carried.in_log_frame            # the matched poses are not the log's: not drawn over its truth
     own = score_replay(truth._replace(reference_log=HEAD.name), rep.seg, plain, str(HEAD), rep.run.result.map)
     assert own.in_log_frame                    # carried through its own unchanged scans: the log's frame
+
+
+def test_the_truth_for_a_matched_log_is_carried_through_its_own_scans_once():
+    truth = load_truth(TRUTH)
+    assert truth.reference_log is None
+    own = truth_for_matched(truth, str(HEAD))
+    assert own.reference_log == HEAD.name and own.places == truth.places   # the log itself, by name
+    drifting = truth._replace(reference_log="intel-corrected.log.gz")
+    assert truth_for_matched(drifting, str(HEAD)) == drifting              # a reference already named: kept
+
+
+def test_loop_close_reaches_the_matcher(monkeypatch):
+    seen = []
+
+    def spy(records, config):
+        seen.append(config.loop_close)
+        return scan_matched(records, config)
+    monkeypatch.setattr(inputs, "scan_matched", spy)
+    read_input(ReplayInput(str(HEAD), scan_match=True))
+    read_input(ReplayInput(str(HEAD), scan_match=True, loop_close=True))
+    assert seen == [False, True]
+
+
+def test_loop_close_without_scan_matching_is_an_input_error(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "bridge", "replay", str(HEAD), "--out", str(tmp_path / "o"),
+                          "--loop-close", "on"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert run.stderr.strip().count("\n") == 0 and "--scan-match on" in run.stderr and HEAD.name in run.stderr
