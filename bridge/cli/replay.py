@@ -16,7 +16,7 @@ from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.export.underlay import log_underlay
 from bridge.replay.pictures import draw_replay_lpms
 from bridge.replay.replay import PerceptionError, draw_run, replay_consts, replay_records
-from bridge.replay.truth import score_line, score_replay, visit_poses
+from bridge.replay.truth import score_line, score_replay, truth_for_matched, visit_poses
 from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import misperceived_lines, summary_line
@@ -31,10 +31,18 @@ MAX_NOTES_SHOWN = 12
 #: scores rose but its segment scores fell, so it stays off by default
 #: (docs/results/real-logs.md, session 9).
 SCAN_MATCH_DEFAULT = "off"
+#: Loop closure after scan matching (perception.loopclose; MatchConfig.loop_close).
+#: Off: held out, raw Intel's star agreement fell and its replay took 770 s
+#: (docs/results/real-logs.md, "loop closure after scan matching").
+LOOP_CLOSE_DEFAULT = "off"
 
 
 def _inputs(args: argparse.Namespace):
     """The log's records and the truth (None without --truth); exit code 2 on bad input."""
+    if args.loop_close == "on" and args.scan_match != "on":
+        print(f"input error: {args.log}: --loop-close on closes the loops of scan-matched poses: "
+              f"it needs --scan-match on", file=sys.stderr)
+        return None, None, 2
     read = read_log_or_report(args)
     if read is None:
         return None, None, 2
@@ -47,10 +55,8 @@ def _inputs(args: argparse.Namespace):
         except TruthFormatError as exc:
             print(f"input error: {exc}", file=sys.stderr)
             return None, None, 2
-        if args.scan_match == "on" and truth.reference_log is None:
-            # matching moved the poses off the log's frame, which the truth is in: carry them
-            # back through the log's own scans, as a drifting log's (perception.logtruth)
-            truth = truth._replace(reference_log=os.path.basename(args.log))
+        if args.scan_match == "on":
+            truth = truth_for_matched(truth, args.log)
     return records, truth, 0
 
 
@@ -171,4 +177,8 @@ def register(sub) -> None:
     p.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                    help="correct the log's poses first by matching each scan against the latest ones "
                         f"(perception.scanmatch; for drifting wheel odometry; default {SCAN_MATCH_DEFAULT})")
+    p.add_argument("--loop-close", choices=["on", "off"], default=LOOP_CLOSE_DEFAULT,
+                   help="with --scan-match on: close the loops of the matched poses (revisits matched "
+                        "against the earlier scans there, the pose graph relaxed; perception.loopclose; "
+                        f"default {LOOP_CLOSE_DEFAULT})")
     p.set_defaults(run=run_replay)
