@@ -18,7 +18,7 @@ weight rules over those literals (read with an observer), under a fresh
 external that is assumed true for this step and released after it. It cannot
 change an optimum's cost or uniqueness (it removes no optimal model); among
 equally good maps the one found first may differ. Measured in session 10: it
-made steps slower, not faster (docs/results/issue12-session10.md). A
+made steps slower, not faster (docs/results/scale.md, "Issue 12, session 10"). A
 benchmark, not a test::
 
     python benchmarks/profile_online_proof.py office14 --cpu 150
