@@ -45,7 +45,7 @@ from perception.drift import STRONG, Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
 from perception.scanmatch import MatchConfig, scan_matched  # noqa: E402
-from perception.segment import DETECTORS, segment_run  # noqa: E402
+from perception.segment import DETECTORS, StarRead, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -173,9 +173,25 @@ def read_log(log: str, drift: int | None = None, kind: str = "default"):
     return drifted(records, DRIFT_KINDS[kind]._replace(seed=drift)), truth._replace(reference_log=log)
 
 
+#: StarRead settings given with --star (perception.segment.StarRead NAME=V), for every log.
+STAR_SETTINGS: dict[str, object] = {}
+
+
+def star_read_of(settings: list[str]) -> dict[str, object]:
+    """StarRead NAME=V settings (booleans: 1, true or on)."""
+    out: dict[str, object] = {}
+    for item in settings:
+        name, value = item.split("=", 1)
+        cur = getattr(StarRead(), name)
+        out[name] = value in ("1", "true", "on") if isinstance(cur, bool) else type(cur)(value)
+    return out
+
+
 def with_crossed(config, crossed: str):
     """The segmentation ``config`` with perception.crossed's door rule on or off
-    (``default``: as the configuration has it)."""
+    (``default``: as the configuration has it) and the --star settings."""
+    if STAR_SETTINGS:
+        config = config._replace(star_read=config.star_read._replace(**STAR_SETTINGS))
     if crossed == "default":
         return config
     return config._replace(crossed=CrossedConfig() if crossed == "on" else None)
@@ -254,7 +270,10 @@ def main(argv=None) -> int:
                     help="correct the poses by scan matching first (perception.scanmatch), as replay's flag")
     ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
                     help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. trust_deg=-1 (never keep the log's poses)")
+    ap.add_argument("--star", action="append", default=[], metavar="NAME=V",
+                    help="how each visit's star is read (a perception.segment.StarRead field), e.g. crossed_doors=on")
     args = ap.parse_args(argv)
+    STAR_SETTINGS.update(star_read_of(args.star))
     match_config = match_settings(args.match)
     settle = (None if args.settle == "default" else False if args.settle == "off"
               else Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")]))

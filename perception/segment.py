@@ -38,6 +38,27 @@ from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
 
+class StarRead(NamedTuple):
+    """How each visit's star is read, apart from finding the visit (issue 11: the same
+    star on every pass through a place; benchmarks/star_disagreement.py measured why
+    one place's stars differ).
+    crossed_doors: the doors the log's route crosses open a fragment in the visit's star
+        (perception.crossed, CrossedConfig's defaults) once it is a place, but neither in
+        the detector's place test nor in whether the star is a place: the visits stay those
+        of the gateway rule alone (with SegmentConfig.crossed set, that rule applies instead).
+    door_reach_m: with crossed_doors, a door gateway this far from the star's centre at most
+        (CrossedConfig.reach_m).
+    route_passes_m: every pass of the log's route within this of the star's centre (a run
+        of poses that close) repairs the star as the visit's own arrival and departure do
+        (perception.startidy.with_travel_dstate: a fragment the robot drove along on some
+        pass is there on every pass; an ending fragment it drove on through goes through);
+        0: only the visit's own motion (the old rule)."""
+
+    crossed_doors: bool = False
+    door_reach_m: float = CrossedConfig().reach_m
+    route_passes_m: float = 0.0
+
+
 class SegmentConfig(NamedTuple):
     """detector: reads each visit's star (5 cm LPM); detect: finds the place neighbourhoods
     along the run (a 10 cm LPM analysed every half metre: the scan-by-scan search is what
@@ -62,6 +83,7 @@ class SegmentConfig(NamedTuple):
     min_separation_deg: float = 15.0
     passes: PassConfig | None = None
     crossed: CrossedConfig | None = None
+    star_read: StarRead = StarRead()
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -188,6 +210,8 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     tol = math.radians(config.min_separation_deg)
     run = make_run(records, config.passes) if config.passes is not None else None
     route = route_of(records, config)
+    star_route = (RouteCrossings([r.pose[:2] for r in records])
+                  if route is None and config.star_read.crossed_doors else None)
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
         near = stay_indices(xy, first, last, core, config.gather_m)
@@ -201,16 +225,56 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             star = with_crossed_doors(star, route, config.crossed or CrossedConfig())
         if star is None or not star.is_place():
             continue
-        star, fixes = tidy_star(star, tol)
-        notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
+        star, fixes = _tidy_with_doors(star, star_route, tol, config.star_read)
         if not star.is_place():
             continue
+        star = _with_route_passes(star, xy, config)
+        notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
         if visits and math.dist(visits[-1][2], star.center) < config.same_place_m:
             f0, _, c0, s0 = visits[-1]
             visits[-1] = (f0, last, c0, s0)
             continue
         visits.append((first, last, star.center, star))
     return visits
+
+
+def pass_ends(xy: np.ndarray, centre, radius_m: float) -> list[tuple[int, int]]:
+    """(first, last) record of each run of the route's poses within ``radius_m`` of ``centre``."""
+    near = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) <= radius_m
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], near.astype(np.int8), [0]])))
+    return [(int(a), int(b) - 1) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def _with_route_passes(star: Star, xy: np.ndarray, config: SegmentConfig) -> Star:
+    """StarRead.route_passes_m: the star repaired by the arrival and departure of every pass
+    of the route near its centre (as _repair_ties does with the visit's own), kept only
+    while it stays a place."""
+    radius = config.star_read.route_passes_m
+    if radius <= 0:
+        return star
+    tol = math.radians(config.tie_tolerance_deg)
+    for first, last in pass_ends(xy, star.center, radius):
+        for heading, arriving in ((_motion_heading(xy, first, False, config.motion_window_m), True),
+                                  (_motion_heading(xy, last, True, config.motion_window_m), False)):
+            if heading is None or (arriving and first == 0) or (not arriving and last == len(xy) - 1):
+                continue
+            repaired, _ = with_travel_dstate(star, heading, tol, arriving)
+            if repaired.is_place():
+                star = repaired
+    return star
+
+
+def _tidy_with_doors(star: Star, route: RouteCrossings | None, tol: float,
+                     read: StarRead) -> tuple[Star, list[str]]:
+    """The star tidied (perception.startidy) and its notes; with StarRead.crossed_doors's
+    ``route``, with the doors the route crosses when the star is a place with and without
+    them (a dead end whose door the route goes through would read as a plain corridor):
+    the visits stay those of the gateway rule."""
+    tidied, fixes = tidy_star(star, tol)
+    if route is None or not tidied.is_place():
+        return tidied, fixes
+    doors, door_fixes = tidy_star(with_crossed_doors(star, route, CrossedConfig(reach_m=read.door_reach_m)), tol)
+    return (doors, door_fixes) if doors.is_place() else (tidied, fixes)
 
 
 def _repair_ties(visits, xy: np.ndarray, config: SegmentConfig, notes: list[str]):
