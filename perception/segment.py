@@ -30,6 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings, with_crossed_doors
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
@@ -52,11 +53,16 @@ class StarRead(NamedTuple):
         of poses that close) repairs the star as the visit's own arrival and departure do
         (perception.startidy.with_travel_dstate: a fragment the robot drove along on some
         pass is there on every pass; an ending fragment it drove on through goes through);
-        0: only the visit's own motion (the old rule)."""
+        0: only the visit's own motion (the old rule). A new fragment goes through a gateway
+        of the star that opens none (a door, within route_gateway_deg of the motion), along
+        the gateway; with route_free_heading also, where no gateway is, along the motion
+        (measured worse: one door read at headings 40 degrees apart on Freiburg's passes)."""
 
     crossed_doors: bool = False
     door_reach_m: float = CrossedConfig().reach_m
     route_passes_m: float = 0.0
+    route_gateway_deg: float = 45.0
+    route_free_heading: bool = False
 
 
 class SegmentConfig(NamedTuple):
@@ -247,21 +253,40 @@ def pass_ends(xy: np.ndarray, centre, radius_m: float) -> list[tuple[int, int]]:
 
 def _with_route_passes(star: Star, xy: np.ndarray, config: SegmentConfig) -> Star:
     """StarRead.route_passes_m: the star repaired by the arrival and departure of every pass
-    of the route near its centre (as _repair_ties does with the visit's own), kept only
-    while it stays a place."""
+    of the route near its centre, kept only while it stays a place (see _route_repair)."""
     radius = config.star_read.route_passes_m
     if radius <= 0:
         return star
-    tol = math.radians(config.tie_tolerance_deg)
     for first, last in pass_ends(xy, star.center, radius):
         for heading, arriving in ((_motion_heading(xy, first, False, config.motion_window_m), True),
                                   (_motion_heading(xy, last, True, config.motion_window_m), False)):
             if heading is None or (arriving and first == 0) or (not arriving and last == len(xy) - 1):
                 continue
-            repaired, _ = with_travel_dstate(star, heading, tol, arriving)
+            repaired = _route_repair(star, heading, arriving, config)
             if repaired.is_place():
                 star = repaired
     return star
+
+
+def _route_repair(star: Star, heading: float, arriving: bool, config: SegmentConfig) -> Star:
+    """One pass's motion read into the star: nothing when a usable dstate is within
+    tie_tolerance_deg; an ending fragment it drove on through goes through; else a fragment
+    through the gateway that opens none (a door) within route_gateway_deg of the motion,
+    along that gateway (the opening's heading, not the pass's: every pass adds the same
+    one); with route_free_heading, else one along the motion itself (as _repair_ties)."""
+    tol = math.radians(config.tie_tolerance_deg)
+    read = config.star_read
+    if dstate_near(star.dstates, heading, tol, arriving) is not None:
+        return star
+    out = heading + math.pi if arriving else heading
+    if any(not d.outward and angle_diff(d.heading_rad, out) < tol for d in star.dstates):
+        return with_travel_dstate(star, heading, tol, arriving)[0]
+    doors = [g for g in star.gateways if not g.opens_fragment
+             and angle_diff(g.outward_rad, out) <= math.radians(read.route_gateway_deg)]
+    if doors:
+        g = min(doors, key=lambda g: (angle_diff(g.outward_rad, out), g.point))
+        return with_travel_dstate(star, g.outward_rad, tol, False, g)[0]
+    return with_travel_dstate(star, heading, tol, arriving)[0] if read.route_free_heading else star
 
 
 def _tidy_with_doors(star: Star, route: RouteCrossings | None, tol: float,
