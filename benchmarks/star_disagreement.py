@@ -60,6 +60,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log, same_star, star_agreement, star_read_of  # noqa: E402
+from bridge.replay.replay import replay_records  # noqa: E402
 from bridge.replay.truth import _truth_frame, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.gateways import GatewayConfig  # noqa: E402
@@ -243,6 +244,26 @@ def diagnose(log: str, drift: int | None, config: SegmentConfig, picture: str | 
     return classes, causes, widths, star_agreement(seg, truth_of), total, len(seg.visits)
 
 
+def agree_and_merged(log: str, drift: int | None, config: SegmentConfig, settle: bool) -> Counter:
+    """Replay the log (replay's defaults, perception ``config``, the settled past when
+    ``settle``) and count the visit pairs at one true place by (stars agree, the map puts
+    them at one place), and the pairs the map merges at two true places or none (``false``)."""
+    records, truth = read_log(log, drift)
+    rep = replay_records(records, cap=1000, config=config, settle=settle)
+    seg, topo = rep.seg, rep.run.result.map
+    _, truth_of = placed_visits(seg, records, truth, log)
+    map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
+    out: Counter = Counter()
+    for u in range(len(seg.visits)):
+        for w in range(u + 1, len(seg.visits)):
+            agree = "agree" if same_star(seg.visits[u].star, seg.visits[w].star) else "differ"
+            if truth_of[u] is not None and truth_of[u] == truth_of[w]:
+                out[f"{agree}, {'merged' if map_of[u] == map_of[w] else 'apart'}"] += 1
+            elif map_of[u] == map_of[w]:
+                out[f"{agree}, false merge"] += 1
+    return out
+
+
 def draw_pairs(folder: str, name: str, seg, shown, lpm_of) -> None:
     """star_pairs_<name>.png: each disagreeing pair's two LPMs side by side."""
     if not shown:
@@ -302,6 +323,9 @@ def main(argv=None) -> int:
     ap.add_argument("--pairs", type=int, default=6, help="disagreeing pairs drawn per log")
     ap.add_argument("--only", action="append", default=[], choices=CLASSES, help="draw pairs of these classes only")
     ap.add_argument("--detail", action="store_true", help="each disagreeing pair (stderr)")
+    ap.add_argument("--map", choices=["off", "on", "settled"], default="off",
+                    help="also replay the log (settled: the settled past) and count the same-place pairs "
+                         "by stars agree x the map merges them")
     args = ap.parse_args(argv)
     for log in args.logs:
         if os.path.basename(log) in HELD_OUT:
@@ -323,6 +347,9 @@ def main(argv=None) -> int:
         med = f"{float(np.median(widths)):.2f}" if widths else "-"
         print(f"  unmatched fragments: {dict(sorted(causes.items()))}; opening width median {med} m",
               flush=True)
+        if args.map != "off":
+            print(f"  map pairs: {dict(sorted(agree_and_merged(log, args.drift, config, args.map == 'settled').items()))}",
+                  flush=True)
     return 0
 
 
