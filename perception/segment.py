@@ -56,7 +56,8 @@ class StarRead(NamedTuple):
         0: only the visit's own motion (the old rule). A new fragment goes through a gateway
         of the star that opens none (a door, within route_gateway_deg of the motion), along
         the gateway; with route_free_heading also, where no gateway is, along the motion
-        (measured worse: one door read at headings 40 degrees apart on Freiburg's passes)."""
+        (every pass along its own motion was measured worse: one door read at headings 40
+        degrees apart on Freiburg's passes; docs/results/issue11-session10-stars.md)."""
 
     crossed_doors: bool = False
     door_reach_m: float = CrossedConfig().reach_m
