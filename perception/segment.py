@@ -30,12 +30,40 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings, with_crossed_doors
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
 from perception.passes import PassConfig, detect_places, make_run, visit_star
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
+
+
+class StarRead(NamedTuple):
+    """How each visit's star is read, apart from finding the visit (issue 11: the same
+    star on every pass through a place; benchmarks/star_disagreement.py measured why
+    one place's stars differ).
+    crossed_doors: the doors the log's route crosses open a fragment in the visit's star
+        (perception.crossed, CrossedConfig's defaults) once it is a place, but neither in
+        the detector's place test nor in whether the star is a place: the visits stay those
+        of the gateway rule alone (with SegmentConfig.crossed set, that rule applies instead).
+    door_reach_m: with crossed_doors, a door gateway this far from the star's centre at most
+        (CrossedConfig.reach_m).
+    route_passes_m: every pass of the log's route within this of the star's centre (a run
+        of poses that close) repairs the star as the visit's own arrival and departure do
+        (perception.startidy.with_travel_dstate: a fragment the robot drove along on some
+        pass is there on every pass; an ending fragment it drove on through goes through);
+        0: only the visit's own motion (the old rule). A new fragment goes through a gateway
+        of the star that opens none (a door, within route_gateway_deg of the motion), along
+        the gateway; with route_free_heading also, where no gateway is, along the motion
+        (every pass along its own motion was measured worse: one door read at headings 40
+        degrees apart on Freiburg's passes; docs/results/issue11-session10-stars.md)."""
+
+    crossed_doors: bool = False
+    door_reach_m: float = CrossedConfig().reach_m
+    route_passes_m: float = 0.0
+    route_gateway_deg: float = 45.0
+    route_free_heading: bool = False
 
 
 class SegmentConfig(NamedTuple):
@@ -62,6 +90,7 @@ class SegmentConfig(NamedTuple):
     min_separation_deg: float = 15.0
     passes: PassConfig | None = None
     crossed: CrossedConfig | None = None
+    star_read: StarRead = StarRead()
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -188,6 +217,8 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     tol = math.radians(config.min_separation_deg)
     run = make_run(records, config.passes) if config.passes is not None else None
     route = route_of(records, config)
+    star_route = (RouteCrossings([r.pose[:2] for r in records])
+                  if route is None and config.star_read.crossed_doors else None)
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
         near = stay_indices(xy, first, last, core, config.gather_m)
@@ -201,16 +232,75 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             star = with_crossed_doors(star, route, config.crossed or CrossedConfig())
         if star is None or not star.is_place():
             continue
-        star, fixes = tidy_star(star, tol)
-        notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
+        star, fixes = _tidy_with_doors(star, star_route, tol, config.star_read)
         if not star.is_place():
             continue
+        star = _with_route_passes(star, xy, config)
+        notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
         if visits and math.dist(visits[-1][2], star.center) < config.same_place_m:
             f0, _, c0, s0 = visits[-1]
             visits[-1] = (f0, last, c0, s0)
             continue
         visits.append((first, last, star.center, star))
     return visits
+
+
+def pass_ends(xy: np.ndarray, centre, radius_m: float) -> list[tuple[int, int]]:
+    """(first, last) record of each run of the route's poses within ``radius_m`` of ``centre``."""
+    near = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) <= radius_m
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], near.astype(np.int8), [0]])))
+    return [(int(a), int(b) - 1) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def _with_route_passes(star: Star, xy: np.ndarray, config: SegmentConfig) -> Star:
+    """StarRead.route_passes_m: the star repaired by the arrival and departure of every pass
+    of the route near its centre, kept only while it stays a place (see _route_repair)."""
+    radius = config.star_read.route_passes_m
+    if radius <= 0:
+        return star
+    for first, last in pass_ends(xy, star.center, radius):
+        for heading, arriving in ((_motion_heading(xy, first, False, config.motion_window_m), True),
+                                  (_motion_heading(xy, last, True, config.motion_window_m), False)):
+            if heading is None or (arriving and first == 0) or (not arriving and last == len(xy) - 1):
+                continue
+            repaired = _route_repair(star, heading, arriving, config)
+            if repaired.is_place():
+                star = repaired
+    return star
+
+
+def _route_repair(star: Star, heading: float, arriving: bool, config: SegmentConfig) -> Star:
+    """One pass's motion read into the star: nothing when a usable dstate is within
+    tie_tolerance_deg; an ending fragment it drove on through goes through; else a fragment
+    through the gateway that opens none (a door) within route_gateway_deg of the motion,
+    along that gateway (the opening's heading, not the pass's: every pass adds the same
+    one); with route_free_heading, else one along the motion itself (as _repair_ties)."""
+    tol = math.radians(config.tie_tolerance_deg)
+    read = config.star_read
+    if dstate_near(star.dstates, heading, tol, arriving) is not None:
+        return star
+    out = heading + math.pi if arriving else heading
+    if any(not d.outward and angle_diff(d.heading_rad, out) < tol for d in star.dstates):
+        return with_travel_dstate(star, heading, tol, arriving)[0]
+    doors = [g for g in star.gateways if not g.opens_fragment
+             and angle_diff(g.outward_rad, out) <= math.radians(read.route_gateway_deg)]
+    if doors:
+        g = min(doors, key=lambda g: (angle_diff(g.outward_rad, out), g.point))
+        return with_travel_dstate(star, g.outward_rad, tol, False, g)[0]
+    return with_travel_dstate(star, heading, tol, arriving)[0] if read.route_free_heading else star
+
+
+def _tidy_with_doors(star: Star, route: RouteCrossings | None, tol: float,
+                     read: StarRead) -> tuple[Star, list[str]]:
+    """The star tidied (perception.startidy) and its notes; with StarRead.crossed_doors's
+    ``route``, with the doors the route crosses when the star is a place with and without
+    them (a dead end whose door the route goes through would read as a plain corridor):
+    the visits stay those of the gateway rule."""
+    tidied, fixes = tidy_star(star, tol)
+    if route is None or not tidied.is_place():
+        return tidied, fixes
+    doors, door_fixes = tidy_star(with_crossed_doors(star, route, CrossedConfig(reach_m=read.door_reach_m)), tol)
+    return (doors, door_fixes) if doors.is_place() else (tidied, fixes)
 
 
 def _repair_ties(visits, xy: np.ndarray, config: SegmentConfig, notes: list[str]):
