@@ -57,7 +57,8 @@ class StarRead(NamedTuple):
         of the star that opens none (a door, within route_gateway_deg of the motion), along
         the gateway; with route_free_heading also, where no gateway is, along the motion
         (every pass along its own motion was measured worse: one door read at headings 40
-        degrees apart on Freiburg's passes; docs/results/issue11-session10-stars.md)."""
+        degrees apart on Freiburg's passes; docs/results/real-logs.md, "Issue 11,
+        session 10: the same star")."""
 
     crossed_doors: bool = False
     door_reach_m: float = CrossedConfig().reach_m

@@ -51,7 +51,7 @@ class Settle:
     #: steps held at the end (the settled prefix); "all", every one (session 9:
     #: on develop Freiburg with strong drift and loop closure that kept 6 revisits
     #: apart that the free sweep merges, same-place recall 0.70 -> 0.09;
-    #: docs/results/real-logs.md, "Issue 11, session 10")
+    #: docs/results/real-logs.md, "Issue 11, session 10: loop closure")
     sweep_held: str = "prefix"
     #: visit -> (its true choice atoms, steps they have stayed the same)
     seen: dict[int, tuple[frozenset, int]] = field(default_factory=dict)
