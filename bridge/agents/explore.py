@@ -27,6 +27,7 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
+from bridge.agents import positions
 from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS_BUDGET, ambiguity_departure,
                                         not_unique_reason)
 from bridge.agents.eyes import Eyes, appearance_consts
@@ -66,6 +67,7 @@ class Exploration:
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
     cuts: list[int] = field(default_factory=list)    # visits where the trace was split
     telling: int = 0                                  # travels driven to tell optimal maps apart
+    consts: dict[str, int] | None = None              # the abducer's constants beyond the defaults
 
     @property
     def unreachable(self) -> bool:
@@ -84,7 +86,10 @@ def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Expl
     perception fails after the start (at the start the error is raised)."""
     try:
         star = agent.perceive(heading)
-        return star, visit_facts(v, star, arriving_travel(star, left, heading))
+        facts = visit_facts(v, star, arriving_travel(star, left, heading))
+        if positions.POSITIONS:
+            facts.positions = [positions.visit_position(v, star.center)]
+        return star, facts
     except ExploreError as exc:
         if v == 0:
             raise                  # nothing explored: the caller reports the start
@@ -175,6 +180,19 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
     return topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
 
 
+def explorer_consts(appearance: str = "off", misperception: bool = False,
+                    noise: SimNoise | None = None) -> dict[str, int] | None:
+    """The abducer constants of one robot's exploration (None: the
+    encoding's defaults): appearance's (A9), misperception's, and with
+    :data:`positions.POSITIONS` the visit positions' P1 for ``noise``'s odometry."""
+    consts = dict(appearance_consts(appearance) or {})
+    if misperception:
+        consts["misperception"] = 1
+    if positions.POSITIONS:
+        consts.update(positions.position_consts(noise))
+    return consts or None
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
@@ -185,11 +203,11 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     after each visit, returns why to stop early (a signal; ``interrupted`` is
     set), or "". ``noise``: the simulated robot's noise (default: landed).
     ``misperception``: the abducer may judge observations wrong (asp/misperception.lp)."""
-    consts = appearance_consts(appearance)
     agent = SimRobotAgent(world, seed, noise)
-    eyes = Eyes(world, seed) if consts else None
-    abducer = IncrementalAbducer({**(consts or {}), "misperception": 1} if misperception else consts)
-    run = Exploration(robot=agent.robot)
+    eyes = Eyes(world, seed) if appearance_consts(appearance) else None
+    consts = explorer_consts(appearance, misperception, noise)
+    abducer = IncrementalAbducer(consts)
+    run = Exploration(robot=agent.robot, consts=consts)
     if eyes is not None:
         run.appearance_scores = eyes.tracker.scores
     left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)

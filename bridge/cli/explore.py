@@ -10,7 +10,6 @@ import time
 from bridge.abduce.online import OnlineRun
 from bridge.abduce.progress import console, finish
 from bridge.agents.explore import explore_world
-from bridge.agents.eyes import appearance_consts
 from bridge.agents.robot import ExploreError, star_config
 from bridge.cli.common import add_noise_arguments, world_and_noise_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
@@ -62,10 +61,7 @@ def run_explore(args: argparse.Namespace) -> int:
         print("no map: nothing to write", file=sys.stderr)
         return EXIT_INTERRUPTED if run.interrupted else 1
     with StopRequest("finishing the output folder first"):
-        consts = appearance_consts(appearance)
-        if getattr(args, "misperception", "off") == "on":
-            consts = {**(consts or {}), "misperception": 1}
-        data = _write(args, world, run, online, consts)
+        data = _write(args, world, run, online, run.consts)
     if run.cuts:
         print(f"trace split at visit(s) {run.cuts} (no map explained them as one trace)")
     verdict = truth_verdict(data["truth"], (data["num_places"], data["num_paths"], data["num_segments"]))
