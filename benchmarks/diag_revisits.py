@@ -5,7 +5,7 @@ print visit by visit the map's place, the true place, the star read there
 marking the visits that came back to a true place already seen and were
 put at a new map place (a missed revisit).
 
-``PYTHONPATH=. .venv/bin/python benchmarks/diag_revisits.py WORLD [--max-travels N] [--positions on|off] [--out DIR]``
+``PYTHONPATH=. .venv/bin/python benchmarks/diag_revisits.py WORLD [--max-travels N] [--positions on|off] [--cycles on|off] [--out DIR]``
 
 Writes ``DIR/visits.json`` (the table, for later reading without a re-run)
 and ``DIR/explore.log`` (the explorer's visit-by-visit status). Develop
@@ -19,7 +19,7 @@ import math
 import os
 import sys
 
-from bridge.agents import positions
+from bridge.agents import cycles, positions
 from bridge.agents.explore import explore_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from sim.worlds import load
@@ -62,7 +62,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/diag")
     ap.add_argument("--positions", choices=("on", "off"), default=None,
                     help="visit positions and P1 (bridge.agents.positions.POSITIONS; default: its default)")
+    ap.add_argument("--cycles", choices=("on", "off"), default=None,
+                    help="refute merges that leave a short cycle open (bridge.agents.cycles.CHECK_CYCLES)")
     args = ap.parse_args(argv)
+    if args.cycles is not None:
+        cycles.CHECK_CYCLES = args.cycles == "on"
     if args.positions is not None:
         positions.POSITIONS = args.positions == "on"
     os.makedirs(args.out, exist_ok=True)

@@ -27,7 +27,7 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents import positions
+from bridge.agents import cycles, positions
 from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS_BUDGET, ambiguity_departure,
                                         not_unique_reason)
 from bridge.agents.eyes import Eyes, appearance_consts
@@ -121,7 +121,17 @@ def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
                        f"to the place it left, twice")
 
 
-def _stop_reason(result, topo, visits: Sequence[VisitRecord] = ()) -> str:
+def _travels(*parts: Observations) -> list[tuple[int, int]]:
+    """(from visit, to visit) of every travel in ``parts``."""
+    return [(t.visit, t.to_visit) for part in parts for t in part.travels]
+
+
+def _centres(visits: Sequence[VisitRecord]) -> dict[int, tuple[float, float]]:
+    """Each visit's star centre (odometry frame, m)."""
+    return {r.visit: r.center for r in visits}
+
+
+def _stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None) -> str:
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
     would be complete but keeps apart ``visits`` that stood at one spot with
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
@@ -131,6 +141,9 @@ def _stop_reason(result, topo, visits: Sequence[VisitRecord] = ()) -> str:
     missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
     if missed:
         reason = missed_revisit_reason(missed)
+    elif reason == STOP_DONE and cycles.CHECK_CYCLES and obs is not None:
+        still = cycles.open_cycles(topo.place_of, _travels(obs), _centres(visits))
+        reason = cycles.open_cycle_reason(still) if still else reason
     return reason if result.unique else not_unique_reason(reason)
 
 
@@ -142,7 +155,7 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
     topo = result.map
     tell = None if result.unique else ambiguity_departure(result.optimal, v)
     if tell is None:
-        run.stopped = _stop_reason(result, topo, run.visits)
+        run.stopped = _stop_reason(result, topo, run.visits, run.obs)
         return None
     if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
         run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
@@ -224,6 +237,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs)
+        if cycles.CHECK_CYCLES:
+            result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
+                                               {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
             run.cuts.append(v)
         run.obs.extend(facts)

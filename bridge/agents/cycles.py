@@ -1,0 +1,170 @@
+"""Does the preferred map fit the robot's local metrical measurements? Short
+cycles of the map that do not close.
+
+The abducer's preferred map has the fewest places the topology allows. On a
+large office many junctions read the same star, and A6 (lengths) and A7
+(headings, whose tolerance grows with the travels between two visits) let a
+travel arrive at an old place tens of metres from where the robot is: on
+develop ``random-office:5:3003`` a T junction was put at another T 27 m
+away and the map closed with 16 places for 22, unique, and said done.
+Global odometry cannot refute such a merge on a large office (by 200 m of
+path the drift is 10-18 m, as large as the error of the false merge), but
+local measurements can: every travel measured its displacement from one
+place centre to the next (odometry frame, over one travel the drift is
+small), and a wrong merge makes a *short* cycle of the map whose travels add
+up to far from zero (there: 25 m round a 35 m cycle, where the true maps'
+cycles close within a few metres: SSH's metrical layer, Kuipers' "local
+metrical information" checking a topological hypothesis).
+
+:func:`open_cycles` returns the cycles of the map's minimum cycle basis
+(place graph, one edge per pair of places joined by travels, weighted by
+the mean travel length) whose closure error exceeds
+``CLOSE_ABS_M + CLOSE_REL * cycle length``, with the visits whose merge
+made each. The explorer forbids the latest such merge and solves again
+(:mod:`bridge.agents.explore`).
+
+Odometry frame, metres.
+"""
+from __future__ import annotations
+
+import math
+from typing import Mapping, NamedTuple, Sequence, TextIO
+
+import clingo
+import networkx as nx
+
+#: Metres: a cycle of the map may fail to close by this much plus ...
+CLOSE_ABS_M = 3.0
+#: ... this fraction of its length (heading drift between the travels' times
+#: turns each displacement a little; chosen on develop runs, see the results).
+CLOSE_REL = 0.3
+#: Cycles longer than this (in places) are not checked: drift, not merges.
+MAX_CYCLE = 8
+
+
+class OpenCycle(NamedTuple):
+    """A cycle of places (in order), its length and closure error (m)."""
+
+    places: tuple[int, ...]
+    length_m: float
+    error_m: float
+
+
+def _edges(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
+           centres: Mapping[int, tuple[float, float]]) -> dict[tuple[int, int], list[tuple[float, float]]]:
+    """(place a, place b), a < b -> the displacements (a to b) of the travels between them."""
+    out: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    for u, w in travels:
+        a, b = place_of.get(u), place_of.get(w)
+        if a is None or b is None or a == b or u not in centres or w not in centres:
+            continue
+        dx, dy = centres[w][0] - centres[u][0], centres[w][1] - centres[u][1]
+        key, sign = ((a, b), 1.0) if a < b else ((b, a), -1.0)
+        out.setdefault(key, []).append((sign * dx, sign * dy))
+    return out
+
+
+def _mean(ds: list[tuple[float, float]]) -> tuple[float, float]:
+    return sum(d[0] for d in ds) / len(ds), sum(d[1] for d in ds) / len(ds)
+
+
+def _ordered(graph: nx.Graph, cycle: list[int]) -> list[int]:
+    """The nodes of a basis cycle (an unordered set) in the order round it."""
+    sub = graph.subgraph(cycle)
+    start = min(cycle)
+    order, prev = [start], None
+    while len(order) < len(cycle):
+        nxt = min(n for n in sub.neighbors(order[-1]) if n != prev and n not in order[1:])
+        prev = order[-1]
+        order.append(nxt)
+        if nxt == start:
+            break
+    return order
+
+
+def open_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
+                centres: Mapping[int, tuple[float, float]]) -> list[OpenCycle]:
+    """The short cycles of the map (``place_of``: visit -> place; ``travels``:
+    (from visit, to visit); ``centres``: visit -> odometry centre, m) that do
+    not close within CLOSE_ABS_M + CLOSE_REL x their length, worst first."""
+    edges = {k: _mean(v) for k, v in _edges(place_of, travels, centres).items()}
+    graph = nx.Graph()
+    for (a, b), (dx, dy) in edges.items():
+        graph.add_edge(a, b, weight=math.hypot(dx, dy))
+    out = []
+    for cycle in nx.minimum_cycle_basis(graph, weight="weight"):
+        if len(cycle) > MAX_CYCLE:
+            continue
+        ring = _ordered(graph, cycle)
+        if len(ring) != len(cycle):
+            continue
+        sx = sy = length = 0.0
+        for a, b in zip(ring, ring[1:] + ring[:1]):
+            dx, dy = edges[(a, b)] if a < b else tuple(-c for c in edges[(b, a)])
+            sx, sy, length = sx + dx, sy + dy, length + math.hypot(dx, dy)
+        error = math.hypot(sx, sy)
+        if error > CLOSE_ABS_M + CLOSE_REL * length:
+            out.append(OpenCycle(tuple(ring), length, error))
+    return sorted(out, key=lambda c: -c.error_m / max(c.length_m, 1e-9))
+
+
+def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle) -> list[int]:
+    """Visits of the cycle's places that the map put at an earlier visit's
+    place (a merge; the first visit of a place names it), latest first."""
+    ring = set(cycle.places)
+    return sorted((v for v, p in place_of.items() if p in ring and p != v), reverse=True)
+
+
+#: The explorer refutes merges that leave a short cycle open (switch; off:
+#: every map is the abducer's preferred map as before).
+CHECK_CYCLES = False
+#: Merges refuted after one visit at most (each one more solve).
+MAX_REFUTED = 3
+#: Why a run ends when the map would be complete but a short cycle stays open.
+STOP_OPEN_CYCLE = ("the preferred map may have merged two places: a short cycle of it does not "
+                   "close by the travels' own measurements")
+
+
+def _forbid(visit: int, place: int, size: int) -> list[tuple[clingo.Symbol, bool]]:
+    """Assumptions that ``visit`` is not at ``place`` under any rotation."""
+    return [(clingo.Function("at_place", [clingo.Number(visit), clingo.Number(place), clingo.Number(r)]),
+             False) for r in range(size)]
+
+
+def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
+                       centres: Mapping[int, tuple[float, float]], sizes: Mapping[int, int],
+                       out: TextIO | None = None):
+    """While the preferred map has an open short cycle (:func:`open_cycles`)
+    and fewer than MAX_REFUTED merges were refuted: forbid the latest merge
+    of a visit on its places (an assumption of ``abducer``, kept for every
+    later solve) and solve again; a forbidding that leaves no map is taken
+    back. ``sizes``: visit -> dstates. The last result."""
+    for _ in range(MAX_REFUTED):
+        topo = result.map
+        if topo is None:
+            return result
+        bad = open_cycles(topo.place_of, travels, centres)
+        if not bad:
+            return result
+        merged = suspect_merges(topo.place_of, bad[0])
+        if not merged:
+            return result
+        v = merged[0]
+        forbid = _forbid(v, topo.place_of[v], sizes[v])
+        abducer.assumptions.extend(forbid)
+        again = abducer.preferred()
+        if again.map is None:
+            del abducer.assumptions[-len(forbid):]
+            return abducer.preferred()
+        if out:
+            print(f"visit {max(centres)}: the map's cycle {list(bad[0].places)} ({bad[0].length_m:.0f} m) "
+                  f"does not close by {bad[0].error_m:.0f} m; visit {v} is not at place {topo.place_of[v]}",
+                  file=out)
+        result = again
+    return result
+
+
+def open_cycle_reason(cycles: list[OpenCycle]) -> str:
+    """The stop reason naming the worst open cycle."""
+    c = cycles[0]
+    return f"{STOP_OPEN_CYCLE}: places {list(c.places)}, {c.length_m:.0f} m, open by {c.error_m:.0f} m"

@@ -1,0 +1,56 @@
+"""Issue 13, session 10: a merge whose short cycle of the map does not close
+by the travels' own measurements is refuted (``bridge/agents/cycles.py``).
+
+Hand-made: four places on a 20 m square (centres in metres, odometry frame),
+travelled round. The square closes; a merge that sends the fourth travel
+25 m on northwards "back" to the start leaves its cycle open by 45 m.
+"""
+from __future__ import annotations
+
+from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.program import ASP_DIR
+from bridge.agents.cycles import open_cycle_reason, open_cycles, refute_open_merges, suspect_merges
+from bridge.facts.schema import parse_text
+
+SQUARE = {0: (0.0, 0.0), 1: (20.0, 0.0), 2: (20.0, 20.0), 3: (0.0, 20.0)}
+ROUND = [(0, 1), (1, 2), (2, 3), (3, 4)]
+
+
+def test_a_square_that_closes_within_drift_is_no_open_cycle() -> None:
+    drifted = {**SQUARE, 4: (2.5, -1.5)}           # 3 m of drift round an 80 m loop
+    assert open_cycles({0: 0, 1: 1, 2: 2, 3: 3, 4: 0}, ROUND, drifted) == []
+
+
+def test_a_merge_far_off_the_travels_measurement_leaves_its_cycle_open() -> None:
+    wrong = {**SQUARE, 4: (0.0, 45.0)}             # the travel went 25 m north, not 20 m south
+    place_of = {0: 0, 1: 1, 2: 2, 3: 3, 4: 0}
+    found = open_cycles(place_of, ROUND, wrong)
+    assert [c.places for c in found] == [(0, 1, 2, 3)]
+    assert round(found[0].error_m) == 45 and round(found[0].length_m) == 85
+    assert suspect_merges(place_of, found[0]) == [4]
+    assert "open by 45 m" in open_cycle_reason(found)
+    assert open_cycles({v: v for v in range(5)}, ROUND, wrong) == []   # kept apart: no cycle
+
+
+def test_the_explorer_refutes_such_a_merge_and_keeps_the_forbidding() -> None:
+    # around_block: four identical corners of a 20 m square, visits at
+    # places 0 1 2 3 0 1; the abducer closes the loop at visit 4.
+    obs = parse_text((ASP_DIR / "examples" / "around_block.lp").read_text())
+    abducer = IncrementalAbducer()
+    for v in range(5):
+        result = abducer.add_visit(obs.for_visit(v))
+    assert result.map.place_of[4] == 0
+    centres = {**SQUARE, 4: (0.0, 45.0)}
+    sizes = {v: 4 for v in range(5)}
+    travels = [(t.visit, t.to_visit) for t in obs.travels if t.to_visit <= 4]
+    result = refute_open_merges(abducer, result, travels, centres, sizes)
+    assert result.map is not None and result.map.place_of[4] != 0
+    assert open_cycles(result.map.place_of, travels, centres) == []
+    result = abducer.add_visit(obs.for_visit(5))    # later solves keep it
+    assert result.map.place_of[4] != 0
+    # The same trace whose fourth travel measured what the map says: kept.
+    abducer = IncrementalAbducer()
+    for v in range(5):
+        result = abducer.add_visit(obs.for_visit(v))
+    kept = refute_open_merges(abducer, result, travels, {**SQUARE, 4: (1.0, -1.0)}, sizes)
+    assert kept.map.place_of[4] == 0 and abducer.assumptions == []
