@@ -27,12 +27,12 @@ def test_a_merge_far_off_the_travels_measurement_leaves_its_cycle_open() -> None
     found = open_cycles(place_of, ROUND, wrong)
     assert [c.places for c in found] == [(0, 1, 2, 3)]
     assert round(found[0].error_m) == 45 and round(found[0].length_m) == 85
-    assert suspect_merges(place_of, found[0]) == [4]
+    assert suspect_merges(place_of, found[0], ROUND) == [4]
     assert "open by 45 m" in open_cycle_reason(found)
     assert open_cycles({v: v for v in range(5)}, ROUND, wrong) == []   # kept apart: no cycle
 
 
-def test_the_explorer_refutes_such_a_merge_and_keeps_the_forbidding() -> None:
+def test_the_explorer_refutes_such_a_merge_for_that_solve() -> None:
     # around_block: four identical corners of a 20 m square, visits at
     # places 0 1 2 3 0 1; the abducer closes the loop at visit 4.
     obs = parse_text((ASP_DIR / "examples" / "around_block.lp").read_text())
@@ -46,8 +46,7 @@ def test_the_explorer_refutes_such_a_merge_and_keeps_the_forbidding() -> None:
     result = refute_open_merges(abducer, result, travels, centres, sizes)
     assert result.map is not None and result.map.place_of[4] != 0
     assert open_cycles(result.map.place_of, travels, centres) == []
-    result = abducer.add_visit(obs.for_visit(5))    # later solves keep it
-    assert result.map.place_of[4] != 0
+    assert abducer.assumptions == []                  # for that solve only
     # The same trace whose fourth travel measured what the map says: kept.
     abducer = IncrementalAbducer()
     for v in range(5):

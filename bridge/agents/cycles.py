@@ -108,11 +108,18 @@ def open_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
     return sorted(out, key=lambda c: -c.error_m / max(c.length_m, 1e-9))
 
 
-def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle) -> list[int]:
-    """Visits of the cycle's places that the map put at an earlier visit's
-    place (a merge; the first visit of a place names it), latest first."""
-    ring = set(cycle.places)
-    return sorted((v for v, p in place_of.items() if p in ring and p != v), reverse=True)
+def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle,
+                   travels: Sequence[tuple[int, int]]) -> list[int]:
+    """Visits the map put at an earlier visit's place (a merge; the first
+    visit of a place names it) that a travel along one of the cycle's edges
+    arrives at or leaves, latest first: the merges that made the cycle."""
+    ring = cycle.places
+    edges = {frozenset(e) for e in zip(ring, ring[1:] + ring[:1])}
+    out = set()
+    for u, w in travels:
+        if frozenset((place_of.get(u), place_of.get(w))) in edges:
+            out.update(v for v in (u, w) if place_of.get(v) not in (None, v))
+    return sorted(out, reverse=True)
 
 
 #: The explorer refutes merges that leave a short cycle open (switch; off:
@@ -136,31 +143,31 @@ def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
                        out: TextIO | None = None):
     """While the preferred map has an open short cycle (:func:`open_cycles`)
     and fewer than MAX_REFUTED merges were refuted: forbid the latest merge
-    of a visit on its places (an assumption of ``abducer``, kept for every
-    later solve) and solve again; a forbidding that leaves no map is taken
-    back. ``sizes``: visit -> dstates. The last result."""
-    for _ in range(MAX_REFUTED):
-        topo = result.map
-        if topo is None:
-            return result
-        bad = open_cycles(topo.place_of, travels, centres)
-        if not bad:
-            return result
-        merged = suspect_merges(topo.place_of, bad[0])
-        if not merged:
-            return result
-        v = merged[0]
-        forbid = _forbid(v, topo.place_of[v], sizes[v])
-        abducer.assumptions.extend(forbid)
-        again = abducer.preferred()
-        if again.map is None:
-            del abducer.assumptions[-len(forbid):]
-            return abducer.preferred()
-        if out:
-            print(f"visit {max(centres)}: the map's cycle {list(bad[0].places)} ({bad[0].length_m:.0f} m) "
-                  f"does not close by {bad[0].error_m:.0f} m; visit {v} is not at place {topo.place_of[v]}",
-                  file=out)
-        result = again
+    that made it (:func:`suspect_merges`; an assumption of ``abducer``) and
+    solve again; a forbidding that leaves no map is taken back. The
+    forbiddings hold for this solve only (a later visit's facts may explain
+    the merge; they are found again from the map if not). ``sizes``: visit
+    -> dstates. The last result."""
+    kept = list(abducer.assumptions)
+    try:
+        for _ in range(MAX_REFUTED):
+            bad = open_cycles(result.map.place_of, travels, centres) if result.map is not None else []
+            merged = suspect_merges(result.map.place_of, bad[0], travels) if bad else []
+            if not merged:
+                break
+            v, p = merged[0], result.map.place_of[merged[0]]
+            abducer.assumptions.extend(_forbid(v, p, sizes[v]))
+            again = abducer.preferred()
+            if again.map is None:
+                del abducer.assumptions[-sizes[v]:]
+                result = abducer.preferred()
+                break
+            if out:
+                print(f"visit {max(centres)}: the map's cycle {list(bad[0].places)} ({bad[0].length_m:.0f} m) "
+                      f"does not close by {bad[0].error_m:.0f} m; visit {v} is not at place {p}", file=out)
+            result = again
+    finally:
+        abducer.assumptions[:] = kept
     return result
 
 
