@@ -122,9 +122,13 @@ def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle,
     return sorted(out, reverse=True)
 
 
-#: The explorer refutes merges that leave a short cycle open (switch; off:
-#: every map is the abducer's preferred map as before).
-CHECK_CYCLES = False
+#: The explorer refutes merges that leave a short cycle open, and a map that
+#: keeps one is not "done" (switch; off: every map is the abducer's preferred
+#: map and every stop reason as before). On: frozen on develop random offices
+#: (session 10, docs/results/issue13-session10-random.md): the true maps'
+#: short cycles close within 3 m + 0.06 x their length, the false merge of
+#: ``5:3003`` leaves its cycles open by 0.62-0.73 x theirs.
+CHECK_CYCLES = True
 #: Merges refuted after one visit at most (each one more solve).
 MAX_REFUTED = 3
 #: Why a run ends when the map would be complete but a short cycle stays open.

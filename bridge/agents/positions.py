@@ -30,6 +30,13 @@ from sim.noise import SimNoise
 
 #: The explorer gives the abducer its visits' positions and P1 (switch; see
 #: the module docstring; off: every map is the SPEC's without positions).
+#: OFF (session 10, develop offices): the odometry drift of a true revisit
+#: (up to 57 per mille of the path beyond 4 m, on the six develop runs of
+#: sizes 5-6) and of ``5:3003``'s false merge (100 per mille) are too close
+#: for one linear allowance to be safe; tried at 80 per mille on ``5:3003``
+#: it kept the false merge apart, took another route and met a star read two
+#: ways (a trace split at visit 39; 36 places for 22 when stopped by hand).
+#: :mod:`bridge.agents.cycles` checks merges by local measurements instead.
 POSITIONS = False
 #: cm: visits further apart than this (plus the drift allowance) are two
 #: places (position.lp's default: no place neighbourhood is that wide).
