@@ -6,6 +6,8 @@ marking the visits that came back to a true place already seen and were
 put at a new map place (a missed revisit).
 
 ``PYTHONPATH=. .venv/bin/python benchmarks/diag_revisits.py WORLD [--max-travels N] [--positions on|off] [--cycles on|off] [--out DIR]``
+or ``... diag_revisits.py --stored DIR/visits.json ...`` (explore nothing: each stored run's
+summary and the closure of its final map's short cycles, worst first)
 
 Writes ``DIR/visits.json`` (the table, for later reading without a re-run)
 and ``DIR/explore.log`` (the explorer's visit-by-visit status). Develop
@@ -55,9 +57,40 @@ def mark_missed(rows: list[dict]) -> None:
             earlier.add(r["place"])
 
 
+def cycle_fit(rows: list[dict]) -> list[tuple]:
+    """The final map's short cycles (bridge.agents.cycles, every one, not only
+    the open ones), worst first: (places, length m, closure error m, (error -
+    CLOSE_ABS_M) / length); a cycle is open when the last exceeds CLOSE_REL."""
+    place_of = {r["visit"]: r["place"] for r in rows if r["place"] is not None}
+    travels = [(r["from"][0], r["visit"]) for r in rows if r["from"]]
+    centres = {r["visit"]: tuple(r["center"]) for r in rows}
+    limits = cycles.CLOSE_ABS_M, cycles.CLOSE_REL
+    cycles.CLOSE_ABS_M, cycles.CLOSE_REL = 0.0, -1.0        # report every short cycle
+    try:
+        found = cycles.open_cycles(place_of, travels, centres)
+    finally:
+        cycles.CLOSE_ABS_M, cycles.CLOSE_REL = limits
+    ratio = [(c.places, round(c.length_m, 1), round(c.error_m, 1),
+              round((c.error_m - cycles.CLOSE_ABS_M) / c.length_m, 2)) for c in found]
+    return sorted(ratio, key=lambda c: -c[3])
+
+
+def print_stored(paths: list[str]) -> int:
+    """For stored visits.json files: the run's summary and its worst short cycles."""
+    for path in paths:
+        with open(path) as f:
+            data = json.load(f)
+        s = data["summary"]
+        print(f"{s['world']}: {s['places']} places for {s['true_places']}, true map {s['correct']}, "
+              f"unique {s['unique']}; worst cycles {cycle_fit(data['visits'])[:2]}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("world")
+    ap.add_argument("world", nargs="?")
+    ap.add_argument("--stored", nargs="+", metavar="VISITS_JSON",
+                    help="explore nothing: the summary and worst short cycles of stored runs")
     ap.add_argument("--max-travels", type=int, default=150)
     ap.add_argument("--out", default="out/diag")
     ap.add_argument("--positions", choices=("on", "off"), default=None,
@@ -65,6 +98,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cycles", choices=("on", "off"), default=None,
                     help="refute merges that leave a short cycle open (bridge.agents.cycles.CHECK_CYCLES)")
     args = ap.parse_args(argv)
+    if args.stored:
+        return print_stored(args.stored)
+    if args.world is None:
+        ap.error("a world (or --stored)")
     if args.cycles is not None:
         cycles.CHECK_CYCLES = args.cycles == "on"
     if args.positions is not None:
