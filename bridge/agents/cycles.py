@@ -28,7 +28,8 @@ Odometry frame, metres.
 from __future__ import annotations
 
 import math
-from typing import Mapping, NamedTuple, Sequence, TextIO
+from collections.abc import Mapping, Sequence
+from typing import NamedTuple, TextIO
 
 import clingo
 import networkx as nx
