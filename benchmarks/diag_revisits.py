@@ -96,14 +96,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--positions", choices=("on", "off"), default=None,
                     help="visit positions and P1 (bridge.agents.positions.POSITIONS; default: its default)")
     ap.add_argument("--cycles", choices=("on", "off"), default=None,
-                    help="refute merges that leave a short cycle open (bridge.agents.cycles.CHECK_CYCLES)")
+                    help="refute merges that leave a short cycle open (bridge.agents.cycles.REFUTE_MERGES)")
     args = ap.parse_args(argv)
     if args.stored:
         return print_stored(args.stored)
     if args.world is None:
         ap.error("a world (or --stored)")
     if args.cycles is not None:
-        cycles.CHECK_CYCLES = args.cycles == "on"
+        cycles.REFUTE_MERGES = args.cycles == "on"
     if args.positions is not None:
         positions.POSITIONS = args.positions == "on"
     os.makedirs(args.out, exist_ok=True)

@@ -7,9 +7,17 @@ travelled round. The square closes; a merge that sends the fourth travel
 """
 from __future__ import annotations
 
+from types import SimpleNamespace
+
+import pytest
+
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import ASP_DIR
-from bridge.agents.cycles import open_cycle_reason, open_cycles, refute_open_merges, suspect_merges
+from bridge.agents import cycles
+from bridge.agents.cycles import (STOP_OPEN_CYCLE, open_cycle_reason, open_cycles, refute_open_merges,
+                                  suspect_merges)
+from bridge.agents.explore import _stop_reason
+from bridge.agents.navigation import STOP_DONE, no_departure_reason
 from bridge.facts.schema import parse_text
 
 SQUARE = {0: (0.0, 0.0), 1: (20.0, 0.0), 2: (20.0, 20.0), 3: (0.0, 20.0)}
@@ -53,3 +61,21 @@ def test_the_explorer_refutes_such_a_merge_for_that_solve() -> None:
         result = abducer.add_visit(obs.for_visit(v))
     kept = refute_open_merges(abducer, result, travels, {**SQUARE, 4: (1.0, -1.0)}, sizes)
     assert kept.map.place_of[4] == 0 and abducer.assumptions == []
+
+
+def test_a_complete_map_with_an_open_cycle_is_not_done(monkeypatch: pytest.MonkeyPatch) -> None:
+    obs = parse_text((ASP_DIR / "examples" / "around_block.lp").read_text())
+    abducer = IncrementalAbducer()
+    for v in obs.visits():
+        result = abducer.add_visit(obs.for_visit(v))
+    topo = result.map
+    assert no_departure_reason(topo) == STOP_DONE and result.unique
+    star = SimpleNamespace(dstates=())
+    closed = [SimpleNamespace(visit=v, star=star, center=xy)
+              for v, xy in enumerate([*SQUARE.values(), (0.5, -0.5), (20.5, -0.5)])]
+    assert _stop_reason(result, topo, closed, obs) == STOP_DONE
+    opened = closed[:4] + [SimpleNamespace(visit=4, star=star, center=(0.0, 45.0)),
+                           SimpleNamespace(visit=5, star=star, center=(20.0, 45.0))]
+    assert _stop_reason(result, topo, opened, obs).startswith(STOP_OPEN_CYCLE)
+    monkeypatch.setattr(cycles, "CHECK_CYCLES", False)
+    assert _stop_reason(result, topo, opened, obs) == STOP_DONE

@@ -123,13 +123,21 @@ def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle,
     return sorted(out, reverse=True)
 
 
-#: The explorer refutes merges that leave a short cycle open, and a map that
-#: keeps one is not "done" (switch; off: every map is the abducer's preferred
-#: map and every stop reason as before). On: frozen on develop random offices
+#: A map that would be complete but keeps an open short cycle is not "done"
+#: (its stop reason says so, STOP_OPEN_CYCLE). Switch, ON: it changes no map
+#: and no route, only that stop reason. Chosen on develop random offices
 #: (session 10, docs/results/issue13-session10-random.md): the true maps'
 #: short cycles close within 3 m + 0.06 x their length, the false merge of
-#: ``5:3003`` leaves its cycles open by 0.62-0.73 x theirs.
+#: ``5:3003`` (16 places for 22, unique, said done) leaves its cycles open by
+#: 0.62-0.73 x theirs.
 CHECK_CYCLES = True
+#: The explorer refutes merges that leave a short cycle open
+#: (:func:`refute_open_merges`) after each visit. Switch, OFF: it changes
+#: routes and maps, and was not scored on the held-out lists (session 10, for
+#: time); on develop ``5:3003`` it refuted the three false merges and then met
+#: a star read two ways (a trace split, 45 places for 22). Off: every map is
+#: the abducer's preferred map.
+REFUTE_MERGES = False
 #: Merges refuted after one visit at most (each one more solve).
 MAX_REFUTED = 3
 #: Why a run ends when the map would be complete but a short cycle stays open.

@@ -135,6 +135,8 @@ def _stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observat
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
     would be complete but keeps apart ``visits`` that stood at one spot with
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
+    one with a short cycle its travels (``obs``) do not close says it may
+    have merged two places (:mod:`bridge.agents.cycles`, ``CHECK_CYCLES``);
     and when the preferred map is not unique, that first (a run that ends
     ambiguous or untrusted says so, never that it is done)."""
     reason = no_departure_reason(topo)
@@ -237,7 +239,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs)
-        if cycles.CHECK_CYCLES:
+        if cycles.REFUTE_MERGES:
             result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
                                                {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
