@@ -14,8 +14,13 @@ import pytest
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import ASP_DIR
 from bridge.agents import cycles
-from bridge.agents.cycles import (STOP_OPEN_CYCLE, open_cycle_reason, open_cycles, refute_open_merges,
-                                  suspect_merges)
+from bridge.agents.cycles import (
+    STOP_OPEN_CYCLE,
+    open_cycle_reason,
+    open_cycles,
+    refute_open_merges,
+    suspect_merges,
+)
 from bridge.agents.explore import _stop_reason
 from bridge.agents.navigation import STOP_DONE, no_departure_reason
 from bridge.facts.schema import parse_text

@@ -20,7 +20,9 @@ metrical information" checking a topological hypothesis).
 (place graph, one edge per pair of places joined by travels, weighted by
 the mean travel length) whose closure error exceeds
 ``CLOSE_ABS_M + CLOSE_REL * cycle length``, with the visits whose merge
-made each. The explorer forbids the latest such merge and solves again
+made each. A map that would be complete but keeps one is not called done
+(``CHECK_CYCLES``, on); with ``REFUTE_MERGES`` (off) the explorer also
+forbids the latest such merge after each visit and solves again
 (:mod:`bridge.agents.explore`).
 
 Odometry frame, metres.
