@@ -27,6 +27,7 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
+from bridge.agents import cycles, positions
 from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS_BUDGET, ambiguity_departure,
                                         not_unique_reason)
 from bridge.agents.eyes import Eyes, appearance_consts
@@ -66,6 +67,7 @@ class Exploration:
     appearance_scores: dict = field(default_factory=dict)  # (u, v) -> panorama match score
     cuts: list[int] = field(default_factory=list)    # visits where the trace was split
     telling: int = 0                                  # travels driven to tell optimal maps apart
+    consts: dict[str, int] | None = None              # the abducer's constants beyond the defaults
 
     @property
     def unreachable(self) -> bool:
@@ -84,7 +86,10 @@ def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Expl
     perception fails after the start (at the start the error is raised)."""
     try:
         star = agent.perceive(heading)
-        return star, visit_facts(v, star, arriving_travel(star, left, heading))
+        facts = visit_facts(v, star, arriving_travel(star, left, heading))
+        if positions.POSITIONS:
+            facts.positions = [positions.visit_position(v, star.center)]
+        return star, facts
     except ExploreError as exc:
         if v == 0:
             raise                  # nothing explored: the caller reports the start
@@ -116,16 +121,31 @@ def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
                        f"to the place it left, twice")
 
 
-def _stop_reason(result, topo, visits: Sequence[VisitRecord] = ()) -> str:
+def _travels(*parts: Observations) -> list[tuple[int, int]]:
+    """(from visit, to visit) of every travel in ``parts``."""
+    return [(t.visit, t.to_visit) for part in parts for t in part.travels]
+
+
+def _centres(visits: Sequence[VisitRecord]) -> dict[int, tuple[float, float]]:
+    """Each visit's star centre (odometry frame, m)."""
+    return {r.visit: r.center for r in visits}
+
+
+def _stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None) -> str:
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
     would be complete but keeps apart ``visits`` that stood at one spot with
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
+    one with a short cycle its travels (``obs``) do not close says it may
+    have merged two places (:mod:`bridge.agents.cycles`, ``CHECK_CYCLES``);
     and when the preferred map is not unique, that first (a run that ends
     ambiguous or untrusted says so, never that it is done)."""
     reason = no_departure_reason(topo)
     missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
     if missed:
         reason = missed_revisit_reason(missed)
+    elif reason == STOP_DONE and cycles.CHECK_CYCLES and obs is not None:
+        still = cycles.open_cycles(topo.place_of, _travels(obs), _centres(visits))
+        reason = cycles.open_cycle_reason(still) if still else reason
     return reason if result.unique else not_unique_reason(reason)
 
 
@@ -137,7 +157,7 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
     topo = result.map
     tell = None if result.unique else ambiguity_departure(result.optimal, v)
     if tell is None:
-        run.stopped = _stop_reason(result, topo, run.visits)
+        run.stopped = _stop_reason(result, topo, run.visits, run.obs)
         return None
     if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
         run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
@@ -175,6 +195,19 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
     return topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
 
 
+def explorer_consts(appearance: str = "off", misperception: bool = False,
+                    noise: SimNoise | None = None) -> dict[str, int] | None:
+    """The abducer constants of one robot's exploration (None: the
+    encoding's defaults): appearance's (A9), misperception's, and with
+    :data:`positions.POSITIONS` the visit positions' P1 for ``noise``'s odometry."""
+    consts = dict(appearance_consts(appearance) or {})
+    if misperception:
+        consts["misperception"] = 1
+    if positions.POSITIONS:
+        consts.update(positions.position_consts(noise))
+    return consts or None
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
@@ -185,11 +218,11 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     after each visit, returns why to stop early (a signal; ``interrupted`` is
     set), or "". ``noise``: the simulated robot's noise (default: landed).
     ``misperception``: the abducer may judge observations wrong (asp/misperception.lp)."""
-    consts = appearance_consts(appearance)
     agent = SimRobotAgent(world, seed, noise)
-    eyes = Eyes(world, seed) if consts else None
-    abducer = IncrementalAbducer({**(consts or {}), "misperception": 1} if misperception else consts)
-    run = Exploration(robot=agent.robot)
+    eyes = Eyes(world, seed) if appearance_consts(appearance) else None
+    consts = explorer_consts(appearance, misperception, noise)
+    abducer = IncrementalAbducer(consts)
+    run = Exploration(robot=agent.robot, consts=consts)
     if eyes is not None:
         run.appearance_scores = eyes.tracker.scores
     left: tuple[int, int, float] | None = None     # (from visit, dstate, length m)
@@ -206,6 +239,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs)
+        if cycles.REFUTE_MERGES:
+            result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
+                                               {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
             run.cuts.append(v)
         run.obs.extend(facts)
