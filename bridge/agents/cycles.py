@@ -128,7 +128,7 @@ def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle,
 #: A map that would be complete but keeps an open short cycle is not "done"
 #: (its stop reason says so, STOP_OPEN_CYCLE). Switch, ON: it changes no map
 #: and no route, only that stop reason. Chosen on develop random offices
-#: (session 10, docs/results/issue13-session10-random.md): the true maps'
+#: (session 10, docs/results/heldout-and-noise.md, "random offices 5-6"): the true maps'
 #: short cycles close within 3 m + 0.06 x their length, the false merge of
 #: ``5:3003`` (16 places for 22, unique, said done) leaves its cycles open by
 #: 0.62-0.73 x theirs.
