@@ -208,7 +208,7 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
         total = so_far + (float(arc[-1]) if len(arc) else 0.0)
         if total >= config.min_corridor_m:
             return total, False
-        if _touches_unknown(graph, path[-1], gw_clear):
+        if touches_unknown(graph, path[-1], gw_clear):
             return total, True
         end_node = graph.other_end(eid, node)
         best = (total, False)
@@ -247,7 +247,7 @@ def _ray_continuation(graph: SkeletonGraph, rc, heading: float, gw_clear: float,
     return t, False
 
 
-def _touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
+def touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
     """Is a frontier near this cell (see SkeletonGraph.near_frontier)?"""
     return graph.near_frontier(rc, clearance)
 

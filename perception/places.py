@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.gateways import GridFrame, _touches_unknown, ray_to_obstacle
+from perception.gateways import GridFrame, touches_unknown, ray_to_obstacle
 from perception.skeleton import SkeletonGraph
 
 
@@ -78,7 +78,7 @@ def _dead_end(graph: SkeletonGraph, node: int, config: PlaceCoreConfig) -> bool:
     rc = np.round(graph.nodes[node]).astype(int)
     clearance = max(graph.node_clearance(node), 0.5)
     if not config.deadend_ahead:
-        return not _touches_unknown(graph, rc, clearance)
+        return not touches_unknown(graph, rc, clearance)
     return wall_seen_ahead(graph, node, config.deadend_fan_deg, config.deadend_seen_share)
 
 
