@@ -65,7 +65,7 @@ def visit_poses(seg, records) -> list[tuple[float, float, float]]:
     return [(p.x, p.y, float(wrap_angle(p.theta))) for p in poses]
 
 
-def _truth_frame(truth: LogTruth, records, log_path: str, indices):
+def truth_frame(truth: LogTruth, records, log_path: str, indices):
     """Poses of ``records[indices]`` and of the whole trajectory in the truth's frame."""
     if truth.reference_log is None:
         return [tuple(records[i].pose) for i in indices], [r.pose[:2] for r in records]
@@ -79,7 +79,7 @@ def _truth_frame(truth: LogTruth, records, log_path: str, indices):
 def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) -> ReplayTruth:
     """Score the preferred map of a replay against ``truth``. Raises OSError or
     ValueError when a drifting log's reference log is missing or shares no scan."""
-    poses, trajectory = _truth_frame(truth, records, log_path,
+    poses, trajectory = truth_frame(truth, records, log_path,
                                      [visit_record(seg, records, v) for v in range(len(seg.visits))])
     truth_of = place_of_visit(truth, poses)
     map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
@@ -108,7 +108,7 @@ class PerceptionScore(NamedTuple):
 
 def score_perception(truth: LogTruth, seg, records, log_path: str) -> PerceptionScore:
     """Score a segmentation's visits against ``truth`` (see PerceptionScore)."""
-    poses, trajectory = _truth_frame(truth, records, log_path,
+    poses, trajectory = truth_frame(truth, records, log_path,
                                      [visit_record(seg, records, v) for v in range(len(seg.visits))])
     truth_of = place_of_visit(truth, poses)
     spans = [(v.first, v.last) for v in seg.visits]
