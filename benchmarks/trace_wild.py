@@ -19,13 +19,14 @@ import argparse
 import math
 import sys
 
-import sim.control as control
+from benchmarks.ablate_wild import switch
 from bridge.agents import robot as robot_module
 from bridge.agents import seeing
 from bridge.agents.explore import explore_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from perception.detector import star_from_scans
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
+from sim import control
 from sim.laws import ROBOT_BAND
 from sim.scanview import fit_walls, fit_walls_wide
 from sim.worlds import load
@@ -87,11 +88,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--world", required=True)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
-    wanted = frozenset(n.strip() for n in args.wide.split(",") if n.strip() and n.strip() != "none")
-    if wanted - set(seeing.WIDE_SETTINGS):
-        print(f"input error: --wide: unknown {sorted(wanted - set(seeing.WIDE_SETTINGS))}", file=sys.stderr)
+    try:
+        switch(args.wide, args.follower)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
         return 2
-    seeing.WIDE, control.WIDE_LAWS = wanted, args.follower
     robot_module.SimRobotAgent.perceive = traced_perceive(robot_module.SimRobotAgent.perceive)
     control.LawFollower._walls = counted_walls(control.LawFollower._walls)
     world = load(args.world)
