@@ -61,11 +61,12 @@ import numpy as np  # noqa: E402
 
 from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log, same_star, star_agreement, star_read_of  # noqa: E402
 from bridge.replay.replay import replay_records  # noqa: E402
-from bridge.replay.truth import _truth_frame, visit_record  # noqa: E402
+from bridge.replay.truth import truth_frame, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
+from perception.draw import draw_occupancy  # noqa: E402
 from perception.gateways import GatewayConfig  # noqa: E402
 from perception.logtruth import place_of_visit  # noqa: E402
-from perception.lpm import FREE, OCCUPIED, UNKNOWN, build_lpm  # noqa: E402
+from perception.lpm import UNKNOWN, build_lpm  # noqa: E402
 from perception.segment import DETECTORS, SegmentConfig, segment_run, stay_indices  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
@@ -87,7 +88,7 @@ class Placed(NamedTuple):
 def placed_visits(seg, records, truth, log: str) -> tuple[list[Placed], list[int | None]]:
     """Each visit's star placed in the truth's frame, and its true place."""
     idx = [visit_record(seg, records, v) for v in range(len(seg.visits))]
-    poses, _ = _truth_frame(truth, records, str(LOGS_DIR / log), idx)
+    poses, _ = truth_frame(truth, records, str(LOGS_DIR / log), idx)
     out = []
     for v, (i, p) in enumerate(zip(idx, poses)):
         pose, c = records[i].pose, seg.visits[v].star.center
@@ -279,13 +280,7 @@ def draw_pairs(folder: str, name: str, seg, shown, lpm_of) -> None:
 
 
 def _panel(ax, lpm, visit, title: str) -> None:
-    occ = lpm.occupancy()
-    img = np.full(occ.shape, 0.7)
-    img[occ == FREE] = 1.0
-    img[occ == OCCUPIED] = 0.0
-    res = lpm.resolution
-    ext = (lpm.origin[0], lpm.origin[0] + lpm.n * res, lpm.origin[1], lpm.origin[1] + lpm.n * res)
-    ax.imshow(img, origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1, interpolation="nearest")
+    draw_occupancy(ax, lpm)
     star = visit.star
     for g in star.gateways:
         (x0, y0), (x1, y1) = g.ends

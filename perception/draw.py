@@ -20,15 +20,9 @@ def draw_lpm(lpm: LocalPerceptualModel, graph: SkeletonGraph | None, star: Star 
              title: str = "", robot_xy=None) -> None:
     """Save a PNG of the LPM with its skeleton (blue), gateways (green: opens a path fragment,
     orange: does not) and each dstate of the star as an arrow labelled 'index:law'."""
-    occ = lpm.occupancy()
-    img = np.full(occ.shape, 0.7)
-    img[occ == FREE] = 1.0
-    img[occ == OCCUPIED] = 0.0
-    res = lpm.resolution
-    ext = (lpm.origin[0], lpm.origin[0] + lpm.n * res, lpm.origin[1], lpm.origin[1] + lpm.n * res)
     fig, ax = plt.subplots(figsize=(6, 6), dpi=100)
-    ax.imshow(img, origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1, interpolation="nearest")
-    frame = GridFrame(lpm.origin, res)
+    ext = draw_occupancy(ax, lpm)
+    frame = GridFrame(lpm.origin, lpm.resolution)
     if graph is not None:
         for e in graph.edges.values():
             pts = np.array([frame.to_world(p) for p in e.path])
@@ -56,6 +50,19 @@ def draw_lpm(lpm: LocalPerceptualModel, graph: SkeletonGraph | None, star: Star 
     fig.tight_layout()
     fig.savefig(path, metadata={"Software": None})
     plt.close(fig)
+
+
+def draw_occupancy(ax, lpm: LocalPerceptualModel) -> tuple[float, float, float, float]:
+    """Draw the LPM's occupancy grid on ``ax`` (free white, occupied black,
+    unknown grey) in world metres; returns its extent (x0, x1, y0, y1)."""
+    occ = lpm.occupancy()
+    img = np.full(occ.shape, 0.7)
+    img[occ == FREE] = 1.0
+    img[occ == OCCUPIED] = 0.0
+    res = lpm.resolution
+    ext = (lpm.origin[0], lpm.origin[0] + lpm.n * res, lpm.origin[1], lpm.origin[1] + lpm.n * res)
+    ax.imshow(img, origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1, interpolation="nearest")
+    return ext
 
 
 def _dstate_arrow(ax, base, heading: float, label: str, colour: str, length: float = 0.9) -> None:
