@@ -80,7 +80,7 @@ def score_replay(truth: LogTruth, seg, records, log_path: str, topo: TopoMap) ->
     """Score the preferred map of a replay against ``truth``. Raises OSError or
     ValueError when a drifting log's reference log is missing or shares no scan."""
     poses, trajectory = truth_frame(truth, records, log_path,
-                                     [visit_record(seg, records, v) for v in range(len(seg.visits))])
+                                    [visit_record(seg, records, v) for v in range(len(seg.visits))])
     truth_of = place_of_visit(truth, poses)
     map_of = [topo.place_of.get(v) for v in range(len(seg.visits))]
     segments = [(s.place, s.to_place) for s in topo.undirected_segments()]
@@ -109,7 +109,7 @@ class PerceptionScore(NamedTuple):
 def score_perception(truth: LogTruth, seg, records, log_path: str) -> PerceptionScore:
     """Score a segmentation's visits against ``truth`` (see PerceptionScore)."""
     poses, trajectory = truth_frame(truth, records, log_path,
-                                     [visit_record(seg, records, v) for v in range(len(seg.visits))])
+                                    [visit_record(seg, records, v) for v in range(len(seg.visits))])
     truth_of = place_of_visit(truth, poses)
     spans = [(v.first, v.last) for v in seg.visits]
     passes = route_passes(truth, trajectory)
