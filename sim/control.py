@@ -51,9 +51,10 @@ from .worlds import load
 #: default, with the wild-office perception settings ``bridge.agents.seeing.WIDE``
 #: (scored on held-out in sessions 8 and 9, each time lowering the random offices).
 WIDE_LAWS = False
-#: Radians: two walls found by the robot band bound one corridor only when this
-#: close to parallel (the heading filter of :meth:`LawFollower.command` uses 0.1 too).
-WIDE_PARALLEL_RAD = 0.1
+#: Radians: two walls bound one corridor only when this close to parallel (the
+#: heading filter of :meth:`LawFollower.command`, and :func:`wide_pair` for walls
+#: the robot band found).
+PARALLEL_WALLS_RAD = 0.1
 #: Odometric distance a travel covers before its stop test may end it ...
 LEAVE_DISTANCE = 1.0
 #: ... and a run of this many metres on which the stop test said "no place".
@@ -97,7 +98,7 @@ class LawFollower:
         # corridor direction seen from the walls (the walls' angles are relative to the
         # heading); only straight walls close to the held axis count, parallel if two
         seen = [w.angle for w, r in zip((left, right), reach) if w is not None and w.distance < r]
-        if len(seen) == 2 and abs(seen[0] - seen[1]) > 0.1:
+        if len(seen) == 2 and abs(seen[0] - seen[1]) > PARALLEL_WALLS_RAD:
             seen = []
         if seen:
             est = odom.theta + float(np.mean(seen))
@@ -152,12 +153,12 @@ class LawFollower:
 
 def wide_pair(left: Wall | None, right: Wall | None) -> bool:
     """Whether walls the robot band found are a wide corridor's two walls: one on
-    each side, parallel within :data:`WIDE_PARALLEL_RAD`. A single wall beyond the
+    each side, parallel within :data:`PARALLEL_WALLS_RAD`. A single wall beyond the
     narrow band (a 7 m hall's side crossed off its centre, the far side of an
     opening) is no corridor to centre in: following it pulled the robot off a
     comfort-band route (develop ``random-office:6:3002``, session 10)."""
     return (left is not None and right is not None
-            and abs(wrap_angle(left.angle - right.angle)) <= WIDE_PARALLEL_RAD)
+            and abs(wrap_angle(left.angle - right.angle)) <= PARALLEL_WALLS_RAD)
 
 
 def turn_to(robot, heading: float, tol: float = 0.02, gain: float = 3.0, max_steps: int = 200) -> int:
