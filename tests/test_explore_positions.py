@@ -17,7 +17,8 @@ from bridge.abduce.online import abduce_online
 from bridge.abduce.program import ASP_DIR
 from bridge.agents import positions
 from bridge.agents.explore import explorer_consts
-from bridge.agents.positions import position_consts, visit_position
+from bridge.agents.positions import position_consts
+from bridge.facts.visit import position_fact
 from bridge.facts.schema import Position, parse_text
 from sim.noise import SimNoise
 
@@ -40,7 +41,7 @@ def test_the_constants_scale_the_drift_allowance_with_the_odometry_drift() -> No
     assert position_consts(SimNoise(odometry_drift=0.05))["pos_drift"] == 5 * positions.POS_DRIFT_PER_CENTIRAD
     assert position_consts(SimNoise(odometry_drift=0.5))["pos_drift"] == positions.POS_DRIFT_MAX
     assert position_consts(SimNoise(odometry_drift=0.0))["pos_drift"] == 0
-    assert visit_position(3, (12.345, -0.5)) == Position(3, 1234, -50)
+    assert position_fact(3, (12.345, -0.5)) == Position(3, 1234, -50)
 
 
 def test_the_explorer_sets_them_only_with_the_switch(monkeypatch: pytest.MonkeyPatch) -> None:

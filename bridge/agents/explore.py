@@ -36,7 +36,7 @@ from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason
 from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations
-from bridge.facts.visit import visit_facts
+from bridge.facts.visit import position_fact, visit_facts
 from sim.noise import SimNoise
 
 
@@ -88,7 +88,7 @@ def _arrive(agent: SimRobotAgent, left, heading: float | None, v: int, run: Expl
         star = agent.perceive(heading)
         facts = visit_facts(v, star, arriving_travel(star, left, heading))
         if positions.POSITIONS:
-            facts.positions = [positions.visit_position(v, star.center)]
+            facts.positions = [position_fact(v, star.center)]
         return star, facts
     except ExploreError as exc:
         if v == 0:

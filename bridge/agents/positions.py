@@ -25,7 +25,6 @@ robot knows its own odometry's specification, never the world's truth).
 """
 from __future__ import annotations
 
-from bridge.facts.schema import Position
 from sim.noise import SimNoise
 
 #: The explorer gives the abducer its visits' positions and P1 (switch; see
@@ -56,7 +55,3 @@ def position_consts(noise: SimNoise | None) -> dict[str, int]:
     per_mille = min(POS_DRIFT_MAX, round(POS_DRIFT_PER_CENTIRAD * drift / 0.01))
     return {"position": 1, "pos_far": POS_FAR_CM, "pos_near": 0, "pos_drift": per_mille}
 
-
-def visit_position(visit: int, centre: tuple[float, float]) -> Position:
-    """Visit ``visit``'s ``position`` fact: its star centre (odometry frame, m) in cm."""
-    return Position(visit, round(centre[0] * 100), round(centre[1] * 100))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from bridge.facts.schema import Dstate, Heading, Observations, Reverse, Travel, TravelLength
+from bridge.facts.schema import Dstate, Heading, Observations, Position, Reverse, Travel, TravelLength
 
 
 def clockwise_degrees(headings_rad: list[float]) -> list[int]:
@@ -49,6 +49,12 @@ class ArrivingTravel(NamedTuple):
 def length_cm(length_m: float) -> int:
     """A travel length as the integer centimetres of ``travel_length/2`` (at least 1)."""
     return max(1, int(round(length_m * 100)))
+
+
+def position_fact(visit: int, xy_m: tuple[float, float]) -> Position:
+    """Visit ``visit``'s ``position`` fact (extension P): a point in its trace's
+    odometry frame, metres, as integer centimetres."""
+    return Position(visit, round(xy_m[0] * 100), round(xy_m[1] * 100))
 
 
 def visit_facts(visit: int, star, arriving: ArrivingTravel | None) -> Observations:

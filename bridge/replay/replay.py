@@ -20,9 +20,9 @@ from typing import Callable, NamedTuple
 from bridge.abduce.online import OnlineRun, abduce_online
 from bridge.abduce.settle import Settle
 from bridge.facts.errors import describe_errors
-from bridge.facts.schema import TRAVEL_LAWS, Coincide, Observations, Position, Travel, TravelLength
+from bridge.facts.schema import TRAVEL_LAWS, Coincide, Observations, Travel, TravelLength
 from bridge.facts.validate import validate
-from bridge.facts.visit import length_cm, star_facts
+from bridge.facts.visit import length_cm, position_fact, star_facts
 from bridge.replay.truth import ReplayTruth, visit_poses, visit_record
 from perception.coincide import coincident_pairs
 from perception.logtruth import LogTruth
@@ -59,8 +59,7 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
     for v, visit in enumerate(seg.visits):
         obs.extend(star_facts(v, visit.star))
     if records is not None:
-        obs.positions = [Position(v, round(x * 100), round(y * 100))
-                         for v, (x, y, _) in enumerate(visit_poses(seg, records))]
+        obs.positions = [position_fact(v, (x, y)) for v, (x, y, _) in enumerate(visit_poses(seg, records))]
         obs.coincides = [Coincide(u, t) for u, t in coincident_pairs(records, seg.visits)]
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
