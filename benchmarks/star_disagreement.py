@@ -67,6 +67,7 @@ from perception.draw import draw_occupancy  # noqa: E402
 from perception.gateways import GatewayConfig  # noqa: E402
 from perception.logtruth import place_of_visit  # noqa: E402
 from perception.lpm import UNKNOWN, build_lpm  # noqa: E402
+from perception.poses import compose  # noqa: E402
 from perception.segment import DETECTORS, SegmentConfig, segment_run, stay_indices  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
@@ -85,6 +86,12 @@ class Placed(NamedTuple):
     turn: float  # truth-frame heading minus log-frame heading (0 on a corrected log)
 
 
+def _moved(origin, turn: float, d) -> tuple[float, float]:
+    """``origin`` (x, y) plus the offset ``d`` turned by ``turn`` (perception.poses.compose)."""
+    x, y, _ = compose((origin[0], origin[1], turn), (d[0], d[1], 0.0))
+    return float(x), float(y)
+
+
 def placed_visits(seg, records, truth, log: str) -> tuple[list[Placed], list[int | None]]:
     """Each visit's star placed in the truth's frame, and its true place."""
     idx = [visit_record(seg, records, v) for v in range(len(seg.visits))]
@@ -94,8 +101,7 @@ def placed_visits(seg, records, truth, log: str) -> tuple[list[Placed], list[int
         pose, c = records[i].pose, seg.visits[v].star.center
         turn = float(wrap_angle(p[2] - pose.theta))
         dx, dy = c[0] - pose.x, c[1] - pose.y
-        out.append(Placed(seg.visits[v].star, (p[0] + math.cos(turn) * dx - math.sin(turn) * dy,
-                                                p[1] + math.sin(turn) * dx + math.cos(turn) * dy), turn))
+        out.append(Placed(seg.visits[v].star, _moved(p, turn, (dx, dy)), turn))
     return out, place_of_visit(truth, poses)
 
 
@@ -211,11 +217,8 @@ def diagnose(log: str, drift: int | None, config: SegmentConfig, picture: str | 
         cu, cw = seg.visits[u].star.center, seg.visits[w].star.center
 
         def f(xy_pt):
-            dx, dy = xy_pt[0] - cu[0], xy_pt[1] - cu[1]
-            tx = pu.centre[0] + math.cos(pu.turn) * dx - math.sin(pu.turn) * dy - pw.centre[0]
-            ty = pu.centre[1] + math.sin(pu.turn) * dx + math.cos(pu.turn) * dy - pw.centre[1]
-            return (cw[0] + math.cos(-pw.turn) * tx - math.sin(-pw.turn) * ty,
-                    cw[1] + math.sin(-pw.turn) * tx + math.cos(-pw.turn) * ty)
+            ux, uy = _moved(pu.centre, pu.turn, (xy_pt[0] - cu[0], xy_pt[1] - cu[1]))
+            return _moved(cw, -pw.turn, (ux - pw.centre[0], uy - pw.centre[1]))
         return f
 
     classes: Counter = Counter()
