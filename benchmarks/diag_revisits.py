@@ -64,12 +64,7 @@ def cycle_fit(rows: list[dict]) -> list[tuple]:
     place_of = {r["visit"]: r["place"] for r in rows if r["place"] is not None}
     travels = [(r["from"][0], r["visit"]) for r in rows if r["from"]]
     centres = {r["visit"]: tuple(r["center"]) for r in rows}
-    limits = cycles.CLOSE_ABS_M, cycles.CLOSE_REL
-    cycles.CLOSE_ABS_M, cycles.CLOSE_REL = 0.0, -1.0        # report every short cycle
-    try:
-        found = cycles.open_cycles(place_of, travels, centres)
-    finally:
-        cycles.CLOSE_ABS_M, cycles.CLOSE_REL = limits
+    found = cycles.short_cycles(place_of, travels, centres)
     ratio = [(c.places, round(c.length_m, 1), round(c.error_m, 1),
               round((c.error_m - cycles.CLOSE_ABS_M) / c.length_m, 2)) for c in found]
     return sorted(ratio, key=lambda c: -c[3])

@@ -45,8 +45,8 @@ CLOSE_REL = 0.3
 MAX_CYCLE = 8
 
 
-class OpenCycle(NamedTuple):
-    """A cycle of places (in order), its length and closure error (m)."""
+class MapCycle(NamedTuple):
+    """A cycle of the map's places (in order), its length and closure error (m)."""
 
     places: tuple[int, ...]
     length_m: float
@@ -85,11 +85,12 @@ def _ordered(graph: nx.Graph, cycle: list[int]) -> list[int]:
     return order
 
 
-def open_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
-                centres: Mapping[int, tuple[float, float]]) -> list[OpenCycle]:
-    """The short cycles of the map (``place_of``: visit -> place; ``travels``:
-    (from visit, to visit); ``centres``: visit -> odometry centre, m) that do
-    not close within CLOSE_ABS_M + CLOSE_REL x their length, worst first."""
+def short_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
+                 centres: Mapping[int, tuple[float, float]]) -> list[MapCycle]:
+    """The short cycles of the map's minimum cycle basis (``place_of``: visit ->
+    place; ``travels``: (from visit, to visit); ``centres``: visit -> odometry
+    centre, m), each with its length and closure error, worst (error per
+    metre) first."""
     edges = {k: _mean(v) for k, v in _edges(place_of, travels, centres).items()}
     graph = nx.Graph()
     for (a, b), (dx, dy) in edges.items():
@@ -105,13 +106,19 @@ def open_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
         for a, b in zip(ring, ring[1:] + ring[:1]):
             dx, dy = edges[(a, b)] if a < b else tuple(-c for c in edges[(b, a)])
             sx, sy, length = sx + dx, sy + dy, length + math.hypot(dx, dy)
-        error = math.hypot(sx, sy)
-        if error > CLOSE_ABS_M + CLOSE_REL * length:
-            out.append(OpenCycle(tuple(ring), length, error))
+        out.append(MapCycle(tuple(ring), length, math.hypot(sx, sy)))
     return sorted(out, key=lambda c: -c.error_m / max(c.length_m, 1e-9))
 
 
-def suspect_merges(place_of: Mapping[int, int], cycle: OpenCycle,
+def open_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
+                centres: Mapping[int, tuple[float, float]]) -> list[MapCycle]:
+    """The :func:`short_cycles` that do not close within CLOSE_ABS_M + CLOSE_REL
+    x their length, worst first."""
+    return [c for c in short_cycles(place_of, travels, centres)
+            if c.error_m > CLOSE_ABS_M + CLOSE_REL * c.length_m]
+
+
+def suspect_merges(place_of: Mapping[int, int], cycle: MapCycle,
                    travels: Sequence[tuple[int, int]]) -> list[int]:
     """Visits the map put at an earlier visit's place (a merge; the first
     visit of a place names it) that a travel along one of the cycle's edges
@@ -186,7 +193,7 @@ def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
     return result
 
 
-def open_cycle_reason(cycles: list[OpenCycle]) -> str:
+def open_cycle_reason(cycles: list[MapCycle]) -> str:
     """The stop reason naming the worst open cycle."""
     c = cycles[0]
     return f"{STOP_OPEN_CYCLE}: places {list(c.places)}, {c.length_m:.0f} m, open by {c.error_m:.0f} m"
