@@ -42,7 +42,7 @@ from perception.angles import wrap_angle  # noqa: E402
 from perception.detector import star_from_scans  # noqa: E402
 from perception.lpm import Pose  # noqa: E402
 from perception.poses import compose, relative  # noqa: E402
-from perception.segment import SegmentConfig, _motion_heading, segment_run, stay_indices  # noqa: E402
+from perception.segment import SegmentConfig, motion_heading, segment_run, stay_indices  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -64,7 +64,7 @@ def visit_rows(ref, run, seg, config: SegmentConfig):
             p, q = run[i].pose, carried(ref, run, a, i)
             err_m = max(err_m, math.hypot(p.x - q.x, p.y - q.y))
             err_deg = max(err_deg, abs(math.degrees(float(wrap_angle(p.theta - q.theta)))))
-        arrival = _motion_heading(xy, v.first, False, config.motion_window_m) if k > 0 else None
+        arrival = motion_heading(xy, v.first, False, config.motion_window_m) if k > 0 else None
         own = star_from_scans([(run[i].scan, run[i].pose) for i in near], v.core_xy, arrival, config.detector)
         fixed = star_from_scans([(run[i].scan, carried(ref, run, a, i)) for i in near], v.core_xy, arrival,
                                 config.detector)

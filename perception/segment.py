@@ -140,7 +140,7 @@ def _path_length(xy: np.ndarray, i: int, j: int) -> float:
     return float(np.hypot(*np.diff(xy[i:j + 1], axis=0).T).sum())
 
 
-def _motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> float | None:
+def motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> float | None:
     """Direction of motion around record i: looking back (arrival) or ahead (departure)."""
     j = i
     step = 1 if forward else -1
@@ -223,7 +223,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
     visits: list[tuple[int, int, tuple[float, float], Star]] = []
     for k, (first, last, core) in enumerate(spans):
         near = stay_indices(xy, first, last, core, config.gather_m)
-        arrival = _motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
+        arrival = motion_heading(xy, first, False, config.motion_window_m) if k > 0 else None
         if config.passes is None:
             star = star_from_scans([(records[i].scan, records[i].pose) for i in near], core, arrival,
                                    config.detector)
@@ -260,8 +260,8 @@ def _with_route_passes(star: Star, xy: np.ndarray, config: SegmentConfig) -> Sta
     if radius <= 0:
         return star
     for first, last in pass_ends(xy, star.center, radius):
-        for heading, arriving in ((_motion_heading(xy, first, False, config.motion_window_m), True),
-                                  (_motion_heading(xy, last, True, config.motion_window_m), False)):
+        for heading, arriving in ((motion_heading(xy, first, False, config.motion_window_m), True),
+                                  (motion_heading(xy, last, True, config.motion_window_m), False)):
             if heading is None or (arriving and first == 0) or (not arriving and last == len(xy) - 1):
                 continue
             repaired = _route_repair(star, heading, arriving, config)
@@ -310,9 +310,9 @@ def _repair_ties(visits, xy: np.ndarray, config: SegmentConfig, notes: list[str]
     tol = math.radians(config.tie_tolerance_deg)
     out = []
     for k, (first, last, core, star) in enumerate(visits):
-        ends = [(_motion_heading(xy, first, False, config.motion_window_m), True)] if k > 0 else []
+        ends = [(motion_heading(xy, first, False, config.motion_window_m), True)] if k > 0 else []
         if k + 1 < len(visits):
-            ends.append((_motion_heading(xy, last, True, config.motion_window_m), False))
+            ends.append((motion_heading(xy, last, True, config.motion_window_m), False))
         for heading, arriving in ends:
             if heading is None:
                 continue
@@ -328,10 +328,10 @@ def _untied_visit(visits, xy: np.ndarray, config: SegmentConfig) -> tuple[int, s
     tie_tolerance_deg of the direction the robot left (or arrived) in."""
     tol = math.radians(config.tie_tolerance_deg)
     for k, (first, last, _, star) in enumerate(visits):
-        if k > 0 and dstate_near(star.dstates, _motion_heading(xy, first, False, config.motion_window_m),
+        if k > 0 and dstate_near(star.dstates, motion_heading(xy, first, False, config.motion_window_m),
                                  tol, True) is None:
             return k, "no dstate to arrive on"
-        if k + 1 < len(visits) and dstate_near(star.dstates, _motion_heading(xy, last, True, config.motion_window_m),
+        if k + 1 < len(visits) and dstate_near(star.dstates, motion_heading(xy, last, True, config.motion_window_m),
                                                tol, False) is None:
             return k, "no dstate to leave along"
     return None
@@ -388,9 +388,9 @@ def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Se
     tol = math.radians(config.tie_tolerance_deg)
     out_visits = []
     for k, (first, last, core, star) in enumerate(visits):
-        arrive = (dstate_near(star.dstates, _motion_heading(xy, first, False, config.motion_window_m), tol, True)
+        arrive = (dstate_near(star.dstates, motion_heading(xy, first, False, config.motion_window_m), tol, True)
                   if k else None)
-        leave = (dstate_near(star.dstates, _motion_heading(xy, last, True, config.motion_window_m), tol, False)
+        leave = (dstate_near(star.dstates, motion_heading(xy, last, True, config.motion_window_m), tol, False)
                  if k + 1 < len(visits) else None)
         out_visits.append(Visit(first, last, core, star, arrive, leave))
     travels = tuple(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, _path_length(xy, a.last, b.first))
