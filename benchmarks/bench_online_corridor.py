@@ -28,10 +28,9 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.bench_abducer import corridor_world  # noqa: E402
 from bridge.abduce.abducer import IncrementalAbducer  # noqa: E402
 from bridge.synthetic.graphrun import simulate  # noqa: E402
-
-from benchmarks.bench_abducer import corridor_world  # noqa: E402
 
 
 class Step(NamedTuple):

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 from perception.angles import angle_diff  # noqa: E402
 from perception.detector import star_from_scans  # noqa: E402
 from perception.draw import draw_lpm  # noqa: E402
-from perception.gateways import GridFrame  # noqa: E402
+from perception.grid_rays import GridFrame  # noqa: E402
 from perception.lpm import LocalPerceptualModel, Pose, make_scan  # noqa: E402
 from perception.places import find_place_cores  # noqa: E402
 from perception.skeleton import build_skeleton_graph  # noqa: E402

@@ -36,15 +36,23 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log, read_matched, same_star, star_agreement, match_settings  # noqa: E402
+import numpy as np  # noqa: E402
+
+from benchmarks.bench_replay import (  # noqa: E402
+    HELD_OUT,
+    LOGS_DIR,
+    match_settings,
+    read_log,
+    read_matched,
+    same_star,
+    star_agreement,
+)
 from bridge.replay.truth import score_perception  # noqa: E402
 from perception.angles import wrap_angle  # noqa: E402
 from perception.detector import star_from_scans  # noqa: E402
 from perception.lpm import Pose  # noqa: E402
 from perception.poses import compose, relative  # noqa: E402
 from perception.segment import SegmentConfig, motion_heading, segment_run, stay_indices  # noqa: E402
-
-import numpy as np  # noqa: E402
 
 
 def carried(ref, run, anchor: int, i: int) -> Pose:

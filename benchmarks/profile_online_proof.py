@@ -40,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from bench_abducer import CASES, make_case  # noqa: E402
+
 from bridge.abduce.abducer import IncrementalAbducer  # noqa: E402
 
 Literals = list[tuple[int, int]]

@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from bench_abducer import CASES, make_case  # noqa: E402
+
 from bridge.abduce.program import SHOW, load_program, make_control  # noqa: E402
 
 

@@ -20,7 +20,8 @@ from typing import Callable, NamedTuple
 import cv2
 import numpy as np
 
-from perception.gateways import GatewayConfig, GridFrame
+from perception.gateways import GatewayConfig
+from perception.grid_rays import GridFrame
 from perception.lpm import LocalPerceptualModel, LpmConfig, Pose, Scan, build_lpm
 from perception.places import PlaceCore, PlaceCoreConfig, find_place_cores
 from perception.skeleton import SkeletonConfig, SkeletonGraph, build_skeleton_graph

@@ -10,7 +10,7 @@ matplotlib.use("Agg")   # headless: pictures are written to files
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
-from perception.gateways import GridFrame  # noqa: E402
+from perception.grid_rays import GridFrame  # noqa: E402
 from perception.lpm import FREE, OCCUPIED, LocalPerceptualModel  # noqa: E402
 from perception.skeleton import SkeletonGraph  # noqa: E402
 from perception.star import Star  # noqa: E402

@@ -32,7 +32,8 @@ from scipy import ndimage
 from perception.carmen import read_laser
 from perception.detector import DetectorConfig
 from perception.draw import draw_lpm
-from perception.gateways import GatewayConfig, GridFrame, plan_gateways
+from perception.gateways import GatewayConfig, plan_gateways
+from perception.grid_rays import GridFrame
 from perception.lpm import FREE, OCCUPIED, UNKNOWN, build_lpm
 from perception.runmap import build_run_map, draw_run_map
 from perception.segment import SegmentConfig, segment_run

@@ -28,6 +28,14 @@ from typing import NamedTuple
 
 import numpy as np
 
+from perception.grid_rays import (
+    GridFrame,
+    clearance_profile,
+    path_heading,
+    ray_to_obstacle,
+    smooth,
+    touches_unknown,
+)
 from perception.skeleton import SkeletonGraph
 
 
@@ -97,67 +105,6 @@ class Gateway(NamedTuple):
     index: int
 
 
-class GridFrame(NamedTuple):
-    """Where grid cell (0, 0)'s lower-left corner lies (metres) and the cell size."""
-
-    origin: tuple[float, float]
-    resolution: float
-
-    def to_world(self, rc) -> tuple[float, float]:
-        return (self.origin[0] + (float(rc[1]) + 0.5) * self.resolution,
-                self.origin[1] + (float(rc[0]) + 0.5) * self.resolution)
-
-    def to_cell(self, xy) -> np.ndarray:
-        return np.array([(xy[1] - self.origin[1]) / self.resolution - 0.5,
-                         (xy[0] - self.origin[0]) / self.resolution - 0.5])
-
-
-def _profile(graph: SkeletonGraph, path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(clearance in metres, arc length in metres) at each cell of a path."""
-    clear = graph.clearance_m[path[:, 0], path[:, 1]]
-    steps = np.hypot(*np.diff(path, axis=0).T) if len(path) > 1 else np.zeros(0)
-    arc = np.concatenate([[0.0], np.cumsum(steps)]) * graph.resolution
-    return clear, arc
-
-
-def _smooth(values: np.ndarray, cells: int) -> np.ndarray:
-    if cells <= 1 or len(values) < 3:
-        return values
-    k = np.ones(cells) / cells
-    padded = np.pad(values, (cells // 2, cells - 1 - cells // 2), mode="edge")
-    return np.convolve(padded, k, mode="valid")
-
-
-def _direction(path: np.ndarray, i: int, half_cells: int) -> float:
-    """Heading (radians) of the path at cell i, pointing towards increasing index."""
-    lo = max(0, i - half_cells)
-    hi = min(len(path) - 1, i + half_cells)
-    if hi == lo:
-        return 0.0
-    d = path[hi] - path[lo]
-    return math.atan2(float(d[0]), float(d[1]))
-
-
-def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: float) -> tuple[np.ndarray, bool]:
-    """March from a cell along a heading; (last cell reached, True if it is an obstacle)."""
-    t = np.arange(0.0, max_cells, 0.5)
-    rr = start_rc[0] + t * math.sin(heading)
-    cc = start_rc[1] + t * math.cos(heading)
-    ri = np.round(rr).astype(int)
-    ci = np.round(cc).astype(int)
-    inside = (ri >= 0) & (ri < occupied.shape[0]) & (ci >= 0) & (ci < occupied.shape[1])
-    if not inside.all():
-        stop = int(np.argmin(inside))
-        ri, ci = ri[:stop], ci[:stop]
-    hits = occupied[ri, ci] if len(ri) else np.zeros(0, bool)
-    if hits.any():
-        k = int(np.argmax(hits))
-        return np.array([ri[k], ci[k]]), True
-    if len(ri):
-        return np.array([ri[-1], ci[-1]]), False
-    return np.asarray(start_rc, dtype=int), False
-
-
 def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, heading: float, clearance: float):
     """The line across the opening (paper Figure 2c): from the constriction to its nearest obstacle,
     and on through the constriction to the nearest obstacle on the other side."""
@@ -201,7 +148,7 @@ def _continuation(graph: SkeletonGraph, eid: int, from_node: int, start_index: i
     limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
 
     def walk(eid: int, node: int, path: np.ndarray, visited: frozenset, so_far: float) -> tuple[float, bool]:
-        clear, arc = _profile(graph, path)
+        clear, arc = clearance_profile(graph, path)
         too_wide = np.nonzero(clear > limit)[0]
         if len(too_wide):
             return so_far + float(arc[too_wide[0]]), False
@@ -247,11 +194,6 @@ def _ray_continuation(graph: SkeletonGraph, rc, heading: float, gw_clear: float,
     return t, False
 
 
-def touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:
-    """Is a frontier near this cell (see SkeletonGraph.near_frontier)?"""
-    return graph.near_frontier(rc, clearance)
-
-
 def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
                    config: GatewayConfig = GatewayConfig()) -> list[Gateway]:
     """Gateways around the place whose core is skeleton node `core`, one per edge leaving it
@@ -292,7 +234,7 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
     """Clearance along ``path`` (from the core to node ``far``) and its first constriction."""
     open_arm = far != core and graph.degree(far) == 1 and graph.near_frontier(
         graph.nodes[far], graph.node_clearance(far))
-    clear, arc = _profile(graph, path)
+    clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
     return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution, trim)
 
@@ -319,7 +261,7 @@ def _gateway_on(graph: SkeletonGraph, frame: GridFrame, core: int, path: np.ndar
         return None
     # the direction of leaving: along the corridor beyond the gateway, not across the core
     ahead = path[i:min(len(path), i + 3 * half)]
-    heading = _direction(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else _direction(path, i, half)
+    heading = path_heading(ahead, 0, len(ahead) - 1) if len(ahead) > 2 else path_heading(path, i, half)
     gw_clear = float(clear[i])
     # the edge (piece) the constriction lies on, and its index there
     eid_i, from_i, offset = max((p for p in pieces if p[2] <= i), key=lambda p: p[2])
@@ -374,7 +316,7 @@ def _continuation_path(graph, eid, core, path, i, gw_clear, config):
     e = graph.edges[eid]
     if e.a == e.b:
         # a loop back to the core: the corridor beyond is this loop's own length
-        clear, arc = _profile(graph, path[i:])
+        clear, arc = clearance_profile(graph, path[i:])
         limit = gw_clear * config.corridor_widen_ratio + config.corridor_widen_m
         wide = np.nonzero(clear > limit)[0]
         return (float(arc[wide[0]]) if len(wide) else float(arc[-1])), False
@@ -391,8 +333,8 @@ def plan_gateways(graph: SkeletonGraph, frame: GridFrame, config: GatewayConfig 
         path = e.path
         if len(path) < 3:
             continue
-        clear, _ = _profile(graph, path)
-        clear = _smooth(clear, 3)
+        clear, _ = clearance_profile(graph, path)
+        clear = smooth(clear, 3)
         # clearance at the nodes counts as the maximum beyond each end of the edge
         start_max = graph.node_clearance(e.a)
         end_max = graph.node_clearance(e.b)
@@ -419,7 +361,7 @@ def plan_gateways(graph: SkeletonGraph, frame: GridFrame, config: GatewayConfig 
             flat = [i for i in range(run[0], run[-1] + 1) if clear[i] <= low + 0.01]
             kept.append(flat[len(flat) // 2])
         for i in kept:
-            heading = _direction(path, i, half)
+            heading = path_heading(path, i, half)
             c = float(clear[i])
             out.append(Gateway(frame.to_world(path[i]), _gateway_line(graph, frame, path[i], heading, c),
                                heading, c, True, eid, int(i)))

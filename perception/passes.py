@@ -32,7 +32,8 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from perception.angles import angle_diff
-from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.gateways import Gateway, GatewayConfig, place_gateways
+from perception.grid_rays import GridFrame, ray_to_obstacle
 from perception.lpm import FREE, LpmConfig, build_lpm
 from perception.passgrid import Crop, PassGrid
 from perception.places import PlaceCoreConfig, find_place_cores

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.gateways import GridFrame, ray_to_obstacle, touches_unknown
+from perception.grid_rays import GridFrame, ray_to_obstacle, touches_unknown
 from perception.skeleton import SkeletonGraph
 
 

@@ -16,7 +16,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from perception.lpm import LocalPerceptualModel, LpmConfig  # noqa: E402
 
-
 #: Largest side (cells) of the run map: a log whose poses span more than
 #: MAX_SIDE_CELLS * resolution gets coarser cells, so that no pose far away
 #: (a corrupt line, a log in a global frame) makes the picture allocate more

@@ -26,6 +26,7 @@ from scipy import ndimage
 from skimage.morphology import skeletonize
 
 from perception.lpm import FREE, OCCUPIED
+from perception.masks import drop_along_walls, drop_small, fill_holes
 
 
 class SkeletonConfig(NamedTuple):
@@ -95,9 +96,9 @@ class SkeletonGraph:
         border[:, [0, -1]] = True
         self.frontier = free & (ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool)) | border)
         if min_frontier_m > 0:
-            self.frontier = _drop_small(self.frontier, int(round(min_frontier_m / resolution)))
+            self.frontier = drop_small(self.frontier, int(round(min_frontier_m / resolution)))
         if frontier_wall_m > 0:
-            self.frontier = _drop_along_walls(self.frontier, occupied, frontier_wall_m / resolution)
+            self.frontier = drop_along_walls(self.frontier, occupied, frontier_wall_m / resolution)
         self.nodes: dict[int, np.ndarray] = {}
         self.edges: dict[int, Edge] = {}
         self._next_edge = 0
@@ -150,27 +151,6 @@ class SkeletonGraph:
         return int(self.frontier[window].sum()) >= max(3, int(0.3 / self.resolution))
 
 
-def _keep_pieces(mask: np.ndarray, score: np.ndarray, at_least: float) -> np.ndarray:
-    """``mask`` with only its 8-connected pieces whose cells' ``score`` sums to ``at_least``."""
-    labels, n = ndimage.label(mask, structure=np.ones((3, 3), bool))
-    if n == 0:
-        return mask
-    keep = np.bincount(labels.ravel(), weights=score.ravel().astype(float), minlength=n + 1) >= at_least
-    keep[0] = False
-    return keep[labels]
-
-
-def _drop_small(mask: np.ndarray, min_cells: int) -> np.ndarray:
-    """``mask`` without its 8-connected pieces of fewer than ``min_cells`` cells."""
-    return _keep_pieces(mask, np.ones(mask.shape), min_cells)
-
-
-def _drop_along_walls(mask: np.ndarray, occupied: np.ndarray, max_cells: float) -> np.ndarray:
-    """``mask`` without its 8-connected pieces that lie wholly within ``max_cells`` cells of an
-    ``occupied`` cell (a wall seen in bits along its length, not an opening)."""
-    return _keep_pieces(mask, ndimage.distance_transform_edt(~occupied) > max_cells, 1)
-
-
 _NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
@@ -182,7 +162,7 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     occupied = ndimage.binary_dilation(occupancy == OCCUPIED, structure=np.ones((3, 3), bool))
     # the fan of each scan already fills between beams; closing mends what is left
     free = ndimage.binary_closing(occupancy == FREE, structure=np.ones((3, 3), bool)) & ~occupied
-    filled = _fill_holes(free, occupied, int(config.obstacle_fill_m2 / resolution ** 2),
+    filled = fill_holes(free, occupied, int(config.obstacle_fill_m2 / resolution ** 2),
                          int(config.unknown_fill_m2 / resolution ** 2),
                          (config.obstacle_min_side_m / resolution, config.obstacle_max_side_m / resolution))
     occupied = occupied & ~(filled & ~free)
@@ -190,45 +170,6 @@ def free_space(occupancy: np.ndarray, resolution: float, config: SkeletonConfig 
     blocked = ~free if config.unknown_is_wall else occupied
     dist, nearest = ndimage.distance_transform_edt(~blocked, return_indices=True)
     return free, occupied, blocked, (dist * resolution, nearest)
-
-
-def _fill_holes(free: np.ndarray, occupied: np.ndarray, max_obstacle_cells: int,
-                max_unknown_cells: int, box_sides: tuple[float, float] = (0.0, math.inf)) -> np.ndarray:
-    """free with its enclosed holes filled: small clutter (holes holding an obstacle, at most
-    max_obstacle_cells, whose obstacle cells spread within ``box_sides`` cells along both
-    principal axes) and unobserved pockets (no obstacle, at most max_unknown_cells)."""
-    labels, n = ndimage.label(~free)
-    if n == 0:
-        return free
-    area = np.bincount(labels.ravel(), minlength=n + 1)
-    has_obstacle = np.bincount(labels.ravel(), weights=occupied.ravel().astype(float), minlength=n + 1) > 0
-    border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
-    clutter = area <= max_obstacle_cells
-    if box_sides != (0.0, math.inf):
-        minor, major = _obstacle_spread(labels, occupied, n)
-        clutter &= (minor >= box_sides[0]) & (major <= box_sides[1])
-    fill = np.where(has_obstacle, clutter, area <= max_unknown_cells)
-    fill[0] = False
-    fill[border] = False
-    return free | fill[labels]
-
-
-def _obstacle_spread(labels: np.ndarray, occupied: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per label, the spread (cells) of its occupied cells along their minor and major
-    principal axes: sqrt(12) standard deviations, a solid rectangle's sides (0 without cells)."""
-    rows, cols = np.nonzero(occupied)
-    lab = labels[rows, cols]
-    count = np.maximum(np.bincount(lab, minlength=n + 1), 1).astype(float)
-
-    def mean(values: np.ndarray) -> np.ndarray:
-        return np.bincount(lab, weights=values, minlength=n + 1) / count
-
-    r, c = rows.astype(float), cols.astype(float)
-    mr, mc = mean(r), mean(c)
-    vrr, vcc, vrc = mean(r * r) - mr ** 2, mean(c * c) - mc ** 2, mean(r * c) - mr * mc
-    half_trace, root = (vrr + vcc) / 2, np.sqrt(np.maximum(((vrr - vcc) / 2) ** 2 + vrc ** 2, 0.0))
-    spread = lambda var: np.sqrt(12.0 * np.maximum(var, 0.0))   # noqa: E731
-    return spread(half_trace - root), spread(half_trace + root)
 
 
 def build_skeleton_graph(occupancy: np.ndarray, resolution: float,

@@ -33,7 +33,8 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.angles import TAU, angle_diff, wrap_angle
-from perception.gateways import Gateway, GatewayConfig, GridFrame, place_gateways, ray_to_obstacle
+from perception.gateways import Gateway, GatewayConfig, place_gateways
+from perception.grid_rays import GridFrame, ray_to_obstacle
 from perception.lawband import LAW_OPEN_M, LAW_WALL_M
 from perception.lpm import LocalPerceptualModel
 from perception.places import PlaceCoreConfig, find_place_cores

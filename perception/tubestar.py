@@ -32,7 +32,8 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.angles import TAU, angle_diff, wrap_angle
-from perception.gateways import Gateway, GridFrame
+from perception.gateways import Gateway
+from perception.grid_rays import GridFrame
 from perception.star import DEADEND, MIDLINE, Star, StarDstate
 
 

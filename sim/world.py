@@ -25,8 +25,15 @@ import cv2
 import numpy as np
 import pymunk
 
-from .geometry import (Pose, SegmentIndex, as_segments, cast_rays, point_segment_distance,
-                       polygon_edges, union_boundary)
+from .geometry import (
+    Pose,
+    SegmentIndex,
+    as_segments,
+    cast_rays,
+    point_segment_distance,
+    polygon_edges,
+    union_boundary,
+)
 from .mapfile import read_map_image, read_map_yaml, read_pgm  # noqa: F401 (re-exported)
 from .truth import GroundTruth
 from .worldfile import WorldFileError, check_walls, check_world_dict

@@ -12,8 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from asp_cases import candidate_maps
+
 from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
 

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+from sim_recording import recording
 
 from bridge.agents.explore import explore_world
 from bridge.cli.main import main
@@ -14,7 +15,6 @@ from bridge.report.mapjson import map_json
 from perception.rosbag_write import write_bag
 from perception.segment import segment_run
 from sim.worlds import load
-from sim_recording import recording
 
 
 def partition(data: dict) -> set[frozenset[int]]:

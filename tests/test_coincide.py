@@ -24,6 +24,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_position import (
+    CORNERS,
+    DOOR,
+    LOOP,
+    OPEN,
+    _answers,
+    clingo_json,
+    optimal,
+    places,
+    positions,
+    with_visit_4,
+)
 
 from bridge.abduce.abducer import solve
 from bridge.abduce.online import abduce_online
@@ -34,8 +46,6 @@ from perception.carmen import read_laser
 from perception.coincide import CoincideConfig, agreement, coincident_pairs, coincides, visit_position
 from perception.lpm import Pose
 from perception.segment import segment_run
-from test_position import (CORNERS, DOOR, LOOP, OPEN, _answers, clingo_json, optimal, places, positions,
-                           with_visit_4)
 
 MISREAD = with_visit_4([(270, "deadend"), (225, "midline"), (180, "midline"), (90, "midline"),
                       (45, "deadend"), (0, "midline")], [(0, 3), (2, 5), (1, 4)], 5) + positions(CORNERS)

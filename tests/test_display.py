@@ -15,8 +15,8 @@ from pathlib import Path
 import clingo
 import pytest
 
-from bridge.synthetic.gridoffice import office
 from bridge.synthetic.graphrun import simulate
+from bridge.synthetic.gridoffice import office
 
 ROOT = Path(__file__).resolve().parent.parent
 ASP = ROOT / "asp"

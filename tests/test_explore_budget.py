@@ -14,8 +14,7 @@ import pytest
 
 from bridge.abduce.topomap import Segment, TopoMap
 from bridge.agents.explore import explore_world
-from bridge.agents.navigation import (STOP_DONE, TRAVELS_PER_EDGE, budget_reason, travel_budget,
-                                      unexplored)
+from bridge.agents.navigation import STOP_DONE, TRAVELS_PER_EDGE, budget_reason, travel_budget, unexplored
 from bridge.agents.robot import centre_to_centre, without_detours
 from sim.worlds import load
 

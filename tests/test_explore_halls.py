@@ -18,7 +18,7 @@ from bridge.abduce.topomap import Segment, TopoMap
 from bridge.agents.navigation import STOP_DONE, STOP_UNTRAVELABLE, no_departure_reason, untravelable
 from bridge.agents.robot import SimRobotAgent, detector_config, star_config
 from perception.detector import DetectorConfig, star_from_scans
-from perception.gateways import GridFrame
+from perception.grid_rays import GridFrame
 from perception.lpm import build_lpm
 from perception.places import PlaceCoreConfig, find_place_cores
 from perception.skeleton import build_skeleton_graph

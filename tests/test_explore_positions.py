@@ -18,8 +18,8 @@ from bridge.abduce.program import ASP_DIR
 from bridge.agents import positions
 from bridge.agents.explore import explorer_consts
 from bridge.agents.positions import position_consts
-from bridge.facts.visit import position_fact
 from bridge.facts.schema import Position, parse_text
+from bridge.facts.visit import position_fact
 from sim.noise import SimNoise
 
 BLOCK = (ASP_DIR / "examples" / "around_block.lp").read_text()

@@ -13,9 +13,9 @@ import yaml
 from bridge.abduce.abducer import solve
 from bridge.export import write_graphml, write_tmap2
 from bridge.export.common import place_positions
+from bridge.facts.schema import parse_file
 from bridge.report.layout import relax
 from bridge.report.mapjson import map_json
-from bridge.facts.schema import parse_file
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -7,11 +7,11 @@ for a file clingo cannot read as facts); never a traceback or a hang."""
 import re
 from pathlib import Path
 
+from fuzzing import assert_one_line_error, fuzz_settings, limits
 from hypothesis import event, given
 from hypothesis import strategies as st
 
 from bridge.cli.main import main
-from fuzzing import assert_one_line_error, fuzz_settings, limits
 
 EXAMPLES = 40
 ASP_EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"

@@ -8,6 +8,7 @@ test shows what is checked BEFORE a run, in milliseconds per example;
 from pathlib import Path
 
 import pytest
+from fuzzing import fuzz_settings, limits
 from hypothesis import event, given
 from hypothesis import strategies as st
 
@@ -17,7 +18,6 @@ import bridge.cli.team as team_cli
 import bridge.cli.views as views_cli
 from bridge.cli.common import MAX_SEED
 from bridge.cli.main import main
-from fuzzing import fuzz_settings, limits
 
 EXAMPLES = 80
 ROOT = Path(__file__).resolve().parent.parent

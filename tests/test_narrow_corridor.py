@@ -10,8 +10,8 @@ from bridge.agents import seeing
 from bridge.agents.robot import ExploreError, SimRobotAgent
 from sim.corridors import network_world, side_room
 from sim.geometry import Pose
-from sim.robot import Robot
 from sim.laws import TRAVEL_LAWS
+from sim.robot import Robot
 
 
 def _star(world, pose: Pose, settings: frozenset[str], monkeypatch):

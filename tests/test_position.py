@@ -29,8 +29,8 @@ import tempfile
 from pathlib import Path
 
 import pytest
-
 from asp_cases import entry_without
+
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.online import abduce_online
 from bridge.abduce.program import ASP_DIR

@@ -26,12 +26,23 @@ their maps.
 from __future__ import annotations
 
 import pytest
+from test_position import (
+    BLOCK,
+    CASES,
+    CORNERS,
+    LOOP,
+    OPEN,
+    clingo_json,
+    optimal,
+    places,
+    positions,
+    with_visit_4,
+)
 
-from bridge.abduce.abducer import solve
 from bridge.abduce import online
+from bridge.abduce.abducer import solve
 from bridge.abduce.online import abduce_online
 from bridge.facts.schema import parse_text
-from test_position import BLOCK, CASES, CORNERS, LOOP, OPEN, clingo_json, optimal, places, positions, with_visit_4
 
 DOORS = with_visit_4([(270, "deadend"), (225, "midline"), (180, "midline"), (90, "midline"),
                       (45, "deadend"), (0, "midline")], [(0, 3), (2, 5), (1, 4)], 5) \

@@ -22,14 +22,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from asp_cases import candidate_maps
+
 from bridge.abduce.abducer import solve
 from bridge.abduce.program import SHOW, load_program, make_control
 from bridge.facts.schema import parse_text
 from bridge.synthetic.graphrun import simulate
-from bridge.synthetic.gridoffice import office
 from bridge.synthetic.graphworld import GraphWorld, Place, corridor
+from bridge.synthetic.gridoffice import office
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"
 LPM_EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")

@@ -13,13 +13,12 @@ import pytest
 from bridge.abduce.abducer import solve
 from bridge.export import Underlay, ViewerInputs, write_viewer
 from bridge.export.viewer import page_data
+from bridge.facts.schema import parse_file
 from bridge.report.layout import relax
 from bridge.report.mapjson import map_json
-from bridge.facts.schema import parse_file
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
 from browser import Browser, chromium_binary  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

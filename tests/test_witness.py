@@ -18,8 +18,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from asp_cases import candidate_maps
+
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.facts.schema import Observations, parse_text
 from bridge.synthetic.graphrun import simulate

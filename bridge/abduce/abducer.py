@@ -30,7 +30,6 @@ from bridge.abduce.program import DEFAULT_CAP, SHOW, load_program, make_control
 from bridge.abduce.topomap import Decoder, Result, TopoMap
 from bridge.facts.schema import Observations
 
-
 #: The priority of P7's tie-break in asp/position.lp (below every other level).
 TIEBREAK_PRIORITY = -1
 

@@ -28,11 +28,22 @@ from typing import Callable, Sequence, TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.agents import cycles, positions
-from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS_BUDGET, ambiguity_departure,
-                                        not_unique_reason)
+from bridge.agents.disambiguate import (
+    MAX_DISAMBIGUATING_TRAVELS,
+    STOP_AMBIGUOUS_BUDGET,
+    ambiguity_departure,
+    not_unique_reason,
+)
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import (STOP_DONE, STOP_UNREACHABLE, budget_reason, next_departure,
-                                     no_departure_reason, seen_dstates, travel_budget)
+from bridge.agents.navigation import (
+    STOP_DONE,
+    STOP_UNREACHABLE,
+    budget_reason,
+    next_departure,
+    no_departure_reason,
+    seen_dstates,
+    travel_budget,
+)
 from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import Observations

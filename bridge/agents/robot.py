@@ -12,8 +12,7 @@ from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
 from perception.angles import angle_diff, wrap_angle
-from perception.detector import (PlaceDetector, is_place, place_centre, star_from_scans,
-                                 stars_near)
+from perception.detector import PlaceDetector, is_place, place_centre, star_from_scans, stars_near
 from perception.lpm import Pose, make_scan
 from sim.control import travel, turn_to
 from sim.noise import SimNoise

@@ -9,8 +9,8 @@ import math
 from typing import NamedTuple
 
 from perception.carmen import CarmenFormatError, read_laser
-from perception.rosbag import BagError, Mount, describe, is_bag, read_bag
 from perception.icp import MatchConfig
+from perception.rosbag import BagError, Mount, describe, is_bag, read_bag
 from perception.scanmatch import scan_matched
 
 

@@ -10,7 +10,6 @@ from perception.carmen import CarmenFormatError, read_laser
 from perception.runmap import MAX_SIDE_CELLS, MAX_TICKS, build_run_map, tick_spacing
 
 
-
 def flaser(ranges, pose="1.0 2.0 0.5 1.0 2.0 0.5", n=None) -> str:
     return f"FLASER {len(ranges) if n is None else n} {' '.join(map(str, ranges))} {pose} 12.5 host 12.6\n"
 

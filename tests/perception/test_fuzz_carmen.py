@@ -7,10 +7,10 @@ import gzip
 import math
 
 import numpy as np
+from fuzzing import assert_one_line_error, fuzz_settings, limits
 from hypothesis import event, given
 from hypothesis import strategies as st
 
-from fuzzing import assert_one_line_error, fuzz_settings, limits
 from perception.carmen import CarmenFormatError, LaserRecord, read_carmen
 from perception.runmap import MAX_SIDE_CELLS, build_run_map
 

@@ -2,7 +2,8 @@ import math
 
 import numpy as np
 
-from perception.gateways import GridFrame, plan_gateways
+from perception.gateways import plan_gateways
+from perception.grid_rays import GridFrame
 from perception.lpm import FREE, OCCUPIED
 from perception.skeleton import build_skeleton_graph
 

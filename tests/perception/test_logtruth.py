@@ -11,10 +11,23 @@ import pytest
 
 from perception.angles import angle_diff
 from perception.carmen import LaserRecord
+from perception.logtruth import (
+    LogTruth,
+    TruthFormatError,
+    TruthPlace,
+    carry_to_reference,
+    load_truth,
+    map_place_truth,
+    pass_recall,
+    path_count,
+    place_of_visit,
+    route_passes,
+    route_places,
+    route_segments,
+    scan_anchors,
+    score_map,
+)
 from perception.lpm import Pose, Scan
-from perception.logtruth import (LogTruth, TruthFormatError, TruthPlace, carry_to_reference, load_truth,
-                                 map_place_truth, pass_recall, path_count, place_of_visit, route_passes, route_places,
-                                 route_segments, scan_anchors, score_map)
 
 TRUTH_DIR = Path(__file__).resolve().parents[1] / "data" / "truth"
 

@@ -3,7 +3,8 @@ import math
 
 import numpy as np
 
-from perception.gateways import Gateway, GridFrame
+from perception.gateways import Gateway
+from perception.grid_rays import GridFrame
 from perception.lpm import FREE, LpmConfig, build_lpm
 from perception.passes import PassConfig, detect_places, route_crosses
 from perception.passgrid import PassGrid

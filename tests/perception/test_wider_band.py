@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from perception.gateways import Gateway, GridFrame
+from perception.gateways import Gateway
+from perception.grid_rays import GridFrame
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.star import LEFTWALL, MIDLINE, NONE, StarConfig, control_law
 

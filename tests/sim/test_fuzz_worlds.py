@@ -7,11 +7,11 @@ import json
 import math
 
 import numpy as np
+from fuzzing import assert_one_line_error, fuzz_settings, limits
 from hypothesis import event, given
 from hypothesis import strategies as st
 from PIL import Image
 
-from fuzzing import assert_one_line_error, fuzz_settings, limits
 from sim.worldfile import ROBOT_RADIUS_M, WorldFileError
 from sim.worlds import NoSuchWorld, load
 

@@ -21,12 +21,25 @@ from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
 from bridge.agents.auction import Target, sequential_auction
-from bridge.agents.disambiguate import (MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET,
-                                        ambiguity_departure, not_unique_reason)
+from bridge.agents.disambiguate import (
+    MAX_DISAMBIGUATING_TRAVELS,
+    STOP_AMBIGUOUS,
+    STOP_AMBIGUOUS_BUDGET,
+    ambiguity_departure,
+    not_unique_reason,
+)
 from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
-from bridge.agents.navigation import (STOP_DONE, budget_reason, first_step, known_segment, map_graph,
-                                      no_departure_reason, travel_budget, unexplored)
+from bridge.agents.navigation import (
+    STOP_DONE,
+    budget_reason,
+    first_step,
+    known_segment,
+    map_graph,
+    no_departure_reason,
+    travel_budget,
+    unexplored,
+)
 from bridge.agents.robot import ExploreError, arriving_travel
 from bridge.agents.team.members import (
     FRAME_SHIFT_M,
