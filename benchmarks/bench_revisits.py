@@ -1,6 +1,8 @@
 """Why a replayed map keeps apart two visits of one true place (issue 11 diagnosis).
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_revisits.py [LOG ...] [--position on|off] [--force]
+    PYTHONPATH=. .venv/bin/python benchmarks/bench_revisits.py [LOG ...] --why [--star NAME=V ...]
+        [--settle on|off] [--drift SEED] [--free near|all] [--ablate NAME ...] [-c NAME=V ...]
 
 For every pair of visits at one truth place (tests/data/truth) that the
 preferred map puts at two places: how their perceived stars differ, read in
@@ -15,6 +17,16 @@ driven between them (m). Counts per category, then the pairs. With
 into one place on the online Control after the last visit (travels closed
 to M7 as online): "no map", or what that costs more. Only on the develop
 logs while designing (benchmarks/bench_replay.py HELD_OUT).
+
+``--why`` (session 11): the pairs whose stars *agree* (bench_replay.same_star)
+and that the map still keeps apart, each given the class of what keeps them
+apart (benchmarks/why_apart.py). The log is replayed as replay does (its
+constants, its online driver and end sweep; ``--star``: perception's
+StarRead, ``--settle on``: the settled past); on the last online Control the
+pair is forced into one place (a guarded constraint) with the settled past
+released and the travels near the pair (``--free near``: into and out of
+either visit; ``all``: every travel) opened to M7, and the forced optimum is
+compared with the unforced one under the same freedom.
 """
 from __future__ import annotations
 
@@ -22,18 +34,24 @@ import argparse
 import math
 import os
 import sys
+import time
 from collections import defaultdict
 from pathlib import Path
+
+import clingo
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_replay import LOGS, LOGS_DIR, TRUTH_DIR, truth_name  # noqa: E402
-from bridge.abduce.abducer import IncrementalAbducer  # noqa: E402
-from bridge.abduce.online import add_visit_online  # noqa: E402
-from bridge.replay.replay import segmentation_facts  # noqa: E402
+from benchmarks.bench_replay import HELD_OUT, LOGS, LOGS_DIR, TRUTH_DIR, read_log, same_star, truth_name  # noqa: E402
+from benchmarks.star_disagreement import star_settings  # noqa: E402
+from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
+from bridge.abduce.online import _closed, _closed_travels, add_visit_online, sweep_revisits  # noqa: E402
+from bridge.abduce.program import load_program, make_control  # noqa: E402
+from bridge.abduce.settle import Settle  # noqa: E402
+from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
-from perception.angles import angle_diff  # noqa: E402
+from perception.angles import angle_diff, wrap_angle  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.segment import segment_run  # noqa: E402
@@ -123,14 +141,269 @@ def diagnose(log: str, position: bool, force: bool) -> None:
         print(f"  {len(items):3d} {kind}: " + ", ".join(items))
 
 
+def a1_turn(a, b, tol_deg: float = 30.0) -> int | None:
+    """Of the rotations R under which star b is star a as A1 reads them (asp/local.lp:
+    b's dstate I is a's (I+R) mod K, laws in one class (M1 misreads the rest), reverse
+    pairs kept, radial angles within tol_deg), the least turn (degrees: the largest
+    heading difference of a dstate and its image); None when there is none."""
+    k = len(a.dstates)
+    if k != len(b.dstates):
+        return None
+    best = None
+    for r in range(k):
+        pairs = [(b.dstates[i], a.dstates[(i + r) % k]) for i in range(k)]
+        if any((x.law in TRAVELABLE) != (y.law in TRAVELABLE) or (x.reverse_index + r) % k != y.reverse_index
+               for x, y in pairs):
+            continue
+        gaps = [angle_diff(wrap_angle(pairs[i][0].heading_rad - pairs[(i + 1) % k][0].heading_rad),
+                           wrap_angle(pairs[i][1].heading_rad - pairs[(i + 1) % k][1].heading_rad))
+                for i in range(k)]
+        if k > 1 and max(gaps) > math.radians(tol_deg):
+            continue
+        turn = max(angle_diff(x.heading_rad, y.heading_rad) for x, y in pairs)
+        if best is None or turn < best[0]:
+            best = (turn, r)
+    return None if best is None else math.degrees(best[0])
+
+
+def a7_tolerance(travels: int, tol_deg: float = 30.0, drift_deg: float = 10.0) -> float:
+    """A7's heading tolerance (degrees) between visits this many travels apart in one
+    trace (asp/metrical.lp, head_tol + head_drift * sqrt(N), the encoding's defaults)."""
+    return tol_deg + drift_deg * math.sqrt(travels)
+
+
+def replayed(records, config, settle: bool, consts: dict[str, int]):
+    """Replay's segmentation, facts and online abducer after the last visit and
+    the end sweep (replay's constants and driver, bridge.abduce.online)."""
+    seg = segment_run(records, config)
+    obs, _ = segmentation_facts(seg, records)
+    abducer = IncrementalAbducer({**replay_consts(True, True), **consts})
+    plan = Settle() if settle else None
+    result = None
+    for v in obs.visits():
+        result, _, _ = add_visit_online(abducer, obs.for_visit(v), count=False, cap=10, out=None, settle=plan)
+    result = sweep_revisits(abducer, result, obs.coincides, None, plan)
+    return seg, obs, abducer, result
+
+
+def optimum(abducer: IncrementalAbducer, guard: clingo.Symbol | None, held: bool):
+    """(cost above P7's tie-break, misperceived items) of the optimum on the
+    abducer's Control, with ``guard`` (a forcing part's external) on; the
+    settled past held when ``held``. (None, ()) when no map exists."""
+    ctl = abducer._ctl
+    if guard is not None:
+        ctl.assign_external(guard, True)
+    ctl.configuration.solve.opt_mode = "opt"
+    ctl.configuration.solve.models = 0
+    best: list = []
+
+    def keep(model) -> None:
+        best[:] = [tuple(c for c, p in zip(model.cost, model.priority) if p > TIEBREAK_PRIORITY),
+                   model.symbols(shown=True)]
+    with ctl.solve(async_=True, on_model=keep,
+                   assumptions=list(abducer.assumptions) if held else []) as handle:
+        proven = handle.wait(SOLVE_S)
+        handle.cancel()
+    if guard is not None:
+        ctl.assign_external(guard, False)
+    if not best:
+        return (None, ()) if proven else (("timeout",), ())
+    return best[0] + (() if proven else ("unproven",)), abducer._decoder.decode(best[1]).misperceived
+
+
+#: Seconds a forced or unforced optimum may take (--why); past it the best map
+#: found is used, its cost marked "unproven" (or "timeout" with none).
+SOLVE_S = 60.0
+
+
+def force_part(abducer: IncrementalAbducer, u: int, t: int) -> clingo.Symbol:
+    """Ground a guarded constraint putting visits u and t at one place; its external."""
+    name = f"why_{u}_{t}"
+    abducer._ctl.add(name, [], f"#external {name}.\n"
+                               f":- {name}, at_place({t},P,_), not at_place({u},P,_).\n"
+                               f":- {name}, not at_place({t},_,_).\n:- {name}, not at_place({u},_,_).\n")
+    abducer._ctl.ground([(name, [])])
+    return clingo.Function(name)
+
+
+def item_kinds(items) -> str:
+    """Misperceived items as kind counts: ``passed 2, unseen 1``."""
+    counts: dict[str, int] = defaultdict(int)
+    for m in items:
+        counts[m.kind] += 1
+    return ", ".join(f"{k} {n}" for k, n in sorted(counts.items())) or "none"
+
+
+def item_list(items) -> str:
+    """Misperceived items one by one: ``passed@43 unseen(1)@12``."""
+    return " ".join(f"{m.kind}{'' if m.dstate is None else f'({m.dstate})'}@{m.visit}" for m in sorted(items)) or "-"
+
+
+def opened(abducer: IncrementalAbducer, visits: list[int] | None) -> list[int]:
+    """Open the closed travels into ``visits`` (None: every one) to M7; the ones opened."""
+    closed = set(_closed_travels(abducer))
+    chosen = sorted(closed if visits is None else closed & set(visits))
+    for t in chosen:
+        abducer._ctl.assign_external(_closed(t), False)
+    return chosen
+
+
+def reclose(abducer: IncrementalAbducer, travels: list[int]) -> None:
+    for t in travels:
+        abducer._ctl.assign_external(_closed(t), True)
+
+
+#: Single-shot ablations tried on a forced merge no map explains online: the
+#: first (in this order) under which some map has the merge names what forbids it.
+ABLATIONS = (("every travel open", {}), ("A6 lengths", {"a6": 0}), ("A7 headings", {"a7": 0}),
+             ("P1-P3 positions", {"position": 0, "pos_coincide": 0}), ("A1 stars", {"a1": 0}),
+             ("A3 reverses", {"a3": 0}), ("A2 determinism", {"a2": 0}))
+
+
+def single_shot_sat(obs, consts: dict[str, int], u: int, t: int) -> bool:
+    """Whether a map with visits u and t at one place exists single-shot (every
+    travel open to M7, nothing settled), under ``consts``."""
+    ctl = make_control(consts)
+    load_program(ctl, online=False)
+    ctl.add("base", [], obs.to_text() + f":- at_place({t},P,_), not at_place({u},P,_).\n"
+                                        f":- not at_place({t},_,_).\n:- not at_place({u},_,_).\n")
+    ctl.ground([("base", [])])
+    ctl.configuration.solve.opt_mode = "ignore"
+    ctl.configuration.solve.models = 1
+    return bool(ctl.solve().satisfiable)
+
+
+#: What a forced merge breaks when an axiom is off: the instances of its
+#: constraint the map violates (atoms shown), minimised above every other level.
+VIOLATIONS = {
+    "A7 headings": "w7(T,U,I,C,N) :- step(T), same_trace(T,U,N), k(T,K), k(U,K), D = 0..K-1, hd(T,I,A), "
+                   "hd(U,(I+D)\\K,B), C = 180 - |(|A-B|) - 180|, C > head_tol, "
+                   "(C-head_tol)*(C-head_tol) > head_drift*head_drift*N, at_place(T,P,R), at_place(U,P,S), "
+                   "D = (R-S+K)\\K, not mp_star(T), not mp_star(U).\n"
+                   "w7(T,U) :- w7(T,U,_,_,_).\n#minimize { 1@10,T,U : w7(T,U) }.\n#show w7/5.\n",
+    "A6 lengths": "w6(T,U,L,M) :- length_clash(T,U), src(T,X,P,D), src(U,Y,P,D), map_len(T,L), map_len(U,M).\n"
+                  "#minimize { 1@10,T,U : w6(T,U,_,_) }.\n#show w6/4.\n",
+}
+
+
+def violated(obs, consts: dict[str, int], u: int, t: int, name: str, seconds: float = 30.0) -> list[str]:
+    """With the axiom ``name`` off, the fewest instances of it a map merging u and t
+    breaks (best found in ``seconds``), as atoms."""
+    ctl = make_control({**consts, **dict(ABLATIONS)[name]})
+    load_program(ctl, online=False)
+    ctl.add("base", [], obs.to_text() + f":- at_place({t},P,_), not at_place({u},P,_).\n"
+                                        f":- not at_place({t},_,_).\n:- not at_place({u},_,_).\n"
+            + VIOLATIONS[name])
+    ctl.ground([("base", [])])
+    best: list[str] = []
+    with ctl.solve(async_=True, on_model=lambda m: best.__setitem__(
+            slice(None), sorted(str(x) for x in m.symbols(shown=True) if x.name in ("w6", "w7")))) as handle:
+        handle.wait(seconds)
+        handle.cancel()
+    return best
+
+
+def what_forbids(obs, consts: dict[str, int], u: int, t: int) -> str:
+    """The first ablation (ABLATIONS) under which the merge of u and t has a map."""
+    for name, off in ABLATIONS:
+        if single_shot_sat(obs, {**consts, **off}, u, t):
+            return name
+    return "none of them alone"
+
+
+def why_class(forced, free, held, online_cost) -> str:
+    """A kept-apart pair's class from the costs: forced and unforced optimum with
+    the past and the near travels free, the forced one with the settled past held,
+    and the online map's."""
+    if forced[0] is None:
+        return "impossible"
+    if any(not isinstance(c, int) for c in forced[0] + (free[0] or ()) + (held[0] or ())):
+        return f"undecided in {SOLVE_S:.0f} s"
+    if forced[0] < online_cost:
+        return "past held" if held[0] is None or held[0] > forced[0] else "closed travels"
+    if forced[0] == free[0] or forced[0] == online_cost:
+        return "tie"
+    level = next(i for i, (a, b) in enumerate(zip(forced[0], free[0])) if a != b)
+    return ("preference: misperception", "preference: places", "preference: paths")[min(level, 2)]
+
+
+def why(log: str, drift: int | None, config, settle: bool, free: str, consts: dict[str, int]) -> dict[str, int]:
+    """Every agreeing pair the replayed map keeps apart, with its class (stderr: one line a pair)."""
+    records, truth = read_log(log, drift)
+    start = time.perf_counter()
+    seg, obs, abducer, result = replayed(records, config, settle, consts)
+    print(f"  {log}: replayed in {time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
+    topo, online_cost = result.map, tuple(c for c, p in zip(result.cost, result.priority) if p > TIEBREAK_PRIORITY)
+    truth_of = score_replay(truth, seg, records, str(LOGS_DIR / log), topo).place_of_visit
+    tied = {t.to_visit for t in obs.travels}
+    classes: dict[str, int] = defaultdict(int)
+    agree = 0
+    for u in range(len(seg.visits)):
+        for t in range(u + 1, len(seg.visits)):
+            if truth_of[u] is None or truth_of[u] != truth_of[t]:
+                continue
+            if not same_star(seg.visits[u].star, seg.visits[t].star):
+                continue
+            agree += 1
+            if topo.place_of.get(u) == topo.place_of.get(t):
+                continue
+            turn = a1_turn(seg.visits[u].star, seg.visits[t].star)
+            if turn is None or turn > a7_tolerance(t - u):
+                cls = "A1: radial angles differ" if turn is None else "A7: A1's rotations turned"
+                classes[cls] += 1
+                print(f"  {log.split('.')[0]} T{truth_of[u]} {u}-{t}: {cls}"
+                      + ("" if turn is None else f" ({turn:.0f} deg, A7 allows {a7_tolerance(t - u):.0f})"),
+                      file=sys.stderr, flush=True)
+                continue
+            guard = force_part(abducer, u, t)
+            near = opened(abducer, None if free == "all" else [u, u + 1, t, t + 1])
+            unforced, forced = optimum(abducer, None, False), optimum(abducer, guard, False)
+            held = optimum(abducer, guard, True) if abducer.assumptions else forced
+            reclose(abducer, near)
+            cls = why_class(forced, unforced, held, online_cost)
+            broken: list[str] = []
+            if cls == "impossible":
+                cls = f"impossible: {what_forbids(obs, abducer.consts, u, t)}"
+                if cls[12:] in VIOLATIONS:
+                    broken = violated(obs, abducer.consts, u, t, cls[12:])
+            classes[cls] += 1
+            untied = [v for v in (u, u + 1, t, t + 1) if v < len(seg.visits) and v not in tied]
+            print(f"  {log.split('.')[0]} T{truth_of[u]} {u}-{t}: {cls}; online {online_cost}, free {unforced[0]}, "
+                  f"forced {forced[0]}, held {held[0]}; items forced: {item_kinds(forced[1])}; free: "
+                  f"{item_kinds(unforced[1])}; forced only: {item_list(set(forced[1]) - set(unforced[1]))}; "
+                  f"free only: {item_list(set(unforced[1]) - set(forced[1]))}; opened {near}" + (f"; untied into {untied}" if untied else "") + (f"; breaks {' '.join(broken)}" if broken else ""),
+                  file=sys.stderr, flush=True)
+    classes["agreeing pairs"] = agree
+    classes["places"] = topo.num_places
+    return dict(classes)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("logs", nargs="*", default=list(LOGS[:2]))
     ap.add_argument("--position", choices=["on", "off"], default="on")
     ap.add_argument("--force", action="store_true", help="force each visit's first kept-apart pair into one place")
+    ap.add_argument("--why", action="store_true", help="the agreeing pairs kept apart, each with its class")
+    ap.add_argument("--star", action="append", default=[], metavar="NAME=V", help="a StarRead setting (--why)")
+    ap.add_argument("--settle", choices=["on", "off"], default="off", help="the settled past (--why)")
+    ap.add_argument("--drift", type=int, metavar="SEED", help="the log with seeded drift (--why)")
+    ap.add_argument("--free", choices=["near", "all"], default="near", help="travels opened to M7 (--why)")
+    ap.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V", help="a constant (--why)")
     args = ap.parse_args(argv)
     for log in args.logs:
-        diagnose(os.path.basename(log), args.position == "on", args.force)
+        if os.path.basename(log) in HELD_OUT:
+            print(f"bench_revisits: {log}: a held-out log is scored by bench_replay.py, never diagnosed",
+                  file=sys.stderr)
+            return 2
+    consts = {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}
+    for log in args.logs:
+        if args.why:
+            got = why(os.path.basename(log), args.drift, star_settings(args.star), args.settle == "on",
+                      args.free, consts)
+            print(f"{os.path.basename(log).split('.')[0]}"
+                  + ("" if args.drift is None else f" + drift {args.drift}") + f": {got}", flush=True)
+        else:
+            diagnose(os.path.basename(log), args.position == "on", args.force)
     return 0
 
 
