@@ -48,9 +48,14 @@ a1_differs(T,P,R) :- step(T), a1_law(T,P,R,I), misperception = 1, k(T,K),
                      law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
 a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      rev(T,I,J), not rev(P,(I+R)\K,(J+R)\K).
-a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
+% a1_gap(T,P,R,C): a radial angle of T and P's under R differ by C > head_tol
+% degrees.  That rules the rotation out, unless misperception's M8 (a bent
+% star, misperception.lp, mp_bend) reads it as a dstate misread by up to mp_bend.
+a1_gap(T,P,R,C)   :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      gap(T,I,G), gap(P,(I+R)\K,H),
-                     180 - |(|G-H|) - 180| > head_tol.
+                     C = 180 - |(|G-H|) - 180|, C > head_tol.
+a1_differs(T,P,R) :- step(T), a1_gap(T,P,R,_), not mp_bend_on.
+a1_differs(T,P,R) :- step(T), a1_gap(T,P,R,C), mp_bend_on, C > mp_bend.
 
 % may_be(T,P,R): A1 (and A7 against P itself, see metrical.lp) allow it.
 % (and A5 against the visit T came from: at its place the travel would be a

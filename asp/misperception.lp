@@ -223,3 +223,23 @@ mp_moved(T,departure(V,I))   :- step(T), mp(T,departure(V,I)).
 misperceived(T,X)            :- step(T), mp(T,X), not mp_moved(T,X).
 misperceived(V,departure(I)) :- step(T), mp_moved(T,departure(V,I)).
 #show misperceived/2.
+
+% -----------------------------------------------------------------------------
+% M8 bent star (issue 11, session 11; on when mp_bend > head_tol, with
+% misperception on): T is at P under a rotation A1 allows but for radial
+% angles (local.lp's a1_gap) that differ by more than head_tol and at most
+% mp_bend degrees: perception read one or more of T's dstates pointing
+% elsewhere than P's (a branch seen through a different door of a wide
+% junction, a wide place's star read from another spot).  One item per visit
+% (misperceived(T,bent)), whatever the number of radial angles off: one
+% misread arm moves two of them.  Laws and reverse pairs must still agree
+% (M1 reads laws within their class), and A7 still compares every heading of
+% T with the place's other visits in its trace (metrical.lp: T is no
+% mp_star), so in one trace a bent dstate must still point within A7's
+% drift-grown tolerance of the place's.  Off (mp_bend = 0, the default, or
+% any value up to head_tol): local.lp rules every such rotation out, as A1
+% says, and no atom of this block is derived.
+% -----------------------------------------------------------------------------
+#const mp_bend = 0.  % [0..180] degrees: M8, a radial angle may differ this much at one item (0: off)
+mp_bend_on :- mp_on, mp_bend > head_tol.
+mp(T,bent) :- step(T), mp_bend_on, at_place(T,P,R), P < T, a1_gap(T,P,R,_), not mp_star(T).
