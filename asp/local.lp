@@ -49,7 +49,7 @@ a1_differs(T,P,R) :- step(T), a1_law(T,P,R,I), misperception = 1, k(T,K),
 a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      rev(T,I,J), not rev(P,(I+R)\K,(J+R)\K).
 % a1_gap(T,P,R,C): a radial angle of T and P's under R differ by C > head_tol
-% degrees.  That rules the rotation out, unless misperception's M8 (a bent
+% degrees.  That rules the rotation out, unless misperception's M1g (a bent
 % star, misperception.lp, mp_bend) reads it as a dstate misread by up to mp_bend.
 a1_gap(T,P,R,C)   :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      gap(T,I,G), gap(P,(I+R)\K,H),

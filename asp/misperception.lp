@@ -225,7 +225,7 @@ misperceived(V,departure(I)) :- step(T), mp_moved(T,departure(V,I)).
 #show misperceived/2.
 
 % -----------------------------------------------------------------------------
-% M8 bent star (issue 11, session 11; on when mp_bend > head_tol, with
+% M1g bent star (issue 11, session 11; on when mp_bend > head_tol, with
 % misperception on): T is at P under a rotation A1 allows but for radial
 % angles (local.lp's a1_gap) that differ by more than head_tol and at most
 % mp_bend degrees: perception read one or more of T's dstates pointing
@@ -240,6 +240,6 @@ misperceived(V,departure(I)) :- step(T), mp_moved(T,departure(V,I)).
 % any value up to head_tol): local.lp rules every such rotation out, as A1
 % says, and no atom of this block is derived.
 % -----------------------------------------------------------------------------
-#const mp_bend = 0.  % [0..180] degrees: M8, a radial angle may differ this much at one item (0: off)
+#const mp_bend = 0.  % [0..180] degrees: M1g, a radial angle may differ this much at one item (0: off)
 mp_bend_on :- mp_on, mp_bend > head_tol.
 mp(T,bent) :- step(T), mp_bend_on, at_place(T,P,R), P < T, a1_gap(T,P,R,_), not mp_star(T).

@@ -1,4 +1,4 @@
-"""Misperception kind M8, a bent star (asp/misperception.lp, ``-c mp_bend=D``): conformance.
+"""Misperception kind M1g, a bent star (asp/misperception.lp, ``-c mp_bend=D``): conformance.
 
 The trace: a dead end in the west, east to a crossing, on east to a dead end,
 back west to the crossing and on to the west dead end. On the way back the
@@ -6,11 +6,11 @@ crossing's north arm is read pointing at 130 degrees instead of 90 (a branch
 seen through another door of a wide junction): two of its radial angles are
 40 degrees off the place's, more than A1's head_tol (30). A2 and A3 send the
 way back from the east dead end to the crossing, so no map explains the trace
-as read. With misperception on and M8 off the best explanation is a travel
+as read. With misperception on and M1g off the best explanation is a travel
 that passed a place unseen (M7, cost 3) and two more places; with
 ``mp_bend=60`` the unique preferred map is the true one, naming exactly
 ``misperceived(3,bent)``. With the arm read at 170 degrees (80 off, beyond
-mp_bend) M8 does not apply. Each on the command line and on the library path
+mp_bend) M1g does not apply. Each on the command line and on the library path
 (single-shot and online on one Control). With ``mp_bend`` at or below
 head_tol, every answer of ``asp/examples`` is the one without it.
 """

@@ -81,10 +81,19 @@ def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
 POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1, "pos_tiebreak": 1}
 
 
+#: What replay adds with misperception on: M1g, a bent star up to 60 degrees
+#: (asp/misperception.lp; docs/results/issue11-session11.md: inert on the four
+#: shared logs with main's perception, it merges the revisits whose stars agree
+#: but for one arm when perception reads the route into the stars).
+MISPERCEPTION_CONSTS = {"mp_bend": 60}
+
+
 def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
     """The encoding constants replay runs with (and records in facts.lp):
-    misperception M1-M7, visit positions P1-P3 and with them P4-P7."""
+    misperception M1-M7 and M1g, visit positions P1-P3 and with them P4-P7."""
     consts = {"misperception": 1 if misperception else 0, "position": 1 if position else 0}
+    if misperception:
+        consts.update(MISPERCEPTION_CONSTS)
     if position:
         consts.update(POSITION_CONSTS)
     else:
