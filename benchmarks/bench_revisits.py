@@ -216,14 +216,51 @@ def optimum(abducer: IncrementalAbducer, guard: clingo.Symbol | None, held: bool
 SOLVE_S = 60.0
 
 
-def force_part(abducer: IncrementalAbducer, u: int, t: int) -> clingo.Symbol:
-    """Ground a guarded constraint putting visits u and t at one place; its external."""
-    name = f"why_{u}_{t}"
-    abducer._ctl.add(name, [], f"#external {name}.\n"
-                               f":- {name}, at_place({t},P,_), not at_place({u},P,_).\n"
-                               f":- {name}, not at_place({t},_,_).\n:- {name}, not at_place({u},_,_).\n")
+def merge_rules(pairs: list[tuple[int, int]], guard: str = "") -> str:
+    """Constraints putting each pair (u, t) of visits at one place (each a place)."""
+    g = f"{guard}, " if guard else ""
+    return "".join(f":- {g}at_place({t},P,_), not at_place({u},P,_).\n:- {g}not at_place({t},_,_).\n"
+                   f":- {g}not at_place({u},_,_).\n" for u, t in pairs)
+
+
+def force_part(abducer: IncrementalAbducer, u: int, t: int,
+               more: list[tuple[int, int]] = ()) -> clingo.Symbol:
+    """Ground a guarded constraint putting visits u and t (and the pairs ``more``) at
+    one place; its external."""
+    name = f"why_{u}_{t}" + "".join(f"_{a}_{b}" for a, b in more)
+    abducer._ctl.add(name, [], f"#external {name}.\n" + merge_rules([(u, t), *more], name))
     abducer._ctl.ground([(name, [])])
     return clingo.Function(name)
+
+
+def chain_pairs(truth_of: list, u: int, t: int) -> list[tuple[int, int]]:
+    """The neighbours of revisit t (t-1, t+1), each with the first other visit of its
+    true place (earlier first), for forcing the chain with the pair (u, t)."""
+    out = []
+    for n in (t - 1, t + 1):
+        if n < 0 or n >= len(truth_of) or truth_of[n] is None or n in (u, t):
+            continue
+        mates = [m for m in range(len(truth_of)) if m != n and truth_of[m] == truth_of[n] and m not in (u, t)]
+        if mates:
+            out.append((min(mates[0], n), max(mates[0], n)))
+    return out
+
+
+def chain_verdict(abducer, obs, truth_of: list, u: int, t: int, unforced, free: str) -> str:
+    """The pair forced with its chain (chain_pairs): its cost against the unforced
+    optimum, or the first single-shot ablation that allows it."""
+    more = chain_pairs(truth_of, u, t)
+    if not more:
+        return "no neighbour with a true mate"
+    near = opened(abducer, None if free == "all" else sorted({x for p in [(u, t), *more] for v in p for x in (v, v + 1)}))
+    forced = optimum(abducer, force_part(abducer, u, t, more), False)
+    reclose(abducer, near)
+    if forced[0] is None:
+        for name, off in ABLATIONS:
+            if single_shot_sat(obs, {**abducer.consts, **off}, [(u, t), *more]):
+                return f"chain {more}: impossible, allowed with {name} off"
+        return f"chain {more}: impossible under every single ablation"
+    return f"chain {more}: forced {forced[0]} against {unforced[0]}, forced only: {item_list(set(forced[1]) - set(unforced[1]))}"
 
 
 def item_kinds(items) -> str:
@@ -260,13 +297,12 @@ ABLATIONS = (("every travel open", {}), ("A6 lengths", {"a6": 0}), ("A7 headings
              ("A3 reverses", {"a3": 0}), ("A2 determinism", {"a2": 0}))
 
 
-def single_shot_sat(obs, consts: dict[str, int], u: int, t: int) -> bool:
-    """Whether a map with visits u and t at one place exists single-shot (every
+def single_shot_sat(obs, consts: dict[str, int], pairs: list[tuple[int, int]]) -> bool:
+    """Whether a map with each pair of visits at one place exists single-shot (every
     travel open to M7, nothing settled), under ``consts``."""
     ctl = make_control(consts)
     load_program(ctl, online=False)
-    ctl.add("base", [], obs.to_text() + f":- at_place({t},P,_), not at_place({u},P,_).\n"
-                                        f":- not at_place({t},_,_).\n:- not at_place({u},_,_).\n")
+    ctl.add("base", [], obs.to_text() + merge_rules(pairs))
     ctl.ground([("base", [])])
     ctl.configuration.solve.opt_mode = "ignore"
     ctl.configuration.solve.models = 1
@@ -291,9 +327,7 @@ def violated(obs, consts: dict[str, int], u: int, t: int, name: str, seconds: fl
     breaks (best found in ``seconds``), as atoms."""
     ctl = make_control({**consts, **dict(ABLATIONS)[name]})
     load_program(ctl, online=False)
-    ctl.add("base", [], obs.to_text() + f":- at_place({t},P,_), not at_place({u},P,_).\n"
-                                        f":- not at_place({t},_,_).\n:- not at_place({u},_,_).\n"
-            + VIOLATIONS[name])
+    ctl.add("base", [], obs.to_text() + merge_rules([(u, t)]) + VIOLATIONS[name])
     ctl.ground([("base", [])])
     best: list[str] = []
     with ctl.solve(async_=True, on_model=lambda m: best.__setitem__(
@@ -306,7 +340,7 @@ def violated(obs, consts: dict[str, int], u: int, t: int, name: str, seconds: fl
 def what_forbids(obs, consts: dict[str, int], u: int, t: int) -> str:
     """The first ablation (ABLATIONS) under which the merge of u and t has a map."""
     for name, off in ABLATIONS:
-        if single_shot_sat(obs, {**consts, **off}, u, t):
+        if single_shot_sat(obs, {**consts, **off}, [(u, t)]):
             return name
     return "none of them alone"
 
@@ -327,7 +361,8 @@ def why_class(forced, free, held, online_cost) -> str:
     return ("preference: misperception", "preference: places", "preference: paths")[min(level, 2)]
 
 
-def why(log: str, drift: int | None, config, settle: bool, free: str, consts: dict[str, int]) -> dict[str, int]:
+def why(log: str, drift: int | None, config, settle: bool, free: str, consts: dict[str, int],
+        chain: bool = False) -> dict[str, int]:
     """Every agreeing pair the replayed map keeps apart, with its class (stderr: one line a pair)."""
     records, truth = read_log(log, drift)
     start = time.perf_counter()
@@ -365,13 +400,15 @@ def why(log: str, drift: int | None, config, settle: bool, free: str, consts: di
             if cls == "impossible":
                 cls = f"impossible: {what_forbids(obs, abducer.consts, u, t)}"
                 if cls[12:] in VIOLATIONS:
-                    broken = violated(obs, abducer.consts, u, t, cls[12:])
+                    broken = ["breaks " + " ".join(violated(obs, abducer.consts, u, t, cls[12:]))]
+            if chain and cls.startswith("preference"):
+                broken.append(chain_verdict(abducer, obs, truth_of, u, t, unforced, free))
             classes[cls] += 1
             untied = [v for v in (u, u + 1, t, t + 1) if v < len(seg.visits) and v not in tied]
             print(f"  {log.split('.')[0]} T{truth_of[u]} {u}-{t}: {cls}; online {online_cost}, free {unforced[0]}, "
                   f"forced {forced[0]}, held {held[0]}; items forced: {item_kinds(forced[1])}; free: "
                   f"{item_kinds(unforced[1])}; forced only: {item_list(set(forced[1]) - set(unforced[1]))}; "
-                  f"free only: {item_list(set(unforced[1]) - set(forced[1]))}; opened {near}" + (f"; untied into {untied}" if untied else "") + (f"; breaks {' '.join(broken)}" if broken else ""),
+                  f"free only: {item_list(set(unforced[1]) - set(forced[1]))}; opened {near}" + (f"; untied into {untied}" if untied else "") + "".join(f"; {b}" for b in broken),
                   file=sys.stderr, flush=True)
     classes["agreeing pairs"] = agree
     classes["places"] = topo.num_places
@@ -389,6 +426,9 @@ def main(argv=None) -> int:
     ap.add_argument("--drift", type=int, metavar="SEED", help="the log with seeded drift (--why)")
     ap.add_argument("--free", choices=["near", "all"], default="near", help="travels opened to M7 (--why)")
     ap.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V", help="a constant (--why)")
+    ap.add_argument("--chain", action="store_true",
+                    help="(--why) a pair the preference keeps apart is forced again with the revisit's neighbours "
+                         "each at the place of another visit of its true place")
     args = ap.parse_args(argv)
     for log in args.logs:
         if os.path.basename(log) in HELD_OUT:
@@ -399,7 +439,7 @@ def main(argv=None) -> int:
     for log in args.logs:
         if args.why:
             got = why(os.path.basename(log), args.drift, star_settings(args.star), args.settle == "on",
-                      args.free, consts)
+                      args.free, consts, args.chain)
             print(f"{os.path.basename(log).split('.')[0]}"
                   + ("" if args.drift is None else f" + drift {args.drift}") + f": {got}", flush=True)
         else:
