@@ -57,7 +57,8 @@ def clingo_optimal(facts: str, *args: str) -> list[list[str]]:
     with tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False) as handle:
         handle.write(facts)
     proc = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), handle.name, "--outf=2",
-                           "--opt-mode=optN", "-n", "0", *args], capture_output=True, text=True, timeout=120)
+                           "--opt-mode=optN", "-n", "0", *args], check=False, capture_output=True, text=True,
+                          timeout=120)
     Path(handle.name).unlink()
     data = json.loads(proc.stdout)
     witnesses = data["Call"][0].get("Witnesses", [])
