@@ -36,6 +36,7 @@ class PlaceCoreConfig(NamedTuple):
     deadend_ahead: bool = False
     deadend_fan_deg: float = 45.0
     deadend_seen_share: float = 0.75
+    turn_window_per_width: float = 0.0
 
 
 class PlaceCore(NamedTuple):
@@ -46,13 +47,13 @@ class PlaceCore(NamedTuple):
 
 def split_sharp_turns(graph: SkeletonGraph, config: PlaceCoreConfig = PlaceCoreConfig()) -> list[int]:
     """Insert a node at the sharpest bend of every edge that turns by more than turn_deg; returns them."""
-    half = max(2, int(config.turn_window_m / graph.resolution))
     arm = int(config.min_arm_m / graph.resolution)
     new_nodes = []
     for eid in list(graph.edges):
         e = graph.edges[eid]
         path = e.path
         n = len(path)
+        half = max(2, int(_turn_window_m(graph, path, config) / graph.resolution))
         if n < 2 * max(half, arm) + 1:
             continue
         idx = np.arange(half, n - half)
@@ -71,6 +72,17 @@ def split_sharp_turns(graph: SkeletonGraph, config: PlaceCoreConfig = PlaceCoreC
         graph.add_edge(node, e.b, path[i:])
         new_nodes.append(node)
     return new_nodes
+
+
+def _turn_window_m(graph: SkeletonGraph, path: np.ndarray, config: PlaceCoreConfig) -> float:
+    """Metres either side of a bend over which an edge's turn is measured: ``turn_window_m``,
+    or ``turn_window_per_width`` corridor widths (twice the median clearance along ``path``)
+    when that is longer (see PlaceCoreConfig)."""
+    if config.turn_window_per_width <= 0 or len(path) == 0:
+        return config.turn_window_m
+    rc = np.round(path).astype(int)
+    width = 2.0 * float(np.median(graph.clearance_m[rc[:, 0], rc[:, 1]]))
+    return max(config.turn_window_m, config.turn_window_per_width * width)
 
 
 def _dead_end(graph: SkeletonGraph, node: int, config: PlaceCoreConfig) -> bool:

@@ -8,6 +8,7 @@ from typing import Sequence
 import numpy as np
 
 from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
+from bridge.agents import seeing
 from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
@@ -197,6 +198,9 @@ class SimRobotAgent:
         o = self.robot.odom
         centre = self.core if self.core is not None else (o.x, o.y)
         star = star_from_scans(self.buffer, centre, arrival_heading, star_config())
+        if (star is None or not star.dstates) and seeing.TURNS_WHERE_NONE:
+            # No place by the usual rules where the robot stands: a corner of a wide corridor?
+            star = star_from_scans(self.buffer, centre, arrival_heading, seeing.turn_star_config())
         if star is None or not star.dstates:
             raise ExploreError(f"perception finds no place at odometry ({o.x:.2f}, {o.y:.2f})")
         return star
@@ -305,12 +309,21 @@ class SimRobotAgent:
         a wall and the LPM core nearest it is no place (a node of a hall's
         medial axis by the far wall): the nearest core within WALL_PLACE_M (of
         the robot, else of WALL_BACK_M back) whose star is a place, or a path
-        ending in open space, the robot can have arrived on; else None."""
+        ending in open space, the robot can have arrived on; else None. When
+        the usual rules find none, the corner rule (``seeing.TURN_DEG``) is
+        asked too (``seeing.TURNS_WHERE_NONE``): else the run ends here."""
+        star = self._wall_star(axis, star_config())
+        if star is None and seeing.TURNS_WHERE_NONE:
+            star = self._wall_star(axis, seeing.turn_star_config())
+        return star
+
+    def _wall_star(self, axis: float, config):
+        """:meth:`_place_at_wall` by the rules of ``config`` (a DetectorConfig)."""
         o = self.robot.odom
         back = (o.x - WALL_BACK_M * math.cos(axis), o.y - WALL_BACK_M * math.sin(axis))
         for centre in ((o.x, o.y), back):
-            for star in stars_near(self.buffer, centre, axis, star_config(), WALL_PLACE_M):
-                if ((is_place(star, star_config()) or star.ends_in_open_space())
+            for star in stars_near(self.buffer, centre, axis, config, WALL_PLACE_M):
+                if ((is_place(star, config) or star.ends_in_open_space())
                         and arrived_on(star, axis, ARRIVAL_TOL)):
                     return star
         return None

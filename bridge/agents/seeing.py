@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from perception.detector import DetectorConfig
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
+from perception.places import PlaceCoreConfig
 
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
@@ -55,6 +56,21 @@ PAIR_ANGLE_DEG = 27.5
 #: about 0.45 measured) is 0.6 m deep and a door opens into a room that widens, so
 #: neither is walled for 3 m.
 WALLED_GATEWAY_HALFWIDTH_M = 0.45
+#: Degrees: a bend of the medial axis, measured over a corridor's width either side
+#: (``PlaceCoreConfig.turn_window_per_width`` 1.0), is a corner place when it turns by more
+#: than this. The ground truth calls a bend of more than 15 degrees a corner
+#: (``sim.wildoffice.PAIR_DEG``) and the wild offices' corners turn by 40 degrees or more
+#: (``APART_DEG``): midway, as :data:`PAIR_ANGLE_DEG`. Measured over one width, hand-drawn
+#: bends read 0.8-0.9 of their turn (a 45-degree corner 37, a 20-degree bend 15, in
+#: corridors 1.2-4 m wide; perception's 50 degrees over 1.2 m misses a 63-degree corner in a
+#: corridor 2.4 m or wider, develop ``wild-office:4:12001:3``: no place at the start).
+TURN_DEG = 27.5
+#: Corridor widths either side of a bend over which its turn is measured (see TURN_DEG).
+TURN_WINDOW_PER_WIDTH = 1.0
+#: Read a place with the corner rule of :data:`TURN_DEG` where the robot must find one and the
+#: usual rules see none: at the start, and where a travel ended at a wall (else the run ends
+#: there). Everywhere else the usual rules stand, so comfort-band routes are unchanged.
+TURNS_WHERE_NONE = True
 
 
 #: The wild-office settings, each by name: ``band`` (the star's laws named by
@@ -65,9 +81,10 @@ WALLED_GATEWAY_HALFWIDTH_M = 0.45
 #: ``random-office:6:3002``), ``junctions`` (gateways
 #: read through a wide junction's second branch point), ``pairing``
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`), ``narrow``
-#: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors). The law
+#: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors), ``turns`` (the corner rule of
+#: :data:`TURN_DEG` everywhere, not only where :data:`TURNS_WHERE_NONE` asks it). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow")
+WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns")
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
@@ -111,10 +128,24 @@ def detector_config() -> DetectorConfig:
         gateway = gateway._replace(through_junctions=True)
     if "narrow" in on:
         gateway = gateway._replace(min_walled_gateway_halfwidth_m=WALLED_GATEWAY_HALFWIDTH_M)
+    if "turns" in on:
+        robot = robot._replace(cores=turn_cores(robot.cores))
     if "clutter" in on:
         skeleton = skeleton._replace(obstacle_fill_m2=CLUTTER_FILL_M2, obstacle_min_side_m=CLUTTER_MIN_SIDE_M,
                                      obstacle_max_side_m=CLUTTER_MAX_SIDE_M)
     return robot._replace(gateway=gateway, star=star, skeleton=skeleton)
+
+
+def turn_cores(cores: PlaceCoreConfig) -> PlaceCoreConfig:
+    """``cores`` with the corner rule of :data:`TURN_DEG` (a bend measured over a corridor's width)."""
+    return cores._replace(turn_deg=TURN_DEG, turn_window_per_width=TURN_WINDOW_PER_WIDTH)
+
+
+def turn_star_config() -> DetectorConfig:
+    """:func:`star_config` with the corner rule of :data:`TURN_DEG`: where the robot must find a
+    place and the usual rules see none (:data:`TURNS_WHERE_NONE`)."""
+    base = star_config()
+    return base._replace(cores=turn_cores(base.cores))
 
 
 def star_config() -> DetectorConfig:

@@ -1,0 +1,66 @@
+"""A robot started at the corner of a wide corridor sees a place there (issue 13,
+session 11: ``bridge.agents.seeing.TURNS_WHERE_NONE``).
+
+Hand-drawn world: a corridor 3 m wide arriving from the west at the origin and
+leaving it turned 63 degrees left, its outer walls mitred (the true turn of
+develop ``wild-office:4:12001:3``'s start, where the run ended "perception
+finds no place"). By the ground truth's rule the corner is a place with two
+paths, each ending there: a midline dstate along each arm and a dead end the
+other way. (Perception's fixed-window rule does find the same corner 2.4 m
+wide; at 3 m it measures the bend at about 46 degrees, below its 50.)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bridge.agents import seeing
+from bridge.agents.robot import ExploreError, SimRobotAgent
+from perception.angles import angle_diff
+from sim.corridors import corridor
+from sim.geometry import Pose, union_boundary
+from sim.truth import truth_from_graph
+from sim.world import World
+
+TURN = math.radians(63.0)
+WIDTH = 3.0
+NODES = [(0.0, 0.0), (-10.0, 0.0), (10.0 * math.cos(TURN), 10.0 * math.sin(TURN))]
+
+
+@pytest.fixture
+def corner() -> World:
+    """The two arms (overlapping by 0.1 m, as union_boundary needs) and the wedge that
+    mitres their outer walls."""
+    h = WIDTH / 2
+    mitre = (h * math.tan(TURN / 2) + 0.05, -h - 0.05)
+    wedge = np.array([(-0.1, 0.0), (-0.1, -h), mitre,
+                      (h * math.sin(TURN) + 0.1 * math.cos(TURN), -h * math.cos(TURN) + 0.1 * math.sin(TURN)),
+                      (0.0, 0.1)])
+    walls = union_boundary([corridor(NODES[1], NODES[0], WIDTH, extend=0.1),
+                            corridor(NODES[0], NODES[2], WIDTH, extend=0.1), wedge])
+    return World("corner", walls, Pose(0.0, 0.0, TURN), truth_from_graph(walls, NODES, [(0, 1), (0, 2)]))
+
+
+def test_the_truth_calls_the_corner_a_place(corner) -> None:
+    star = corner.truth.places[0].star
+    assert sorted(d.law for d in star) == ["deadend", "deadend", "midline", "midline"]
+
+
+def test_without_the_corner_rule_the_start_shows_no_place(corner, monkeypatch) -> None:
+    monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", False)
+    with pytest.raises(ExploreError, match="finds no place"):
+        SimRobotAgent(corner, 0).perceive(None)
+
+
+def test_with_it_the_start_is_the_corner_with_its_true_star(corner, monkeypatch) -> None:
+    monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", True)
+    star = SimRobotAgent(corner, 0).perceive(None)
+    laws = sorted(d.law for d in star.dstates)
+    assert laws == ["deadend", "deadend", "midline", "midline"]
+    # the travelable dstates leave along the two arms (west, and 63 degrees left of east)
+    out = [d.heading_rad for d in star.dstates if d.law == "midline"]
+    for arm in (math.pi, TURN):
+        assert min(angle_diff(h, arm) for h in out) < math.radians(10.0)
+    assert math.dist(star.center, (0.0, 0.0)) < 1.5
