@@ -56,6 +56,11 @@ class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
 
 
+class NoPlaceAtWall(ExploreError):
+    """A travel ended at a wall and no rule finds the place it ended in: the
+    run cannot go on from here (its map is unfinished)."""
+
+
 class BlockedAtStart(ExploreError):
     """A travel was blocked within START_BLOCKED_M of where it began (the
     robot started it facing a wall corner, not the corridor)."""
@@ -274,8 +279,12 @@ class SimRobotAgent:
                 self.core, self.walled = (self.robot.odom.x, self.robot.odom.y), True
             else:
                 _check_travel(result, law, heading, length)
-            if self._arrived(axis):
-                return length, axis
+            try:
+                if self._arrived(axis):
+                    return length, axis
+            except NoPlaceAtWall as exc:
+                raise ExploreError(f"{exc}: {length:.1f} m by {law} from heading {math.degrees(heading):.0f} deg "
+                                   f"(heading {math.degrees(axis):.0f} deg at the wall); the map is unfinished") from exc
             turn_to(self.robot, axis)
             self._detector = PlaceDetector(detector_config())
             self.core = None
@@ -360,8 +369,7 @@ class SimRobotAgent:
                 self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
         if self.walled:
-            raise ExploreError("the travel ran into a wall where perception sees no "
-                               "place (an open hall's far wall?)")
+            raise NoPlaceAtWall("the travel ran into a wall where perception sees no place")
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
         return False
