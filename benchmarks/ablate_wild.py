@@ -6,7 +6,10 @@ corridors, which cost the comfort-band offices.
 bridge sweep --worlds``; one robot, LPM mode, robot seed 0, the landed noise,
 150 travels) with the named settings of :data:`bridge.agents.seeing.WIDE_SETTINGS`
 switched on (``--wide none``: none) and, with ``--follower``, the law
-follower's wide fallback (``sim.control.WIDE_LAWS``); the runs go one after
+follower's wide fallback (``sim.control.WIDE_LAWS``); ``--where-none off``
+switches off the corner rule asked where the robot must find a place and
+the usual rules see none (``seeing.TURNS_WHERE_NONE``, on by default since
+session 11: ``off`` is the exploration before it); the runs go one after
 the other in this process (the settings are module switches, so no Dask
 workers), the table to ``DIR/ablate.csv`` (a row as each run ends).
 
@@ -46,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--wide", default="none", help="comma list of " + ", ".join(seeing.WIDE_SETTINGS))
     ap.add_argument("--follower", action="store_true", help="the law follower's wide fallback")
+    ap.add_argument("--where-none", choices=("on", "off"), default="on",
+                    help="the corner rule where no place is seen at the start or a wall (seeing.TURNS_WHERE_NONE)")
     ap.add_argument("--worlds", default=None)
     ap.add_argument("--explore", default=None, help="one world, with pictures")
     ap.add_argument("--max-travels", type=int, default=150)
@@ -53,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         on = switch(args.wide, args.follower)
+        seeing.TURNS_WHERE_NONE = args.where_none == "on"
         worlds = expand_worlds(args.worlds) if args.worlds else []
     except ValueError as exc:
         print(f"input error: {exc}", file=sys.stderr)
@@ -63,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     if not worlds:
         print("input error: --worlds or --explore is needed", file=sys.stderr)
         return 2
-    label = ",".join(sorted(on)) + ("+follower" if args.follower else "") or "none"
+    label = (",".join(sorted(on)) + ("+follower" if args.follower else "") or "none") \
+        + ("" if seeing.TURNS_WHERE_NONE else " (where-none off)")
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "ablate.csv")
     columns = ("wide",) + COLUMNS + ("wall_s",)

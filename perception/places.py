@@ -28,6 +28,21 @@ class PlaceCoreConfig(NamedTuple):
         walls that were seen, in at least ``deadend_seen_share`` of them; unexplored space beside
         the end (a smeared side wall, the unknown behind a side wall) then does not hide a dead
         end whose end wall the robot faced.
+    turn_window_per_width: the turn is measured over at least this many corridor widths either
+        side of the bend (the width: twice the edge's median clearance), never less than
+        turn_window_m. Why: the medial axis rounds a corner over about the corridor's width, so
+        a fixed window under-measures a turn in a wide corridor (hand-drawn 63-degree corners:
+        55 degrees measured over 1.2 m in a 1.2 m corridor, 44 in a 4 m one; over one width,
+        55-56 in both). 0: the fixed window (the old rule).
+    deadend_plateau_ratio: a dead end's core is moved from the end of the medial axis out along
+        its edge to the first cell whose clearance is at least this share of the largest
+        clearance over the next ``deadend_plateau_m`` (where the clearance stops rising: the
+        largest disc that touches the end wall). Why: a wide corridor ending at a wall that is
+        not square to it has its medial axis end in the acute corner (the branch into the other
+        corner is pruned as a spur), where the clearance is the skeleton's 0.25 m minimum and
+        no gateway opens (develop ``wild-office:3:3004``'s start: a 3.5 m corridor, no place).
+        A square end's axis ends where the clearance has already stopped rising: not moved.
+        0: not moved (the old rule).
     """
 
     turn_deg: float = 50.0
@@ -37,6 +52,8 @@ class PlaceCoreConfig(NamedTuple):
     deadend_fan_deg: float = 45.0
     deadend_seen_share: float = 0.75
     turn_window_per_width: float = 0.0
+    deadend_plateau_ratio: float = 0.0
+    deadend_plateau_m: float = 1.0
 
 
 class PlaceCore(NamedTuple):
@@ -85,6 +102,23 @@ def _turn_window_m(graph: SkeletonGraph, path: np.ndarray, config: PlaceCoreConf
     return max(config.turn_window_m, config.turn_window_per_width * width)
 
 
+def _to_plateau(graph: SkeletonGraph, node: int, config: PlaceCoreConfig) -> None:
+    """Move the end node ``node`` out along its edge to where the clearance stops rising
+    (``PlaceCoreConfig.deadend_plateau_ratio``), dropping the cells before it."""
+    (eid,) = graph.incident(node)
+    path = graph.path_from(eid, node)
+    clear = graph.clearance_m[path[:, 0], path[:, 1]]
+    window = max(1, int(config.deadend_plateau_m / graph.resolution))
+    k = next((k for k in range(len(path) - 1)
+              if clear[k] >= config.deadend_plateau_ratio * float(clear[k:k + window].max())), 0)
+    if k == 0:
+        return
+    other = graph.other_end(eid, node)
+    del graph.edges[eid]
+    graph.nodes[node] = path[k].astype(float)
+    graph.add_edge(node, other, path[k:])
+
+
 def _dead_end(graph: SkeletonGraph, node: int, config: PlaceCoreConfig) -> bool:
     """Whether the end node ``node`` of the medial axis ends at a seen wall (see PlaceCoreConfig)."""
     rc = np.round(graph.nodes[node]).astype(int)
@@ -126,6 +160,8 @@ def find_place_cores(graph: SkeletonGraph, frame: GridFrame,
         if deg >= 3:
             cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "junction"))
         elif deg == 1 and _dead_end(graph, node, config):
+            if config.deadend_plateau_ratio > 0:
+                _to_plateau(graph, node, config)
             cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "deadend"))
     for node in split_sharp_turns(graph, config):
         cores.append(PlaceCore(node, frame.to_world(graph.nodes[node]), "turn"))

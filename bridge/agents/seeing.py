@@ -67,6 +67,10 @@ WALLED_GATEWAY_HALFWIDTH_M = 0.45
 TURN_DEG = 27.5
 #: Corridor widths either side of a bend over which its turn is measured (see TURN_DEG).
 TURN_WINDOW_PER_WIDTH = 1.0
+#: A dead end's core moves out of the corner of a skewed end wall to where the clearance
+#: reaches this share of its largest over the next metre (``PlaceCoreConfig.deadend_plateau_ratio``):
+#: a clearance profile within 10 % of flat, the corridor's own half-width.
+DEADEND_PLATEAU_RATIO = 0.9
 #: Read a place with the corner rule of :data:`TURN_DEG` where the robot must find one and the
 #: usual rules see none: at the start, and where a travel ended at a wall (else the run ends
 #: there). Everywhere else the usual rules stand, so comfort-band routes are unchanged.
@@ -137,8 +141,11 @@ def detector_config() -> DetectorConfig:
 
 
 def turn_cores(cores: PlaceCoreConfig) -> PlaceCoreConfig:
-    """``cores`` with the corner rule of :data:`TURN_DEG` (a bend measured over a corridor's width)."""
-    return cores._replace(turn_deg=TURN_DEG, turn_window_per_width=TURN_WINDOW_PER_WIDTH)
+    """``cores`` with the wide-corridor rules: the corner rule of :data:`TURN_DEG` (a bend
+    measured over a corridor's width) and a dead end's core where the clearance stops rising
+    (:data:`DEADEND_PLATEAU_RATIO`)."""
+    return cores._replace(turn_deg=TURN_DEG, turn_window_per_width=TURN_WINDOW_PER_WIDTH,
+                          deadend_plateau_ratio=DEADEND_PLATEAU_RATIO)
 
 
 def turn_star_config() -> DetectorConfig:

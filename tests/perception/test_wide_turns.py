@@ -86,3 +86,44 @@ def test_the_window_is_never_shorter_than_the_fixed_one() -> None:
     # and the default (0) is the fixed window whatever the width
     assert _turns(3.0, 90.0, PlaceCoreConfig()) == _turns(3.0, 90.0, PlaceCoreConfig(turn_window_per_width=0.0))
     assert len(_turns(3.0, 90.0, PlaceCoreConfig())) == 1
+
+
+def _dead_end(width_m: float, skew_deg: float) -> np.ndarray:
+    """Occupancy of a corridor ``width_m`` wide along +x from x = -6 m, ending at a wall
+    through the origin turned ``skew_deg`` from square to it."""
+    n = int(SIZE_M / RES)
+    rows, cols = np.mgrid[0:n, 0:n]
+    x = (cols + 0.5) * RES + FRAME.origin[0]
+    y = (rows + 0.5) * RES + FRAME.origin[1]
+    # beyond the end wall: the side of the line through the origin at 90 deg + skew
+    ahead = x * math.cos(math.radians(skew_deg)) + y * math.sin(math.radians(skew_deg)) > 0.0
+    inside = (np.abs(y) < width_m / 2) & (x > -6.0) & ~ahead
+    wall = (np.abs(y) < width_m / 2 + 2 * RES) & (x > -6.0) & ~inside   # open to the west
+    wall &= (x * math.cos(math.radians(skew_deg)) + y * math.sin(math.radians(skew_deg))) < 2 * RES
+    occ = np.zeros((n, n), np.uint8)
+    occ[wall] = OCCUPIED
+    occ[inside] = FREE
+    return occ
+
+
+def _dead_end_cores(width_m: float, skew_deg: float, cores: PlaceCoreConfig):
+    graph = build_skeleton_graph(_dead_end(width_m, skew_deg), RES, SkeletonConfig())
+    found = [c for c in find_place_cores(graph, FRAME, cores) if c.kind == "deadend"]
+    return [(c.xy, graph.node_clearance(c.node)) for c in found]
+
+
+def test_a_skewed_end_wall_puts_the_dead_end_in_a_corner_and_the_plateau_rule_moves_it_out() -> None:
+    # 3.5 m corridor, end wall 30 degrees off square: the axis ends in the acute corner
+    (old_xy, old_clear), = _dead_end_cores(3.5, 30.0, PlaceCoreConfig(deadend_ahead=True))
+    assert old_clear < 0.5
+    (new_xy, new_clear), = _dead_end_cores(3.5, 30.0, ROBOT)
+    # moved to where the clearance is the corridor's half-width (1.75 m), on the corridor's axis
+    assert new_clear > 0.9 * 1.75 - 0.1
+    assert abs(new_xy[1]) < 0.5 and -4.0 < new_xy[0] < 0.0
+
+
+@pytest.mark.parametrize("width_m", [1.6, 2.4, 3.5])
+def test_a_square_end_wall_keeps_its_dead_end_where_it_was(width_m: float) -> None:
+    old = _dead_end_cores(width_m, 0.0, PlaceCoreConfig(deadend_ahead=True))
+    assert len(old) == 1
+    assert _dead_end_cores(width_m, 0.0, ROBOT) == old
