@@ -71,9 +71,11 @@ TURN_WINDOW_PER_WIDTH = 1.0
 #: reaches this share of its largest over the next metre (``PlaceCoreConfig.deadend_plateau_ratio``):
 #: a clearance profile within 10 % of flat, the corridor's own half-width.
 DEADEND_PLATEAU_RATIO = 0.9
-#: Read a place with the corner rule of :data:`TURN_DEG` where the robot must find one and the
-#: usual rules see none: at the start, and where a travel ended at a wall (else the run ends
-#: there). Everywhere else the usual rules stand, so comfort-band routes are unchanged.
+#: Read a place with the wide-corridor rules of :func:`turn_star_config` (corners by
+#: :data:`TURN_DEG`, dead ends by :data:`DEADEND_PLATEAU_RATIO`, 1.2 m corridors by
+#: :data:`WALLED_GATEWAY_HALFWIDTH_M`) where the robot must find one and the usual rules see
+#: none: at the start, and where a travel ended at a wall (else the run ends there). Everywhere
+#: else the usual rules stand, so a run that never needs them is the run without them.
 TURNS_WHERE_NONE = True
 
 
@@ -149,10 +151,15 @@ def turn_cores(cores: PlaceCoreConfig) -> PlaceCoreConfig:
 
 
 def turn_star_config() -> DetectorConfig:
-    """:func:`star_config` with the corner rule of :data:`TURN_DEG`: where the robot must find a
-    place and the usual rules see none (:data:`TURNS_WHERE_NONE`)."""
+    """:func:`star_config` with the rules for corridors outside the comfort band, asked where
+    the robot must find a place and the usual rules see none (:data:`TURNS_WHERE_NONE`): a
+    corner measured over the corridor's width (:data:`TURN_DEG`), a dead end's core where the
+    clearance stops rising (:data:`DEADEND_PLATEAU_RATIO`), and a 1.2 m corridor's gateway
+    opening a fragment when the corridor is seen walled (:data:`WALLED_GATEWAY_HALFWIDTH_M`;
+    a door's false fragment, its known cost, cannot arise where no place is seen at all)."""
     base = star_config()
-    return base._replace(cores=turn_cores(base.cores))
+    return base._replace(cores=turn_cores(base.cores),
+                         gateway=base.gateway._replace(min_walled_gateway_halfwidth_m=WALLED_GATEWAY_HALFWIDTH_M))
 
 
 def star_config() -> DetectorConfig:

@@ -19,7 +19,7 @@ import pytest
 from bridge.agents import seeing
 from bridge.agents.robot import ExploreError, SimRobotAgent
 from perception.angles import angle_diff
-from sim.corridors import corridor
+from sim.corridors import corridor, network_world
 from sim.geometry import Pose, union_boundary
 from sim.truth import truth_from_graph
 from sim.world import World
@@ -64,3 +64,18 @@ def test_with_it_the_start_is_the_corner_with_its_true_star(corner, monkeypatch)
     for arm in (math.pi, TURN):
         assert min(angle_diff(h, arm) for h in out) < math.radians(10.0)
     assert math.dist(star.center, (0.0, 0.0)) < 1.5
+
+
+def test_a_narrow_corridors_dead_end_is_a_place_only_with_the_rules_where_none(monkeypatch) -> None:
+    # a 1.2 m corridor (the wild offices' narrowest): its dead end's gateway measures about
+    # 0.5 m half-width, under perception's 0.55 m, so the start shows no place by the usual rules
+    world = network_world("narrow", [(0.0, 0.0), (12.0, 0.0)], [(0, 1)], widths=1.2,
+                          start=Pose(0.0, 0.0, 0.0))
+    monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", False)
+    with pytest.raises(ExploreError, match="finds no place"):
+        SimRobotAgent(world, 0).perceive(None)
+    monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", True)
+    star = SimRobotAgent(world, 0).perceive(None)
+    assert sorted(d.law for d in star.dstates) == ["deadend", "midline"]
+    out = next(d for d in star.dstates if d.law == "midline")
+    assert angle_diff(out.heading_rad, 0.0) < math.radians(10.0)
