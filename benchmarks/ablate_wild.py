@@ -11,7 +11,9 @@ switches off the corner rule asked where the robot must find a place and
 the usual rules see none (``seeing.TURNS_WHERE_NONE``, on by default since
 session 11: ``off`` is the exploration before it); the runs go one after
 the other in this process (the settings are module switches, so no Dask
-workers), the table to ``DIR/ablate.csv`` (a row as each run ends).
+workers), the table to ``DIR/ablate.csv`` (a row as each run ends; column
+``where_none_asked``: how often the run asked the rules for where no place
+is seen, 0 when it is the same run with ``--where-none off``).
 
 ``--explore WORLD``: one exploration with the same settings through
 ``python -m bridge explore`` (map, world and LPM pictures into ``DIR``), to
@@ -32,6 +34,18 @@ from bridge.sweep.engine import INLINE, run_tasks
 from bridge.sweep.run import run_task
 from bridge.sweep.table import COLUMNS, to_csv
 from bridge.sweep.tasks import expand, expand_worlds
+
+
+#: How many times the current run asked the rules for where no place is seen
+#: (``seeing.turn_star_config``): 0 means the run is the run without them.
+ASKED = [0]
+_WHERE_NONE = seeing.turn_star_config
+
+
+def _counted_where_none():
+    """``seeing.turn_star_config``, counted in :data:`ASKED`."""
+    ASKED[0] += 1
+    return _WHERE_NONE()
 
 
 def switch(names: str, follower: bool) -> frozenset[str]:
@@ -69,19 +83,21 @@ def main(argv: list[str] | None = None) -> int:
     if not worlds:
         print("input error: --worlds or --explore is needed", file=sys.stderr)
         return 2
+    seeing.turn_star_config = _counted_where_none
     label = (",".join(sorted(on)) + ("+follower" if args.follower else "") or "none") \
         + ("" if seeing.TURNS_WHERE_NONE else " (where-none off)")
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "ablate.csv")
-    columns = ("wide",) + COLUMNS + ("wall_s",)
+    columns = ("wide",) + COLUMNS + ("wall_s", "where_none_asked")
     with open(path, "w", encoding="utf-8") as handle:
         handle.write(to_csv([], columns))
 
     def keep(row: dict) -> None:
+        asked, ASKED[0] = ASKED[0], 0
         with open(path, "a", encoding="utf-8") as handle:
-            handle.write(to_csv([{**row, "wide": label}], columns).split("\n", 1)[1])
+            handle.write(to_csv([{**row, "wide": label, "where_none_asked": asked}], columns).split("\n", 1)[1])
         print(f"{label:30s} {row['world']:26s} {row.get('places', '-')}/{row.get('true_places', '-')} "
-              f"correct {row.get('correct', '-')} splits {row.get('splits', '-')} {row['wall_s']:.0f}s: "
+              f"correct {row.get('correct', '-')} splits {row.get('splits', '-')} asked {asked} {row['wall_s']:.0f}s: "
               f"{str(row.get('status', ''))[:90]}", flush=True)
 
     tasks = expand(worlds, [0], [("default", 0.0)], [1], ["lpm"])
