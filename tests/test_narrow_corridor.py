@@ -16,6 +16,8 @@ from sim.robot import Robot
 
 def _star(world, pose: Pose, settings: frozenset[str], monkeypatch):
     monkeypatch.setattr(seeing, "WIDE", settings)
+    # the setting as a usual rule: not the rules asked where none is seen (session 11)
+    monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", False)
     agent = SimRobotAgent(world, 0)
     agent.robot = Robot(world, pose=pose, seed=0)
     return agent.perceive(None)

@@ -19,7 +19,7 @@ import pytest
 from bridge.agents import seeing
 from bridge.agents.robot import ExploreError, SimRobotAgent
 from perception.angles import angle_diff
-from sim.corridors import corridor, network_world
+from sim.corridors import corridor, network_world, side_room
 from sim.geometry import Pose, union_boundary
 from sim.truth import truth_from_graph
 from sim.world import World
@@ -79,3 +79,22 @@ def test_a_narrow_corridors_dead_end_is_a_place_only_with_the_rules_where_none(m
     assert sorted(d.law for d in star.dstates) == ["deadend", "midline"]
     out = next(d for d in star.dstates if d.law == "midline")
     assert angle_diff(out.heading_rad, 0.0) < math.radians(10.0)
+
+
+@pytest.mark.parametrize("opening, depth, room", [
+    (1.0, 0.6, None), (0.9, 0.15, (4.0, 4.0)), (1.1, 0.15, (4.0, 4.0))])
+@pytest.mark.parametrize("x", [9.0, 10.0, 11.0])
+def test_beside_an_alcove_or_a_door_the_start_reads_alike(monkeypatch, opening, depth, room, x) -> None:
+    # a 1.8 m comfort-band corridor with an alcove (1.0 m wide, 0.6 m deep) or a door (0.9, 1.1 m)
+    # into a 4 m room at x = 10: started beside it, the robot reads what it read before
+    extras = side_room(10.0, 0.0, "x", 1, 0.9, opening, depth, room)
+    world = network_world("side", [(0.0, 0.0), (20.0, 0.0)], [(0, 1)], widths=1.8, extras=extras,
+                          start=Pose(x, 0.0, 0.0))
+
+    def seen(flag: bool) -> tuple[str, ...]:
+        monkeypatch.setattr(seeing, "TURNS_WHERE_NONE", flag)
+        try:
+            return tuple(d.law for d in SimRobotAgent(world, 0).perceive(None).dstates)
+        except ExploreError:
+            return ("no place",)
+    assert seen(True) == seen(False)
