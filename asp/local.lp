@@ -36,6 +36,7 @@ name_of(T,T) :- step(T), visit(T), not retraced(T).
 name_of(T,P) :- step(T), rotation_candidate(T,P,_), not retraced(T).
 name_of(T,P) :- step(T), retraced(T,X,_), name_of(X,P).
 
+#defined mp_law_open/1.
 % a1_law(T,P,R,I): the control law of T's dstate I differs from P's.  With
 % misperception on (misperception.lp, kind M1) a law misread within its
 % class (travelable: midline, leftwall, rightwall; terminal: deadend, none)
@@ -43,7 +44,8 @@ name_of(T,P) :- step(T), retraced(T,X,_), name_of(X,P).
 % with misperception=2 also a law misread across the classes (kind M1b).
 a1_law(T,P,R,I)   :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),
                      law(T,I,L), not law(P,(I+R)\K,L).
-a1_differs(T,P,R) :- step(T), a1_law(T,P,R,_), misperception != 1, misperception != 2.
+a1_differs(T,P,R) :- step(T), a1_law(T,P,R,_), misperception != 1, misperception != 2,
+                     not mp_law_open(T).   % M1o hook: misperception.lp, empty unless mp_laws=1
 a1_differs(T,P,R) :- step(T), a1_law(T,P,R,I), misperception = 1, k(T,K),
                      law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
 a1_differs(T,P,R) :- step(T), a1 = 1, rotation_candidate(T,P,R), k(T,K),

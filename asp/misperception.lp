@@ -38,6 +38,10 @@
 % With it on some map always exists (every travel passed, every visit a
 % new place), so the online driver never splits a trace.
 %
+% Switch `mp_laws` (default 0, off): with `-c mp_laws=1` and misperception
+% 0, kinds M1 and M1b hold only at the visits named by `mp_open(T)` facts
+% (block M1o below; the one-robot explorer's re-read before a trace split).
+%
 % A place's star is the star of its first visit (it names the place).  A
 % misaligned visit (M2, M3) keeps place/2 and rotation/2, its rotation R
 % counted in the star without the missing or extra fragment, and its
@@ -79,6 +83,30 @@ mp(T,law(I))    :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star
 % 586,000 rules on the command line).
 mp(T,branch(I)) :- step(T), at_place(T,P,R), P < T, a1_law(T,P,R,I), not mp_star(T),
                    k(T,K), law(T,I,L), law(P,(I+R)\K,M), not mp_same_class(L,M).
+
+% -----------------------------------------------------------------------------
+% M1o misread laws at named visits only (switch mp_laws=1, with misperception
+% 0; issue 13).  The one-robot explorer's stars are right almost always, but
+% a corridor's law at a place is now and then read `none` where its other
+% visits read `midline`: A1 then keeps that visit from its place, A2/A3
+% soon leave no map, and the explorer would split its own trace.  Instead
+% the online driver names the latest visits mp_open(T) (facts, ground with
+% the visit: bridge/abduce/online.py reread_laws) and M1 and M1b hold for
+% them alone: an open visit may be at a place whose star differs from its
+% own in control laws only, each such law one item law(I) or branch(I) at
+% misperception's cost (preference below: fewest items first).  Every other
+% kind stays off and the other visits keep A1 as the SPEC has it, so with
+% no mp_open facts every answer is the SPEC's.  A place's star stays that
+% of its first visit: an open visit is compared with it (local.lp's
+% a1_differs yields to mp_law_open), and its candidates are every earlier
+% nameable visit of its star's size, not only of its signature.
+% -----------------------------------------------------------------------------
+#defined mp_open/1.
+mp_law_open(T)    :- step(T), mp_laws = 1, misperception = 0, a1 = 1, mp_open(T).
+cand_key(T,k(K))  :- step(T), mp_law_open(T), k(T,K).
+nameable(P,k(K))  :- step(P), mp_laws = 1, misperception = 0, a1 = 1, k(P,K), not retraced(P).
+rotation_candidate(T,P,R) :- step(T), mp_law_open(T), retraced(T,X,_), name_of(X,P),
+                             k(T,K), k(P,K), R = 0..K-1.
 
 % -----------------------------------------------------------------------------
 % M2 unseen fragment: T's star is P's without P's fragment F (K_T = K_P - 2).

@@ -36,6 +36,7 @@
 #const a2_witness = 1.  % [0..1] A2 for retraced visits against the observation they retrace alone, no pairs (causal.lp): 1 on, 0 off (same maps)
 #const appearance = 1.  % [0..3] A9 (extension): 0 off, 1 hard, 2 soft, 3 repair (docs/SPEC-extensions.md)
 #const misperception = 0.  % [0..2] M1-M6 (extension): 0 off, 1 on, 2 also M1b (misperception.lp, docs/SPEC-extensions.md)
+#const mp_laws = 0.  % [0..1] M1o (extension): 1 = M1 and M1b at the visits named by mp_open/1 facts only, with misperception 0 (misperception.lp, docs/SPEC-extensions.md M1o)
 #const mp_turn = 60.        % [0..180] degrees: M5/M6, a misread dstate lies this close to the one read
 
 step(T) :- dstate(T,_,_).

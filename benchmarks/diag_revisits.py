@@ -5,7 +5,7 @@ print visit by visit the map's place, the true place, the star read there
 marking the visits that came back to a true place already seen and were
 put at a new map place (a missed revisit).
 
-``PYTHONPATH=. .venv/bin/python benchmarks/diag_revisits.py WORLD [--max-travels N] [--positions on|off] [--cycles on|off] [--out DIR]``
+``PYTHONPATH=. .venv/bin/python benchmarks/diag_revisits.py WORLD [--max-travels N] [--positions on|off] [--cycles on|off] [--reread on|off] [--out DIR]``
 or ``... diag_revisits.py --stored DIR/visits.json ...`` (explore nothing: each stored run's
 summary and the closure of its final map's short cycles, worst first)
 
@@ -92,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="visit positions and P1 (bridge.agents.positions.POSITIONS; default: its default)")
     ap.add_argument("--cycles", choices=("on", "off"), default=None,
                     help="refute merges that leave a short cycle open (bridge.agents.cycles.REFUTE_MERGES)")
+    ap.add_argument("--reread", choices=("on", "off"), default=None,
+                    help="re-read one law before a trace split (bridge.agents.explore.REREAD, kind M1o)")
     args = ap.parse_args(argv)
     if args.stored:
         return print_stored(args.stored)
@@ -104,14 +106,16 @@ def main(argv: list[str] | None = None) -> int:
     os.makedirs(args.out, exist_ok=True)
     world = load(args.world)
     with open(os.path.join(args.out, "explore.log"), "w") as log:
-        run = explore_world(world, seed=0, max_travels=args.max_travels, count=False, cap=1000, out=log)
+        run = explore_world(world, seed=0, max_travels=args.max_travels, count=False, cap=1000, out=log,
+                            reread=None if args.reread is None else args.reread == "on")
     topo = run.results[-1].map
     rows = visit_rows(run, world)
     mark_missed(rows)
     score = truth_score(topo, truth_counts(world), [r["true"] for r in rows])
     summary = {"world": args.world, "places": topo.num_places, "true_places": score["num_places"],
                "correct": score["correct"], "unique": run.results[-1].unique, "splits": run.cuts,
-               "stopped": run.stopped, "visits": len(rows)}
+               "stopped": run.stopped, "visits": len(rows),
+               "misperceived": [m.atom() for m in topo.misperceived]}
     with open(os.path.join(args.out, "visits.json"), "w") as f:
         json.dump({"summary": summary, "visits": rows}, f, indent=0)
     print(json.dumps(summary))

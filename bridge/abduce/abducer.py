@@ -173,6 +173,7 @@ class IncrementalAbducer:
         self.visits: list[int] = []
         self.cuts: set[int] = set()
         self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
+        self.laws_open: set[int] = set()   # visits named mp_open (M1o, misperception.lp)
         self.externals: dict[clingo.Symbol, bool] = {}  # values set by assign, kept on rebuilds
         self.last: Result | None = None
         #: Literals every later solve and count must agree with (online: the
@@ -210,7 +211,7 @@ class IncrementalAbducer:
         self._history.append(obs)
         self._decoder.add(obs)
         part = f"obs_{v}"
-        self._ctl.add(part, [], obs.to_text())
+        self._ctl.add(part, [], obs.to_text() + (f"mp_open({v}).\n" if v in self.laws_open else ""))
         self._ground([(part, []), ("step", [clingo.Number(v)])])
         self.visits.append(v)
         if not solve:
@@ -226,6 +227,19 @@ class IncrementalAbducer:
             raise ValueError(f"visit {visit} has not been added")
         self.cuts.add(visit)
         return self._rebuild("rebuilt after cut", visit)
+
+    def open_laws(self, visits: set[int]) -> Result:
+        """Name exactly ``visits`` ``mp_open``: their control laws may be
+        judged misread (misperception.lp, kind M1o; ``mp_laws=1`` is set
+        from the first such call on).
+        The facts are ground with each visit's step, so, as :meth:`cut`,
+        this rebuilds the Control once (nothing when the set is unchanged)."""
+        if set(visits) == self.laws_open:
+            return self.last if self.last is not None else self.preferred()
+        if visits and not self.consts.get("mp_laws"):
+            self._consts = {**self.consts, "mp_laws": 1}   # from now on (main's program before)
+        self.laws_open = set(visits)
+        return self._rebuild("rebuilt with open laws", self.visits[-1])
 
     def repair_appearance(self) -> Result:
         """When hard appearance (A9) leaves no map: drop the fewest
@@ -258,6 +272,7 @@ class IncrementalAbducer:
         fresh = IncrementalAbducer(self._consts, self._threads)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
+        fresh.laws_open = set(self.laws_open)
         for obs in history:
             fresh.add_visit(obs, solve=False)
         for atom, value in self.externals.items():

@@ -18,6 +18,7 @@ import clingo
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import DEFAULT_CAP
 from bridge.abduce.progress import step_line
+from bridge.abduce.reread import reread_laws
 from bridge.abduce.settle import Settle, hold, hold_around, observe, release
 from bridge.abduce.topomap import Result
 from bridge.facts.schema import Observations
@@ -39,7 +40,8 @@ class OnlineRun:
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
                      cap: int, out: TextIO | None,
                      so_far: Observations | None = None,
-                     settle: Settle | None = None) -> tuple[Result, Observations, bool]:
+                     settle: Settle | None = None,
+                     reread: bool = False) -> tuple[Result, Observations, bool]:
     """Add one visit to the online abducer; when no map explains it, first
     drop the fewest looks_different facts that allow one
     (:meth:`IncrementalAbducer.repair_appearance`; the dropped facts of
@@ -50,8 +52,10 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     never with misperception on). Counts the candidate maps when ``count``
     and prints the progress line. With ``settle``, the visits it settles
     keep their choices (bridge.abduce.settle), released when no map explains
-    the visit under them. Returns the result, the visit's facts as kept,
-    and whether the trace was split."""
+    the visit under them. With ``reread`` (the one-robot explorer, with
+    ``mp_laws=1``), before a split the latest visits' laws may be judged
+    misread (:func:`bridge.abduce.reread.reread_laws`, kind M1o). Returns
+    the result, the visit's facts as kept, and whether the trace was split."""
     v = part.visits()[0]
     if settle is not None:
         hold(settle, abducer)
@@ -63,6 +67,8 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         result = _open_passes_settled(abducer, v, settle, out)
     for back in range(min(REVISIT_BACK, len(abducer.visits))):
         result = open_for_revisit(abducer, abducer.visits[-1 - back], result, out)
+    if result.map is None and part.travels and reread:
+        result = reread_laws(abducer, v, out)
     if result.map is None and part.travels:
         if out:
             print(f"visit {v}: no map explains it; splitting the trace here "

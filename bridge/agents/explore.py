@@ -206,11 +206,20 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
     return topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
 
 
+#: Whether the one-robot explorer, when no map explains a visit, first lets
+#: the abducer judge one control law of its latest visits misread (kind M1o,
+#: :mod:`bridge.abduce.reread`) and splits the trace only when that fails
+#: (issue 13, session 11). Off without misperception's full kinds only.
+REREAD = False
+
+
 def explorer_consts(appearance: str = "off", misperception: bool = False,
                     noise: SimNoise | None = None) -> dict[str, int] | None:
     """The abducer constants of one robot's exploration (None: the
     encoding's defaults): appearance's (A9), misperception's, and with
-    :data:`positions.POSITIONS` the visit positions' P1 for ``noise``'s odometry."""
+    :data:`positions.POSITIONS` the visit positions' P1 for ``noise``'s odometry.
+    (A re-read adds M1o's ``mp_laws`` only when it opens a law, so a run
+    that never needs one grounds main's program.)"""
     consts = dict(appearance_consts(appearance) or {})
     if misperception:
         consts["misperception"] = 1
@@ -222,15 +231,18 @@ def explorer_consts(appearance: str = "off", misperception: bool = False,
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
-                  noise: SimNoise | None = None, misperception: bool = False) -> Exploration:
+                  noise: SimNoise | None = None, misperception: bool = False,
+                  reread: bool | None = None) -> Exploration:
     """Explore ``world`` (a sim World) until the preferred map has nothing left.
     ``appearance``: "off" (laser only), or "hard" / "soft": a panorama at each
     visit, "looks the same" a constraint or a preference (A9). ``stop``, asked
     after each visit, returns why to stop early (a signal; ``interrupted`` is
     set), or "". ``noise``: the simulated robot's noise (default: landed).
-    ``misperception``: the abducer may judge observations wrong (asp/misperception.lp)."""
+    ``misperception``: the abducer may judge observations wrong (asp/misperception.lp).
+    ``reread`` (None: :data:`REREAD`): before a trace split, re-read one law (M1o)."""
     agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if appearance_consts(appearance) else None
+    reread = REREAD if reread is None else reread
     consts = explorer_consts(appearance, misperception, noise)
     abducer = IncrementalAbducer(consts)
     run = Exploration(robot=agent.robot, consts=consts)
@@ -249,12 +261,14 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
-                                                so_far=run.obs)
+                                                so_far=run.obs, reread=reread and not misperception)
         if cycles.REFUTE_MERGES:
             result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
                                                {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
             run.cuts.append(v)
+        if abducer.laws_open:
+            run.consts = abducer.consts      # mp_laws=1 since the first re-read (M1o)
         run.obs.extend(facts)
         run.add_result(result)
         topo = result.map

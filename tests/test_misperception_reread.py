@@ -1,0 +1,127 @@
+"""Kind M1o (asp/misperception.lp, switch ``mp_laws``): control laws misread
+at the visits named ``mp_open`` only, the one-robot explorer's re-read before
+a trace split (bridge/abduce/reread.py; issue 13).
+
+Each case is one no map explains as read. On the command line (``python -m
+clingo asp/ssh.lp FACTS.lp``) the kind bites only with ``-c mp_laws=1`` and
+the misreading visit named ``mp_open``; on the library path the online
+driver names the visits itself and splits only when one misread law does not
+explain them (a kidnapped robot is still split off). With the switch off, or
+on with no visit named, every answer is the SPEC's.
+"""
+from __future__ import annotations
+
+import io
+
+import pytest
+from asp_cases import visit
+from test_misperception import BRANCH, CASES, LPM_EXAMPLES, clingo_json, optimal_answers, places_in
+
+from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.online import add_visit_online
+from bridge.abduce.program import ASP_DIR
+from bridge.abduce.topomap import Misperceived
+from bridge.facts.schema import parse_file, parse_text
+from bridge.report.mapjson import map_json
+
+BLOCK = (ASP_DIR / "examples" / "around_block.lp").read_text()
+LAW = CASES["law"].facts   # visit 2 reads the dead end's way out `leftwall` (M1)
+
+# Visit 2 reads both of the dead end's laws wrong (midline, deadend as
+# leftwall, none; each within its class, M1): two misread laws are no
+# misreading but another place, for the online driver.
+TWICE = LAW.replace("dstate(2,0,leftwall). dstate(2,1,deadend).", "dstate(2,0,leftwall). dstate(2,1,none).")
+
+
+def _items(answers: list[list[str]]) -> list[list[str]]:
+    return [[a for a in answer if a.startswith("misperceived(")] for answer in answers]
+
+
+def _optimal(facts: str, *args: str) -> list[list[str]]:
+    return optimal_answers(clingo_json(facts, "--opt-mode=optN", "-n", "0", *args))
+
+
+# ----------------------------------------------------------------- command line
+
+@pytest.mark.parametrize("facts, opened, item, places", [
+    (LAW, 2, "misperceived(2,law(0))", {0: 0, 1: 1, 2: 0, 3: 1}),
+    (BRANCH, 3, "misperceived(3,branch(0))", {0: 0, 1: 1, 2: 0, 3: 1}),
+])
+def test_m1o_bites_on_the_command_line_at_the_named_visit_only(facts, opened, item, places) -> None:
+    named = facts + f"mp_open({opened}).\n"
+    assert clingo_json(facts, "-c", "mp_laws=1")["Models"]["Number"] == 0     # nothing named
+    assert clingo_json(named)["Models"]["Number"] == 0                        # switch off
+    assert clingo_json(facts + "mp_open(0).\n", "-c", "mp_laws=1")["Models"]["Number"] == 0
+    on = _optimal(named, "-c", "mp_laws=1")
+    assert _items(on) == [[item]]
+    assert places_in(on[0]) == places
+
+
+def test_m1o_counts_each_misread_law_and_stays_off_with_misperception_on() -> None:
+    on = _optimal(TWICE + "mp_open(2).\n", "-c", "mp_laws=1")
+    assert _items(on) == [["misperceived(2,law(0))", "misperceived(2,law(1))"]]
+    # with misperception=1 the block is inert: M1o's items come from M1 itself
+    full = _optimal(LAW + "mp_open(2).\n", "-c", "mp_laws=1", "-c", "misperception=1")
+    assert _items(full) == [["misperceived(2,law(0))"]]
+
+
+@pytest.mark.parametrize("example", LPM_EXAMPLES)
+def test_switch_on_without_named_visits_keeps_every_answer(example: str) -> None:
+    facts = (ASP_DIR / "examples" / f"{example}.lp").read_text()
+    assert _optimal(facts, "-c", "mp_laws=1") == _optimal(facts)
+    obs = parse_file(str(ASP_DIR / "examples" / f"{example}.lp"))
+    off, on = solve(obs, count=True), solve(obs, count=True, consts={"mp_laws": 1})
+    assert (on.map, on.optimal, on.candidates, on.cost) == (off.map, off.optimal, off.candidates, off.cost)
+
+
+# ----------------------------------------------------------------- library path
+
+def _online(facts: str, reread: bool) -> tuple[IncrementalAbducer, list[int], object, str]:
+    obs = parse_text(facts)
+    abducer, out, splits, result = IncrementalAbducer(), io.StringIO(), [], None
+    for v in obs.visits():
+        result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=100,
+                                            out=out, reread=reread)
+        if split:
+            splits.append(v)
+    return abducer, splits, result, out.getvalue()
+
+
+def test_online_reread_judges_the_law_instead_of_splitting() -> None:
+    _, splits, off, _ = _online(LAW, reread=False)
+    assert splits == [2] and off.map.num_places == 4
+    abducer, splits, on, log = _online(LAW, reread=True)
+    assert splits == [] and on.map.misperceived == (Misperceived(2, "law", 0),)
+    assert on.map.place_of == CASES["law"].place_of and on.unique and on.candidates == 1
+    assert abducer.laws_open == {2} and abducer.consts == {"mp_laws": 1}
+    assert "re-read as misread control law(s): visit 2 law(0)" in log
+    assert map_json(on, visits=4, travels=3)["misperceived"] == [{"visit": 2, "kind": "law", "dstate": 0}]
+
+
+def test_online_reread_blames_the_misreading_visit_not_the_one_back() -> None:
+    # Around the block (asp/examples/around_block.lp) with the second visit
+    # of corner 0 (visit 4) reading a wall `none` (M1 within the terminal
+    # class): as read it is a new place, and so is visit 5; the turn back
+    # to it (visit 6, reading the wall right) leaves no map. Visit 6 alone
+    # could be judged (at visit 4's false place: 6 places); opening the
+    # latest visits at once judges visit 4 and closes the loop (4 places).
+    facts = (BLOCK.replace("dstate(4,0,deadend).", "dstate(4,0,none).")
+             + "travel(5,2,0). travel_length(5,2000).\n"
+             + visit(6, ["deadend", "midline", "midline", "deadend"], [(0, 2), (1, 3)], [180, 90, 0, 270]))
+    _, splits, off, _ = _online(facts, reread=False)
+    assert splits == [6]
+    abducer, splits, on, _ = _online(facts, reread=True)
+    assert splits == [] and on.unique
+    assert on.map.misperceived == (Misperceived(4, "law", 0),)
+    assert on.map.place_of == {0: 0, 1: 1, 2: 2, 3: 3, 4: 0, 5: 1, 6: 0}
+    assert abducer.laws_open == {4}
+
+
+@pytest.mark.parametrize("facts", [(ASP_DIR / "examples" / "inconsistent.lp").read_text(), TWICE],
+                         ids=["other-star-size", "two-laws"])
+def test_a_kidnapped_robot_is_still_split_off(facts: str) -> None:
+    # inconsistent.lp: the robot is moved to a crossing (4 dstates where the
+    # dead end has 2); TWICE: a place that differs in two laws.
+    abducer, splits, on, log = _online(facts, reread=True)
+    assert splits == [2] and on.map is not None and on.map.misperceived == ()
+    assert abducer.laws_open == set() and "splitting the trace" in log
