@@ -48,7 +48,8 @@ def run_explore(args: argparse.Namespace) -> int:
         with StopRequest() as stop:
             run = explore_world(world, seed=args.seed, max_travels=args.max_travels,
                                 cap=args.count_cap, appearance=appearance, stop=stop.reason, out=out,
-                                noise=noise, misperception=getattr(args, "misperception", "off") == "on")
+                                noise=noise, misperception=getattr(args, "misperception", "off") == "on",
+                                reread=_reread(args))
     except ExploreError as exc:
         print(f"exploration failed at the start: {exc}", file=sys.stderr)
         return 1
@@ -133,5 +134,15 @@ def register(sub) -> None:
     p.add_argument("--misperception", choices=["on", "off"], default="off",
                    help="let the abducer judge observations wrong (asp/misperception.lp); "
                         "one robot, laser mode")
+    p.add_argument("--reread", choices=["on", "off"], default=None,
+                   help="one robot: before splitting the trace, let the abducer judge one control law of "
+                        "the latest visits misread (kind M1o; default: bridge.agents.explore.REREAD, off)")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)
+
+
+def _reread(args: argparse.Namespace) -> bool | None:
+    """``--reread`` as explore_world takes it (None: the explorer's default)."""
+    value = getattr(args, "reread", None)
+    return None if value is None else value == "on"
+
