@@ -21,8 +21,12 @@ from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.online import add_visit_online
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
+from bridge.agents import cycles
+from bridge.agents.explore import explore_world
 from bridge.facts.schema import parse_file, parse_text
 from bridge.report.mapjson import map_json
+from bridge.report.truth import truth_counts, truth_score, visit_true_places
+from sim.worlds import load
 
 BLOCK = (ASP_DIR / "examples" / "around_block.lp").read_text()
 LAW = CASES["law"].facts   # visit 2 reads the dead end's way out `leftwall` (M1)
@@ -125,3 +129,21 @@ def test_a_kidnapped_robot_is_still_split_off(facts: str) -> None:
     abducer, splits, on, log = _online(facts, reread=True)
     assert splits == [2] and on.map is not None and on.map.misperceived == ()
     assert abducer.laws_open == set() and "splitting the trace" in log
+
+
+# ----------------------------------------------------------------- explorer
+
+@pytest.mark.slow
+def test_develop_office_re_reads_the_misread_corridor_instead_of_splitting(monkeypatch) -> None:
+    # Develop random-office:5:3003 with session 10's refuting on: at visit 39
+    # no map explains the visits as read (visit 37 read its south corridor
+    # `none`; session 10: a split there, 45 places for 22 at the travel cap).
+    # Re-read, visit 37's law is judged misread and the run ends with the true
+    # map (measured: 44 visits, 22 places, unique). About 7 min at load 6.
+    monkeypatch.setattr(cycles, "REFUTE_MERGES", True)
+    world = load("random-office:5:3003")
+    run = explore_world(world, seed=0, max_travels=150, count=False, out=None, reread=True)
+    topo = run.results[-1].map
+    assert run.cuts == [] and topo.misperceived == (Misperceived(37, "branch", 1),)
+    true_of = visit_true_places(world, [v.true_xy for v in run.visits])
+    assert truth_score(topo, truth_counts(world), true_of)["correct"] is True
