@@ -228,6 +228,12 @@ def explorer_consts(appearance: str = "off", misperception: bool = False,
     return consts or None
 
 
+def _rereads(reread: bool | None, misperception: bool) -> bool:
+    """Whether the explorer re-reads a law before a split: ``reread``
+    (None: :data:`REREAD`), never with misperception's full kinds on."""
+    return (REREAD if reread is None else reread) and not misperception
+
+
 def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = True,
                   cap: int = 100_000, out: TextIO | None = sys.stdout,
                   appearance: str = "off", stop: Callable[[], str] | None = None,
@@ -242,7 +248,6 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     ``reread`` (None: :data:`REREAD`): before a trace split, re-read one law (M1o)."""
     agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if appearance_consts(appearance) else None
-    reread = REREAD if reread is None else reread
     consts = explorer_consts(appearance, misperception, noise)
     abducer = IncrementalAbducer(consts)
     run = Exploration(robot=agent.robot, consts=consts)
@@ -261,14 +266,13 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
                                       len(agent.robot.trajectory) - 1, list(agent.buffer)))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
-                                                so_far=run.obs, reread=reread and not misperception)
+                                                so_far=run.obs, reread=_rereads(reread, misperception))
         if cycles.REFUTE_MERGES:
             result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
                                                {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
             run.cuts.append(v)
-        if abducer.laws_open:
-            run.consts = abducer.consts      # mp_laws=1 since the first re-read (M1o)
+        run.consts = abducer.consts if abducer.laws_open else run.consts   # mp_laws=1 once re-read (M1o)
         run.obs.extend(facts)
         run.add_result(result)
         topo = result.map
