@@ -112,7 +112,7 @@ def test_online_reread_blames_the_misreading_visit_not_the_one_back() -> None:
     facts = (BLOCK.replace("dstate(4,0,deadend).", "dstate(4,0,none).")
              + "travel(5,2,0). travel_length(5,2000).\n"
              + visit(6, ["deadend", "midline", "midline", "deadend"], [(0, 2), (1, 3)], [180, 90, 0, 270]))
-    _, splits, off, _ = _online(facts, reread=False)
+    _, splits, _, _ = _online(facts, reread=False)
     assert splits == [6]
     abducer, splits, on, _ = _online(facts, reread=True)
     assert splits == [] and on.unique

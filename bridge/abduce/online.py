@@ -52,9 +52,8 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
     never with misperception on). Counts the candidate maps when ``count``
     and prints the progress line. With ``settle``, the visits it settles
     keep their choices (bridge.abduce.settle), released when no map explains
-    the visit under them. With ``reread`` (the one-robot explorer, with
-    ``mp_laws=1``), before a split the latest visits' laws may be judged
-    misread (:func:`bridge.abduce.reread.reread_laws`, kind M1o). Returns
+    the visit under them. With ``reread`` (the one-robot explorer), before
+    a split the latest visits' laws may be judged misread (:func:`bridge.abduce.reread.reread_laws`, kind M1o). Returns
     the result, the visit's facts as kept, and whether the trace was split."""
     v = part.visits()[0]
     if settle is not None:

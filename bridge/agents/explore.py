@@ -209,7 +209,8 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
 #: Whether the one-robot explorer, when no map explains a visit, first lets
 #: the abducer judge one control law of its latest visits misread (kind M1o,
 #: :mod:`bridge.abduce.reread`) and splits the trace only when that fails
-#: (issue 13, session 11). With misperception on it is not used (M1 and M1b are on everywhere then).
+#: (issue 13, session 11). Not used with misperception on (M1 and M1b are
+#: then on everywhere).
 REREAD = True
 
 
