@@ -32,6 +32,7 @@ asserts nothing and prints what it measures::
     python benchmarks/bench_abducer.py --aliased               # aliased-office explored, counts on/off
     python benchmarks/bench_abducer.py --cases office8 --office-seed 7   # a held-out office
     python benchmarks/bench_abducer.py --cases office14 --paths library --threads 2   # clasp portfolio
+    python benchmarks/bench_abducer.py --cases office14 --paths online --search bb   # before session 11
 """
 from __future__ import annotations
 
@@ -51,7 +52,7 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.abduce.abducer import IncrementalAbducer, _solve_preferred  # noqa: E402
+from bridge.abduce.abducer import ONLINE_SEARCH, IncrementalAbducer, _solve_preferred  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
 from bridge.agents.explore import explore_world  # noqa: E402
@@ -68,6 +69,10 @@ CASES = [f"office{n}" for n in OFFICES] + [f"corridor{m}" for m in CORRIDORS]
 PATHS = ("cli", "library", "online")
 #: A simulated exploration whose counting the issue measured (21 identical junctions).
 ALIASED = "aliased-office"
+#: ``--search``: clasp's search on the library and online paths (one thread):
+#: "default" what each path uses, "bb" model-guided descent (clasp's default,
+#: both paths before session 11), "usc" the online abducer's core-guided search.
+SEARCHES = {"bb": ("--opt-strategy=bb",), "usc": ONLINE_SEARCH}
 
 
 class Case(NamedTuple):
@@ -116,10 +121,10 @@ def _cpu(who: int = resource.RUSAGE_SELF) -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _work_library(case: Case, threads: int = 1) -> dict:
+def _work_library(case: Case, threads: int = 1, search: str = "default") -> dict:
     cpu = _cpu()
     start = time.perf_counter()
-    ctl = make_control(None, threads=threads)
+    ctl = make_control(None, SEARCHES.get(search, ()), threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], case.run.obs.to_text())
     ctl.ground([("base", [])])
@@ -134,8 +139,9 @@ def _work_library(case: Case, threads: int = 1) -> dict:
             "true": m is not None and _is_true(m.place_of, m.num_segments, case)}
 
 
-def _work_online(case: Case, threads: int = 1) -> dict:
-    abducer = IncrementalAbducer(threads=threads)
+def _work_online(case: Case, threads: int = 1, search: str = "default") -> dict:
+    abducer = (IncrementalAbducer(threads=threads) if search == "default"
+               else IncrementalAbducer(threads=threads, search=SEARCHES[search]))
     obs = case.run.obs
     result = None
     for v in obs.visits():
@@ -180,14 +186,15 @@ def _work_explore(world_name: str, count: bool) -> dict:
             "final_count": counts[-1] if counts else None, "capped": any(run.capped)}
 
 
-def _worker(path: str, name: str, office_seed: int | None, threads: int = 1) -> int:
+def _worker(path: str, name: str, office_seed: int | None, threads: int = 1,
+            search: str = "default") -> int:
     if path in ("explore", "explore-nocount"):
         print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
         return 0
     case = make_case(name, office_seed)
     if path in ("library", "online"):
         work = {"library": _work_library, "online": _work_online}[path]
-        print("result", json.dumps(work(case, threads)), flush=True)
+        print("result", json.dumps(work(case, threads, search)), flush=True)
         return 0
     print("result", json.dumps(_work_cli(case)), flush=True)
     return 0
@@ -204,7 +211,7 @@ class Measured(NamedTuple):
 
 
 def measure(path: str, name: str, timeout: float, memory_gb: float,
-            office_seed: int | None = None, threads: int = 1) -> Measured:
+            office_seed: int | None = None, threads: int = 1, search: str = "default") -> Measured:
     """Run one worker in a child; its wall time and peak RSS (the cli path's
     clingo runs in the worker's own child, which wait4 includes)."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", path, "--cases", name]
@@ -212,6 +219,8 @@ def measure(path: str, name: str, timeout: float, memory_gb: float,
         cmd += ["--office-seed", str(office_seed)]
     if threads > 1:
         cmd += ["--threads", str(threads)]
+    if search != "default":
+        cmd += ["--search", search]
 
     def limit() -> None:
         cap = int(memory_gb * 2**30)
@@ -273,11 +282,13 @@ def main(argv: list[str] | None = None) -> int:
                         help="every office with seed S instead of its own (held-out offices)")
     parser.add_argument("--threads", type=int, default=1, metavar="N",
                         help="the library and online paths with N clasp threads (a portfolio, make_control)")
+    parser.add_argument("--search", choices=("default", *SEARCHES), default="default",
+                        help="clasp's search on the library and online paths (SEARCHES)")
     parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
-        return _worker(args.worker, args.cases[0], args.office_seed, args.threads)
+        return _worker(args.worker, args.cases[0], args.office_seed, args.threads, args.search)
     if ALIASED in args.cases and not args.worker:
         parser.error(f"{ALIASED} is measured with --aliased")
     if args.aliased:
@@ -297,7 +308,8 @@ def main(argv: list[str] | None = None) -> int:
         visits = len(make_case(name, args.office_seed).run.place_of)
         print(f"# {name}: {visits} visits", flush=True)
         for path in args.paths:
-            m = measure(path, name, args.timeout, args.memory_gb, args.office_seed, args.threads)
+            m = measure(path, name, args.timeout, args.memory_gb, args.office_seed, args.threads,
+                        args.search)
             print(_row(name, path, m), flush=True)
     return 0
 

@@ -77,14 +77,14 @@ def add_bound(ctl: clingo.Control, levels: dict[int, Literals], cost: list[int])
     return guard
 
 
-def solve_step(ctl: clingo.Control, assumptions: list[int]) -> tuple[float, float, list[int] | None, int, str]:
+def solve_step(ctl: clingo.Control, assumptions: list[int]) -> tuple[float, float, float, list[int] | None, int, str]:
     """One step's solve: CPU s in all, CPU s at the last model not yet proven
-    optimal, the optimum's cost, the optimal models seen (at most 2), and a
+    optimal, CPU s at the first optimal model (the optimum proven), the optimum's cost, the optimal models seen (at most 2), and a
     digest of the first optimal map."""
     ctl.configuration.solve.opt_mode = "optN"
     ctl.configuration.solve.models = 0
     start = time.process_time()
-    last, cost, seen, digest = start, None, 0, ""
+    last, cost, seen, digest, first = start, None, 0, "", start
     with ctl.solve(yield_=True, assumptions=assumptions) as handle:
         for model in handle:
             if not model.optimality_proven:
@@ -92,12 +92,13 @@ def solve_step(ctl: clingo.Control, assumptions: list[int]) -> tuple[float, floa
                 continue
             seen += 1
             if seen == 1:
+                first = time.process_time()
                 cost = list(model.cost)
                 atoms = sorted(str(s) for s in model.symbols(shown=True) if s.name == "at_place")
                 digest = hashlib.md5(" ".join(atoms).encode()).hexdigest()[:8]
             if seen >= 2:
                 break
-    return time.process_time() - start, last - start, cost, seen, digest
+    return time.process_time() - start, last - start, first - start, cost, seen, digest
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -106,10 +107,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--office-seed", type=int, metavar="S")
     parser.add_argument("--cpu", type=float, default=120.0, help="stop after this many CPU seconds")
     parser.add_argument("--bound", action="store_true", help="the previous optimum as a lower bound")
+    parser.add_argument("--opt-strategy", metavar="S", help="clasp's --opt-strategy for every step (usc,oll ...)")
+    parser.add_argument("--clasp", nargs="*", default=[], metavar="OPT=VALUE",
+                        help="clasp options for every step, as configuration.solver keys (opt_usc_shrink=bin)")
     args = parser.parse_args(argv)
     obs = make_case(args.case, args.office_seed).run.obs
     abducer = IncrementalAbducer()
     ctl = abducer._ctl
+    if args.opt_strategy:
+        ctl.configuration.solver.opt_strategy = args.opt_strategy
+    for item in args.clasp:
+        key, _, value = item.partition("=")
+        setattr(ctl.configuration.solver, key, value)
     observer = MinimizeObserver()
     ctl.register_observer(observer)   # base is ground already and has no minimize literal
     previous: tuple[dict[int, Literals], list[int]] | None = None
@@ -117,14 +126,14 @@ def main(argv: list[str] | None = None) -> int:
     for v in obs.visits():
         abducer.add_visit(obs.for_visit(v), solve=False)
         guard = add_bound(ctl, *previous) if args.bound and previous else None
-        total, found, cost, seen, digest = solve_step(ctl, [guard] if guard else [])
+        total, found, proven, cost, seen, digest = solve_step(ctl, [guard] if guard else [])
         if guard:
             with ctl.backend() as backend:
                 backend.add_external(guard, clingo.TruthValue.Release)
         if cost is not None:
             previous = ({p: list(l) for p, l in observer.levels.items()}, cost)
         steps.append(total)
-        print(f"step {v} cpu {total:.3f} last-model-at {found:.3f} cost {cost} optimal {seen} map {digest}",
+        print(f"step {v} cpu {total:.3f} last-model-at {found:.3f} proven-at {proven:.3f} cost {cost} optimal {seen} map {digest}",
               flush=True)
         if time.process_time() - began > args.cpu:
             break

@@ -146,6 +146,17 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 CLEANUP_GROWTH = 0.1
 
 
+#: clasp's search of the online abducer's solves (one thread): core-guided
+#: optimisation (``usc``: lower bounds raised by unsatisfiable cores) with
+#: core shrinking. Every online step's slow part is the proof that no map
+#: is better (its optimum is found early); model-guided descent (clasp's
+#: default ``bb``) proves it by refuting one cost after another, the cores
+#: prove it far sooner. Single-threaded, so deterministic; it changes no
+#: cost, uniqueness or count, and among equally good maps the one reported
+#: may be another than ``bb`` reports (docs/results/issue12-session11.md).
+ONLINE_SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
+
+
 class IncrementalAbducer:
     """Online abduction: add one visit (with the travel arriving at it) at a
     time and get the preferred map after each, on one clingo.Control that
@@ -156,14 +167,17 @@ class IncrementalAbducer:
     :meth:`cut` (a kidnapping), which rebuilds the Control once.
     """
 
-    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1) -> None:
+    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
+                 search: tuple[str, ...] = ONLINE_SEARCH) -> None:
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
+        self._search = search     # clasp options of one thread (ignored with threads > 1)
         self._history: list[Observations] = []
         # A5 as a walk from each step's segment and A2 by pairs of
         # observations: the chain labels and node bits of the single-shot
         # encoding change with every segment (topology.lp, causal.lp).
-        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1}, threads=threads)
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1},
+                                 extra_args=search if threads == 1 else (), threads=threads)
         self._ctl.enable_cleanup = False
         self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
@@ -255,7 +269,7 @@ class IncrementalAbducer:
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
-        fresh = IncrementalAbducer(self._consts, self._threads)
+        fresh = IncrementalAbducer(self._consts, self._threads, self._search)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
         for obs in history:
