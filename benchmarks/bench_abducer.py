@@ -52,7 +52,7 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.abduce.abducer import ONLINE_SEARCH, IncrementalAbducer, _solve_preferred  # noqa: E402
+from bridge.abduce.abducer import SEARCH, IncrementalAbducer, _solve_preferred  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
 from bridge.agents.explore import explore_world  # noqa: E402
@@ -70,9 +70,9 @@ PATHS = ("cli", "library", "online")
 #: A simulated exploration whose counting the issue measured (21 identical junctions).
 ALIASED = "aliased-office"
 #: ``--search``: clasp's search on the library and online paths (one thread):
-#: "default" what each path uses, "bb" model-guided descent (clasp's default,
-#: both paths before session 11), "usc" the online abducer's core-guided search.
-SEARCHES = {"bb": ("--opt-strategy=bb",), "usc": ONLINE_SEARCH}
+#: "default" the abducer's own (SEARCH), "bb" model-guided descent (clasp's
+#: default, both paths before session 11), "usc" core-guided (SEARCH).
+SEARCHES = {"bb": ("--opt-strategy=bb",), "usc": SEARCH}
 
 
 class Case(NamedTuple):
@@ -124,7 +124,7 @@ def _cpu(who: int = resource.RUSAGE_SELF) -> float:
 def _work_library(case: Case, threads: int = 1, search: str = "default") -> dict:
     cpu = _cpu()
     start = time.perf_counter()
-    ctl = make_control(None, SEARCHES.get(search, ()), threads=threads)
+    ctl = make_control(None, SEARCHES.get(search, SEARCH) if threads == 1 else (), threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], case.run.obs.to_text())
     ctl.ground([("base", [])])

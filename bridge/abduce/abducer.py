@@ -118,13 +118,29 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
     return n, False
 
 
+#: clasp's search of the abducer's solves, single-shot and online (one
+#: thread): core-guided optimisation (``usc``: lower bounds raised by
+#: unsatisfiable cores) with core shrinking. The slow part of a solve is the
+#: proof that no map is better (the optimum is found early); model-guided
+#: descent (clasp's default ``bb``) proves it by refuting one cost after
+#: another, the cores far sooner: online on the 14x14 office the slowest of
+#: the first 195 steps 0.5 s CPU instead of 79 s; single-shot 10x10 offices
+#: 1.8x less CPU, and the 14x14 office's places proven in one thread.
+#: Single-threaded, so deterministic; it changes no cost, uniqueness or
+#: count, but among equally good maps the one reported may be another than
+#: ``bb`` reports (docs/results/issue12-session11.md).
+SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
+
+
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
-          consts: dict[str, int] | None = None, threads: int = 1) -> Result:
+          consts: dict[str, int] | None = None, threads: int = 1,
+          search: tuple[str, ...] = SEARCH) -> Result:
     """Single-shot: ground all visits at once, find the preferred map, and
     count the candidate maps when ``count``. ``threads`` > 1 solves with
     clasp's threads in a portfolio (:func:`make_control`: the same costs,
-    uniqueness and count; among equally good maps not deterministic)."""
-    ctl = make_control(consts, threads=threads)
+    uniqueness and count; among equally good maps not deterministic).
+    ``search``: clasp's options of one thread (:data:`SEARCH`)."""
+    ctl = make_control(consts, search if threads == 1 else (), threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], obs.to_text())
     ctl.ground([("base", [])])
@@ -146,15 +162,6 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 CLEANUP_GROWTH = 0.1
 
 
-#: clasp's search of the online abducer's solves (one thread): core-guided
-#: optimisation (``usc``: lower bounds raised by unsatisfiable cores) with
-#: core shrinking. Every online step's slow part is the proof that no map
-#: is better (its optimum is found early); model-guided descent (clasp's
-#: default ``bb``) proves it by refuting one cost after another, the cores
-#: prove it far sooner. Single-threaded, so deterministic; it changes no
-#: cost, uniqueness or count, and among equally good maps the one reported
-#: may be another than ``bb`` reports (docs/results/issue12-session11.md).
-ONLINE_SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
 
 
 class IncrementalAbducer:
@@ -168,7 +175,7 @@ class IncrementalAbducer:
     """
 
     def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
-                 search: tuple[str, ...] = ONLINE_SEARCH) -> None:
+                 search: tuple[str, ...] = SEARCH) -> None:
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
         self._search = search     # clasp options of one thread (ignored with threads > 1)
