@@ -6,9 +6,14 @@ corridors, which cost the comfort-band offices.
 bridge sweep --worlds``; one robot, LPM mode, robot seed 0, the landed noise,
 150 travels) with the named settings of :data:`bridge.agents.seeing.WIDE_SETTINGS`
 switched on (``--wide none``: none) and, with ``--follower``, the law
-follower's wide fallback (``sim.control.WIDE_LAWS``); the runs go one after
+follower's wide fallback (``sim.control.WIDE_LAWS``); ``--where-none off``
+switches off the corner rule asked where the robot must find a place and
+the usual rules see none (``seeing.TURNS_WHERE_NONE``, on by default since
+session 11: ``off`` is the exploration before it); the runs go one after
 the other in this process (the settings are module switches, so no Dask
-workers), the table to ``DIR/ablate.csv`` (a row as each run ends).
+workers), the table to ``DIR/ablate.csv`` (a row as each run ends; column
+``where_none_asked``: how often the run asked the rules for where no place
+is seen, 0 when it is the same run with ``--where-none off``).
 
 ``--explore WORLD``: one exploration with the same settings through
 ``python -m bridge explore`` (map, world and LPM pictures into ``DIR``), to
@@ -31,6 +36,18 @@ from bridge.sweep.table import COLUMNS, to_csv
 from bridge.sweep.tasks import expand, expand_worlds
 
 
+#: How many times the current run asked the rules for where no place is seen
+#: (``seeing.turn_star_config``): 0 means the run is the run without them.
+ASKED = [0]
+_WHERE_NONE = seeing.turn_star_config
+
+
+def _counted_where_none():
+    """``seeing.turn_star_config``, counted in :data:`ASKED`."""
+    ASKED[0] += 1
+    return _WHERE_NONE()
+
+
 def switch(names: str, follower: bool) -> frozenset[str]:
     """Switch the named settings on (``none``: none); the set switched on."""
     wanted = frozenset(n.strip() for n in names.split(",") if n.strip() and n.strip() != "none")
@@ -46,6 +63,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--wide", default="none", help="comma list of " + ", ".join(seeing.WIDE_SETTINGS))
     ap.add_argument("--follower", action="store_true", help="the law follower's wide fallback")
+    ap.add_argument("--where-none", choices=("on", "off"), default="on",
+                    help="the corner rule where no place is seen at the start or a wall (seeing.TURNS_WHERE_NONE)")
     ap.add_argument("--worlds", default=None)
     ap.add_argument("--explore", default=None, help="one world, with pictures")
     ap.add_argument("--max-travels", type=int, default=150)
@@ -53,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         on = switch(args.wide, args.follower)
+        seeing.TURNS_WHERE_NONE = args.where_none == "on"
         worlds = expand_worlds(args.worlds) if args.worlds else []
     except ValueError as exc:
         print(f"input error: {exc}", file=sys.stderr)
@@ -63,18 +83,21 @@ def main(argv: list[str] | None = None) -> int:
     if not worlds:
         print("input error: --worlds or --explore is needed", file=sys.stderr)
         return 2
-    label = ",".join(sorted(on)) + ("+follower" if args.follower else "") or "none"
+    seeing.turn_star_config = _counted_where_none
+    label = (",".join(sorted(on)) + ("+follower" if args.follower else "") or "none") \
+        + ("" if seeing.TURNS_WHERE_NONE else " (where-none off)")
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "ablate.csv")
-    columns = ("wide",) + COLUMNS + ("wall_s",)
+    columns = ("wide",) + COLUMNS + ("wall_s", "where_none_asked")
     with open(path, "w", encoding="utf-8") as handle:
         handle.write(to_csv([], columns))
 
     def keep(row: dict) -> None:
+        asked, ASKED[0] = ASKED[0], 0
         with open(path, "a", encoding="utf-8") as handle:
-            handle.write(to_csv([{**row, "wide": label}], columns).split("\n", 1)[1])
+            handle.write(to_csv([{**row, "wide": label, "where_none_asked": asked}], columns).split("\n", 1)[1])
         print(f"{label:30s} {row['world']:26s} {row.get('places', '-')}/{row.get('true_places', '-')} "
-              f"correct {row.get('correct', '-')} splits {row.get('splits', '-')} {row['wall_s']:.0f}s: "
+              f"correct {row.get('correct', '-')} splits {row.get('splits', '-')} asked {asked} {row['wall_s']:.0f}s: "
               f"{str(row.get('status', ''))[:90]}", flush=True)
 
     tasks = expand(worlds, [0], [("default", 0.0)], [1], ["lpm"])

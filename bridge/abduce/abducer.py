@@ -118,13 +118,29 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
     return n, False
 
 
+#: clasp's search of the abducer's solves, single-shot and online (one
+#: thread): core-guided optimisation (``usc``: lower bounds raised by
+#: unsatisfiable cores) with core shrinking. The slow part of a solve is the
+#: proof that no map is better (the optimum is found early); model-guided
+#: descent (clasp's default ``bb``) proves it by refuting one cost after
+#: another, the cores far sooner: online on the 14x14 office the slowest of
+#: the first 195 steps 0.5 s CPU instead of 79 s; single-shot 10x10 offices
+#: 1.8x less CPU, and the 14x14 office's places proven in one thread.
+#: Single-threaded, so deterministic; it changes no cost, uniqueness or
+#: count, but among equally good maps the one reported may be another than
+#: ``bb`` reports (docs/results/issue12-session11.md).
+SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
+
+
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
-          consts: dict[str, int] | None = None, threads: int = 1) -> Result:
+          consts: dict[str, int] | None = None, threads: int = 1,
+          search: tuple[str, ...] = SEARCH) -> Result:
     """Single-shot: ground all visits at once, find the preferred map, and
     count the candidate maps when ``count``. ``threads`` > 1 solves with
     clasp's threads in a portfolio (:func:`make_control`: the same costs,
-    uniqueness and count; among equally good maps not deterministic)."""
-    ctl = make_control(consts, threads=threads)
+    uniqueness and count; among equally good maps not deterministic).
+    ``search``: clasp's options of one thread (:data:`SEARCH`)."""
+    ctl = make_control(consts, search if threads == 1 else (), threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], obs.to_text())
     ctl.ground([("base", [])])
@@ -146,6 +162,8 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 CLEANUP_GROWTH = 0.1
 
 
+
+
 class IncrementalAbducer:
     """Online abduction: add one visit (with the travel arriving at it) at a
     time and get the preferred map after each, on one clingo.Control that
@@ -156,14 +174,17 @@ class IncrementalAbducer:
     :meth:`cut` (a kidnapping), which rebuilds the Control once.
     """
 
-    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1) -> None:
+    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
+                 search: tuple[str, ...] = SEARCH) -> None:
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
+        self._search = search     # clasp options of one thread (ignored with threads > 1)
         self._history: list[Observations] = []
         # A5 as a walk from each step's segment and A2 by pairs of
         # observations: the chain labels and node bits of the single-shot
         # encoding change with every segment (topology.lp, causal.lp).
-        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1}, threads=threads)
+        self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1},
+                                 extra_args=search if threads == 1 else (), threads=threads)
         self._ctl.enable_cleanup = False
         self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
@@ -173,6 +194,7 @@ class IncrementalAbducer:
         self.visits: list[int] = []
         self.cuts: set[int] = set()
         self.dropped: set[tuple[int, int]] = set()   # looks_different pairs dropped by repair
+        self.laws_open: set[int] = set()   # visits named mp_open (M1o, misperception.lp)
         self.externals: dict[clingo.Symbol, bool] = {}  # values set by assign, kept on rebuilds
         self.last: Result | None = None
         #: Literals every later solve and count must agree with (online: the
@@ -210,7 +232,7 @@ class IncrementalAbducer:
         self._history.append(obs)
         self._decoder.add(obs)
         part = f"obs_{v}"
-        self._ctl.add(part, [], obs.to_text())
+        self._ctl.add(part, [], obs.to_text() + (f"mp_open({v}).\n" if v in self.laws_open else ""))
         self._ground([(part, []), ("step", [clingo.Number(v)])])
         self.visits.append(v)
         if not solve:
@@ -226,6 +248,19 @@ class IncrementalAbducer:
             raise ValueError(f"visit {visit} has not been added")
         self.cuts.add(visit)
         return self._rebuild("rebuilt after cut", visit)
+
+    def open_laws(self, visits: set[int]) -> Result:
+        """Name exactly ``visits`` ``mp_open``: their control laws may be
+        judged misread (misperception.lp, kind M1o; ``mp_laws=1`` is set
+        from the first such call on).
+        The facts are ground with each visit's step, so, as :meth:`cut`,
+        this rebuilds the Control once (nothing when the set is unchanged)."""
+        if set(visits) == self.laws_open:
+            return self.last if self.last is not None else self.preferred()
+        if visits and not self.consts.get("mp_laws"):
+            self._consts = {**self.consts, "mp_laws": 1}   # from now on (main's program before)
+        self.laws_open = set(visits)
+        return self._rebuild("rebuilt with open laws", self.visits[-1])
 
     def repair_appearance(self) -> Result:
         """When hard appearance (A9) leaves no map: drop the fewest
@@ -255,9 +290,10 @@ class IncrementalAbducer:
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
-        fresh = IncrementalAbducer(self._consts, self._threads)
+        fresh = IncrementalAbducer(self._consts, self._threads, self._search)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
+        fresh.laws_open = set(self.laws_open)
         for obs in history:
             fresh.add_visit(obs, solve=False)
         for atom, value in self.externals.items():
