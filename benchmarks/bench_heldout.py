@@ -94,6 +94,7 @@ SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_
 
 #: How a run ended, in a few words, from the start of its status line.
 ENDINGS = (("the preferred map has no travelable", "done"),
+           ("the abducer did not finish the solve", "stopped: the solve limit (conflicts)"),
            ("may have missed a revisit", "stopped: the map may have missed a revisit"),
            ("may have merged two places", "stopped: a short cycle of the map does not close"),
            ("the preferred map is not unique", "stopped: not unique, no travel tells the maps apart"),

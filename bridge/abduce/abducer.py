@@ -47,13 +47,17 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumpt
     tie-break on, uniqueness is judged on the levels above it
     (:func:`_tied_above`): the tie-break picks the map, it does not make it
     the only one. ``assumptions``: literals every model must agree with
-    (the settled past online, bridge.abduce.settle)."""
+    (the settled past online, bridge.abduce.settle). When the Control's
+    conflict limit (clasp's solve-limit, :class:`IncrementalAbducer`'s
+    ``conflicts``) stops the search first, the result says so
+    (:func:`_limited`)."""
     ctl.configuration.solve.opt_mode = "optN"
     ctl.configuration.solve.models = 0
     optimal: list[TopoMap] = []
     cost: tuple[int, ...] = ()
     priority: tuple[int, ...] = ()
     chosen: frozenset[clingo.Symbol] = frozenset()
+    best = None                    # the latest model not proven optimal: (shown, cost, priority)
     with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         for model in handle:
             if model.optimality_proven:
@@ -63,29 +67,54 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumpt
                 chosen = chosen or frozenset(s for s in shown if s.name in CHOICE_NAMES)
                 if len(optimal) >= 2:
                     break
+            else:
+                best = (model.symbols(shown=True), tuple(model.cost), tuple(model.priority))
+        else:
+            if not handle.get().exhausted:
+                return _limited(decoder, optimal, best, cost, priority, chosen)
     if not optimal:
         return Result(map=None)
     if TIEBREAK_PRIORITY in priority:
-        optimal = optimal[:1] + _tied_above(ctl, decoder, optimal[0], cost, priority, assumptions)
+        tied, finished = _tied_above(ctl, decoder, optimal[0], cost, priority, assumptions)
+        if not finished:
+            return _limited(decoder, optimal, best, cost, priority, chosen)
+        optimal = optimal[:1] + tied
     return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=cost,
                   priority=priority, chosen=chosen)
 
 
+def _limited(decoder: Decoder, optimal: list[TopoMap], best, cost: tuple[int, ...],
+             priority: tuple[int, ...], chosen: frozenset) -> Result:
+    """A solve the conflict limit stopped: the map proven optimal when there
+    is one (its uniqueness not known), else the best model found so far (not
+    proven preferred), else none; never unique, ``limited`` set."""
+    if optimal:
+        return Result(map=optimal[0], optimal=optimal[:1], cost=cost, priority=priority,
+                      chosen=chosen, limited=True)
+    if best is None:
+        return Result(map=None, limited=True)
+    shown, cost, priority = best
+    return Result(map=decoder.decode(shown), optimal=[], cost=cost, priority=priority,
+                  chosen=frozenset(s for s in shown if s.name in CHOICE_NAMES), limited=True)
+
+
 def _tied_above(ctl: clingo.Control, decoder: Decoder, preferred: TopoMap,
                 cost: tuple[int, ...], priority: tuple[int, ...],
-                assumptions: Assumptions = ()) -> list[TopoMap]:
+                assumptions: Assumptions = ()) -> tuple[list[TopoMap], bool]:
     """A second model with ``preferred``'s costs at every level above P7's
     tie-break (opt-mode enum bounded by them: the lower level is left free),
     as a map, or none: what the preference alone cannot tell apart, counted
-    in models as without the tie-break."""
+    in models as without the tie-break. And whether the search finished
+    (False: the conflict limit stopped it before a second model)."""
     above = [str(c) for c, p in zip(cost, priority) if p > TIEBREAK_PRIORITY]
     ctl.configuration.solve.opt_mode = "enum," + ",".join(above) if above else "ignore"
     ctl.configuration.solve.models = 2
     with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         found = [decoder.decode(model.symbols(shown=True)) for model in handle]
+        finished = len(found) >= 2 or handle.get().exhausted
     if len(found) < 2:
-        return []
-    return [found[1] if found[0] == preferred else found[0]]
+        return [], finished
+    return [found[1] if found[0] == preferred else found[0]], True
 
 
 #: The priority of misperceptions in asp/misperception.lp (above everything).
@@ -106,7 +135,8 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
     misperception on, ``bound`` is the preferred map's misperception cost:
     then the candidates are the maps that explain the facts with no more
     misperceptions than that (on facts some map explains as read, exactly
-    the SPEC's candidate maps)."""
+    the SPEC's candidate maps). A count the Control's conflict limit
+    stopped is a lower bound, said as capped."""
     ctl.configuration.solve.opt_mode = "ignore" if bound is None else f"enum,{bound}"
     ctl.configuration.solve.models = cap + 1
     n = 0
@@ -115,7 +145,8 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
             n += 1
             if n > cap:
                 return cap, True
-    return n, False
+        finished = handle.get().exhausted
+    return n, not finished      # a count the conflict limit stopped is a lower bound: capped
 
 
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
@@ -154,17 +185,26 @@ class IncrementalAbducer:
     ``ground_log`` records every ground call (part names and arguments), so a
     test can check that no part is ever ground twice. The one exception is
     :meth:`cut` (a kidnapping), which rebuilds the Control once.
+
+    ``conflicts``: each solve and count stops after that many conflicts
+    (clasp's solve-limit: deterministic, unlike a wall-clock timeout); a
+    solve it stops returns a ``limited`` Result. None (the default): no
+    limit. With a limit, :attr:`most_conflicts` is the most one solve took.
     """
 
-    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1) -> None:
+    def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
+                 conflicts: int | None = None) -> None:
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
+        self._conflicts = conflicts
         self._history: list[Observations] = []
         # A5 as a walk from each step's segment and A2 by pairs of
         # observations: the chain labels and node bits of the single-shot
         # encoding change with every segment (topology.lp, causal.lp).
         self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1}, threads=threads)
         self._ctl.enable_cleanup = False
+        if conflicts is not None:   # every solve and count stops after this many conflicts
+            self._ctl.configuration.solve.solve_limit = str(conflicts)
         self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
@@ -178,6 +218,7 @@ class IncrementalAbducer:
         #: Literals every later solve and count must agree with (online: the
         #: settled past, bridge.abduce.settle); [] = none.
         self.assumptions: Assumptions = []
+        self.most_conflicts = 0   # the most conflicts of one solve (kept only with a limit)
 
     @property
     def consts(self) -> dict[str, int]:
@@ -255,9 +296,10 @@ class IncrementalAbducer:
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
-        fresh = IncrementalAbducer(self._consts, self._threads)
+        fresh = IncrementalAbducer(self._consts, self._threads, self._conflicts)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
+        fresh.most_conflicts = self.most_conflicts
         for obs in history:
             fresh.add_visit(obs, solve=False)
         for atom, value in self.externals.items():
@@ -286,8 +328,16 @@ class IncrementalAbducer:
         """clasp's optimisation strategy for the next solves ("bb", "usc", ...)."""
         self._ctl.configuration.solver.opt_strategy = strategy
 
+    @property
+    def conflict_limit(self) -> int | None:
+        """The conflicts one solve may take (None: no limit)."""
+        return self._conflicts
+
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder, self.assumptions)
+        if self._conflicts is not None:
+            conflicts = int(self._ctl.statistics["solving"]["solvers"]["conflicts"])
+            self.most_conflicts = max(self.most_conflicts, conflicts)
         return self.last
 
     def preferred_if(self, name: str, rules: str) -> Result:

@@ -57,34 +57,46 @@ def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: 
         hold(settle, abducer)
     result = add_visit_closed(abducer, part)
     split = False
-    if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
-        result, part = _repair_appearance(abducer, part, so_far, out)
-    if result.map is None:
-        result = _open_passes_settled(abducer, v, settle, out)
-    for back in range(min(REVISIT_BACK, len(abducer.visits))):
-        result = open_for_revisit(abducer, abducer.visits[-1 - back], result, out)
-    if result.map is None and part.travels:
-        if out:
-            print(f"visit {v}: no map explains it; splitting the trace here "
-                  f"(the robot was moved without notice)", file=out)
-        result = abducer.cut(v)
-        part = dataclasses.replace(part, travels=[], lengths=[])
-        split = True
+    if not result.limited:     # a solve the conflict limit stopped is no proof that no map exists
+        result, part, split = _explain(abducer, result, part, so_far, settle, out)
     if settle is not None:
         observe(settle, result, abducer.visits)
     _count(abducer, result, count, cap)
     if out:
         topo = result.map
         if topo is None:
-            step_line(out, f"step {v:3d}: no map explains the observations")
+            step_line(out, f"step {v:3d}: " + ("the solve stopped at the conflict limit, no map found"
+                                               if result.limited else "no map explains the observations"))
         else:
             more = "+" if result.capped else ""
+            more += ", the solve stopped at the conflict limit" if result.limited else ""
             wrong = f", {len(topo.misperceived)} misperceived" if topo.misperceived else ""
             wrong += f", settled to visit {settle.upto}" if settle is not None and settle.upto >= 0 else ""
             step_line(out, f"step {v:3d}: {topo.num_places} places, {topo.num_paths} paths, "
                            f"{topo.num_segments} segments{wrong}, candidates {result.candidates}{more}"
-                           + ("" if result.unique else " (preferred map not unique)"))
+                           + ("" if result.unique or result.limited else " (preferred map not unique)"))
     return result, part, split
+
+
+def _explain(abducer: IncrementalAbducer, result: Result, part: Observations, so_far: Observations | None,
+             settle: Settle | None, out: TextIO | None) -> tuple[Result, Observations, bool]:
+    """What :func:`add_visit_online` does after the first solve of visit
+    ``part``: appearance repair, M7's passes, the revisit search, and the
+    trace split when still no map explains it (the result, the visit's facts
+    as kept, and whether the trace was split)."""
+    v = part.visits()[0]
+    if result.map is None and (part.looks_different or (so_far is not None and so_far.looks_different)):
+        result, part = _repair_appearance(abducer, part, so_far, out)
+    if result.map is None:
+        result = _open_passes_settled(abducer, v, settle, out)
+    for back in range(min(REVISIT_BACK, len(abducer.visits))):
+        result = open_for_revisit(abducer, abducer.visits[-1 - back], result, out)
+    if result.map is None and part.travels and not result.limited:
+        if out:
+            print(f"visit {v}: no map explains it; splitting the trace here "
+                  f"(the robot was moved without notice)", file=out)
+        return abducer.cut(v), dataclasses.replace(part, travels=[], lengths=[]), True
+    return result, part, False
 
 
 def _repair_appearance(abducer: IncrementalAbducer, part: Observations, so_far: Observations | None,

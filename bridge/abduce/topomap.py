@@ -163,6 +163,10 @@ class Result:
     capped: bool = False
     #: The true choice atoms of the preferred model (abducer.CHOICE_NAMES).
     chosen: frozenset = field(default_factory=frozenset, compare=False, repr=False)
+    #: The Control's conflict limit stopped the search before it finished
+    #: (IncrementalAbducer ``conflicts``): ``map`` is then the map proven
+    #: optimal, its uniqueness unknown, or the best found, not proven preferred.
+    limited: bool = False
 
     @property
     def satisfiable(self) -> bool:

@@ -27,7 +27,7 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents import cycles, positions
+from bridge.agents import cycles, positions, solvelimit
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
     STOP_AMBIGUOUS_BUDGET,
@@ -79,6 +79,7 @@ class Exploration:
     cuts: list[int] = field(default_factory=list)    # visits where the trace was split
     telling: int = 0                                  # travels driven to tell optimal maps apart
     consts: dict[str, int] | None = None              # the abducer's constants beyond the defaults
+    most_conflicts: int = 0                           # the most conflicts one solve took (solvelimit)
 
     @property
     def unreachable(self) -> bool:
@@ -206,6 +207,16 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
     return topo.visit_dstate(v, plan[0]) if plan is not None else _arrival_dstate(facts, v)
 
 
+def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int) -> bool:
+    """Whether the conflict limit stopped visit ``v``'s solve (then
+    ``run.stopped`` says so: :mod:`bridge.agents.solvelimit`); keeps the most
+    conflicts one solve took so far."""
+    run.most_conflicts = abducer.most_conflicts
+    if result.limited:
+        run.stopped = solvelimit.solve_limit_reason(v, result, abducer.conflict_limit)
+    return result.limited
+
+
 def explorer_consts(appearance: str = "off", misperception: bool = False,
                     noise: SimNoise | None = None) -> dict[str, int] | None:
     """The abducer constants of one robot's exploration (None: the
@@ -232,7 +243,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
     agent = SimRobotAgent(world, seed, noise)
     eyes = Eyes(world, seed) if appearance_consts(appearance) else None
     consts = explorer_consts(appearance, misperception, noise)
-    abducer = IncrementalAbducer(consts)
+    abducer = IncrementalAbducer(consts, conflicts=solvelimit.SOLVE_CONFLICTS)
     run = Exploration(robot=agent.robot, consts=consts)
     if eyes is not None:
         run.appearance_scores = eyes.tracker.scores
@@ -257,6 +268,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
             run.cuts.append(v)
         run.obs.extend(facts)
         run.add_result(result)
+        if _solve_stopped(run, abducer, result, v):
+            break
         topo = result.map
         if topo is None:
             run.stopped = f"no map explains visit {v}"

@@ -39,11 +39,9 @@ and the **action** between two steps (SPEC section 3):
   scans it took at the place centre while turning and leaves along the
   corridor of that star nearest the planned heading (:func:`aim`); without
   this the robot ran into the round atrium's wall on ACES.
-* **Counting**: after each travel and the turns at the place it reached (the
-  rows of the seed's table, as ``bridge.synthetic.viewmeasure.measure``), the candidate maps
-  of the view facts so far are counted with ``asp/views.lp``
-  (:func:`bridge.abduce.views.solve_views`, ``v_display=0``), stopping at the
-  cap.
+* **Counting**: after each travel and the turns at the place it reached (the seed's
+  rows, as ``bridge.synthetic.viewmeasure.measure``), the view facts' candidate maps are
+  counted (``asp/views.lp``, :func:`bridge.abduce.views.solve_views`, ``v_display=0``) up to the cap.
 
 map.json in this mode (SPEC section 6 keys): ``places`` are the classes of
 steps of the preferred map, ``id`` the first step, ``visits`` the first steps
@@ -70,6 +68,7 @@ from typing import Any, Callable, NamedTuple, TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.views import solve_views
+from bridge.agents import solvelimit
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
 from bridge.agents.navigation import STOP_DONE, next_departure, no_departure_reason
@@ -278,7 +277,7 @@ class _ClassicExplorer:
         self.agent = SimRobotAgent(world, seed, noise)
         self.camera = Camera(world, seed=seed) if views == "camera" else None
         self.camera_view = ""
-        self.abducer = IncrementalAbducer()
+        self.abducer = IncrementalAbducer(conflicts=solvelimit.SOLVE_CONFLICTS)
         self.steer = Exploration(robot=self.agent.robot)
         self.run = ViewsExploration(steering=self.steer)
         self.left: tuple[int, int, float] | None = None
@@ -315,8 +314,9 @@ class _ClassicExplorer:
         """The dstate of visit ``v`` to leave along, as the steering map picks
         it; None (with the stop reason) when the exploration ends here."""
         topo = result.map
-        if topo is None:
-            self.run.stopped = f"the steering (LPM) map explains no map at visit {v}"
+        if topo is None or result.limited:
+            self.run.stopped = (solvelimit.solve_limit_reason(v, result, self.abducer.conflict_limit)
+                                if result.limited else f"the steering (LPM) map explains no map at visit {v}")
             return None
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:

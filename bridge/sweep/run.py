@@ -64,12 +64,13 @@ def _one(world, task: Task, max_travels: int, cap: int) -> dict:
                         out=None, noise=task.noise)
     result = run.results[-1] if run.results else None
     if result is None or result.map is None:
-        return {"status": run.stopped or "no map"}
+        return {"status": run.stopped or "no map", "most_conflicts": run.most_conflicts}
     topo = result.map
     score = truth_score(topo, truth_counts(world), visit_true_places(world, [v.true_xy for v in run.visits]))
-    return _row(score, (topo.num_places, topo.num_paths, topo.num_segments), unique=result.unique,
-                splits=len(run.cuts), stopped=run.stopped, unreachable=run.unreachable,
-                visits=len(run.visits), travels=len(run.obs.travels), sim_time=run.robot.time)
+    row = _row(score, (topo.num_places, topo.num_paths, topo.num_segments), unique=result.unique,
+               splits=len(run.cuts), stopped=run.stopped, unreachable=run.unreachable,
+               visits=len(run.visits), travels=len(run.obs.travels), sim_time=run.robot.time)
+    return row | {"most_conflicts": run.most_conflicts}
 
 
 def _team(world, task: Task, max_travels: int, cap: int) -> dict:

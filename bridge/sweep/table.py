@@ -22,7 +22,9 @@ COLUMNS = ("task", "world", "seed", "robots", "mode", "knob", "level",
            "places", "paths", "segments", "true_places", "true_paths", "true_segments",
            "correct", "sizes_true", "unique", "unique_wrong", "silent_wrong", "splits",
            "unreachable", "done", "visits", "travels", "sim_time_s", "status")
-TIMING_COLUMNS = ("task", "world", "seed", "robots", "mode", "knob", "level", "wall_s")
+#: ``most_conflicts``: the most conflicts one solve of the run took (one robot;
+#: bridge.agents.solvelimit bounds it): deterministic, but not a score.
+TIMING_COLUMNS = ("task", "world", "seed", "robots", "mode", "knob", "level", "wall_s", "most_conflicts")
 
 
 def _cell(value) -> str:

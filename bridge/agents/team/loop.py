@@ -20,6 +20,7 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
+from bridge.agents import solvelimit
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
@@ -82,9 +83,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
                  noise: SimNoise | None = None, kidnap_same_size: bool = False) -> TeamRun:
     """Explore ``world`` with ``robots`` robots sharing one abducer.
 
-    ``kidnap=(robot, n)``: that robot is moved without notice once, on its
-    first arrival after at least ``n`` of its travels along a known segment.
-    ``max_travels`` bounds the travels of the whole team.
+    ``kidnap=(robot, n)``: that robot is moved without notice once, on its first arrival
+    after at least ``n`` of its travels along a known segment; ``max_travels``: the team's.
 
     ``verify``: when the map has no unexplored dstate, go on until every
     segment of the map has been travelled by robots of two different traces
@@ -107,8 +107,9 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         now, arrival = team.next_arrival()
         result = team.make_visit(arrival, now)
         topo = result.map
-        if topo is None:
-            run.stopped = f"no map explains visit {team.visits - 1}"
+        if topo is None or result.limited:
+            run.stopped = (solvelimit.solve_limit_reason(team.visits - 1, result, team.abducer.conflict_limit)
+                           if result.limited else f"no map explains visit {team.visits - 1}")
             break
         run.interrupted = interruption(stop, team.visits - 1)
         if run.interrupted:
@@ -166,7 +167,7 @@ class Team:
         self._order = 0
         for r, p in enumerate(places):
             self._launch(r, p)
-        self.abducer = IncrementalAbducer(consts)
+        self.abducer = IncrementalAbducer(consts, conflicts=solvelimit.SOLVE_CONFLICTS)
         self.run.abducer = self.abducer
         self.visits = 0
         self.travels = 0
