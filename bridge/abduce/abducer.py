@@ -204,6 +204,8 @@ class IncrementalAbducer:
         self._ctl = make_control({**(consts or {}), "a5_walk": 1, "a2_pairs": 1}, threads=threads)
         self._ctl.enable_cleanup = False
         if conflicts is not None:   # every solve and count stops after this many conflicts
+            if not 0 <= conflicts < 2**32:
+                raise ValueError(f"conflicts: a solve limit from 0 to 2**32 - 1, got {conflicts}")
             self._ctl.configuration.solve.solve_limit = str(conflicts)
         self._cleaned_at = 0   # ground atoms at the last cleanup
         load_program(self._ctl, online=True, extra=SHOW)
