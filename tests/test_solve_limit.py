@@ -17,6 +17,8 @@ from bridge.abduce.online import add_visit_online
 from bridge.agents import solvelimit
 from bridge.agents.explore import explore_world
 from bridge.agents.solvelimit import STOP_SOLVE_LIMIT, solve_limit_reason
+from bridge.agents.team.loop import explore_team
+from bridge.agents.views import explore_views_world
 from bridge.synthetic.acesgrid import aces_grid
 from bridge.synthetic.graphrun import route_facts
 from bridge.sweep.run import run_task
@@ -74,3 +76,11 @@ def test_the_explorer_stops_at_a_limited_solve_with_its_reason(monkeypatch: pyte
 def test_bench_heldout_counts_the_stop() -> None:
     assert ending(f"{STOP_SOLVE_LIMIT} 74 within 200000 conflicts (the solve limit): x") == \
         "stopped: the solve limit (conflicts)"
+
+
+def test_teams_and_the_views_mode_stop_the_same_way(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(solvelimit, "SOLVE_CONFLICTS", 0)
+    team = explore_team(load("tmaze"), 2, seed=0, max_travels=10, out=None)
+    assert team.stopped.startswith(f"{STOP_SOLVE_LIMIT} 0 within 0 conflicts") and team.cuts == []
+    views = explore_views_world(load("tmaze"), seed=0, max_travels=10, count=False, count_lpm=False, out=None)
+    assert views.stopped.startswith(f"{STOP_SOLVE_LIMIT} 0 within 0 conflicts")
