@@ -84,3 +84,8 @@ def test_teams_and_the_views_mode_stop_the_same_way(monkeypatch: pytest.MonkeyPa
     assert team.stopped.startswith(f"{STOP_SOLVE_LIMIT} 0 within 0 conflicts") and team.cuts == []
     views = explore_views_world(load("tmaze"), seed=0, max_travels=10, count=False, count_lpm=False, out=None)
     assert views.stopped.startswith(f"{STOP_SOLVE_LIMIT} 0 within 0 conflicts")
+
+
+def test_a_limit_clasp_cannot_take_is_refused() -> None:
+    with pytest.raises(ValueError, match="conflicts"):
+        IncrementalAbducer(conflicts=2**32)
