@@ -6,9 +6,10 @@ paths exists, then a second optimal model or the proof that there is none).
 That proof grows exponentially with the number of visits the map may put
 at alike places: on `random-office:6:12001` (a lattice of 4-way junctions
 all read ``midline`` on every arm, the map at 45 places for 33 after 74
-visits) one visit's solve went from 16 000 conflicts (1 s) to 540 000
-(31 s) and kept growing; the run had not finished after 2 h 30 min
-(docs/results/issue13-session11-hang.md).
+visits) one visit's solve went from 24 000 conflicts (1 s) to 540 000
+(31 s), and the next ones stayed at 230 000-330 000 (24-28 s): the map is
+found at once, the time goes to proving it optimal; the run had not
+finished after 2 h 30 min (docs/results/issue13-session11-hang.md).
 
 So the explorers (one robot, teams, views) give their abducer a conflict
 limit per solve (clasp's solve-limit, :class:`IncrementalAbducer`
@@ -26,8 +27,8 @@ from bridge.abduce.topomap import Result
 #: Conflicts one solve of an explorer's abducer may take. Chosen on develop
 #: runs: the most one solve took on the develop random offices is in
 #: docs/results/issue13-session11-hang.md (far below this); on
-#: `6:12001` the solves that blew up took 330 000-540 000 (20-30 s of CPU
-#: each, more with every visit).
+#: `6:12001` the solves that blew up took 228 000-540 000 (24-41 s of CPU
+#: each) and the healthy ones at most 24 000; develop solves at most 31.
 SOLVE_CONFLICTS = 200_000
 
 #: The start of the stop reason (bench_heldout's ENDINGS matches it).
