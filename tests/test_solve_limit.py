@@ -19,6 +19,8 @@ from bridge.agents.explore import explore_world
 from bridge.agents.solvelimit import STOP_SOLVE_LIMIT, solve_limit_reason
 from bridge.agents.team.loop import explore_team
 from bridge.agents.views import explore_views_world
+from bridge.report.mapjson import map_json
+from bridge.report.summary import summary_line
 from bridge.synthetic.acesgrid import aces_grid
 from bridge.synthetic.graphrun import route_facts
 from bridge.sweep.run import run_task
@@ -62,6 +64,10 @@ def test_a_solve_the_limit_stops_says_so_and_splits_no_trace() -> None:
     assert all(not r.limited for _, r, _ in steps[:-1])
     reason = solve_limit_reason(v, result, 2)
     assert reason.startswith(f"{STOP_SOLVE_LIMIT} 8 within 2 conflicts")
+    data = map_json(result, visits=9, travels=8)
+    assert data["solve_limited"] is True and "NOT proven" in summary_line(data)
+    free = map_json(_online(None)[8][1], visits=9, travels=8)
+    assert "solve_limited" not in free and "NOT proven" not in summary_line(free)
 
 
 def test_the_explorer_stops_at_a_limited_solve_with_its_reason(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -43,6 +43,8 @@ def map_json(result: Result, *, visits: int, travels: int,
     if visit_poses is not None:
         out["visit_poses"] = [[round(float(x), 3), round(float(y), 3), round(float(th), 4)]
                               for x, y, th in visit_poses]
+    if result.limited:      # SPEC-extensions E15: the solve stopped at the conflict limit
+        out["solve_limited"] = True
     out["misperceived"] = [m.to_json() for m in topo.misperceived]   # SPEC section 7
     out["trace_splits"] = list(trace_splits)
     out["truth"] = None

@@ -33,13 +33,15 @@ def misperceived_lines(topo: TopoMap) -> list[str]:
 
 def summary_line(data: dict[str, Any], verdict: str = "") -> str:
     """One line on a map.json dictionary: sizes, ``verdict`` (e.g. against the
-    truth), uniqueness and the candidate count (``+`` when the cap was hit),
+    truth), uniqueness (or that the solve stopped at the conflict limit,
+    SPEC-extensions E15) and the candidate count (``+`` when the cap was hit),
     after ``INTERRUPTED (why):`` when a signal stopped the run early."""
     count = data["candidates"]
     more = "+" if data.get("candidates_capped") else ""
     stopped = f"INTERRUPTED ({data['interrupted']}): " if data.get("interrupted") else ""
     return (f"{stopped}preferred map: {data['num_places']} places, {data['num_paths']} paths, "
             f"{data['num_segments']} segments{verdict}; "
-            + ("unique" if data["unique"] else "NOT unique: other maps are as simple")
+            + ("NOT proven: the solve stopped at the conflict limit" if data.get("solve_limited") else
+               "unique" if data["unique"] else "NOT unique: other maps are as simple")
             + ("; candidate maps not counted" if count is None else
                f"; {count}{more} candidate map{'' if count == 1 and not more else 's'}"))
