@@ -33,7 +33,7 @@ ROUTE = (1, 0, 3, 4, 1, 2, 5, 4, 3, 6, 7, 4, 5, 8, 7, 6, 3, 0, 1, 4, 7, 8, 5, 2,
 def _online(limit: int | None, out=None) -> list:
     """(visit, result, split) of each visit added online under ``limit``, up to the first limited one."""
     obs = route_facts(aces_grid(), ROUTE, drift_deg_per_travel=0.0)
-    abducer = IncrementalAbducer(conflicts=limit)
+    abducer = IncrementalAbducer(search=(), conflicts=limit)     # clasp's default search (bb), as measured
     steps = []
     for v in obs.visits():
         result, _, split = add_visit_online(abducer, obs.for_visit(v), count=True, cap=1000, out=out)

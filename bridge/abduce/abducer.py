@@ -47,10 +47,8 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumpt
     tie-break on, uniqueness is judged on the levels above it
     (:func:`_tied_above`): the tie-break picks the map, it does not make it
     the only one. ``assumptions``: literals every model must agree with
-    (the settled past online, bridge.abduce.settle). When the Control's
-    conflict limit (clasp's solve-limit, :class:`IncrementalAbducer`'s
-    ``conflicts``) stops the search first, the result says so
-    (:func:`_limited`)."""
+    (the settled past online, bridge.abduce.settle). A search the Control's
+    conflict limit stopped first is said by the result (:func:`_limited`)."""
     ctl.configuration.solve.opt_mode = "optN"
     ctl.configuration.solve.models = 0
     optimal: list[TopoMap] = []
@@ -85,14 +83,11 @@ def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumpt
 
 def _limited(decoder: Decoder, optimal: list[TopoMap], best, cost: tuple[int, ...],
              priority: tuple[int, ...], chosen: frozenset) -> Result:
-    """A solve the conflict limit stopped: the map proven optimal when there
-    is one (its uniqueness not known), else the best model found so far (not
-    proven preferred), else none; never unique, ``limited`` set."""
-    if optimal:
-        return Result(map=optimal[0], optimal=optimal[:1], cost=cost, priority=priority,
-                      chosen=chosen, limited=True)
-    if best is None:
-        return Result(map=None, limited=True)
+    """A solve the conflict limit stopped: the map proven optimal (uniqueness unknown), else
+    the best model found so far (not proven preferred), else none; never unique, ``limited``."""
+    if optimal or best is None:
+        return Result(map=optimal[0] if optimal else None, optimal=optimal[:1], cost=cost,
+                      priority=priority, chosen=chosen, limited=True)
     shown, cost, priority = best
     return Result(map=decoder.decode(shown), optimal=[], cost=cost, priority=priority,
                   chosen=frozenset(s for s in shown if s.name in CHOICE_NAMES), limited=True)
@@ -104,8 +99,7 @@ def _tied_above(ctl: clingo.Control, decoder: Decoder, preferred: TopoMap,
     """A second model with ``preferred``'s costs at every level above P7's
     tie-break (opt-mode enum bounded by them: the lower level is left free),
     as a map, or none: what the preference alone cannot tell apart, counted
-    in models as without the tie-break. And whether the search finished
-    (False: the conflict limit stopped it before a second model)."""
+    in models as without the tie-break; and False when the conflict limit stopped it first."""
     above = [str(c) for c, p in zip(cost, priority) if p > TIEBREAK_PRIORITY]
     ctl.configuration.solve.opt_mode = "enum," + ",".join(above) if above else "ignore"
     ctl.configuration.solve.models = 2
@@ -135,8 +129,7 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
     misperception on, ``bound`` is the preferred map's misperception cost:
     then the candidates are the maps that explain the facts with no more
     misperceptions than that (on facts some map explains as read, exactly
-    the SPEC's candidate maps). A count the Control's conflict limit
-    stopped is a lower bound, said as capped."""
+    the SPEC's candidate maps). A count the conflict limit stopped is capped."""
     ctl.configuration.solve.opt_mode = "ignore" if bound is None else f"enum,{bound}"
     ctl.configuration.solve.models = cap + 1
     n = 0
@@ -145,8 +138,7 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
             n += 1
             if n > cap:
                 return cap, True
-        finished = handle.get().exhausted
-    return n, not finished      # a count the conflict limit stopped is a lower bound: capped
+        return n, not handle.get().exhausted     # stopped by the conflict limit: a lower bound
 
 
 #: clasp's search of the abducer's solves, single-shot and online (one
@@ -204,10 +196,8 @@ class IncrementalAbducer:
     test can check that no part is ever ground twice. The one exception is
     :meth:`cut` (a kidnapping), which rebuilds the Control once.
 
-    ``conflicts``: each solve and count stops after that many conflicts
-    (clasp's solve-limit: deterministic, unlike a wall-clock timeout); a
-    solve it stops returns a ``limited`` Result. None (the default): no
-    limit. With a limit, :attr:`most_conflicts` is the most one solve took.
+    ``conflicts`` (None: no limit): each solve and count stops after that many conflicts
+    (clasp's solve-limit, deterministic): a ``limited`` Result; :attr:`most_conflicts`.
     """
 
     def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
@@ -373,8 +363,8 @@ class IncrementalAbducer:
     def preferred(self) -> Result:
         self.last = _solve_preferred(self._ctl, self._decoder, self.assumptions)
         if self._conflicts is not None:
-            conflicts = int(self._ctl.statistics["solving"]["solvers"]["conflicts"])
-            self.most_conflicts = max(self.most_conflicts, conflicts)
+            self.most_conflicts = max(self.most_conflicts,
+                                      int(self._ctl.statistics["solving"]["solvers"]["conflicts"]))
         return self.last
 
     def preferred_if(self, name: str, rules: str) -> Result:

@@ -208,13 +208,15 @@ def _choose_departure(result, v: int, facts, run: Exploration, max_travels: int,
 
 
 def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int) -> bool:
-    """Whether the conflict limit stopped visit ``v``'s solve (then
-    ``run.stopped`` says so: :mod:`bridge.agents.solvelimit`); keeps the most
-    conflicts one solve took so far."""
+    """Whether the run ends at visit ``v``'s solve (then ``run.stopped`` says
+    why): the conflict limit stopped it (:mod:`bridge.agents.solvelimit`), or
+    no map explains the visit. Keeps the most conflicts one solve took."""
     run.most_conflicts = abducer.most_conflicts
     if result.limited:
         run.stopped = solvelimit.solve_limit_reason(v, result, abducer.conflict_limit)
-    return result.limited
+    elif result.map is None:
+        run.stopped = f"no map explains visit {v}"
+    return result.limited or result.map is None
 
 
 #: Whether the one-robot explorer, when no map explains a visit, first lets
@@ -290,9 +292,6 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if _solve_stopped(run, abducer, result, v):
             break
         topo = result.map
-        if topo is None:
-            run.stopped = f"no map explains visit {v}"
-            break
         run.interrupted = interruption(stop, v)
         if run.interrupted:
             run.stopped = run.interrupted
