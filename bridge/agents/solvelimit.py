@@ -8,7 +8,8 @@ at alike places: on `random-office:6:12001` (a lattice of 4-way junctions
 all read ``midline`` on every arm, the map at 45 places for 33 after 74
 visits) one visit's solve went from 24 000 conflicts (1 s) to 540 000
 (31 s), and the next ones stayed at 230 000-330 000 (24-28 s): the map is
-found at once, the time goes to proving it optimal; the run had not
+found at once, the time goes to proving it optimal (clasp's ``bb``; main's
+``usc`` with core shrinking: 448 000 conflicts, 25 s); the run had not
 finished after 2 h 30 min (docs/results/issue13-session11-hang.md).
 
 So the explorers (one robot, teams, views) give their abducer a conflict
