@@ -151,7 +151,7 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
 #: 1.8x less CPU, and the 14x14 office's places proven in one thread.
 #: Single-threaded, so deterministic; it changes no cost, uniqueness or
 #: count, but among equally good maps the one reported may be another than
-#: ``bb`` reports (docs/results/issue12-session11.md).
+#: ``bb`` reports (docs/results/scale.md, "Issue 12, session 11").
 SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
 
 

@@ -10,7 +10,7 @@ visits) one visit's solve went from 24 000 conflicts (1 s) to 540 000
 (31 s), and the next ones stayed at 230 000-330 000 (24-28 s): the map is
 found at once, the time goes to proving it optimal (clasp's ``bb``; main's
 ``usc`` with core shrinking: 448 000 conflicts, 25 s); the run had not
-finished after 2 h 30 min (docs/results/issue13-session11-hang.md).
+finished after 2 h 30 min (docs/results/heldout-and-noise.md, "no exploration may hang").
 
 So the explorers (one robot, teams, views) give their abducer a conflict
 limit per solve (clasp's solve-limit, :class:`IncrementalAbducer`
@@ -27,7 +27,7 @@ from bridge.abduce.topomap import Result
 
 #: Conflicts one solve of an explorer's abducer may take. Chosen on develop
 #: runs: the most one solve took on the develop random offices is in
-#: docs/results/issue13-session11-hang.md (far below this); on
+#: docs/results/heldout-and-noise.md, "no exploration may hang" (far below this); on
 #: `6:12001` the solves that blew up took 228 000-540 000 (24-41 s of CPU
 #: each) and the healthy ones at most 24 000; develop solves at most 31.
 SOLVE_CONFLICTS = 200_000

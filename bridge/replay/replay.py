@@ -82,7 +82,7 @@ POSITION_CONSTS = {"pos_coincide": 1, "pos_pass_cost": 1, "pos_tiebreak": 1}
 
 
 #: What replay adds with misperception on: M1g, a bent star up to 60 degrees
-#: (asp/misperception.lp; docs/results/issue11-session11.md: inert on the four
+#: (asp/misperception.lp; docs/results/real-logs.md, "Issue 11, session 11": inert on the four
 #: shared logs with main's perception, it merges the revisits whose stars agree
 #: but for one arm when perception reads the route into the stars).
 MISPERCEPTION_CONSTS = {"mp_bend": 60}
