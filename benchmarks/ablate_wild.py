@@ -35,7 +35,6 @@ from bridge.sweep.run import run_task
 from bridge.sweep.table import COLUMNS, to_csv
 from bridge.sweep.tasks import expand, expand_worlds
 
-
 #: How many times the current run asked the rules for where no place is seen
 #: (``seeing.turn_star_config``): 0 means the run is the run without them.
 ASKED = [0]

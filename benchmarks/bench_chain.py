@@ -43,7 +43,7 @@ class Forcing:
     the literals that close them again as assumptions."""
 
     def __init__(self, abducer: IncrementalAbducer, pairs: list[tuple[int, int]]) -> None:
-        self.ctl = abducer._ctl
+        self.ctl = abducer.control
         rules = "".join(f"#external f({u},{t}).\n:- f({u},{t}), at_place({t},P,_), not at_place({u},P,_).\n"
                         f":- f({u},{t}), not at_place({t},_,_).\n" for u, t in pairs)
         self.ctl.add("force", [], rules)

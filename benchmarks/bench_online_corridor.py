@@ -46,7 +46,7 @@ class Step(NamedTuple):
 
 def _lp(abducer: IncrementalAbducer) -> tuple[int, int]:
     """Atoms and rules of the ground program so far (clingo's statistics)."""
-    lp = abducer._ctl.statistics["problem"]["lp"]
+    lp = abducer.control.statistics["problem"]["lp"]
     return int(lp["atoms"]), int(lp["rules"])
 
 

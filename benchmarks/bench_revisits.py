@@ -190,7 +190,7 @@ def optimum(abducer: IncrementalAbducer, guard: clingo.Symbol | None, held: bool
     """(cost above P7's tie-break, misperceived items) of the optimum on the
     abducer's Control, with ``guard`` (a forcing part's external) on; the
     settled past held when ``held``. (None, ()) when no map exists."""
-    ctl = abducer._ctl
+    ctl = abducer.control
     if guard is not None:
         ctl.assign_external(guard, True)
     ctl.configuration.solve.opt_mode = "opt"
@@ -228,8 +228,8 @@ def force_part(abducer: IncrementalAbducer, u: int, t: int,
     """Ground a guarded constraint putting visits u and t (and the pairs ``more``) at
     one place; its external."""
     name = f"why_{u}_{t}" + "".join(f"_{a}_{b}" for a, b in more)
-    abducer._ctl.add(name, [], f"#external {name}.\n" + merge_rules([(u, t), *more], name))
-    abducer._ctl.ground([(name, [])])
+    abducer.control.add(name, [], f"#external {name}.\n" + merge_rules([(u, t), *more], name))
+    abducer.control.ground([(name, [])])
     return clingo.Function(name)
 
 
@@ -281,13 +281,13 @@ def opened(abducer: IncrementalAbducer, visits: list[int] | None) -> list[int]:
     closed = set(_closed_travels(abducer))
     chosen = sorted(closed if visits is None else closed & set(visits))
     for t in chosen:
-        abducer._ctl.assign_external(_closed(t), False)
+        abducer.control.assign_external(_closed(t), False)
     return chosen
 
 
 def reclose(abducer: IncrementalAbducer, travels: list[int]) -> None:
     for t in travels:
-        abducer._ctl.assign_external(_closed(t), True)
+        abducer.control.assign_external(_closed(t), True)
 
 
 #: Single-shot ablations tried on a forced merge no map explains online: the

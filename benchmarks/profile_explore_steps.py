@@ -90,7 +90,7 @@ def replay(facts: str, visit: int, strategy: str) -> None:
         abducer.add_visit(obs.for_visit(v), solve=v < visit)
         if v == visit:
             break
-    ctl = abducer._ctl  # noqa: SLF001
+    ctl = abducer.control
     ctl.configuration.solve.opt_mode, ctl.configuration.solve.models = "optN", 0
     start, proven = time.process_time(), 0
     with ctl.solve(yield_=True) as handle:

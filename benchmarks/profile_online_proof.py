@@ -113,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     obs = make_case(args.case, args.office_seed).run.obs
     abducer = IncrementalAbducer()
-    ctl = abducer._ctl
+    ctl = abducer.control
     if args.opt_strategy:
         ctl.configuration.solver.opt_strategy = args.opt_strategy
     for item in args.clasp:

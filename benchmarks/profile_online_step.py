@@ -139,15 +139,15 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(f"visits before {args.step}: optimum {list(before.cost)} (places, paths)", flush=True)
     print(f"step {args.step}, as the online abducer solves it:", flush=True)
-    optimum = optimise(abducer._ctl, args.timeout)  # noqa: SLF001  (the abducer's own Control)
+    optimum = optimise(abducer.control, args.timeout)
     abducer, _ = _fed(obs, visits)
     print(f"step {args.step}, the proof of the places (no map with the places of step "
           f"{visits[-2]}), each way the visit can be:", flush=True)
-    proof_by_candidate(abducer._ctl, args.step, before.cost[0], args.timeout)  # noqa: SLF001
+    proof_by_candidate(abducer.control, args.step, before.cost[0], args.timeout)
     if len(optimum) == 2:
         abducer, _ = _fed(obs, visits)
         print(f"step {args.step}, the proof of the paths (places at the optimum):", flush=True)
-        paths_proof(abducer._ctl, optimum[0], optimum[1], args.timeout)  # noqa: SLF001
+        paths_proof(abducer.control, optimum[0], optimum[1], args.timeout)
     return 0
 
 

@@ -15,7 +15,7 @@ import pytest
 from bridge.abduce.abducer import solve
 from bridge.abduce.topomap import Result, Segment, TopoMap, path_classes
 from bridge.agents.disambiguate import STOP_AMBIGUOUS, ambiguity_departure, star_from, telling_departure
-from bridge.agents.explore import _stop_reason, explore_world
+from bridge.agents.explore import explore_world, stop_reason
 from bridge.agents.navigation import STOP_DONE, next_departure
 from bridge.facts.schema import Observations, parse_file
 from bridge.report.truth import partition_is_true, visit_true_places
@@ -89,9 +89,9 @@ def test_a_run_that_ends_ambiguous_says_so_never_done() -> None:
     """A corridor between two dead ends, fully explored: the old stop is
     "done"; not unique, the run says it is ambiguous instead."""
     a = _map({0: 0, 1: 1}, [Segment(0, 0, 1, 0), Segment(1, 0, 0, 0)], {0: END, 1: END})
-    assert _stop_reason(Result(map=a, unique=True, optimal=[a]), a) == STOP_DONE
+    assert stop_reason(Result(map=a, unique=True, optimal=[a]), a) == STOP_DONE
     result = Result(map=a, unique=False, optimal=[a, a])
-    reason = _stop_reason(result, a)
+    reason = stop_reason(result, a)
     assert reason == STOP_AMBIGUOUS and not reason.startswith(STOP_DONE)
 
 

@@ -21,7 +21,7 @@ from bridge.agents.cycles import (
     refute_open_merges,
     suspect_merges,
 )
-from bridge.agents.explore import _stop_reason
+from bridge.agents.explore import stop_reason
 from bridge.agents.navigation import STOP_DONE, no_departure_reason
 from bridge.facts.schema import parse_text
 
@@ -78,9 +78,9 @@ def test_a_complete_map_with_an_open_cycle_is_not_done(monkeypatch: pytest.Monke
     star = SimpleNamespace(dstates=())
     closed = [SimpleNamespace(visit=v, star=star, center=xy)
               for v, xy in enumerate([*SQUARE.values(), (0.5, -0.5), (20.5, -0.5)])]
-    assert _stop_reason(result, topo, closed, obs) == STOP_DONE
+    assert stop_reason(result, topo, closed, obs) == STOP_DONE
     opened = closed[:4] + [SimpleNamespace(visit=4, star=star, center=(0.0, 45.0)),
                            SimpleNamespace(visit=5, star=star, center=(20.0, 45.0))]
-    assert _stop_reason(result, topo, opened, obs).startswith(STOP_OPEN_CYCLE)
+    assert stop_reason(result, topo, opened, obs).startswith(STOP_OPEN_CYCLE)
     monkeypatch.setattr(cycles, "CHECK_CYCLES", False)
-    assert _stop_reason(result, topo, opened, obs) == STOP_DONE
+    assert stop_reason(result, topo, opened, obs) == STOP_DONE

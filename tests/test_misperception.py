@@ -27,8 +27,8 @@ from typing import NamedTuple
 import pytest
 from asp_cases import entry_without, visit
 
-from bridge.abduce.abducer import IncrementalAbducer, earliest_failure, solve
-from bridge.abduce.online import abduce_online, add_visit_online
+from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.online import abduce_online, add_visit_online, earliest_failure
 from bridge.abduce.program import ASP_DIR
 from bridge.abduce.topomap import Misperceived
 from bridge.facts.schema import parse_file, parse_text

@@ -21,7 +21,7 @@ BB = ("--opt-strategy=bb",)
 
 def test_the_abducer_searches_core_guided() -> None:
     abducer = IncrementalAbducer()
-    assert abducer._ctl.configuration.solver.opt_strategy.startswith("usc")  # noqa: SLF001
+    assert abducer.control.configuration.solver.opt_strategy.startswith("usc")
     assert "--opt-strategy=usc" in SEARCH
 
 

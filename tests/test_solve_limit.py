@@ -21,10 +21,10 @@ from bridge.agents.team.loop import explore_team
 from bridge.agents.views import explore_views_world
 from bridge.report.mapjson import map_json
 from bridge.report.summary import summary_line
-from bridge.synthetic.acesgrid import aces_grid
-from bridge.synthetic.graphrun import route_facts
 from bridge.sweep.run import run_task
 from bridge.sweep.tasks import Task
+from bridge.synthetic.acesgrid import aces_grid
+from bridge.synthetic.graphrun import route_facts
 from sim.worlds import load
 
 ROUTE = (1, 0, 3, 4, 1, 2, 5, 4, 3, 6, 7, 4, 5, 8, 7, 6, 3, 0, 1, 4, 7, 8, 5, 2, 1)

@@ -110,7 +110,7 @@ def _pairs_and_walks(obs: Observations, **consts: int) -> tuple[int, int]:
     abducer = IncrementalAbducer(consts)
     for v in obs.visits():
         abducer.add_visit(obs.for_visit(v), solve=False)
-    atoms = abducer._ctl.symbolic_atoms
+    atoms = abducer.control.symbolic_atoms
     return (sum(1 for _ in atoms.by_signature("same_src", 4)),
             sum(1 for _ in atoms.by_signature("walk", 4)))
 

@@ -356,6 +356,11 @@ class IncrementalAbducer:
         self._ctl.configuration.solver.opt_strategy = strategy
 
     @property
+    def control(self) -> clingo.Control:
+        """The clingo Control itself, for diagnostics that add rules or read statistics."""
+        return self._ctl
+
+    @property
     def conflict_limit(self) -> int | None:
         """The conflicts one solve may take (None: no limit)."""
         return self._conflicts
@@ -388,13 +393,3 @@ class IncrementalAbducer:
         with misperception on, those with no more misperceptions than the
         last preferred map (:func:`count_models`)."""
         return count_models(self._ctl, cap, misperception_bound(self.last), self.assumptions)
-
-
-def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:
-    """The first visit after which no map explains the observations, or None."""
-    abducer = IncrementalAbducer(consts)
-    for v in obs.visits():
-        result = abducer.add_visit(obs.for_visit(v))
-        if result is None or result.map is None:
-            return v
-    return None

@@ -363,3 +363,13 @@ def interruption(stop: Callable[[], str] | None, visit: int) -> str:
     as the run records it (``"SIGINT after visit 3"``), or ""."""
     why = stop() if stop is not None else ""
     return f"{why} after visit {visit}" if why else ""
+
+
+def earliest_failure(obs: Observations, consts: dict[str, int] | None = None) -> int | None:
+    """The first visit after which no map explains the observations, or None."""
+    abducer = IncrementalAbducer(consts)
+    for v in obs.visits():
+        result = abducer.add_visit(obs.for_visit(v))
+        if result is None or result.map is None:
+            return v
+    return None

@@ -143,7 +143,7 @@ def _centres(visits: Sequence[VisitRecord]) -> dict[int, tuple[float, float]]:
     return {r.visit: r.center for r in visits}
 
 
-def _stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None) -> str:
+def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None) -> str:
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
     would be complete but keeps apart ``visits`` that stood at one spot with
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
@@ -169,7 +169,7 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
     topo = result.map
     tell = None if result.unique else ambiguity_departure(result.optimal, v)
     if tell is None:
-        run.stopped = _stop_reason(result, topo, run.visits, run.obs)
+        run.stopped = stop_reason(result, topo, run.visits, run.obs)
         return None
     if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
         run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
@@ -291,7 +291,6 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         run.add_result(result)
         if _solve_stopped(run, abducer, result, v):
             break
-        topo = result.map
         run.interrupted = interruption(stop, v)
         if run.interrupted:
             run.stopped = run.interrupted

@@ -7,8 +7,8 @@ from typing import Sequence
 
 import numpy as np
 
-from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
 from bridge.agents import seeing
+from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
 from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel

@@ -6,8 +6,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bridge.abduce.abducer import earliest_failure, solve
-from bridge.abduce.online import abduce_online
+from bridge.abduce.abducer import solve
+from bridge.abduce.online import abduce_online, earliest_failure
 from bridge.abduce.progress import console, finish
 from bridge.abduce.topomap import Result
 from bridge.abduce.views import print_solution
