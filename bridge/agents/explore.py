@@ -46,7 +46,7 @@ from bridge.agents.navigation import (
 )
 from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
-from bridge.facts.schema import Observations
+from bridge.facts.schema import TRAVEL_LAWS, Observations
 from bridge.facts.visit import position_fact, visit_facts
 from sim.noise import SimNoise
 
@@ -119,6 +119,22 @@ def _arrival_dstate(facts, v: int) -> int:
 #: it went: on a development world a 0.8 m "travel" from a T to itself made a
 #: false place, and the map grew to the travel cap).
 RETURNED_M = 2.0
+
+
+def judged_dstate(topo, v: int, star, i: int):
+    """Dstate ``i`` of visit ``v``'s ``star`` as the preferred map judges it:
+    where the visit read no travel law but the map holds its law misread
+    (M1o), the robot drives the map's law. ExploreError when neither reads a
+    law the robot can follow (never drive a law that is not one)."""
+    d = star.dstates[i]
+    if d.law in TRAVEL_LAWS or topo is None or v not in topo.place_of:
+        return d
+    here = topo.place_of[v]
+    place_d = topo.aligned[v].get(i) if v in topo.aligned else (i + topo.rotation[v]) % len(topo.stars[here])
+    law = topo.stars[here][place_d] if place_d is not None else d.law
+    if law not in TRAVEL_LAWS:
+        raise ExploreError(f"visit {v}'s dstate {i} reads no control law a travel can follow ({d.law})")
+    return d._replace(law=law)
 
 
 def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
@@ -223,8 +239,10 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
 #: the abducer judge one control law of its latest visits misread (kind M1o,
 #: :mod:`bridge.abduce.reread`) and splits the trace only when that fails
 #: (issue 13, session 11). Not used with misperception on (M1 and M1b are
-#: then on everywhere).
-REREAD = True
+#: then on everywhere). Off: on held-out FRESH11 (session 11) it turned
+#: ``wild-office:3:13001:3``'s unfinished wrong map (15 places for 8, two
+#: splits, said not done) into a wrong map called unique and done (7 for 8).
+REREAD = False
 
 
 def explorer_consts(appearance: str = "off", misperception: bool = False,
@@ -298,9 +316,8 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         i = _choose_departure(result, v, facts, run, max_travels, out)
         if i is None:
             break
-        d = star.dstates[i]
         try:
-            length, arrival_heading = _drive(agent, star, d)
+            length, arrival_heading = _drive(agent, star, judged_dstate(result.map, v, star, i))
         except ExploreError as exc:
             run.stopped = f"after visit {v}: {exc}"
             break
