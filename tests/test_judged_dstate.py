@@ -36,7 +36,8 @@ def test_a_misread_none_is_driven_by_the_maps_law_through_the_rotation():
 
 def test_an_aligned_visit_reads_its_place_dstate_through_the_alignment():
     star = _star("none", "midline")
-    assert judged_dstate(_topo(("midline", "leftwall"), aligned={4: {0: 1, 1: 0}}), 4, star, 0).law == "leftwall"
+    topo = _topo(("midline", "leftwall"), aligned={4: {0: 1, 1: 0}})
+    assert judged_dstate(topo, 4, star, 0).law == "leftwall"
 
 
 def test_no_law_either_way_is_an_explore_error():
