@@ -7,7 +7,7 @@ import math
 from types import SimpleNamespace
 
 from bridge.abduce.topomap import Result, Segment, TopoMap, path_classes
-from bridge.agents.explore import _stop_reason
+from bridge.agents.explore import stop_reason
 from bridge.agents.navigation import STOP_DONE
 from bridge.agents.revisit import STOP_MISSED_REVISIT, missed_revisits, same_star
 
@@ -59,7 +59,7 @@ def test_a_complete_map_with_a_missed_revisit_is_not_done() -> None:
     end = _star([0, 180], ["midline", "deadend"])
     result = Result(map=topo, unique=True, optimal=[topo])
     apart = [_visit(0, (0.0, 0.0), end), _visit(1, (0.5, 0.0), end)]   # two places, one spot
-    assert _stop_reason(result, topo, [_visit(0, (0.0, 0.0), end), _visit(1, (9.0, 0.0), end)]) == STOP_DONE
-    reason = _stop_reason(result, topo, apart)
+    assert stop_reason(result, topo, [_visit(0, (0.0, 0.0), end), _visit(1, (9.0, 0.0), end)]) == STOP_DONE
+    reason = stop_reason(result, topo, apart)
     assert reason.startswith(STOP_MISSED_REVISIT) and "0 and 1" in reason
     assert not reason.startswith(STOP_DONE)
