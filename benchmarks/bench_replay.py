@@ -144,6 +144,16 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
 HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")  # never looked at while designing
 
 
+def refuse_held_out(tool: str, logs) -> bool:
+    """Whether any of ``logs`` (names or paths) is held out, said on stderr:
+    a diagnostic never looks at a held-out log, only this benchmark scores it."""
+    for log in logs:
+        if os.path.basename(log) in HELD_OUT:
+            print(f"{tool}: {log}: a held-out log is scored by bench_replay.py, never diagnosed", file=sys.stderr)
+            return True
+    return False
+
+
 def role(log: str) -> str:
     """develop (perception was designed on it) or held-out (scored only, frozen defaults)."""
     return "held-out" if log in HELD_OUT else "develop"

@@ -43,7 +43,15 @@ import clingo
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_replay import HELD_OUT, LOGS, LOGS_DIR, TRUTH_DIR, read_log, same_star, truth_name  # noqa: E402
+from benchmarks.bench_replay import (  # noqa: E402
+    LOGS,
+    LOGS_DIR,
+    TRUTH_DIR,
+    read_log,
+    refuse_held_out,
+    same_star,
+    truth_name,
+)
 from benchmarks.star_disagreement import star_settings  # noqa: E402
 from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
 from bridge.abduce.online import _closed, _closed_travels, add_visit_online, sweep_revisits  # noqa: E402
@@ -430,11 +438,8 @@ def main(argv=None) -> int:
                     help="(--why) a pair the preference keeps apart is forced again with the revisit's neighbours "
                          "each at the place of another visit of its true place")
     args = ap.parse_args(argv)
-    for log in args.logs:
-        if os.path.basename(log) in HELD_OUT:
-            print(f"bench_revisits: {log}: a held-out log is scored by bench_replay.py, never diagnosed",
-                  file=sys.stderr)
-            return 2
+    if refuse_held_out("bench_revisits", args.logs):
+        return 2
     consts = {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}
     for log in args.logs:
         if args.why:

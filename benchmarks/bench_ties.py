@@ -20,7 +20,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log  # noqa: E402
+from benchmarks.bench_replay import LOGS_DIR, read_log, refuse_held_out  # noqa: E402
 from bridge.replay.replay import replay_records  # noqa: E402
 from bridge.replay.truth import score_replay  # noqa: E402
 
@@ -38,8 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--drift", type=int, metavar="SEED")
     ap.add_argument("-c", "--const", action="append", default=[], metavar="NAME=V")
     args = ap.parse_args(argv)
-    if args.log in HELD_OUT:
-        print(f"bench_ties: {args.log}: held-out logs are scored (bench_replay), not diagnosed", file=sys.stderr)
+    if refuse_held_out("bench_ties", [args.log]):
         return 2
     records, truth = read_log(args.log, args.drift)
     consts = {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}

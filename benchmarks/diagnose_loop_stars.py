@@ -39,11 +39,11 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 from benchmarks.bench_replay import (  # noqa: E402
-    HELD_OUT,
     LOGS_DIR,
     match_settings,
     read_log,
     read_matched,
+    refuse_held_out,
     same_star,
     star_agreement,
 )
@@ -157,8 +157,7 @@ def main(argv=None) -> int:
                     help="loop closure off against on: star agreement of the visits both runs have "
                          "and of the pairs with a visit only one run has")
     args = ap.parse_args(argv)
-    if args.log in HELD_OUT:
-        print(f"diagnose_loop_stars: {args.log} is held out", file=sys.stderr)
+    if refuse_held_out("diagnose_loop_stars", [args.log]):
         return 2
     if args.compare:
         print("| run | visits off / on | common visits off / on | all pairs (n: agreement) off / on "

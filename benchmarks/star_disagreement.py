@@ -59,7 +59,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from benchmarks.bench_replay import HELD_OUT, LOGS_DIR, read_log, same_star, star_agreement, star_read_of  # noqa: E402
+from benchmarks.bench_replay import (  # noqa: E402
+    LOGS_DIR,
+    read_log,
+    refuse_held_out,
+    same_star,
+    star_agreement,
+    star_read_of,
+)
 from bridge.replay.replay import replay_records  # noqa: E402
 from bridge.replay.truth import truth_frame, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -325,11 +332,8 @@ def main(argv=None) -> int:
                     help="also replay the log (settled: the settled past) and count the same-place pairs "
                          "by stars agree x the map merges them")
     args = ap.parse_args(argv)
-    for log in args.logs:
-        if os.path.basename(log) in HELD_OUT:
-            print(f"star_disagreement: {log}: a held-out log is scored by bench_replay.py, never diagnosed",
-                  file=sys.stderr)
-            return 2
+    if refuse_held_out("star_disagreement", args.logs):
+        return 2
     config = star_settings(args.star)
     head = ["log", "visits", "same-place pairs", "disagree"] + list(CLASSES) + ["star agreement"]
     print("| " + " | ".join(head) + " |")
