@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from bridge.abduce.topomap import TopoMap
 from bridge.agents.explore import judged_dstate
 from bridge.agents.robot import ExploreError
 from perception.star import StarDstate
@@ -18,9 +19,10 @@ def _star(*laws: str) -> SimpleNamespace:
     return SimpleNamespace(dstates=[StarDstate(0.5 * k, law, k, None, True, k) for k, law in enumerate(laws)])
 
 
-def _topo(place_laws: tuple[str, ...], rotation: int = 0, aligned=None) -> SimpleNamespace:
-    return SimpleNamespace(place_of={4: 0}, rotation={4: rotation}, aligned=aligned or {},
-                           stars={0: list(place_laws)})
+def _topo(place_laws: tuple[str, ...], rotation: int = 0, aligned=None) -> TopoMap:
+    """Visit 4 at place 0 under ``rotation`` (or ``aligned``), no segments."""
+    return TopoMap(place_of={4: 0}, rotation={4: rotation}, segments=(), paths=(), stars={0: place_laws},
+                   reverses={}, aligned=aligned or {})
 
 
 def test_a_read_law_is_driven_as_read():
@@ -43,3 +45,9 @@ def test_an_aligned_visit_reads_its_place_dstate_through_the_alignment():
 def test_no_law_either_way_is_an_explore_error():
     with pytest.raises(ExploreError, match="reads no control law"):
         judged_dstate(_topo(("none", "midline")), 4, _star("none", "midline"), 0)
+
+
+def test_a_dstate_the_map_judges_spurious_is_an_explore_error():
+    topo = _topo(("midline",), aligned={4: {1: 0}})
+    with pytest.raises(ExploreError, match="reads no control law"):
+        judged_dstate(topo, 4, _star("none", "midline"), 0)

@@ -129,9 +129,10 @@ def judged_dstate(topo, v: int, star, i: int):
     d = star.dstates[i]
     if d.law in TRAVEL_LAWS or topo is None or v not in topo.place_of:
         return d
-    here = topo.place_of[v]
-    place_d = topo.aligned[v].get(i) if v in topo.aligned else (i + topo.rotation[v]) % len(topo.stars[here])
-    law = topo.stars[here][place_d] if place_d is not None else d.law
+    try:
+        law = topo.stars[topo.place_of[v]][topo.place_dstate(v, i)]
+    except ValueError:     # the map judges this dstate spurious: no place law to drive
+        law = d.law
     if law not in TRAVEL_LAWS:
         raise ExploreError(f"visit {v}'s dstate {i} reads no control law a travel can follow ({d.law})")
     return d._replace(law=law)
@@ -228,11 +229,9 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
     why): the conflict limit stopped it (:mod:`bridge.agents.solvelimit`), or
     no map explains the visit. Keeps the most conflicts one solve took."""
     run.most_conflicts = abducer.most_conflicts
-    if result.limited:
-        run.stopped = solvelimit.solve_limit_reason(v, result, abducer.conflict_limit)
-    elif result.map is None:
-        run.stopped = f"no map explains visit {v}"
-    return result.limited or result.map is None
+    why = solvelimit.solve_stop(v, result, abducer.conflict_limit, f"no map explains visit {v}")
+    run.stopped = why or run.stopped
+    return why is not None
 
 
 #: Whether the one-robot explorer, when no map explains a visit, first lets

@@ -45,3 +45,12 @@ def solve_limit_reason(visit: int, result: Result, conflicts: int = SOLVE_CONFLI
     else:
         what = "the map is the best found before it, not proven preferred"
     return f"{STOP_SOLVE_LIMIT} {visit} within {conflicts} conflicts (the solve limit): {what}"
+
+
+def solve_stop(visit: int, result: Result, conflicts: int, unexplained: str) -> str | None:
+    """Why an explorer ends at ``visit``'s solve, or None when it goes on: the
+    solve limit stopped it (:func:`solve_limit_reason`), or no map explains the
+    visits (``unexplained``, the explorer's own words)."""
+    if result.limited:
+        return solve_limit_reason(visit, result, conflicts)
+    return unexplained if result.map is None else None

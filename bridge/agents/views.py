@@ -314,9 +314,9 @@ class _ClassicExplorer:
         """The dstate of visit ``v`` to leave along, as the steering map picks
         it; None (with the stop reason) when the exploration ends here."""
         topo = result.map
-        if topo is None or result.limited:
-            self.run.stopped = (solvelimit.solve_limit_reason(v, result, self.abducer.conflict_limit)
-                                if result.limited else f"the steering (LPM) map explains no map at visit {v}")
+        if (why := solvelimit.solve_stop(v, result, self.abducer.conflict_limit,
+                                         f"the steering (LPM) map explains no map at visit {v}")) is not None:
+            self.run.stopped = why
             return None
         plan = next_departure(topo, topo.place_of[v])
         if plan is None:

@@ -107,9 +107,9 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         now, arrival = team.next_arrival()
         result = team.make_visit(arrival, now)
         topo = result.map
-        if topo is None or result.limited:
-            run.stopped = (solvelimit.solve_limit_reason(team.visits - 1, result, team.abducer.conflict_limit)
-                           if result.limited else f"no map explains visit {team.visits - 1}")
+        if (why := solvelimit.solve_stop(team.visits - 1, result, team.abducer.conflict_limit,
+                                         f"no map explains visit {team.visits - 1}")) is not None:
+            run.stopped = why
             break
         run.interrupted = interruption(stop, team.visits - 1)
         if run.interrupted:
