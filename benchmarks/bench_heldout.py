@@ -42,6 +42,9 @@ score and lowers the held-out one does not land.
 - ``FRESH11``: random offices of sizes 3 to 6 with seeds 13001-13002 and wild
   offices of sizes 3 and 4 with seed 13001 (both widths), drawn by the lead
   at the start of session 11 the same way, before any of them was explored.
+- ``FRESH12``: random offices of sizes 3 to 6 with seeds 14001-14002 and wild
+  offices of sizes 3 and 4 with seed 14001 (both widths), drawn by the lead
+  at the start of session 12 the same way, before any of them was explored.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -86,10 +89,13 @@ FRESH10 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for see
            + tuple(f"wild-office:{size}:12001{cap}" for cap in ("", ":3") for size in (3, 4)))
 FRESH11 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (13001, 13002))
            + tuple(f"wild-office:{size}:13001{cap}" for cap in ("", ":3") for size in (3, 4)))
+FRESH12 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (14001, 14002))
+           + tuple(f"wild-office:{size}:14001{cap}" for cap in ("", ":3") for size in (3, 4)))
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
         "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7,
         "fresh held-out 8": FRESH8, "fresh held-out 9": FRESH9,
-        "fresh held-out 10": FRESH10, "fresh held-out 11": FRESH11}
+        "fresh held-out 10": FRESH10, "fresh held-out 11": FRESH11,
+        "fresh held-out 12": FRESH12}
 
 
 #: How a run ended, in a few words, from the start of its status line.
