@@ -56,15 +56,17 @@ class MinimizeObserver:
         self.levels.setdefault(priority, []).extend(literals)
 
 
-def add_bound(ctl: clingo.Control, levels: dict[int, Literals], cost: list[int]) -> int:
+def add_bound(ctl: clingo.Control, levels: dict[int, Literals], cost: list[int],
+              top: int | None = None) -> int:
     """Constraints saying that the cost of ``levels``' literals is lexicographically
-    at least ``cost`` (priorities high to low), under a fresh external atom that
-    is returned (assume it true to use them, release it afterwards)."""
+    at least ``cost`` (priorities high to low; only the ``top`` highest levels
+    when given), under a fresh external atom that is returned (assume it true
+    to use them, release it afterwards)."""
     with ctl.backend() as backend:
         guard = backend.add_atom()
         backend.add_external(guard, clingo.TruthValue.Free)
         above: list[int] = []   # levels strictly above their bound
-        for priority, bound in zip(sorted(levels, reverse=True), cost):
+        for priority, bound in list(zip(sorted(levels, reverse=True), cost))[:top]:
             lits = levels[priority]
             offset = sum(w for _, w in lits if w < 0)   # w*l = w + |w|*(not l) for w < 0
             body = [(lit, w) if w > 0 else (-lit, -w) for lit, w in lits if w != 0]
@@ -107,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--office-seed", type=int, metavar="S")
     parser.add_argument("--cpu", type=float, default=120.0, help="stop after this many CPU seconds")
     parser.add_argument("--bound", action="store_true", help="the previous optimum as a lower bound")
+    parser.add_argument("--bound-levels", type=int, metavar="N",
+                        help="with --bound, bound only the N highest levels (1: the places)")
     parser.add_argument("--opt-strategy", metavar="S", help="clasp's --opt-strategy for every step (usc,oll ...)")
     parser.add_argument("--clasp", nargs="*", default=[], metavar="OPT=VALUE",
                         help="clasp options for every step, as configuration.solver keys (opt_usc_shrink=bin)")
@@ -125,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     began, steps = time.process_time(), []
     for v in obs.visits():
         abducer.add_visit(obs.for_visit(v), solve=False)
-        guard = add_bound(ctl, *previous) if args.bound and previous else None
+        guard = add_bound(ctl, *previous, args.bound_levels) if args.bound and previous else None
         total, found, proven, cost, seen, digest = solve_step(ctl, [guard] if guard else [])
         if guard:
             with ctl.backend() as backend:
