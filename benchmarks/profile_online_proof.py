@@ -23,6 +23,7 @@ benchmark, not a test::
 
     python benchmarks/profile_online_proof.py office14 --cpu 150
     python benchmarks/profile_online_proof.py office10 --cpu 60 --bound
+    python benchmarks/profile_online_proof.py office14 --cpu 400 --split-at 214
 """
 from __future__ import annotations
 
@@ -103,6 +104,22 @@ def solve_step(ctl: clingo.Control, assumptions: list[int]) -> tuple[float, floa
     return time.process_time() - start, last - start, first - start, cost, seen, digest
 
 
+def split_step(ctl: clingo.Control, v: int) -> None:
+    """Step ``v`` solved once per value of its own choice, as assumptions: the
+    visit a new place, the visit at an earlier place, and at each candidate
+    place alone (which part of a slow step's proof is slow; session 12)."""
+    atoms = [a.symbol for a in ctl.symbolic_atoms.by_signature("at_place", 3)
+             if a.symbol.arguments[0].number == v]
+    new = clingo.Function("at_place", [clingo.Number(v), clingo.Number(v), clingo.Number(0)])
+    branches = [("new place", [(new, True)]), ("joins", [(new, False)])]
+    for p in sorted({a.arguments[1].number for a in atoms} - {v}):
+        branches.append((f"at place {p}", [(a, False) for a in atoms if a.arguments[1].number != p]))
+    for name, assumptions in branches:
+        total, found, proven, cost, seen, _ = solve_step(ctl, assumptions)
+        print(f"split {v} {name}: cpu {total:.3f} last-model-at {found:.3f} cost {cost} optimal {seen}",
+              flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("case", choices=[c for c in CASES if c.startswith("office")])
@@ -111,6 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--bound", action="store_true", help="the previous optimum as a lower bound")
     parser.add_argument("--bound-levels", type=int, metavar="N",
                         help="with --bound, bound only the N highest levels (1: the places)")
+    parser.add_argument("--split-at", type=int, metavar="V",
+                        help="at step V, first solve once per value of visit V's choice (split_step), then stop")
     parser.add_argument("--opt-strategy", metavar="S", help="clasp's --opt-strategy for every step (usc,oll ...)")
     parser.add_argument("--clasp", nargs="*", default=[], metavar="OPT=VALUE",
                         help="clasp options for every step, as configuration.solver keys (opt_usc_shrink=bin)")
@@ -129,6 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     began, steps = time.process_time(), []
     for v in obs.visits():
         abducer.add_visit(obs.for_visit(v), solve=False)
+        if v == args.split_at:
+            split_step(ctl, v)
         guard = add_bound(ctl, *previous, args.bound_levels) if args.bound and previous else None
         total, found, proven, cost, seen, digest = solve_step(ctl, [guard] if guard else [])
         if guard:
@@ -139,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         steps.append(total)
         print(f"step {v} cpu {total:.3f} last-model-at {found:.3f} proven-at {proven:.3f} cost {cost} optimal {seen} map {digest}",
               flush=True)
-        if time.process_time() - began > args.cpu:
+        if time.process_time() - began > args.cpu or v == args.split_at:
             break
     print(f"steps {len(steps)} median {statistics.median(steps):.3f} max {max(steps):.2f} "
           f"total {sum(steps):.1f} (CPU s)")
