@@ -72,8 +72,8 @@ def _laser_scan(types, ros1: bool, rec: LaserRecord, frame: str, mount: Mount, s
         ranges=ranges.astype(np.float32), intensities=np.zeros(0, dtype=np.float32))
 
 
-def _transform(types, ros1: bool, seconds: float, parent: str, child: str,
-               xyz: tuple[float, float, float], quat: tuple[float, float, float, float]):
+def transform_message(types, ros1: bool, seconds: float, parent: str, child: str,
+                      xyz: tuple[float, float, float], quat: tuple[float, float, float, float]):
     v3, q4 = types["geometry_msgs/msg/Vector3"], types["geometry_msgs/msg/Quaternion"]
     return types["geometry_msgs/msg/TransformStamped"](
         header=_header(types, ros1, seconds, parent), child_frame_id=child,
@@ -123,7 +123,7 @@ def write_bag(records: Sequence[LaserRecord], path, *, storage: str = "sqlite3",
         first = records[0].timestamp if records else 0.0
         if laser_frame != base_frame and static_tf:
             static = writer.add_connection("/tf_static", tf_type, typestore=store)
-            mounted = _transform(types, ros1, first, base_frame, laser_frame, (mount.x, mount.y, mount_z),
+            mounted = transform_message(types, ros1, first, base_frame, laser_frame, (mount.x, mount.y, mount_z),
                                  _quaternion(mount.yaw, mount.upside_down))
             writer.write(static, int(round(first * 1e9)), serialize(types[tf_type](transforms=[mounted]), tf_type))
         t_ns = 0
@@ -135,7 +135,7 @@ def write_bag(records: Sequence[LaserRecord], path, *, storage: str = "sqlite3",
                 msg = _odometry(types, ros1, rec.timestamp, base, odom_frame, base_frame, seq)
                 writer.write(odom, t_ns, serialize(msg, "nav_msgs/msg/Odometry"))
             else:
-                tr = _transform(types, ros1, rec.timestamp, odom_frame, base_frame, (base.x, base.y, 0.0),
+                tr = transform_message(types, ros1, rec.timestamp, odom_frame, base_frame, (base.x, base.y, 0.0),
                                 _quaternion(base.theta))
                 writer.write(odom, t_ns, serialize(types[tf_type](transforms=[tr]), tf_type))
             scan = _laser_scan(types, ros1, rec, laser_frame, mount, seq)

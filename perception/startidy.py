@@ -81,7 +81,7 @@ def dstate_near(dstates: tuple[StarDstate, ...], heading: float | None, tol: flo
     return None if best is None else best[1]
 
 
-def _renumbered(star: Star, items: list[tuple[float, str, bool, int, int]],
+def renumbered(star: Star, items: list[tuple[float, str, bool, int, int]],
                 new_gateways: dict[int, Gateway] | None = None) -> Star:
     """A star from (heading, law, outward, fragment, reverse position in items), numbered
     clockwise from the dstate nearest the old dstate 0's heading; a new fragment's
@@ -114,7 +114,7 @@ def with_travel_dstate(star: Star, heading: float, tol: float, arriving: bool,
     for k, d in enumerate(star.dstates):
         if not d.outward and _close(d.heading_rad, out_heading, tol):
             items[k] = (d.heading_rad, MIDLINE, True, d.fragment, d.reverse_index)
-            return _renumbered(star, items), (f"the fragment at {math.degrees(d.heading_rad) % 360:.0f} deg "
+            return renumbered(star, items), (f"the fragment at {math.degrees(d.heading_rad) % 360:.0f} deg "
                                               "goes through: the robot drove along it")
     added = with_ending_fragment(star, out_heading, tol, gateway)
     if added is None:
@@ -135,4 +135,4 @@ def with_ending_fragment(star: Star, out_heading: float, tol: float, gateway: Ga
     frag = 1 + max((d.fragment for d in star.dstates), default=-1)
     n = len(items)
     items += [(out_heading, MIDLINE, True, frag, n + 1), (out_heading + math.pi, DEADEND, False, frag, n)]
-    return _renumbered(star, items, {frag: gateway} if gateway is not None else {})
+    return renumbered(star, items, {frag: gateway} if gateway is not None else {})

@@ -90,7 +90,7 @@ def _choose_edges(size: int, lattice, rng: random.Random) -> list[tuple[int, int
             if rng.random() < 0.25:
                 i = r * size + c
                 diagonal = (i, i + size + 1) if rng.random() < 0.5 else (i + 1, i + size)
-                if _angles_ok(lattice, chosen + [diagonal], PAIR_DEG - MARGIN_DEG, APART_DEG + MARGIN_DEG):
+                if angles_ok(lattice, chosen + [diagonal], PAIR_DEG - MARGIN_DEG, APART_DEG + MARGIN_DEG):
                     chosen.append(diagonal)
     return chosen
 
@@ -124,7 +124,7 @@ def _contract(lattice, edges, halls) -> tuple[list[int], list[tuple[int, int]]]:
     return keep, out
 
 
-def _angles_ok(nodes, edges, pair_deg: float = PAIR_DEG, apart_deg: float = APART_DEG) -> bool:
+def angles_ok(nodes, edges, pair_deg: float = PAIR_DEG, apart_deg: float = APART_DEG) -> bool:
     """Every place's corridors are paired (within ``pair_deg`` of opposite) or
     clearly apart (more than ``apart_deg`` from opposite and from each other)."""
     for hs in outward_headings(nodes, edges).values():
@@ -169,7 +169,7 @@ def _jittered(base, edges, widths, rng: random.Random) -> list[tuple[float, floa
     (the lattice itself when no draw of TRIES keeps them)."""
     for _ in range(TRIES):
         nodes = [(x + rng.uniform(-JITTER, JITTER), y + rng.uniform(-JITTER, JITTER)) for x, y in base]
-        if _angles_ok(nodes, edges) and _clear(nodes, edges, widths):
+        if angles_ok(nodes, edges) and _clear(nodes, edges, widths):
             return nodes
     return list(base)
 

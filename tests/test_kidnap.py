@@ -9,7 +9,7 @@ import pytest
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.members import random_kidnap_time
 from bridge.agents.team.scoring import kidnap_destination, score
-from bridge.cli.team import _parse_kidnap
+from bridge.cli.team import parse_kidnap
 from bridge.report.truth import truth_counts, truth_score
 from sim.worlds import load
 
@@ -29,7 +29,7 @@ def test_random_kidnap_times_come_from_the_seed() -> None:
     times = [random_kidnap_time(s) for s in range(40)]
     assert set(times) == {1, 2, 3, 4}
     assert times == [random_kidnap_time(s) for s in range(40)]
-    assert _parse_kidnap("0:random", 7) == (0, random_kidnap_time(7))
+    assert parse_kidnap("0:random", 7) == (0, random_kidnap_time(7))
 
 
 def _run(seed: int):

@@ -10,7 +10,7 @@ from bridge.facts.validate import validate
 from bridge.facts.visit import star_facts
 from perception.angles import angle_diff
 from perception.star import Star
-from perception.startidy import _renumbered, dstate_near, tidy_star, with_travel_dstate
+from perception.startidy import renumbered, dstate_near, tidy_star, with_travel_dstate
 
 LAWS = ("midline", "leftwall", "rightwall", "none", "deadend")
 fragment = st.tuples(st.floats(0, 2 * math.pi), st.booleans(), st.floats(-0.3, 0.3),
@@ -26,7 +26,7 @@ def raw_star(frags) -> Star:
         n = len(items)
         items.append((h, law_a, True, f, n + 1))
         items.append((h + math.pi + (bend if through else 0.0), law_b, through, f, n))
-    return _renumbered(Star((), (0.0, 0.0), ()), items)
+    return renumbered(Star((), (0.0, 0.0), ()), items)
 
 
 @settings(max_examples=150, deadline=None)

@@ -10,7 +10,7 @@ import dataclasses
 from bridge.abduce.topomap import Result, Segment
 from bridge.agents.disambiguate import MAX_DISAMBIGUATING_TRAVELS, STOP_AMBIGUOUS, STOP_AMBIGUOUS_BUDGET
 from bridge.agents.navigation import STOP_DONE, unexplored
-from bridge.agents.team.loop import Team, _done_reason
+from bridge.agents.team.loop import Team, done_reason
 from sim.worlds import load
 
 
@@ -64,7 +64,7 @@ def test_a_team_run_left_ambiguous_never_says_done() -> None:
     assert unexplored(result.map) and not unexplored(closed)
     done = Result(map=closed, unique=True, optimal=[closed])
     ambiguous = Result(map=closed, unique=False, optimal=[closed, closed])
-    assert _done_reason(done, verified=False, telling=0) == STOP_DONE
-    assert _done_reason(ambiguous, verified=False, telling=3) == STOP_AMBIGUOUS
-    assert _done_reason(ambiguous, verified=False, telling=MAX_DISAMBIGUATING_TRAVELS) == \
+    assert done_reason(done, verified=False, telling=0) == STOP_DONE
+    assert done_reason(ambiguous, verified=False, telling=3) == STOP_AMBIGUOUS
+    assert done_reason(ambiguous, verified=False, telling=MAX_DISAMBIGUATING_TRAVELS) == \
         STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)

@@ -21,7 +21,7 @@ from bridge.report.summary import summary_line
 from bridge.report.truth import truth_counts, truth_verdict
 
 
-def _parse_kidnap(text: str | None, seed: int = 0) -> tuple[int, int] | None:
+def parse_kidnap(text: str | None, seed: int = 0) -> tuple[int, int] | None:
     """``ROBOT:TRAVELS`` (e.g. ``1:2``; TRAVELS ``random``: 1 to 4, drawn
     from ``seed``, so the same seed kidnaps at the same time) or None."""
     if text in (None, ""):
@@ -60,7 +60,7 @@ def run_team(args: argparse.Namespace) -> int:
     try:
         world = load_world(args.world)
         start = getattr(args, "start", None) or "dispersed"
-        kidnap = _parse_kidnap(getattr(args, "kidnap", None), args.seed)
+        kidnap = parse_kidnap(getattr(args, "kidnap", None), args.seed)
         noise_from_args(args)                      # a bad level is an input error before the run
         if world.truth is None:
             raise TeamError(f"world {args.world!r} has no ground truth: team starts are true places")

@@ -25,7 +25,7 @@ from perception.rosbag import (
     main,
     read_bag,
 )
-from perception.rosbag_write import TF_MSG, _transform, write_bag
+from perception.rosbag_write import TF_MSG, transform_message, write_bag
 from sim.robot import Robot
 from sim.worlds import load
 
@@ -153,7 +153,7 @@ def _tilted_bag(tmp_path, records):
     with AnyReader([bag]) as reader, Writer(out) as writer:
         conns = {c.topic: writer.add_connection(c.topic, c.msgtype, typestore=store) for c in reader.connections}
         static = writer.add_connection("/tf_static", "tf2_msgs/msg/TFMessage", typestore=store)
-        tr = _transform(store.types, True, records[0].timestamp, "base_link", "tilted_laser", (0.1, 0, 0.3),
+        tr = transform_message(store.types, True, records[0].timestamp, "base_link", "tilted_laser", (0.1, 0, 0.3),
                         (0.0, math.sin(half), 0.0, math.cos(half)))
         writer.write(static, 1, store.serialize_ros1(store.types["tf2_msgs/msg/TFMessage"](transforms=[tr]),
                                                      "tf2_msgs/msg/TFMessage"))

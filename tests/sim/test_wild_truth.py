@@ -15,7 +15,7 @@ from sim.geometry import Pose, union_boundary
 from sim.laws import BUILDING_BAND, TRAVEL_LAWS, LawBand
 from sim.robot import Robot
 from sim.truth import truth_from_graph
-from sim.wildoffice import APART_DEG, PAIR_DEG, _angles_ok, wild_office
+from sim.wildoffice import APART_DEG, PAIR_DEG, angles_ok, wild_office
 from sim.world import World
 from sim.worlds import NoSuchWorld, load
 
@@ -208,7 +208,7 @@ def test_wild_offices_keep_the_angle_rules_and_are_reproducible():
         t = w.truth
         nodes = [(p.x, p.y) for p in t.places]
         edges = [(a, b) for a, _, b, _ in t.segments]
-        assert _angles_ok(nodes, edges, PAIR_DEG, APART_DEG)
+        assert angles_ok(nodes, edges, PAIR_DEG, APART_DEG)
         assert w.walls.tolist() == wild_office(size, seed).walls.tolist()
         for a, b in edges:
             h = math.degrees(math.atan2(nodes[b][1] - nodes[a][1], nodes[b][0] - nodes[a][0])) % 90

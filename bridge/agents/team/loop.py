@@ -61,7 +61,7 @@ from bridge.report.truth import VISIT_RADIUS_M
 from sim.noise import SimNoise
 
 
-def _done_reason(result: Result, verified: bool, telling: int) -> str:
+def done_reason(result: Result, verified: bool, telling: int) -> str:
     """Why a team run with nothing left to travel ends: STOP_DONE (and every
     segment travelled by two traces, when ``verified``), or the fragments no
     control law follows that it leaves (navigation.no_departure_reason); when
@@ -120,7 +120,7 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if not todo and not checks:
             if team.start_visit_pending(now) or team.tell_apart(result, now, max_travels):
                 continue
-            run.stopped = _done_reason(result, verify and len(run.members) > 1, run.telling)
+            run.stopped = done_reason(result, verify and len(run.members) > 1, run.telling)
             break
         if team.travels >= travel_budget(topo, max_travels):
             run.stopped = budget_reason(team.travels, topo, max_travels)
