@@ -149,6 +149,12 @@ CHECK_CYCLES = True
 REFUTE_MERGES = False
 #: Merges refuted after one visit at most (each one more solve).
 MAX_REFUTED = 3
+#: Which refuting the explorer uses with REFUTE_MERGES on: "closing"
+#: (:func:`close_open_cycles`: the merge whose forbidding closes the map's
+#: cycles) or "latest" (:func:`refute_open_merges`, session 10's).
+REFUTE_MODE = "closing"
+#: Merges of the open cycles tried one by one per refuting step ("closing").
+MAX_TRIED = 4
 #: Why a run ends when the map would be complete but a short cycle stays open.
 STOP_OPEN_CYCLE = ("the preferred map may have merged two places: a short cycle of it does not "
                    "close by the travels' own measurements")
@@ -191,6 +197,81 @@ def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
     finally:
         abducer.assumptions[:] = kept
     return result
+
+
+def _excess(topo, travels: Sequence[tuple[int, int]],
+            centres: Mapping[int, tuple[float, float]]) -> tuple[int, float]:
+    """How far ``topo``'s short cycles are from closing: the number of open
+    ones and the metres they stay open by beyond their allowance."""
+    bad = open_cycles(topo.place_of, travels, centres)
+    return len(bad), sum(c.error_m - CLOSE_ABS_M - CLOSE_REL * c.length_m for c in bad)
+
+
+def _all_suspects(topo, travels: Sequence[tuple[int, int]],
+                  centres: Mapping[int, tuple[float, float]]) -> list[int]:
+    """The merges (visits) that made any open short cycle of ``topo``, latest first."""
+    found = set()
+    for c in open_cycles(topo.place_of, travels, centres):
+        found.update(suspect_merges(topo.place_of, c, travels))
+    return sorted(found, reverse=True)
+
+
+def _best_refutation(abducer, base: list, topo, travels, centres, sizes, done: set[int]):
+    """Forbid each of the latest MAX_TRIED merges of ``topo``'s open cycles
+    in turn (on top of the assumptions ``base``) and solve: the best
+    outcome as (score, merge visit, its place, result), the score being
+    (open cycles, the map's cost, metres open), or None when no forbidding
+    leaves a map the solve finished."""
+    trials = []
+    for v in [m for m in _all_suspects(topo, travels, centres) if m not in done][:MAX_TRIED]:
+        p = topo.place_of[v]
+        abducer.assumptions[:] = base + _forbid(v, p, sizes[v])
+        again = abducer.preferred()
+        if again.map is None or again.limited:
+            continue
+        n, metres = _excess(again.map, travels, centres)
+        trials.append(((n, again.cost, metres), v, p, again))
+    return min(trials, key=lambda t: (t[0], -t[1])) if trials else None
+
+
+def close_open_cycles(abducer, result, travels: Sequence[tuple[int, int]],
+                      centres: Mapping[int, tuple[float, float]], sizes: Mapping[int, int],
+                      out: TextIO | None = None):
+    """The preferred map among those whose short cycles close, when the
+    abducer's preferred map (``result``) keeps one open: greedily, up to
+    MAX_REFUTED times, forbid the one merge of the open cycles (of the
+    latest MAX_TRIED) whose forbidding leaves the fewest open cycles, then
+    the cheapest map (the SPEC's preference), and solve with it. Returned
+    only when every short cycle then closes; otherwise ``result`` itself
+    (the stop check still says the map may have merged two places). Unlike
+    :func:`refute_open_merges`, which forbids the latest merge, a true merge
+    on a cycle a false one opened is not forbidden when another merge's
+    forbidding closes it. For this solve only (``abducer.assumptions`` as
+    before). ``sizes``: visit -> dstates."""
+    if result.map is None or result.limited:
+        return result
+    score = _excess(result.map, travels, centres)
+    if score[0] == 0:
+        return result
+    kept, base, best, done = list(abducer.assumptions), list(abducer.assumptions), result, set()
+    try:
+        for _ in range(MAX_REFUTED):
+            top = _best_refutation(abducer, base, best.map, travels, centres, sizes, done)
+            if top is None or top[0][0] >= score[0]:
+                break
+            (n, _cost, _m), v, p, best = top
+            base, score = base + _forbid(v, p, sizes[v]), (n, _m)
+            done.add(v)
+            if out:
+                print(f"visit {max(centres)}: a short cycle does not close; visit {v} is not at place {p} "
+                      f"({n} open cycles left)", file=out)
+            if n == 0:
+                break
+    finally:
+        abducer.assumptions[:] = kept
+    chosen = best if score[0] == 0 else result
+    abducer.last = chosen
+    return chosen
 
 
 def open_cycle_reason(cycles: list[MapCycle]) -> str:

@@ -299,8 +299,9 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs, reread=_rereads(reread, misperception))
         if cycles.REFUTE_MERGES:
-            result = cycles.refute_open_merges(abducer, result, _travels(run.obs, facts), _centres(run.visits),
-                                               {r.visit: len(r.star.dstates) for r in run.visits}, out)
+            refute = cycles.close_open_cycles if cycles.REFUTE_MODE == "closing" else cycles.refute_open_merges
+            result = refute(abducer, result, _travels(run.obs, facts), _centres(run.visits),
+                            {r.visit: len(r.star.dstates) for r in run.visits}, out)
         if split:
             run.cuts.append(v)
         run.consts = abducer.consts if abducer.laws_open else run.consts   # mp_laws=1 once re-read (M1o)
