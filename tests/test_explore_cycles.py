@@ -15,6 +15,7 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.program import ASP_DIR
 from bridge.agents import cycles
 from bridge.agents.cycles import (
+    close_open_cycles,
     STOP_OPEN_CYCLE,
     open_cycle_reason,
     open_cycles,
@@ -84,3 +85,45 @@ def test_a_complete_map_with_an_open_cycle_is_not_done(monkeypatch: pytest.Monke
     assert stop_reason(result, topo, opened, obs).startswith(STOP_OPEN_CYCLE)
     monkeypatch.setattr(cycles, "CHECK_CYCLES", False)
     assert stop_reason(result, topo, opened, obs) == STOP_DONE
+
+
+def _around_block(upto: int) -> tuple[IncrementalAbducer, object, list[tuple[int, int]]]:
+    obs = parse_text((ASP_DIR / "examples" / "around_block.lp").read_text())
+    abducer = IncrementalAbducer()
+    for v in range(upto + 1):
+        result = abducer.add_visit(obs.for_visit(v))
+    return abducer, result, [(t.visit, t.to_visit) for t in obs.travels if t.to_visit <= upto]
+
+
+def test_closing_refutation_returns_a_map_whose_cycles_all_close() -> None:
+    # Session 12's refuting (REFUTE_MODE "closing"): the merge whose
+    # forbidding closes every short cycle; the abducer's assumptions as before.
+    abducer, result, travels = _around_block(4)
+    assert result.map.place_of[4] == 0
+    centres, sizes = {**SQUARE, 4: (0.0, 45.0)}, {v: 4 for v in range(5)}
+    closed = close_open_cycles(abducer, result, travels, centres, sizes)
+    assert closed.map.place_of[4] != 0 and closed.unique
+    assert open_cycles(closed.map.place_of, travels, centres) == []
+    assert abducer.assumptions == [] and abducer.last is closed
+    # Measured as the map says: the preferred map itself, no solve changed.
+    kept = close_open_cycles(abducer, result, travels, {**SQUARE, 4: (1.0, -1.0)}, sizes)
+    assert kept is result
+
+
+def test_closing_refutation_keeps_the_map_when_no_forbidding_closes_it() -> None:
+    # Visit 5 (corner 1 again) drove back 25 m the wrong way too: forbidding
+    # one merge (of at most MAX_REFUTED) that leaves a cycle open is no fix,
+    # and a refutation that does not close every cycle is not returned.
+    abducer, result, travels = _around_block(5)
+    assert result.map.place_of[4] == 0 and result.map.place_of[5] == 1
+    centres = {**SQUARE, 4: (0.0, 45.0), 5: (20.0, 45.0)}
+    sizes = {v: 4 for v in range(6)}
+    old = cycles.MAX_REFUTED
+    try:
+        cycles.MAX_REFUTED = 0
+        assert close_open_cycles(abducer, result, travels, centres, sizes) is result
+    finally:
+        cycles.MAX_REFUTED = old
+    closed = close_open_cycles(abducer, result, travels, centres, sizes)
+    assert open_cycles(closed.map.place_of, travels, centres) == []
+    assert closed.map.place_of[4] != 0 and abducer.assumptions == []
