@@ -111,7 +111,8 @@ def main(argv: list[str] | None = None) -> int:
     with open(os.path.join(args.out, "first_wrong.json"), "w") as f:
         json.dump({"summary": summary, "rows": rows,
                    "stars": [[d.law for d in r.star.dstates] for r in run.visits],
-                   "centres": [list(r.center) for r in run.visits]}, f)
+                   "centres": [list(r.center) for r in run.visits],
+                   "travels": [[t.visit, t.dstate, t.to_visit, t.arrival] for t in run.obs.travels]}, f)
     print(json.dumps(summary))
     show(rows)
     return 0

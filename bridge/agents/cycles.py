@@ -21,8 +21,9 @@ metrical information" checking a topological hypothesis).
 the mean travel length) whose closure error exceeds
 ``CLOSE_ABS_M + CLOSE_REL * cycle length``, with the visits whose merge
 made each. A map that would be complete but keeps one is not called done
-(``CHECK_CYCLES``, on); with ``REFUTE_MERGES`` (off) the explorer also
-forbids the latest such merge after each visit and solves again
+(``CHECK_CYCLES``, on); with ``REFUTE_MERGES`` (on) the explorer also
+looks, after each visit, for the merge whose forbidding closes every short
+cycle (:func:`close_open_cycles`) and takes that map for that visit
 (:mod:`bridge.agents.explore`).
 
 Odometry frame, metres.
@@ -140,13 +141,13 @@ def suspect_merges(place_of: Mapping[int, int], cycle: MapCycle,
 #: ``5:3003`` (16 places for 22, unique, said done) leaves its cycles open by
 #: 0.62-0.73 x theirs.
 CHECK_CYCLES = True
-#: The explorer refutes merges that leave a short cycle open
-#: (:func:`refute_open_merges`) after each visit. Switch, OFF: it changes
-#: routes and maps, and was not scored on the held-out lists (session 10, for
-#: time); on develop ``5:3003`` it refuted the three false merges and then met
-#: a star read two ways (a trace split, 45 places for 22). Off: every map is
-#: the abducer's preferred map.
-REFUTE_MERGES = False
+#: The explorer refutes merges that leave a short cycle open after each
+#: visit (REFUTE_MODE). Switch, ON since session 12 with REFUTE_MODE
+#: "closing": on develop ``5:13002`` (a false merge, 14 places for 22) it gives
+#: the true map, and ``6:3001``, which session 10's "latest" refuting lost
+#: (50 places for 32), keeps its true map (docs/results/issue13-session12-large.md).
+#: Off: every map is the abducer's preferred map.
+REFUTE_MERGES = True
 #: Merges refuted after one visit at most (each one more solve).
 MAX_REFUTED = 3
 #: Which refuting the explorer uses with REFUTE_MERGES on: "closing"
@@ -253,23 +254,24 @@ def close_open_cycles(abducer, result, travels: Sequence[tuple[int, int]],
     score = _excess(result.map, travels, centres)
     if score[0] == 0:
         return result
-    kept, base, best, done = list(abducer.assumptions), list(abducer.assumptions), result, set()
+    kept, base, best, refuted = list(abducer.assumptions), list(abducer.assumptions), result, {}
     try:
         for _ in range(MAX_REFUTED):
-            top = _best_refutation(abducer, base, best.map, travels, centres, sizes, done)
+            top = _best_refutation(abducer, base, best.map, travels, centres, sizes, set(refuted))
             if top is None or top[0][0] >= score[0]:
                 break
-            (n, _cost, _m), v, p, best = top
-            base, score = base + _forbid(v, p, sizes[v]), (n, _m)
-            done.add(v)
-            if out:
-                print(f"visit {max(centres)}: a short cycle does not close; visit {v} is not at place {p} "
-                      f"({n} open cycles left)", file=out)
+            (n, _cost, metres), v, p, best = top
+            base, score, refuted[v] = base + _forbid(v, p, sizes[v]), (n, metres), p
             if n == 0:
                 break
     finally:
         abducer.assumptions[:] = kept
     chosen = best if score[0] == 0 else result
+    if out:
+        said = ", ".join(f"visit {v} is not at place {p}" for v, p in refuted.items())
+        print(f"visit {max(centres)}: a short cycle of the preferred map does not close; "
+              + (f"{said}: every short cycle closes" if chosen is best else "no refuting closes them all"),
+              file=out)
     abducer.last = chosen
     return chosen
 
