@@ -141,6 +141,7 @@ def test_develop_office_re_reads_the_misread_corridor_instead_of_splitting(monke
     # Re-read, visit 37's law is judged misread and the run ends with the true
     # map (measured: 44 visits, 22 places, unique). About 1 min (7 at load 6).
     monkeypatch.setattr(cycles, "REFUTE_MERGES", True)
+    monkeypatch.setattr(cycles, "REFUTE_MODE", "latest")     # session 10's refuting, as measured
     world = load("random-office:5:3003")
     run = explore_world(world, seed=0, max_travels=150, count=False, out=None, reread=True)
     topo = run.results[-1].map
