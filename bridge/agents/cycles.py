@@ -21,8 +21,9 @@ metrical information" checking a topological hypothesis).
 the mean travel length) whose closure error exceeds
 ``CLOSE_ABS_M + CLOSE_REL * cycle length``, with the visits whose merge
 made each. A map that would be complete but keeps one is not called done
-(``CHECK_CYCLES``, on); with ``REFUTE_MERGES`` (off) the explorer also
-forbids the latest such merge after each visit and solves again
+(``CHECK_CYCLES``, on); with ``REFUTE_MERGES`` (on) the explorer also
+looks, after each visit, for the merge whose forbidding closes every short
+cycle (:func:`close_open_cycles`) and takes that map for that visit
 (:mod:`bridge.agents.explore`).
 
 Odometry frame, metres.
@@ -140,15 +141,21 @@ def suspect_merges(place_of: Mapping[int, int], cycle: MapCycle,
 #: ``5:3003`` (16 places for 22, unique, said done) leaves its cycles open by
 #: 0.62-0.73 x theirs.
 CHECK_CYCLES = True
-#: The explorer refutes merges that leave a short cycle open
-#: (:func:`refute_open_merges`) after each visit. Switch, OFF: it changes
-#: routes and maps, and was not scored on the held-out lists (session 10, for
-#: time); on develop ``5:3003`` it refuted the three false merges and then met
-#: a star read two ways (a trace split, 45 places for 22). Off: every map is
-#: the abducer's preferred map.
-REFUTE_MERGES = False
+#: The explorer refutes merges that leave a short cycle open after each
+#: visit (REFUTE_MODE). Switch, ON since session 12 with REFUTE_MODE
+#: "closing": on develop ``5:13002`` (a false merge, 14 places for 22) it gives
+#: the true map, and ``6:3001``, which session 10's "latest" refuting lost
+#: (50 places for 32), keeps its true map (docs/results/issue13-session12-large.md).
+#: Off: every map is the abducer's preferred map.
+REFUTE_MERGES = True
 #: Merges refuted after one visit at most (each one more solve).
 MAX_REFUTED = 3
+#: Which refuting the explorer uses with REFUTE_MERGES on: "closing"
+#: (:func:`close_open_cycles`: the merge whose forbidding closes the map's
+#: cycles) or "latest" (:func:`refute_open_merges`, session 10's).
+REFUTE_MODE = "closing"
+#: Merges of the open cycles tried one by one per refuting step ("closing").
+MAX_TRIED = 4
 #: Why a run ends when the map would be complete but a short cycle stays open.
 STOP_OPEN_CYCLE = ("the preferred map may have merged two places: a short cycle of it does not "
                    "close by the travels' own measurements")
@@ -191,6 +198,82 @@ def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
     finally:
         abducer.assumptions[:] = kept
     return result
+
+
+def _excess(topo, travels: Sequence[tuple[int, int]],
+            centres: Mapping[int, tuple[float, float]]) -> tuple[int, float]:
+    """How far ``topo``'s short cycles are from closing: the number of open
+    ones and the metres they stay open by beyond their allowance."""
+    bad = open_cycles(topo.place_of, travels, centres)
+    return len(bad), sum(c.error_m - CLOSE_ABS_M - CLOSE_REL * c.length_m for c in bad)
+
+
+def _all_suspects(topo, travels: Sequence[tuple[int, int]],
+                  centres: Mapping[int, tuple[float, float]]) -> list[int]:
+    """The merges (visits) that made any open short cycle of ``topo``, latest first."""
+    found = set()
+    for c in open_cycles(topo.place_of, travels, centres):
+        found.update(suspect_merges(topo.place_of, c, travels))
+    return sorted(found, reverse=True)
+
+
+def _best_refutation(abducer, base: list, topo, travels, centres, sizes, done: set[int]):
+    """Forbid each of the latest MAX_TRIED merges of ``topo``'s open cycles
+    in turn (on top of the assumptions ``base``) and solve: the best
+    outcome as (score, merge visit, its place, result), the score being
+    (open cycles, the map's cost, metres open), or None when no forbidding
+    leaves a map the solve finished."""
+    trials = []
+    for v in [m for m in _all_suspects(topo, travels, centres) if m not in done][:MAX_TRIED]:
+        p = topo.place_of[v]
+        abducer.assumptions[:] = base + _forbid(v, p, sizes[v])
+        again = abducer.preferred()
+        if again.map is None or again.limited:
+            continue
+        n, metres = _excess(again.map, travels, centres)
+        trials.append(((n, again.cost, metres), v, p, again))
+    return min(trials, key=lambda t: (t[0], -t[1])) if trials else None
+
+
+def close_open_cycles(abducer, result, travels: Sequence[tuple[int, int]],
+                      centres: Mapping[int, tuple[float, float]], sizes: Mapping[int, int],
+                      out: TextIO | None = None):
+    """The preferred map among those whose short cycles close, when the
+    abducer's preferred map (``result``) keeps one open: greedily, up to
+    MAX_REFUTED times, forbid the one merge of the open cycles (of the
+    latest MAX_TRIED) whose forbidding leaves the fewest open cycles, then
+    the cheapest map (the SPEC's preference), and solve with it. Returned
+    only when every short cycle then closes; otherwise ``result`` itself
+    (the stop check still says the map may have merged two places). Unlike
+    :func:`refute_open_merges`, which forbids the latest merge, a true merge
+    on a cycle a false one opened is not forbidden when another merge's
+    forbidding closes it. For this solve only (``abducer.assumptions`` as
+    before). ``sizes``: visit -> dstates."""
+    if result.map is None or result.limited:
+        return result
+    score = _excess(result.map, travels, centres)
+    if score[0] == 0:
+        return result
+    kept, base, best, refuted = list(abducer.assumptions), list(abducer.assumptions), result, {}
+    try:
+        for _ in range(MAX_REFUTED):
+            top = _best_refutation(abducer, base, best.map, travels, centres, sizes, set(refuted))
+            if top is None or top[0][0] >= score[0]:
+                break
+            (n, _cost, metres), v, p, best = top
+            base, score, refuted[v] = base + _forbid(v, p, sizes[v]), (n, metres), p
+            if n == 0:
+                break
+    finally:
+        abducer.assumptions[:] = kept
+    chosen = best if score[0] == 0 else result
+    if out:
+        said = ", ".join(f"visit {v} is not at place {p}" for v, p in refuted.items())
+        print(f"visit {max(centres)}: a short cycle of the preferred map does not close; "
+              + (f"{said}: every short cycle closes" if chosen is best else "no refuting closes them all"),
+              file=out)
+    abducer.last = chosen
+    return chosen
 
 
 def open_cycle_reason(cycles: list[MapCycle]) -> str:
