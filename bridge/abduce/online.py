@@ -35,6 +35,7 @@ class OnlineRun:
     capped: list[bool] = field(default_factory=list)
     cuts: list[int] = field(default_factory=list)
     interrupted: str = ""            # why a signal stopped the run early, or ""
+    laws_open: list[int] = field(default_factory=list)  # visits named mp_open (M1o re-read): facts too
 
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,

@@ -23,11 +23,11 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from typing import Callable, Sequence, TextIO
+from typing import Callable, Collection, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents import cycles, positions, solvelimit
+from bridge.agents import cycles, positions, rereadguard, solvelimit, wayin
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
     STOP_AMBIGUOUS_BUDGET,
@@ -61,6 +61,7 @@ class VisitRecord:
     true_xy: tuple[float, float]
     trajectory_index: int
     scans: list = field(default_factory=list)   # (perception Scan, Pose) behind its LPM
+    arrival_heading: float | None = None         # corridor axis on arrival, rad (None: the start)
 
 
 @dataclass
@@ -80,6 +81,7 @@ class Exploration:
     telling: int = 0                                  # travels driven to tell optimal maps apart
     consts: dict[str, int] | None = None              # the abducer's constants beyond the defaults
     most_conflicts: int = 0                           # the most conflicts one solve took (solvelimit)
+    laws_open: list[int] = field(default_factory=list)  # visits named mp_open at the end (M1o re-read)
 
     @property
     def unreachable(self) -> bool:
@@ -160,18 +162,33 @@ def _centres(visits: Sequence[VisitRecord]) -> dict[int, tuple[float, float]]:
     return {r.visit: r.center for r in visits}
 
 
-def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None) -> str:
+def _doubt(topo, visits: Sequence[VisitRecord], laws_open: Collection[int]) -> str | None:
+    """Why a map that would be done may not be (None: no doubt): it rests on
+    a control law of the ``laws_open`` visits re-read as misread and not
+    confirmed (:mod:`bridge.agents.rereadguard`), or a visit's star holds no
+    dstate along the way the robot came in (:mod:`bridge.agents.wayin`)."""
+    return rereadguard.reread_reason(topo, visits, laws_open) or wayin.way_in_reason(visits)
+
+
+def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None,
+                laws_open: Collection[int] = ()) -> str:
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
     would be complete but keeps apart ``visits`` that stood at one spot with
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
     one with a short cycle its travels (``obs``) do not close says it may
     have merged two places (:mod:`bridge.agents.cycles`, ``CHECK_CYCLES``);
+    one that rests on a law re-read at a ``laws_open`` visit and not
+    confirmed, or with a star that lost the way in, says it may be wrong or
+    unfinished (:func:`_doubt`);
     and when the preferred map is not unique, that first (a run that ends
     ambiguous or untrusted says so, never that it is done)."""
     reason = no_departure_reason(topo)
     missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
+    doubt = _doubt(topo, visits, laws_open) if reason == STOP_DONE else None
     if missed:
         reason = missed_revisit_reason(missed)
+    elif doubt:
+        reason = doubt
     elif reason == STOP_DONE and cycles.CHECK_CYCLES and obs is not None:
         still = cycles.open_cycles(topo.place_of, _travels(obs), _centres(visits))
         reason = cycles.open_cycle_reason(still) if still else reason
@@ -186,7 +203,7 @@ def _telling(result, v: int, run: Exploration, out: TextIO | None) -> int | None
     topo = result.map
     tell = None if result.unique else ambiguity_departure(result.optimal, v)
     if tell is None:
-        run.stopped = stop_reason(result, topo, run.visits, run.obs)
+        run.stopped = stop_reason(result, topo, run.visits, run.obs, run.laws_open)
         return None
     if run.telling >= MAX_DISAMBIGUATING_TRAVELS:
         run.stopped = STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
@@ -295,7 +312,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if eyes is not None:
             eyes.look(v, len(star.dstates), (pose.x, pose.y, pose.theta), facts)
         run.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
-                                      len(agent.robot.trajectory) - 1, list(agent.buffer)))
+                                      len(agent.robot.trajectory) - 1, list(agent.buffer), arrival_heading))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs, reread=_rereads(reread, misperception))
         if cycles.REFUTE_MERGES:
@@ -304,6 +321,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if split:
             run.cuts.append(v)
         run.consts = abducer.consts if abducer.laws_open else run.consts   # mp_laws=1 once re-read (M1o)
+        run.laws_open = sorted(abducer.laws_open)
         run.obs.extend(facts)
         run.add_result(result)
         if _solve_stopped(run, abducer, result, v):

@@ -57,7 +57,7 @@ def run_explore(args: argparse.Namespace) -> int:
         finish(out)
     print(f"stopped: {run.stopped} ({time.perf_counter() - start:.1f} s)")
     online = OnlineRun(obs=run.obs, result=run.results[-1] if run.results else None,
-                       counts=run.counts, capped=run.capped, cuts=list(run.cuts))
+                       counts=run.counts, capped=run.capped, cuts=list(run.cuts), laws_open=run.laws_open)
     if online.result is None or online.result.map is None:
         print("no map: nothing to write", file=sys.stderr)
         return EXIT_INTERRUPTED if run.interrupted else 1

@@ -130,7 +130,8 @@ def write_outputs(run: OnlineRun, folder: str, *, truth: TruthCounts | None = No
     if result is None or result.map is None:
         raise ValueError("no map to write: no visit was explained")
     with open(os.path.join(folder, "facts.lp"), "w", encoding="utf-8") as handle:
-        handle.write(constants_header(constants, interrupted) + run.obs.to_text())
+        handle.write(constants_header(constants, interrupted) + run.obs.to_text()
+                     + "".join(f"mp_open({v}).\n" for v in run.laws_open))   # M1o: the visits re-read
     data = map_json(result, visits=len(run.obs.visits()), travels=len(run.obs.travels),
                     truth=truth, visit_poses=visit_poses, place_of_visit=place_of_visit,
                     trace_splits=run.cuts)
