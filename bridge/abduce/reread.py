@@ -12,6 +12,12 @@ M1b at the visits named ``mp_open``, constant ``mp_laws=1``) over the latest
 SPEC's fewest places. A map that needs more than :data:`REREAD_MOST` new
 misread laws is no misreading but a different place (a kidnapped robot), so
 then nothing changes and the trace is split.
+
+A map the explorer would call done while it rests on a law judged misread
+here is checked (session 12): the judgement must be confirmed by another
+visit of the place, and a travel law judged terminal never is
+(:mod:`bridge.agents.rereadguard`); the visits left open are written to
+facts.lp as ``mp_open`` facts (:attr:`IncrementalAbducer.laws_open`).
 """
 from __future__ import annotations
 

@@ -258,6 +258,11 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
 #: then on everywhere). Off: on held-out FRESH11 (session 11) it turned
 #: ``wild-office:3:13001:3``'s unfinished wrong map (15 places for 8, two
 #: splits, said not done) into a wrong map called unique and done (7 for 8).
+#: Session 12: that re-read was right (every visit at its true place); the
+#: map lacked a corridor a star without its way in hid (now said by
+#: :mod:`bridge.agents.wayin`), and a finished map may not rest on an
+#: unconfirmed re-read (:mod:`bridge.agents.rereadguard`). Still off: on the
+#: develop worlds it gained no true map (docs/results/issue13-session12-reread.md).
 REREAD = False
 
 
