@@ -33,6 +33,8 @@ from sim.worlds import load
 COLUMNS = ("world", "reread", "places", "true_places", "correct", "unique", "splits", "done",
            "silent_wrong", "unguarded_done", "unguarded_silent_wrong", "laws_open", "misperceived",
            "worst_way_in", "status", "unguarded")
+#: How the two guards' endings start (bridge.agents.rereadguard, bridge.agents.wayin).
+GUARD_ENDINGS = ("the preferred map may be wrong: ", "the preferred map may be unfinished: ")
 #: Held-out worlds the lead has since inspected and given to development
 #: (session 12: FRESH11's wild office that the re-read turned into a wrong
 #: map called done).
@@ -63,7 +65,8 @@ def run_one(world_name: str, reread: bool) -> dict:
     topo = result.map
     score = truth_score(topo, truth_counts(world), visit_true_places(world, [v.true_xy for v in run.visits]))
     done = run.stopped.startswith(explore.STOP_DONE)
-    unguarded = _unguarded(result, run) if not done and result.unique else run.stopped
+    guarded = run.stopped.startswith(GUARD_ENDINGS)
+    unguarded = _unguarded(result, run) if guarded else run.stopped
     ungdone = unguarded.startswith(explore.STOP_DONE)
     gaps = [g for g in (wayin.way_in_gap(r.star, r.arrival_heading) for r in run.visits) if g is not None]
     wrong = not score["correct"]
