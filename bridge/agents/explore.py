@@ -27,7 +27,7 @@ from typing import Callable, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents import cycles, positions, solvelimit
+from bridge.agents import cycles, deadends, positions, solvelimit
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
     STOP_AMBIGUOUS_BUDGET,
@@ -166,6 +166,8 @@ def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observati
     one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
     one with a short cycle its travels (``obs``) do not close says it may
     have merged two places (:mod:`bridge.agents.cycles`, ``CHECK_CYCLES``);
+    one with a dead end whose scans saw open space it does not cover says it
+    may be wrong (:mod:`bridge.agents.deadends`, ``CHECK_DEAD_ENDS``);
     and when the preferred map is not unique, that first (a run that ends
     ambiguous or untrusted says so, never that it is done)."""
     reason = no_departure_reason(topo)
@@ -175,6 +177,9 @@ def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observati
     elif reason == STOP_DONE and cycles.CHECK_CYCLES and obs is not None:
         still = cycles.open_cycles(topo.place_of, _travels(obs), _centres(visits))
         reason = cycles.open_cycle_reason(still) if still else reason
+    if reason == STOP_DONE and deadends.CHECK_DEAD_ENDS:
+        seen_open = deadends.open_dead_ends(visits)
+        reason = deadends.open_dead_end_reason(seen_open) if seen_open else reason
     return reason if result.unique else not_unique_reason(reason)
 
 
