@@ -215,7 +215,8 @@ def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: 
 
     Returns (the facing gateway it meets, "") when the fragment continues, else
     (None, law of the inward dstate): ``deadend`` when it meets an obstacle first, ``none``
-    when it runs further than law_wall_m from every obstacle or off the known map."""
+    when it runs further than law_wall_m from every obstacle (and, with ``wide_band_m``, further
+    than the wide band's wall distance too) or off the known map."""
     inward = gw.outward_rad + math.pi
     d = (math.cos(inward), math.sin(inward))
     rc = frame.to_cell(gw.point)
@@ -236,21 +237,32 @@ def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: 
             best = (t, other)
     if best is not None:
         return best[1], ""
-    # terminating: blocked, or is the line too far from any obstacle to support a control law?
-    n_steps = max(2, int(wall_dist / frame.resolution))
-    for s in np.linspace(0, wall_dist, n_steps):
-        cell = np.round(frame.to_cell((gw.point[0] + s * d[0], gw.point[1] + s * d[1]))).astype(int)
-        if not (0 <= cell[0] < graph.free.shape[0] and 0 <= cell[1] < graph.free.shape[1]):
-            return None, NONE
-        if graph.clearance_m[cell[0], cell[1]] > config.law_wall_m:
-            return None, NONE
-    if not blocked:
+    law = _terminal_law(graph, frame, gw.point, d, wall_dist, config.law_wall_m)
+    if law == NONE and config.wide_band_m is not None:
+        # a wide corridor's dead end: its end wall more than law_wall_m from the axis' sides
+        law = _terminal_law(graph, frame, gw.point, d, wall_dist, config.wide_band_m[0])
+    if law == NONE or not blocked:
         return None, NONE
     # blocked by a wall actually seen, or only by unexplored space (which supports no law)?
     r, c = int(end_rc[0]), int(end_rc[1])
     k = 2
     seen_wall = graph.occupied[max(0, r - k):r + k + 1, max(0, c - k):c + k + 1].any()
     return None, DEADEND if seen_wall else NONE
+
+
+def _terminal_law(graph: SkeletonGraph, frame: GridFrame, start, d, wall_dist: float, law_wall_m: float) -> str:
+    """``none`` when the projection from ``start`` along ``d`` (a unit vector), ``wall_dist``
+    metres to the first obstacle, leaves the known map or runs further than ``law_wall_m``
+    from every obstacle (no control law is supported there); else ``deadend`` (to be judged
+    further by the caller)."""
+    n_steps = max(2, int(wall_dist / frame.resolution))
+    for s in np.linspace(0, wall_dist, n_steps):
+        cell = np.round(frame.to_cell((start[0] + s * d[0], start[1] + s * d[1]))).astype(int)
+        if not (0 <= cell[0] < graph.free.shape[0] and 0 <= cell[1] < graph.free.shape[1]):
+            return NONE
+        if graph.clearance_m[cell[0], cell[1]] > law_wall_m:
+            return NONE
+    return DEADEND
 
 
 def star_from_gateways(graph: SkeletonGraph, frame: GridFrame, gateways: list[Gateway], center,

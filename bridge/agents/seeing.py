@@ -82,9 +82,10 @@ TURNS_WHERE_NONE = True
 #: The wild-office settings, each by name: ``band`` (the star's laws named by
 #: the wide law band, corridors up to 5 m travelled), ``wider`` (the wide band
 #: asked only where the narrow one names a fragment ``none``: every law the
-#: narrow band names is kept, inward projections judged by it; session 10,
-#: because ``band`` changed comfort-band routes and lost develop
-#: ``random-office:6:3002``), ``junctions`` (gateways
+#: narrow band names is kept; session 10, because ``band`` changed comfort-band
+#: routes and lost develop ``random-office:6:3002``; since session 12 an inward
+#: projection the narrow band calls ``none`` is judged by the wide band too, so a
+#: 3-5 m corridor's dead end reads ``deadend``), ``junctions`` (gateways
 #: read through a wide junction's second branch point), ``pairing``
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`), ``narrow``
 #: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors), ``turns`` (the corner rule of

@@ -1,5 +1,7 @@
 """``StarConfig.wide_band_m`` (issue 13, session 10): the wide law band asked only
-where the narrow one finds no wall; every law the narrow band names is kept."""
+where the narrow one finds no wall; every law the narrow band names is kept. Since
+session 12 also for an inward projection: a 3-5 m corridor's dead end, whose end wall
+stands beyond the narrow band's reach of the side walls, reads ``deadend``, not ``none``."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,7 +9,9 @@ import numpy as np
 from perception.gateways import Gateway
 from perception.grid_rays import GridFrame
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
-from perception.star import LEFTWALL, MIDLINE, NONE, StarConfig, control_law
+from perception.lpm import FREE, OCCUPIED, UNKNOWN
+from perception.skeleton import SkeletonConfig, build_skeleton_graph
+from perception.star import DEADEND, LEFTWALL, MIDLINE, NONE, StarConfig, control_law, project_inward
 
 RES = 0.05
 FRAME = GridFrame((-2.0, -5.0), RES)
@@ -35,3 +39,29 @@ def test_a_law_the_narrow_band_names_is_kept() -> None:
     assert _law(1.0, 2.7, StarConfig()) == LEFTWALL
     assert _law(1.0, 2.7, StarConfig(law_wall_m=WIDE[0], law_open_m=WIDE[1])) == MIDLINE
     assert _law(1.0, 2.7, StarConfig(wide_band_m=WIDE)) == LEFTWALL
+
+
+def _dead_end_projection(width_m: float, config: StarConfig) -> str:
+    """The inward law of a gateway 3 m before the square end wall (x = 0) of a corridor
+    ``width_m`` wide running along x (hand-drawn tri-state grid, walls seen)."""
+    frame = GridFrame((-8.0, -8.0), RES)
+    occ = np.full((320, 320), UNKNOWN, np.uint8)
+    rows = slice(int((-width_m / 2 - 0.1 + 8.0) / RES), int((width_m / 2 + 0.1 + 8.0) / RES))
+    occ[rows, int(0.5 / RES):int(8.1 / RES)] = OCCUPIED
+    occ[int((-width_m / 2 + 8.0) / RES):int((width_m / 2 + 8.0) / RES), int(0.5 / RES):int(8.0 / RES)] = FREE
+    graph = build_skeleton_graph(occ, RES, SkeletonConfig())
+    half = width_m / 2
+    gw = Gateway((-3.0, 0.0), ((-3.0, half), (-3.0, -half)), np.pi, half, True, 0, 0)
+    return project_inward(graph, frame, gw, [], config)[1]
+
+
+def test_a_four_metre_dead_end_is_none_narrow_and_deadend_wider() -> None:
+    # the end wall stands 2 m from either side wall: beyond the narrow band's 1.5 m
+    assert _dead_end_projection(4.0, StarConfig()) == NONE
+    assert _dead_end_projection(4.0, StarConfig(wide_band_m=WIDE)) == DEADEND
+
+
+def test_a_comfort_band_dead_end_reads_alike_narrow_and_wider() -> None:
+    for width in (1.6, 2.4):
+        assert _dead_end_projection(width, StarConfig()) == DEADEND
+        assert _dead_end_projection(width, StarConfig(wide_band_m=WIDE)) == DEADEND
