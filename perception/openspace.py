@@ -31,9 +31,14 @@ from perception.grid_rays import GridFrame
 #: comfort-band corridor (2.4 m: 1.2 m, less a cell of wall dilation), narrower than a
 #: 3 m wild corridor's 1.5 m.
 OPEN_HALF_WIDTH_M = 1.35
-#: Metres the ray must run that wide from the centre: a corridor's worth beyond the
-#: place (a 4 m corridor's own dead end is no more than 2 m from its centre any way).
-OPEN_REACH_M = 3.0
+#: Metres the ray must run that wide from the centre: beyond the place's own room. A
+#: hall entered by one corridor is a true dead end whose own space is wide: in a 7 m hall
+#: (the random offices') the region 1.35 m inside its walls reaches 3.0 m from the centre
+#: along a diagonal, in an 8 m hall (the wild offices' largest) 3.75 m (develop
+#: ``random-office:5:3002`` with 3.0 m here: its true map called "may be wrong" by two
+#: hall visits, at 46 and 136 degrees). The wide junction of develop ``wild-office:3:3002``
+#: is open 6 m and more.
+OPEN_REACH_M = 5.0
 #: Radians: a direction within this of an outward dstate's heading is that dstate's.
 COVER_RAD = math.radians(45.0)
 #: Radians between the rays cast.

@@ -17,7 +17,7 @@ import pytest
 
 from perception.grid_rays import GridFrame
 from perception.lpm import FREE, OCCUPIED, UNKNOWN
-from perception.openspace import uncovered_open
+from perception.openspace import OPEN_REACH_M, uncovered_open
 from perception.skeleton import SkeletonConfig, free_space
 
 RES = 0.05
@@ -74,10 +74,20 @@ def test_a_wide_junction_read_as_a_dead_end_sees_its_other_corridors() -> None:
     headings = [math.degrees(d.heading_rad) for d in found]
     assert any(abs(h) < 10 for h in headings)            # east
     assert any(abs(abs(h) - 180) < 10 for h in headings)  # west
-    assert all(d.reach_m >= 3.0 for d in found)
+    assert all(d.reach_m >= OPEN_REACH_M for d in found)
 
 
 def test_a_covered_direction_is_not_reported() -> None:
     rects = [(-1.75, -7.5, 1.75, 0.0), (-7.5, 0.0, 7.5, 3.5)]
     found = _open(rects, (0.0, 1.75), covered=(SOUTH, 0.0, math.pi))
     assert found == []
+
+
+@pytest.mark.parametrize("side_m,offset_m", [(7.0, 0.0), (8.0, 0.0), (7.0, 1.0)])
+def test_a_hall_entered_by_one_corridor_is_a_dead_end_that_sees_no_open_space(side_m: float,
+                                                                               offset_m: float) -> None:
+    # a 2 m corridor from the south into a square hall (the random offices' 7 m, the wild
+    # offices' largest 8 m): its own space is wide, but bounded within OPEN_REACH_M
+    half = side_m / 2
+    rects = [(-1.0, -7.5, 1.0, -half), (-half, -half, half, half)]
+    assert _open(rects, (offset_m, offset_m)) == []
