@@ -41,9 +41,9 @@ def open_dead_ends(visits: Sequence) -> list[tuple[int, float]]:
     config = star_config()
     out = []
     for rec in visits:
-        star = rec.star
-        if star is None or not is_dead_end(star) or not rec.scans:
-            continue
+        star, scans = rec.star, getattr(rec, "scans", None)
+        if not scans or star is None or not is_dead_end(star):
+            continue            # a record without its scans (a test's) has nothing to read
         lpm = build_lpm(rec.scans, star.center, config.lpm)
         free, _, _, _ = free_space(lpm.occupancy(), lpm.resolution, config.skeleton)
         covered = [d.heading_rad for d in star.dstates if d.outward]
