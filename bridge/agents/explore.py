@@ -27,11 +27,7 @@ from typing import Callable, Collection, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-<<<<<<< HEAD
-from bridge.agents import cycles, positions, rereadguard, solvelimit, wayin
-=======
-from bridge.agents import cycles, deadends, positions, solvelimit
->>>>>>> i13w
+from bridge.agents import cycles, deadends, positions, rereadguard, solvelimit, wayin
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
     STOP_AMBIGUOUS_BUDGET,
