@@ -145,7 +145,8 @@ CHECK_CYCLES = True
 #: visit (REFUTE_MODE). Switch, ON since session 12 with REFUTE_MODE
 #: "closing": on develop ``5:13002`` (a false merge, 14 places for 22) it gives
 #: the true map, and ``6:3001``, which session 10's "latest" refuting lost
-#: (50 places for 32), keeps its true map (docs/results/issue13-session12-large.md).
+#: (50 places for 32), keeps its true map (docs/results/heldout-and-noise.md,
+#: "Issue 13 (random offices 5-6), session 12").
 #: Off: every map is the abducer's preferred map.
 REFUTE_MERGES = True
 #: Merges refuted after one visit at most (each one more solve).

@@ -267,7 +267,8 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
 #: map lacked a corridor a star without its way in hid (now said by
 #: :mod:`bridge.agents.wayin`), and a finished map may not rest on an
 #: unconfirmed re-read (:mod:`bridge.agents.rereadguard`). Still off: on the
-#: develop worlds it gained no true map (docs/results/issue13-session12-reread.md).
+#: develop worlds it gained no true map (docs/results/heldout-and-noise.md,
+#: "Issue 13, session 12: why the re-read said done").
 REREAD = False
 
 
