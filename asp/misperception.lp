@@ -271,3 +271,38 @@ misperceived(V,departure(I)) :- step(T), mp_moved(T,departure(V,I)).
 #const mp_bend = 0.  % [0..180] degrees: M1g, a radial angle may differ this much at one item (0: off)
 mp_bend_on :- mp_on, mp_bend > head_tol.
 mp(T,bent) :- step(T), mp_bend_on, at_place(T,P,R), P < T, a1_gap(T,P,R,_), not mp_star(T).
+
+% -----------------------------------------------------------------------------
+% M11 passed beside a revisit its star recognises (issue 11, session 12; on
+% when mp_beside < 3, with misperception and positions on).  On the real
+% logs a revisit T whose star agrees with its place's first visit P as read
+% (A1 and A7 with no misperceived item: no law misread in its class, no bent
+% arm, no fragment) often stays a new place because its neighbours are kept
+% apart too (their stars disagree): A2/A3 then send one dstate of the place
+% to two places, and only a travel next to the revisit passing a place
+% unseen (M7, cost 3) lets the merge be, dearer than what the map without it
+% pays (docs/results/real-logs.md, "Issue 11, session 11", the preference
+% class).  As P6 does beside a revisit the scans confirm, M11 lets the
+% travel into T and the travel out of T cost mp_beside instead of 3 when T
+% is at P as read: the star is the evidence that bounds the merge, and
+% perception misses a place on about half the passes, most likely next to
+% the places it then fails to recognise.  Each passed travel still costs at
+% least 1 at priority 4, so a merge is bought only where it saves an item
+% elsewhere (a misread arrival, a revisit P2 says was not recognised), never
+% by passes alone, and no chain of cheap passes joins every pair of alike
+% stars.  Only with positions: P1 keeps such merges within pos_far of
+% odometry.  A passed travel P6 discounts (pos_cheap) keeps P6's cost.
+% Shown: nothing new (M7's misperceived(V,passed)).  Off (mp_beside = 3, the
+% default) or without positions: no atom of this block, every answer as M7's.
+% (Only T's own travels: P's were read when P was new, and passing them too
+% would give every such merge two equal maps.)  mp_cheap(X,T): the travel
+% arriving at X passes beside revisit T (X = T, or X after T, ground at X);
+% the tuple (X,passed_beside) counts a travel once, beside one revisit or two.
+% -----------------------------------------------------------------------------
+#const mp_beside = 3.  % [1..3] M11: a passed travel (M7) beside a revisit that agrees as read costs this (3: as M7, off)
+mp_beside_on :- mp_on, pos_on, mp_beside < 3.
+mp_known(T,P) :- step(T), mp_beside_on, at_place(T,P,R), P < T, not mp_star(T),
+                 not a1_law(T,P,R,_), not a1_gap(T,P,R,_), position(T,_,_), position(P,_,_).
+mp_cheap(T,T) :- step(T), mp_known(T,_), mp(T,passed), not pos_cheap(T).
+mp_cheap(X,T) :- step(X), arr(X,T,_,_), mp_known(T,_), mp(X,passed), not pos_cheap(X).
+#minimize { mp_beside-3@4,X,passed_beside : mp_cheap(X,_), step(X) }.

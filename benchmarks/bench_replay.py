@@ -2,6 +2,7 @@
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
         [--position on|off] [-c NAME=V ...] [--scan-match on|off] [--drift SEED [--drift-kind default|strong]]
+        [--sweep-agreeing on|off]
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
         [--scan-match on|off] [--match NAME=V ...] [--drift SEED [--drift-kind default|strong]]
 
@@ -273,6 +274,9 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep", choices=["pairs", "flagged", "off"], default="pairs",
                     help="after the last visit, reopen the travels next to unrecognised revisits "
                          "(flagged: P2's items only; pairs: and coincident pairs kept apart; off: session 6)")
+    ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if online.SWEEP_AGREEING else "off",
+                    help="after that sweep, reopen the travels around every kept-apart pair whose stars agree "
+                         "as read (bridge.abduce.agreeing; default: as replay)")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
@@ -302,6 +306,7 @@ def main(argv=None) -> int:
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
+    online.SWEEP_AGREEING = args.sweep_agreeing == "on"
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

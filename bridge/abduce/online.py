@@ -13,11 +13,11 @@ import sys
 from dataclasses import dataclass, field
 from typing import Callable, Sequence, TextIO
 
-import clingo
-
 from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.agreeing import sweep_agreeing
 from bridge.abduce.program import DEFAULT_CAP
 from bridge.abduce.progress import step_line
+from bridge.abduce.reopen import _closed, _closed_travels, _reopen
 from bridge.abduce.reread import reread_laws
 from bridge.abduce.settle import Settle, hold, hold_around, observe, release
 from bridge.abduce.topomap import Result
@@ -123,17 +123,6 @@ def _repair_appearance(abducer: IncrementalAbducer, part: Observations, so_far: 
     return result, part
 
 
-def _closed(visit: int) -> clingo.Symbol:
-    """misperception.lp's external: the travel arriving at ``visit`` may not pass a place (M7)."""
-    return clingo.Function("mp_closed", [clingo.Number(visit)])
-
-
-def _closed_travels(abducer: IncrementalAbducer) -> list[int]:
-    """The visits whose arriving travels are closed to M7 now, latest first."""
-    return sorted((a.arguments[0].number for a, on in abducer.externals.items()
-                   if on and a.name == "mp_closed"), reverse=True)
-
-
 def add_visit_closed(abducer: IncrementalAbducer, part: Observations) -> Result:
     """Add one visit and solve; with misperception on, the travel arriving at
     it is first closed to kind M7 (a travel that passed a place unseen,
@@ -235,34 +224,6 @@ def open_for_revisit(abducer: IncrementalAbducer, visit: int, result: Result,
                    lambda tried: not unrecognised(tried, visit), out)
 
 
-def _reopen(abducer: IncrementalAbducer, visit: int, result: Result, tries: list[list[int]],
-            recognised: Callable[[Result], bool], out: TextIO | None) -> Result:
-    """Open each set of closed travels of ``tries`` to M7 in turn; keep the
-    cheapest map cheaper than ``result`` of which ``recognised`` holds (the
-    revisit ``visit`` recognised; its passed travels stay open), else leave
-    everything as it was."""
-    best, best_opened = result, []
-    for opened in tries:
-        for u in opened:
-            abducer.assign(_closed(u), False)
-        tried = abducer.preferred()
-        if (tried.map is not None and tried.priority == best.priority and tried.cost < best.cost
-                and recognised(tried)):
-            best, best_opened = tried, opened
-        for u in opened:
-            abducer.assign(_closed(u), True)
-    if not best_opened:
-        abducer.last = result
-        return result
-    passed = {m.visit for m in best.map.misperceived if m.kind == "passed"} & set(best_opened)
-    for u in passed:
-        abducer.assign(_closed(u), False)
-    if out:
-        print(f"visit {visit}: a revisit by its position; recognised with the travel into visit(s) "
-              f"{sorted(passed)} passing a place unseen (M7)", file=out)
-    return abducer.preferred()
-
-
 def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequence[tuple[int, int]] = (),
                    out: TextIO | None = None, settle: Settle | None = None) -> Result:
     """After the last visit: every visit the preferred map still leaves an
@@ -336,9 +297,12 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
 
 
 #: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6),
-#: and whether the sweep also takes the coincident pairs the map keeps apart.
+#: whether the sweep also takes the coincident pairs the map keeps apart, and
+#: whether it then sweeps the pairs whose stars agree as read
+#: (bridge.abduce.agreeing; issue 11, session 12).
 SWEEP = True
 SWEEP_PAIRS = True
+SWEEP_AGREEING = False
 
 
 def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: int,
@@ -346,6 +310,8 @@ def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: in
     """The last visit's result after :func:`sweep_revisits`, recounted when it changed."""
     before = run.result
     result = sweep_revisits(abducer, before, run.obs.coincides, out, settle)
+    if SWEEP_AGREEING:
+        result = sweep_agreeing(abducer, result, run.obs, out)
     if result is before:
         return
     _count(abducer, result, count, cap)
