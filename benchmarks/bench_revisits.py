@@ -53,12 +53,13 @@ from benchmarks.bench_replay import (  # noqa: E402
     truth_name,
 )
 from benchmarks.star_disagreement import star_settings  # noqa: E402
-from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
 from bridge.abduce import online as driver  # noqa: E402
+from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
 from bridge.abduce.agreeing import sweep_agreeing  # noqa: E402
 from bridge.abduce.online import _closed, _closed_travels, add_visit_online, sweep_revisits  # noqa: E402
 from bridge.abduce.program import load_program, make_control  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
+from bridge.replay.replay import SEARCH as REPLAY_SEARCH  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -187,7 +188,7 @@ def replayed(records, config, settle: bool, consts: dict[str, int]):
     the end sweep (replay's constants and driver, bridge.abduce.online)."""
     seg = segment_run(records, config)
     obs, _ = segmentation_facts(seg, records)
-    abducer = IncrementalAbducer({**replay_consts(True, True), **consts})
+    abducer = IncrementalAbducer({**replay_consts(True, True), **consts}, search=REPLAY_SEARCH)
     plan = Settle() if settle else None
     result = None
     for v in obs.visits():

@@ -13,7 +13,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import Callable, Sequence, TextIO
 
-from bridge.abduce.abducer import IncrementalAbducer
+from bridge.abduce.abducer import SEARCH, IncrementalAbducer
 from bridge.abduce.agreeing import sweep_agreeing
 from bridge.abduce.program import DEFAULT_CAP
 from bridge.abduce.progress import step_line
@@ -268,13 +268,15 @@ def sweep_revisits(abducer: IncrementalAbducer, result: Result, coincide: Sequen
 def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = DEFAULT_CAP,
                   consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
                   on_step: Callable[[int, Result], None] | None = None,
-                  stop: Callable[[], str] | None = None, settle: Settle | None = None) -> OnlineRun:
+                  stop: Callable[[], str] | None = None, settle: Settle | None = None,
+                  search: tuple[str, ...] = SEARCH) -> OnlineRun:
     """Add each visit's facts in turn; after each, the preferred map and (when
     ``count``) the candidate count. A visit no map explains starts a new trace.
     ``stop``, asked after each visit, returns why to stop early (a signal) or
     "": the run then ends there, with ``interrupted`` set. ``settle``: settle
-    the past (bridge.abduce.settle; None, the default: every visit stays free)."""
-    abducer = IncrementalAbducer(consts)
+    the past (bridge.abduce.settle; None, the default: every visit stays free).
+    ``search``: clasp's options of the one thread (IncrementalAbducer's)."""
+    abducer = IncrementalAbducer(consts, search=search)
     run = OnlineRun()
     for part in visits:
         result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out,
