@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 from bridge.abduce import online  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.cli.replay import SCAN_MATCH_DEFAULT  # noqa: E402
+from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, truth_for_matched, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -274,7 +275,7 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep", choices=["pairs", "flagged", "off"], default="pairs",
                     help="after the last visit, reopen the travels next to unrecognised revisits "
                          "(flagged: P2's items only; pairs: and coincident pairs kept apart; off: session 6)")
-    ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if online.SWEEP_AGREEING else "off",
+    ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if replay_module.SWEEP_AGREEING else "off",
                     help="after that sweep, reopen the travels around every kept-apart pair whose stars agree "
                          "as read (bridge.abduce.agreeing; default: as replay)")
     ap.add_argument("--perception-only", action="store_true",
@@ -306,7 +307,7 @@ def main(argv=None) -> int:
     online.REVISIT_OPEN_MOST = args.revisit_open_most
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
-    online.SWEEP_AGREEING = args.sweep_agreeing == "on"
+    replay_module.SWEEP_AGREEING = args.sweep_agreeing == "on"
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

@@ -53,12 +53,12 @@ from benchmarks.bench_replay import (  # noqa: E402
     truth_name,
 )
 from benchmarks.star_disagreement import star_settings  # noqa: E402
-from bridge.abduce import online as driver  # noqa: E402
 from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
 from bridge.abduce.agreeing import sweep_agreeing  # noqa: E402
 from bridge.abduce.online import _closed, _closed_travels, add_visit_online, sweep_revisits  # noqa: E402
 from bridge.abduce.program import load_program, make_control  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
+from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import SEARCH as REPLAY_SEARCH  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
@@ -69,6 +69,9 @@ from perception.segment import segment_run  # noqa: E402
 from perception.star import TRAVELABLE  # noqa: E402
 
 MATCH_DEG = 35.0
+
+#: Whether --why's replay ends with the star sweep (--sweep-agreeing; default: as replay).
+REPLAY_SWEEP = {"on": replay_module.SWEEP_AGREEING}
 
 
 def compare(a, b) -> str:
@@ -194,7 +197,7 @@ def replayed(records, config, settle: bool, consts: dict[str, int]):
     for v in obs.visits():
         result, _, _ = add_visit_online(abducer, obs.for_visit(v), count=False, cap=10, out=None, settle=plan)
     result = sweep_revisits(abducer, result, obs.coincides, None, plan)
-    if driver.SWEEP_AGREEING:
+    if REPLAY_SWEEP["on"]:
         result = sweep_agreeing(abducer, result, obs, None)
     return seg, obs, abducer, result
 
@@ -442,10 +445,10 @@ def main(argv=None) -> int:
     ap.add_argument("--chain", action="store_true",
                     help="(--why) a pair the preference keeps apart is forced again with the revisit's neighbours "
                          "each at the place of another visit of its true place")
-    ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if driver.SWEEP_AGREEING else "off",
+    ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if replay_module.SWEEP_AGREEING else "off",
                     help="(--why) the end sweep over pairs whose stars agree as read (bridge.abduce.agreeing), as replay")
     args = ap.parse_args(argv)
-    driver.SWEEP_AGREEING = args.sweep_agreeing == "on"
+    REPLAY_SWEEP["on"] = args.sweep_agreeing == "on"
     if refuse_held_out("bench_revisits", args.logs):
         return 2
     consts = {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}

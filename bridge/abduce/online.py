@@ -269,13 +269,14 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
                   consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
                   on_step: Callable[[int, Result], None] | None = None,
                   stop: Callable[[], str] | None = None, settle: Settle | None = None,
-                  search: tuple[str, ...] = SEARCH) -> OnlineRun:
+                  search: tuple[str, ...] = SEARCH, agreeing: bool | None = None) -> OnlineRun:
     """Add each visit's facts in turn; after each, the preferred map and (when
     ``count``) the candidate count. A visit no map explains starts a new trace.
     ``stop``, asked after each visit, returns why to stop early (a signal) or
     "": the run then ends there, with ``interrupted`` set. ``settle``: settle
     the past (bridge.abduce.settle; None, the default: every visit stays free).
-    ``search``: clasp's options of the one thread (IncrementalAbducer's)."""
+    ``search``: clasp's options of the one thread (IncrementalAbducer's).
+    ``agreeing``: end with the star sweep too (None: SWEEP_AGREEING)."""
     abducer = IncrementalAbducer(consts, search=search)
     run = OnlineRun()
     for part in visits:
@@ -294,25 +295,25 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
         if run.interrupted:
             break
     if SWEEP and run.result is not None and not run.interrupted:
-        _sweep_end(abducer, run, count, cap, out, settle)
+        _sweep_end(abducer, run, count, cap, out, settle, SWEEP_AGREEING if agreeing is None else agreeing)
     return run
 
 
 #: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6),
 #: whether the sweep also takes the coincident pairs the map keeps apart, and
-#: whether it then sweeps the pairs whose stars agree as read
-#: (bridge.abduce.agreeing; issue 11, session 12).
+#: and whether it then sweeps the pairs whose stars agree as read
+#: (bridge.abduce.agreeing; issue 11, session 12; replay passes its own choice).
 SWEEP = True
 SWEEP_PAIRS = True
 SWEEP_AGREEING = False
 
 
 def _sweep_end(abducer: IncrementalAbducer, run: OnlineRun, count: bool, cap: int,
-               out: TextIO | None, settle: Settle | None = None) -> None:
+               out: TextIO | None, settle: Settle | None = None, agreeing: bool = False) -> None:
     """The last visit's result after :func:`sweep_revisits`, recounted when it changed."""
     before = run.result
     result = sweep_revisits(abducer, before, run.obs.coincides, out, settle)
-    if SWEEP_AGREEING:
+    if agreeing:
         result = sweep_agreeing(abducer, result, run.obs, out)
     if result is before:
         return

@@ -112,6 +112,10 @@ SETTLE = False
 #: (docs/results/issue11-session12.md).
 SEARCH = ("--opt-strategy=bb",)
 
+#: Whether replay's online run ends with the star sweep over pairs whose stars
+#: agree as read (bridge.abduce.agreeing; docs/results/issue11-session12.md).
+SWEEP_AGREEING = True
+
 
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
@@ -149,7 +153,7 @@ def replay_records(records, *, cap: int, out=None,
     settle = Settle() if settle is True else settle or None
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
                        stop=stop, settle=settle, consts={**replay_consts(misperception, position), **(consts or {})},
-                       search=SEARCH)
+                       search=SEARCH, agreeing=SWEEP_AGREEING)
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
