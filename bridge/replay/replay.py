@@ -109,11 +109,11 @@ SETTLE = False
 #: core-guided search (bridge.abduce.abducer.SEARCH, usc with core shrinking)
 #: does not finish the third step of freiburg-079-corrected with P7's
 #: tie-break (priority -1, weights in cm) in an hour; with bb it takes 0.02 s
-#: (docs/results/issue11-session12.md).
+#: (docs/results/real-logs.md, "Issue 11, session 12").
 SEARCH = ("--opt-strategy=bb",)
 
 #: Whether replay's online run ends with the star sweep over pairs whose stars
-#: agree as read (bridge.abduce.agreeing; docs/results/issue11-session12.md).
+#: agree as read (bridge.abduce.agreeing; docs/results/real-logs.md, "Issue 11, session 12").
 SWEEP_AGREEING = True
 
 
