@@ -32,12 +32,12 @@ class MapPath(NamedTuple):
 class Misperceived(NamedTuple):
     """One observation the map judges wrong (asp/misperception.lp, SPEC section 7):
     ``kind`` is law | branch | unseen | spurious | phantom | departure | arrival
-    | passed, or unrecognised | realigned | missed | misread (asp/position.lp);
+    | passed | bent, or unrecognised | realigned | missed | misread (asp/position.lp);
     ``dstate`` is the visit's dstate it concerns (for ``unseen`` the place's
     dstate of the fragment the visit did not see, for ``missed`` the place's
     dstate no dstate of the visit matched; None for ``phantom``,
-    ``unrecognised`` and ``passed``, the travel arriving at the visit passed a
-    place unseen)."""
+    ``unrecognised``, ``bent`` (the star as a whole) and ``passed``, the
+    travel arriving at the visit passed a place unseen)."""
 
     visit: int
     kind: str
@@ -59,6 +59,8 @@ class Misperceived(NamedTuple):
                 "arrival": "was arrived at on its dstate {d}, not the one read",
                 "passed": "was reached by a travel that passed a place unseen: "
                           "the travel joins no two places",
+                "bent": "read a radial angle of its star more than 30 deg off its place's "
+                        "(a bent star, within mp_bend)",
                 "unrecognised": "stood where an earlier place's visit stood, but the map puts it "
                                 "elsewhere: a revisit not recognised",
                 "realigned": "saw a fragment through its dstate {d} that its place does not have "
