@@ -52,7 +52,8 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.abduce.abducer import SEARCH, IncrementalAbducer, _solve_preferred  # noqa: E402
+from bridge.abduce.abducer import IncrementalAbducer, _solve_preferred  # noqa: E402
+from bridge.abduce.search import SEARCH  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
 from bridge.agents.explore import explore_world  # noqa: E402

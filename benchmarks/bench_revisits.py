@@ -59,7 +59,6 @@ from bridge.abduce.online import _closed, _closed_travels, add_visit_online, swe
 from bridge.abduce.program import load_program, make_control  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.replay import replay as replay_module  # noqa: E402
-from bridge.replay.replay import SEARCH as REPLAY_SEARCH  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
 from perception.angles import angle_diff, wrap_angle  # noqa: E402
@@ -191,7 +190,7 @@ def replayed(records, config, settle: bool, consts: dict[str, int]):
     the end sweep (replay's constants and driver, bridge.abduce.online)."""
     seg = segment_run(records, config)
     obs, _ = segmentation_facts(seg, records)
-    abducer = IncrementalAbducer({**replay_consts(True, True), **consts}, search=REPLAY_SEARCH)
+    abducer = IncrementalAbducer({**replay_consts(True, True), **consts})
     plan = Settle() if settle else None
     result = None
     for v in obs.visits():

@@ -1,5 +1,5 @@
 """clasp's search of the abducer (issue 12, session 11): both paths solve
-with core-guided optimisation (``bridge.abduce.abducer.SEARCH``) instead of
+with core-guided optimisation (``bridge.abduce.search.SEARCH``) instead of
 clasp's default model-guided descent (``bb``). The search must not change
 the answer: the same optimal cost, the same uniqueness, the same number of
 candidate maps and, where the optimum is unique, the same preferred map
@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from bridge.abduce.abducer import SEARCH, IncrementalAbducer, solve
+from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.search import SEARCH
 from bridge.abduce.program import ASP_DIR
 from bridge.facts.schema import parse_file
 from bridge.synthetic.graphrun import simulate

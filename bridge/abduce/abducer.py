@@ -27,6 +27,7 @@ import dataclasses
 import clingo
 
 from bridge.abduce.program import DEFAULT_CAP, SHOW, load_program, make_control
+from bridge.abduce.search import search_for
 from bridge.abduce.topomap import Decoder, Result, TopoMap
 from bridge.facts.schema import Observations
 
@@ -141,28 +142,17 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
         return n, not handle.get().exhausted     # stopped by the conflict limit: a lower bound
 
 
-#: clasp's search of the abducer's solves, single-shot and online (one
-#: thread): core-guided optimisation (``usc``: lower bounds raised by
-#: unsatisfiable cores) with core shrinking. The slow part of a solve is the
-#: proof that no map is better (the optimum is found early); model-guided
-#: descent (clasp's default ``bb``) proves it by refuting one cost after
-#: another, the cores far sooner: online on the 14x14 office the slowest of
-#: the first 195 steps 0.5 s CPU instead of 79 s; single-shot 10x10 offices
-#: 1.8x less CPU, and the 14x14 office's places proven in one thread.
-#: Single-threaded, so deterministic; it changes no cost, uniqueness or
-#: count, but among equally good maps the one reported may be another than
-#: ``bb`` reports (docs/results/scale.md, "Issue 12, session 11").
-SEARCH = ("--opt-strategy=usc", "--opt-usc-shrink=min")
 
 
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
           consts: dict[str, int] | None = None, threads: int = 1,
-          search: tuple[str, ...] = SEARCH) -> Result:
+          search: tuple[str, ...] | None = None) -> Result:
     """Single-shot: ground all visits at once, find the preferred map, and
     count the candidate maps when ``count``. ``threads`` > 1 solves with
     clasp's threads in a portfolio (:func:`make_control`: the same costs,
     uniqueness and count; among equally good maps not deterministic).
-    ``search``: clasp's options of one thread (:data:`SEARCH`)."""
+    ``search``: clasp's options of one thread (None: :func:`search_for` the constants)."""
+    search = search_for(consts) if search is None else search
     ctl = make_control(consts, search if threads == 1 else (), threads=threads)
     load_program(ctl, online=False, extra=SHOW)
     ctl.add("base", [], obs.to_text())
@@ -201,7 +191,8 @@ class IncrementalAbducer:
     """
 
     def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
-                 search: tuple[str, ...] = SEARCH, conflicts: int | None = None) -> None:
+                 search: tuple[str, ...] | None = None, conflicts: int | None = None) -> None:
+        search = search_for(consts) if search is None else search
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
         self._search = search     # clasp options of one thread (ignored with threads > 1)
@@ -359,6 +350,11 @@ class IncrementalAbducer:
     def control(self) -> clingo.Control:
         """The clingo Control itself, for diagnostics that add rules or read statistics."""
         return self._ctl
+
+    @property
+    def search(self) -> tuple[str, ...]:
+        """clasp's options of the one thread it solves with (bridge.abduce.search)."""
+        return self._search
 
     @property
     def conflict_limit(self) -> int | None:

@@ -13,7 +13,7 @@ import sys
 from dataclasses import dataclass, field
 from typing import Callable, Sequence, TextIO
 
-from bridge.abduce.abducer import SEARCH, IncrementalAbducer
+from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.agreeing import sweep_agreeing
 from bridge.abduce.program import DEFAULT_CAP
 from bridge.abduce.progress import step_line
@@ -270,7 +270,7 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
                   consts: dict[str, int] | None = None, out: TextIO | None = sys.stdout,
                   on_step: Callable[[int, Result], None] | None = None,
                   stop: Callable[[], str] | None = None, settle: Settle | None = None,
-                  search: tuple[str, ...] = SEARCH, agreeing: bool | None = None) -> OnlineRun:
+                  search: tuple[str, ...] | None = None, agreeing: bool | None = None) -> OnlineRun:
     """Add each visit's facts in turn; after each, the preferred map and (when
     ``count``) the candidate count. A visit no map explains starts a new trace.
     ``stop``, asked after each visit, returns why to stop early (a signal) or

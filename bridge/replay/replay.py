@@ -104,14 +104,6 @@ def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
 #: Whether replay settles the past online (bridge.abduce.settle) unless told.
 SETTLE = False
 
-#: clasp's search for replay's online abducer: model-guided (bb), as in
-#: sessions 1-10 and as the settled past has it. The abducer's default
-#: core-guided search (bridge.abduce.abducer.SEARCH, usc with core shrinking)
-#: does not finish the third step of freiburg-079-corrected with P7's
-#: tie-break (priority -1, weights in cm) in an hour; with bb it takes 0.02 s
-#: (docs/results/real-logs.md, "Issue 11, session 12").
-SEARCH = ("--opt-strategy=bb",)
-
 #: Whether replay's online run ends with the star sweep over pairs whose stars
 #: agree as read (bridge.abduce.agreeing; docs/results/real-logs.md, "Issue 11, session 12").
 SWEEP_AGREEING = True
@@ -153,7 +145,7 @@ def replay_records(records, *, cap: int, out=None,
     settle = Settle() if settle is True else settle or None
     run = abduce_online([obs.for_visit(v) for v in obs.visits()], cap=cap, out=out, on_step=on_step,
                        stop=stop, settle=settle, consts={**replay_consts(misperception, position), **(consts or {})},
-                       search=SEARCH, agreeing=SWEEP_AGREEING)
+                       agreeing=SWEEP_AGREEING)
     return Replay(seg, obs, run, list(seg.notes) + notes, steps, segment_s, config)
 
 
