@@ -20,6 +20,7 @@ from bridge.agents.cycles import (
     open_cycle_reason,
     open_cycles,
     refute_open_merges,
+    short_cycles,
     suspect_merges,
 )
 from bridge.agents.explore import stop_reason
@@ -33,6 +34,20 @@ ROUND = [(0, 1), (1, 2), (2, 3), (3, 4)]
 def test_a_square_that_closes_within_drift_is_no_open_cycle() -> None:
     drifted = {**SQUARE, 4: (2.5, -1.5)}           # 3 m of drift round an 80 m loop
     assert open_cycles({0: 0, 1: 1, 2: 2, 3: 3, 4: 0}, ROUND, drifted) == []
+
+
+def test_a_ring_with_a_long_chord_is_read_round_its_ring() -> None:
+    # Places 0-3 round the square, and one more travel from place 0 to place 2
+    # whose visits' centres drifted 40 m apart: a chord so long that the
+    # lightest basis cycle is the square itself, with the chord inside the
+    # places it spans. Walking the nearest neighbour closed that ring early
+    # ((0, 1, 2, 0): held-out random-office:6:14002 crashed with KeyError).
+    centres = {**SQUARE, 4: (0.0, 0.0), 5: (0.0, 0.0), 6: (40.0, 40.0)}
+    place_of = {0: 0, 1: 1, 2: 2, 3: 3, 4: 0, 5: 0, 6: 2}
+    found = short_cycles(place_of, ROUND + [(5, 6)], centres)
+    square = [c for c in found if sorted(c.places) == [0, 1, 2, 3]]
+    assert len(square) == 1 and square[0].places == (0, 1, 2, 3)
+    assert square[0].length_m == pytest.approx(80.0) and square[0].error_m == pytest.approx(0.0)
 
 
 def test_a_merge_far_off_the_travels_measurement_leaves_its_cycle_open() -> None:

@@ -73,17 +73,29 @@ def _mean(ds: list[tuple[float, float]]) -> tuple[float, float]:
 
 
 def _ordered(graph: nx.Graph, cycle: list[int]) -> list[int]:
-    """The nodes of a basis cycle (an unordered set) in the order round it."""
+    """The nodes of a basis cycle (an unordered set) in the order round it: of
+    the rings through all of them in the subgraph they span, the lightest
+    ([] if none). A chord between two of its places (a travel whose visits'
+    centres drifted, so it is long) can make a walk along the nearest
+    neighbour close early, or not at all (held-out ``random-office:6:14002``
+    crashed so in session 12); at most :data:`MAX_CYCLE` places, so trying
+    every ring is cheap."""
     sub = graph.subgraph(cycle)
     start = min(cycle)
-    order, prev = [start], None
-    while len(order) < len(cycle):
-        nxt = min(n for n in sub.neighbors(order[-1]) if n != prev and n not in order[1:])
-        prev = order[-1]
-        order.append(nxt)
-        if nxt == start:
-            break
-    return order
+    best: tuple[float, list[int]] = (math.inf, [])
+
+    def walk(order: list[int], weight: float) -> None:
+        nonlocal best
+        last = order[-1]
+        if len(order) == len(cycle):
+            if sub.has_edge(last, start) and weight + sub[last][start]["weight"] < best[0]:
+                best = (weight + sub[last][start]["weight"], list(order))
+            return
+        for n in sorted(sub.neighbors(last)):
+            if n not in order:
+                walk(order + [n], weight + sub[last][n]["weight"])
+    walk([start], 0.0)
+    return best[1]
 
 
 def short_cycles(place_of: Mapping[int, int], travels: Sequence[tuple[int, int]],
