@@ -5,7 +5,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from bridge.agents.explore import RETURNED_M, _drive, explore_world
+from bridge.agents.explore import RETURNED_M, drive_dstate, explore_world
 from bridge.agents.robot import ExploreError
 from bridge.report.truth import partition_is_true, visit_true_places
 from sim.worlds import load
@@ -31,18 +31,18 @@ EAST = SimpleNamespace(heading_rad=0.0)
 
 def test_a_travel_to_another_place_is_driven_once() -> None:
     agent = _Agent([(12.0, 0.0)])
-    assert _drive(agent, HERE, EAST) == (10.0, 0.0) and agent.calls == 1
+    assert drive_dstate(agent, HERE, EAST) == (10.0, 0.0) and agent.calls == 1
 
 
 def test_a_travel_back_into_the_place_left_is_driven_again() -> None:
     agent = _Agent([(0.5 * RETURNED_M, 0.0), (12.0, 0.0)])
-    assert _drive(agent, HERE, EAST) == (20.0, 0.0) and agent.calls == 2
+    assert drive_dstate(agent, HERE, EAST) == (20.0, 0.0) and agent.calls == 2
 
 
 def test_coming_back_twice_stops_the_run_and_says_so() -> None:
     agent = _Agent([(0.3, 0.0), (0.2, 0.1)])
     with pytest.raises(ExploreError, match="came back to the place it left"):
-        _drive(agent, HERE, EAST)
+        drive_dstate(agent, HERE, EAST)
 
 
 @pytest.mark.slow

@@ -140,7 +140,7 @@ def judged_dstate(topo, v: int, star, i: int):
     return d._replace(law=law)
 
 
-def _drive(agent: SimRobotAgent, star, d) -> tuple[float, float]:
+def drive_dstate(agent: SimRobotAgent, star, d) -> tuple[float, float]:
     """Travel along dstate ``d`` of ``star`` (the place the robot is at):
     ``agent.depart``, driven once more from the place centre when the travel
     ended back in the place it left; ExploreError when it does so twice."""
@@ -346,7 +346,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
         if i is None:
             break
         try:
-            length, arrival_heading = _drive(agent, star, judged_dstate(result.map, v, star, i))
+            length, arrival_heading = drive_dstate(agent, star, judged_dstate(result.map, v, star, i))
         except ExploreError as exc:
             run.stopped = f"after visit {v}: {exc}"
             break
