@@ -142,8 +142,6 @@ def count_models(ctl: clingo.Control, cap: int, bound: int | None = None,
         return n, not handle.get().exhausted     # stopped by the conflict limit: a lower bound
 
 
-
-
 def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
           consts: dict[str, int] | None = None, threads: int = 1,
           search: tuple[str, ...] | None = None) -> Result:
@@ -173,8 +171,6 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 #: default): a cleanup walks every atom, so one per step made each step
 #: grow with the whole run (a corridor driven back and forth, issue 12).
 CLEANUP_GROWTH = 0.1
-
-
 
 
 class IncrementalAbducer:

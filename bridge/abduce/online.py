@@ -302,7 +302,7 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
 
 #: Whether abduce_online ends with :func:`sweep_revisits` (False: session 6),
 #: whether the sweep also takes the coincident pairs the map keeps apart, and
-#: and whether it then sweeps the pairs whose stars agree as read
+#: whether it then sweeps the pairs whose stars agree as read
 #: (bridge.abduce.agreeing; issue 11, session 12; replay passes its own choice).
 SWEEP = True
 SWEEP_PAIRS = True

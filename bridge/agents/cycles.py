@@ -213,38 +213,37 @@ def refute_open_merges(abducer, result, travels: Sequence[tuple[int, int]],
     return result
 
 
-def _excess(topo, travels: Sequence[tuple[int, int]],
-            centres: Mapping[int, tuple[float, float]]) -> tuple[int, float]:
-    """How far ``topo``'s short cycles are from closing: the number of open
-    ones and the metres they stay open by beyond their allowance."""
-    bad = open_cycles(topo.place_of, travels, centres)
+def _excess(bad: list[MapCycle]) -> tuple[int, float]:
+    """How far a map whose open short cycles are ``bad`` is from closing: the
+    number of open ones and the metres they stay open by beyond their allowance."""
     return len(bad), sum(c.error_m - CLOSE_ABS_M - CLOSE_REL * c.length_m for c in bad)
 
 
-def _all_suspects(topo, travels: Sequence[tuple[int, int]],
-                  centres: Mapping[int, tuple[float, float]]) -> list[int]:
-    """The merges (visits) that made any open short cycle of ``topo``, latest first."""
+def _all_suspects(topo, bad: list[MapCycle], travels: Sequence[tuple[int, int]]) -> list[int]:
+    """The merges (visits) that made any of ``topo``'s open short cycles ``bad``, latest first."""
     found = set()
-    for c in open_cycles(topo.place_of, travels, centres):
+    for c in bad:
         found.update(suspect_merges(topo.place_of, c, travels))
     return sorted(found, reverse=True)
 
 
-def _best_refutation(abducer, base: list, topo, travels, centres, sizes, done: set[int]):
+def _best_refutation(abducer, base: list, topo, bad: list[MapCycle], travels, centres, sizes,
+                     done: set[int]):
     """Forbid each of the latest MAX_TRIED merges of ``topo``'s open cycles
-    in turn (on top of the assumptions ``base``) and solve: the best
-    outcome as (score, merge visit, its place, result), the score being
-    (open cycles, the map's cost, metres open), or None when no forbidding
-    leaves a map the solve finished."""
+    ``bad`` in turn (on top of the assumptions ``base``) and solve: the best
+    outcome as (score, merge visit, its place, result, its open cycles), the
+    score being (open cycles, the map's cost, metres open), or None when no
+    forbidding leaves a map the solve finished."""
     trials = []
-    for v in [m for m in _all_suspects(topo, travels, centres) if m not in done][:MAX_TRIED]:
+    for v in [m for m in _all_suspects(topo, bad, travels) if m not in done][:MAX_TRIED]:
         p = topo.place_of[v]
         abducer.assumptions[:] = base + _forbid(v, p, sizes[v])
         again = abducer.preferred()
         if again.map is None or again.limited:
             continue
-        n, metres = _excess(again.map, travels, centres)
-        trials.append(((n, again.cost, metres), v, p, again))
+        still = open_cycles(again.map.place_of, travels, centres)
+        n, metres = _excess(still)
+        trials.append(((n, again.cost, metres), v, p, again, still))
     return min(trials, key=lambda t: (t[0], -t[1])) if trials else None
 
 
@@ -264,16 +263,17 @@ def close_open_cycles(abducer, result, travels: Sequence[tuple[int, int]],
     before). ``sizes``: visit -> dstates."""
     if result.map is None or result.limited:
         return result
-    score = _excess(result.map, travels, centres)
+    bad = open_cycles(result.map.place_of, travels, centres)
+    score = _excess(bad)
     if score[0] == 0:
         return result
     kept, base, best, refuted = list(abducer.assumptions), list(abducer.assumptions), result, {}
     try:
         for _ in range(MAX_REFUTED):
-            top = _best_refutation(abducer, base, best.map, travels, centres, sizes, set(refuted))
+            top = _best_refutation(abducer, base, best.map, bad, travels, centres, sizes, set(refuted))
             if top is None or top[0][0] >= score[0]:
                 break
-            (n, _cost, metres), v, p, best = top
+            (n, _cost, metres), v, p, best, bad = top
             base, score, refuted[v] = base + _forbid(v, p, sizes[v]), (n, metres), p
             if n == 0:
                 break
