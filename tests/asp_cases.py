@@ -106,3 +106,38 @@ def entry_without(kind_file: str) -> str:
     handle.write("\n".join(lines) + "\n")
     handle.close()
     return handle.name
+
+
+def switch_consts(switch: str) -> dict[str, int]:
+    """An axiom switch as the tests name it (``"a5=0"``) as constants; ``""``: none."""
+    if not switch:
+        return {}
+    name, value = switch.split("=")
+    return {name: int(value)}
+
+
+def assert_same_answers(result, reference) -> None:
+    """Two solves of one program (``bridge.abduce.abducer.Result``) agree on
+    what no search option may change: the optimal cost, uniqueness and the
+    candidate count (capped or not), no map where the other has none, and the
+    map itself where it is the unique optimum (among equal ones the search
+    may report another)."""
+    assert (result.cost, result.unique, result.candidates, result.capped) == \
+        (reference.cost, reference.unique, reference.candidates, reference.capped)
+    if reference.map is None:
+        assert result.map is None
+    elif reference.unique:
+        assert result.map.key() == reference.map.key()
+
+
+#: The example fact files of local-topology (LPM) visits that some map explains.
+CONSISTENT_LPM_EXAMPLES = ["aces_route", "around_block", "tmaze", "two_robots"]
+
+
+def assert_switch_changes_no_answer(obs, switch: dict[str, int]) -> None:
+    """With misperception off and on, the constants ``switch`` change neither
+    the preferred map, its cost nor the candidate count of ``obs``."""
+    for consts in ({}, {"misperception": 1}):
+        base = solve(obs, consts=consts, count=True)
+        on = solve(obs, consts={**consts, **switch}, count=True)
+        assert (on.map, on.cost, on.candidates) == (base.map, base.cost, base.candidates), consts

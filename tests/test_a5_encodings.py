@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from asp_cases import candidate_maps
+from asp_cases import candidate_maps, switch_consts
 
 from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
@@ -34,7 +34,7 @@ def _same(facts: str, **consts: int) -> set[tuple]:
 @pytest.mark.parametrize("name", LPM_EXAMPLES)
 @pytest.mark.parametrize("switch", ["", "a7=0", "a6=0", "a4=0"], ids=lambda s: s or "default")
 def test_both_encodings_admit_the_same_maps(name: str, switch: str) -> None:
-    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
+    consts = switch_consts(switch)
     maps = _same((EXAMPLES / f"{name}.lp").read_text(encoding="utf-8"), **consts)
     assert bool(maps) == (name != "inconsistent")
 

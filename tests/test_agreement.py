@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from asp_cases import switch_consts
 
 from bridge.abduce.abducer import solve
 from bridge.abduce.program import ASP_DIR
@@ -65,7 +66,7 @@ def _command_line(path: Path, switch: str) -> tuple[set[tuple], list[int] | None
 
 def _agree(name: str, switch: str) -> None:
     path = ASP_DIR / "examples" / f"{name}.lp"
-    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
+    consts = switch_consts(switch)
     lib = solve(parse_file(str(path)), count=True, cap=CAP, consts=consts)
     optimal, cost, count, capped = _command_line(path, switch)
     assert (lib.candidates, lib.capped) == (count, capped)

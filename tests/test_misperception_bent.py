@@ -23,7 +23,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from asp_cases import visit
+from asp_cases import CONSISTENT_LPM_EXAMPLES, assert_switch_changes_no_answer, visit
 
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.program import ASP_DIR
@@ -111,19 +111,13 @@ def test_online_abducer_reads_a_bent_star_on_one_control() -> None:
     assert all(len(parts) == 2 for parts in abducer.ground_log[1:])   # no rebuild
 
 
-LPM_EXAMPLES = ["aces_route", "around_block", "tmaze", "two_robots"]
-
-
-@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("example", CONSISTENT_LPM_EXAMPLES)
 def test_switch_at_head_tol_or_below_changes_no_answer(example: str) -> None:
     obs = parse_file(ASP_DIR / "examples" / f"{example}.lp")
-    for consts in ({}, {"misperception": 1}):
-        base = solve(obs, consts=consts, count=True)
-        bent = solve(obs, consts={**consts, "mp_bend": 30}, count=True)
-        assert (bent.map, bent.cost, bent.candidates) == (base.map, base.cost, base.candidates)
+    assert_switch_changes_no_answer(obs, {"mp_bend": 30})
 
 
-@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("example", CONSISTENT_LPM_EXAMPLES)
 def test_switch_on_keeps_the_preferred_maps_of_consistent_examples(example: str) -> None:
     obs = parse_file(ASP_DIR / "examples" / f"{example}.lp")
     base = solve(obs, consts={"misperception": 1})

@@ -24,6 +24,7 @@ P2 item.
 from __future__ import annotations
 
 import pytest
+from asp_cases import CONSISTENT_LPM_EXAMPLES, assert_switch_changes_no_answer
 from test_position import BLOCK, CASES, CORNERS, clingo_json, optimal, places, positions
 
 from bridge.abduce import online
@@ -113,16 +114,10 @@ def test_star_rotations_read_a1_and_a7() -> None:
     assert star_rotations(misread, corner, 4, 30, 10) == []          # a law misread: not as read
 
 
-LPM_EXAMPLES = ["aces_route", "around_block", "tmaze", "two_robots"]
-
-
-@pytest.mark.parametrize("example", LPM_EXAMPLES)
+@pytest.mark.parametrize("example", CONSISTENT_LPM_EXAMPLES)
 def test_switch_changes_no_answer_without_positions(example: str) -> None:
     obs = parse_file(ASP_DIR / "examples" / f"{example}.lp")
-    for consts in ({}, {"misperception": 1}):
-        base = solve(obs, consts=consts, count=True)
-        on = solve(obs, consts={**consts, "mp_beside": 1}, count=True)
-        assert (on.map, on.cost, on.candidates) == (base.map, base.cost, base.candidates)
+    assert_switch_changes_no_answer(obs, {"mp_beside": 1})
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

@@ -22,7 +22,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from asp_cases import candidate_maps
+from asp_cases import candidate_maps, switch_consts
 
 from bridge.abduce.abducer import solve
 from bridge.abduce.program import SHOW, load_program, make_control
@@ -64,7 +64,7 @@ def _corridor_facts(travels: int) -> str:
 @pytest.mark.parametrize("name", LPM_EXAMPLES)
 @pytest.mark.parametrize("switch", ["", "a7=0", "a6=0", "a5=0", "a4=0"], ids=lambda s: s or "default")
 def test_every_variant_admits_the_same_maps(name: str, switch: str) -> None:
-    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
+    consts = switch_consts(switch)
     maps = _same((EXAMPLES / f"{name}.lp").read_text(encoding="utf-8"), **consts)
     assert bool(maps) == (name != "inconsistent")
 

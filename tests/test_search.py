@@ -8,6 +8,7 @@ and at every online step."""
 from __future__ import annotations
 
 import pytest
+from asp_cases import assert_same_answers, switch_consts
 
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.search import SEARCH
@@ -30,15 +31,9 @@ def test_the_abducer_searches_core_guided() -> None:
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_core_guided_agrees_with_bb(name: str, switch: str) -> None:
     obs = parse_file(str(ASP_DIR / "examples" / f"{name}.lp"))
-    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
-    cores = solve(obs, count=True, consts=consts, cap=300)
-    bb = solve(obs, count=True, consts=consts, cap=300, search=BB)
-    assert (cores.cost, cores.unique, cores.candidates, cores.capped) == \
-        (bb.cost, bb.unique, bb.candidates, bb.capped)
-    if bb.map is None:
-        assert cores.map is None
-    elif bb.unique:
-        assert cores.map.key() == bb.map.key()
+    consts = switch_consts(switch)
+    assert_same_answers(solve(obs, count=True, consts=consts, cap=300),
+                        solve(obs, count=True, consts=consts, cap=300, search=BB))
 
 
 @pytest.mark.parametrize("seed", [0, 1])

@@ -8,6 +8,7 @@ timing)."""
 from __future__ import annotations
 
 import pytest
+from asp_cases import assert_same_answers, switch_consts
 
 from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.program import ASP_DIR, make_control
@@ -20,16 +21,9 @@ EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_two_threads_agree_with_one(name: str, switch: str) -> None:
     obs = parse_file(str(ASP_DIR / "examples" / f"{name}.lp"))
-    consts = {switch.split("=")[0]: int(switch.split("=")[1])} if switch else {}
-    one = solve(obs, count=True, consts=consts, cap=300)
-    two = solve(obs, count=True, consts=consts, cap=300, threads=2)
-    assert (two.cost, two.unique, two.candidates, two.capped) == \
-        (one.cost, one.unique, one.candidates, one.capped)
-    if one.map is None:
-        assert two.map is None
-        return
-    if one.unique:
-        assert two.map.key() == one.map.key()
+    consts = switch_consts(switch)
+    assert_same_answers(solve(obs, count=True, consts=consts, cap=300, threads=2),
+                        solve(obs, count=True, consts=consts, cap=300))
 
 
 def test_thread_count_below_one_is_an_error() -> None:
