@@ -45,6 +45,9 @@ score and lowers the held-out one does not land.
 - ``FRESH12``: random offices of sizes 3 to 6 with seeds 14001-14002 and wild
   offices of sizes 3 and 4 with seed 14001 (both widths), drawn by the lead
   at the start of session 12 the same way, before any of them was explored.
+- ``FRESH13``: random offices of sizes 3 to 6 with seeds 15001-15002 and wild
+  offices of sizes 3 and 4 with seed 15001 (both widths), drawn by the lead
+  at the start of session 13 the same way, before any of them was explored.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -77,25 +80,22 @@ DEV = (tuple(f"random-office:3:{seed}" for seed in range(3001, 3013))
        + tuple(f"random-office:4:{seed}" for seed in range(3001, 3005))
        + tuple(f"wild-office:3:{seed}" for seed in range(3001, 3004)))
 FRESH = tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (4001, 4002))
-FRESH6 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (7001, 7002))
-          + tuple(f"wild-office:{size}:7001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH7 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (9001, 9002))
-          + tuple(f"wild-office:{size}:9001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH8 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (10001, 10002))
-          + tuple(f"wild-office:{size}:10001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH9 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (11001, 11002))
-          + tuple(f"wild-office:{size}:11001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH10 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (12001, 12002))
-           + tuple(f"wild-office:{size}:12001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH11 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (13001, 13002))
-           + tuple(f"wild-office:{size}:13001{cap}" for cap in ("", ":3") for size in (3, 4)))
-FRESH12 = (tuple(f"random-office:{size}:{seed}" for size in (3, 4, 5, 6) for seed in (14001, 14002))
-           + tuple(f"wild-office:{size}:14001{cap}" for cap in ("", ":3") for size in (3, 4)))
+
+
+def drawn_list(seed: int) -> tuple[str, ...]:
+    """A list drawn at a session's start: random offices 3-6 with seeds
+    ``seed`` and ``seed + 1``, wild offices 3-4 with ``seed`` at both widths."""
+    return (tuple(f"random-office:{size}:{s}" for size in (3, 4, 5, 6) for s in (seed, seed + 1))
+            + tuple(f"wild-office:{size}:{seed}{cap}" for cap in ("", ":3") for size in (3, 4)))
+
+
+FRESH6, FRESH7, FRESH8, FRESH9 = (drawn_list(seed) for seed in (7001, 9001, 10001, 11001))
+FRESH10, FRESH11, FRESH12, FRESH13 = (drawn_list(seed) for seed in (12001, 13001, 14001, 15001))
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
         "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7,
         "fresh held-out 8": FRESH8, "fresh held-out 9": FRESH9,
         "fresh held-out 10": FRESH10, "fresh held-out 11": FRESH11,
-        "fresh held-out 12": FRESH12}
+        "fresh held-out 12": FRESH12, "fresh held-out 13": FRESH13}
 
 
 #: How a run ended, in a few words, from the start of its status line.
@@ -126,8 +126,8 @@ def ending(status: str) -> str:
 def world_table(rows: list[dict]) -> str:
     """One markdown line per run: counts beside the true ones, verdicts, how it ended."""
     yes = {"1": "yes", "0": "no", "True": "yes", "False": "no", "": "no"}
-    lines = ["| world | set | places (true) | paths (true) | segments (true) | true map | unique "
-             "| trace splits | how it ended |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = [("| world | set | places (true) | paths (true) | segments (true) | true map | unique "
+              "| trace splits | how it ended |"), "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| `{r['world']}` | {r['set']} | {r['places']} ({r['true_places']}) | {r['paths']} "
                      f"({r['true_paths']}) | {r['segments']} ({r['true_segments']}) | "
