@@ -52,7 +52,7 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bridge.abduce.abducer import IncrementalAbducer, _solve_preferred  # noqa: E402
+from bridge.abduce.abducer import IncrementalAbducer, solve_preferred  # noqa: E402
 from bridge.abduce.search import SEARCH  # noqa: E402
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control  # noqa: E402
 from bridge.abduce.topomap import Decoder  # noqa: E402
@@ -132,7 +132,7 @@ def _work_library(case: Case, threads: int = 1, search: str = "default") -> dict
     ground = time.perf_counter() - start
     decoder = Decoder()
     decoder.add(case.run.obs)
-    result = _solve_preferred(ctl, decoder)
+    result = solve_preferred(ctl, decoder)
     total = time.perf_counter() - start
     m = result.map
     return {"seconds": total, "ground": ground, "solve": total - ground, "cpu": _cpu() - cpu,

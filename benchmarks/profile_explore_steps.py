@@ -43,7 +43,7 @@ class Steps:
 
     def install(self, facts: Path | None) -> None:
         """Wrap the travel, the solves and the online step (one line per visit)."""
-        depart, solve, step = SimRobotAgent.depart, abducer_mod._solve_preferred, explore.add_visit_online
+        depart, solve, step = SimRobotAgent.depart, abducer_mod.solve_preferred, explore.add_visit_online
 
         def timed_depart(agent, *args, **kwargs):
             start = time.process_time()
@@ -76,7 +76,7 @@ class Steps:
             return result, kept, split
 
         SimRobotAgent.depart = timed_depart
-        abducer_mod._solve_preferred = timed_solve  # noqa: SLF001
+        abducer_mod.solve_preferred = timed_solve
         explore.add_visit_online = visit
 
 

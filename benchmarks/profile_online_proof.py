@@ -2,7 +2,7 @@
 (issue 12, session 10), and an implied lower bound that was tried against it.
 
 For each online step of an office (:class:`~bridge.abduce.abducer.IncrementalAbducer`,
-one visit per step, solved as ``_solve_preferred`` does: opt-mode optN, stop at
+one visit per step, solved as ``solve_preferred`` does: opt-mode optN, stop at
 the second optimal model) it prints the step's CPU seconds, the CPU seconds at
 which the last model that was not yet proven optimal came (the optimum's cost
 is then known), the optimum's cost and how many optimal models were seen (1 or

@@ -61,7 +61,7 @@ class Timer:
 
 def install(timer: Timer) -> None:
     """Time the abducer's ground calls, preferred-map solves and counts."""
-    abducer_mod._solve_preferred = timer.wrap("solve", abducer_mod._solve_preferred)  # noqa: SLF001
+    abducer_mod.solve_preferred = timer.wrap("solve", abducer_mod.solve_preferred)
     abducer_mod._tied_above = timer.wrap("unique", abducer_mod._tied_above)  # noqa: SLF001
     IncrementalAbducer._ground = timer.wrap("ground", IncrementalAbducer._ground)  # noqa: SLF001
     IncrementalAbducer.count = timer.wrap("count", IncrementalAbducer.count)

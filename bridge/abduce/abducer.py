@@ -43,7 +43,7 @@ CHOICE_NAMES = frozenset({"at_place", "mp_choice", "mp_depart", "mp_arrive", "mp
 Assumptions = list[tuple[clingo.Symbol, bool]]
 
 
-def _solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumptions = ()) -> Result:
+def solve_preferred(ctl: clingo.Control, decoder: Decoder, assumptions: Assumptions = ()) -> Result:
     """Optimal models: the preferred map and whether it is unique. With P7's
     tie-break on, uniqueness is judged on the levels above it
     (:func:`_tied_above`): the tie-break picks the map, it does not make it
@@ -157,7 +157,7 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
     ctl.ground([("base", [])])
     decoder = Decoder()
     decoder.add(obs)
-    result = _solve_preferred(ctl, decoder)
+    result = solve_preferred(ctl, decoder)
     if count and result.map is not None:
         result.candidates, result.capped = count_models(ctl, cap, misperception_bound(result))
     elif count:
@@ -320,7 +320,7 @@ class IncrementalAbducer:
             fresh.assign(atom, value)
         self.__dict__.update(fresh.__dict__)
         self.ground_log.append([(why, (visit,))])
-        self.last = _solve_preferred(self._ctl, self._decoder)
+        self.last = solve_preferred(self._ctl, self._decoder)
         return self.last
 
     def _kept(self, obs: Observations) -> Observations:
@@ -358,7 +358,7 @@ class IncrementalAbducer:
         return self._conflicts
 
     def preferred(self) -> Result:
-        self.last = _solve_preferred(self._ctl, self._decoder, self.assumptions)
+        self.last = solve_preferred(self._ctl, self._decoder, self.assumptions)
         if self._conflicts is not None:
             self.most_conflicts = max(self.most_conflicts,
                                       int(self._ctl.statistics["solving"]["solvers"]["conflicts"]))
@@ -376,7 +376,7 @@ class IncrementalAbducer:
         self._ground([(name, [])])
         self._ctl.assign_external(guard, True)
         try:
-            return _solve_preferred(self._ctl, self._decoder)
+            return solve_preferred(self._ctl, self._decoder)
         finally:
             self._ctl.assign_external(guard, False)
 
