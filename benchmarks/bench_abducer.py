@@ -16,7 +16,9 @@ solve in the worker or the clingo child, which a loaded machine changes
 less than the wall time):
 
 - ``cli``: ``python -m clingo asp/ssh.lp FACTS.lp --stats`` to a proven
-  optimum (ground = clingo's total time minus its solving time);
+  optimum (ground = clingo's total time minus its solving time), with
+  ``--cli-args`` appended (e.g. the fast command line of issue 12,
+  ``-c display_paths=0 --opt-strategy=usc --opt-usc-shrink=min``);
 - ``library``: :func:`bridge.abduce.abducer.solve`'s steps, ground and solve
   timed apart;
 - ``online``: :class:`~bridge.abduce.abducer.IncrementalAbducer`, one visit
@@ -33,6 +35,7 @@ asserts nothing and prints what it measures::
     python benchmarks/bench_abducer.py --cases office8 --office-seed 7   # a held-out office
     python benchmarks/bench_abducer.py --cases office14 --paths library --threads 2   # clasp portfolio
     python benchmarks/bench_abducer.py --cases office14 --paths online --search bb   # before session 11
+    python benchmarks/bench_abducer.py --cases office8 --paths cli --cli-args='-c display_paths=0'
 """
 from __future__ import annotations
 
@@ -40,6 +43,7 @@ import argparse
 import json
 import os
 import resource
+import shlex
 import statistics
 import subprocess
 import sys
@@ -154,14 +158,15 @@ def _work_online(case: Case, threads: int = 1, search: str = "default") -> dict:
             "true": m is not None and _is_true(m.place_of, m.num_segments, case)}
 
 
-def _work_cli(case: Case) -> dict:
+def _work_cli(case: Case, cli_args: str = "") -> dict:
     with tempfile.NamedTemporaryFile("w", suffix=".lp", delete=False) as handle:
         handle.write(case.run.obs.to_text())
     try:
         cpu = _cpu(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run([sys.executable, "-m", "clingo", str(ASP_DIR / "ssh.lp"), handle.name,
-                               "--stats", "--warn=none"], capture_output=True, text=True, cwd=ROOT)
+                               "--stats", "--warn=none", *shlex.split(cli_args)],
+                              capture_output=True, text=True, cwd=ROOT)
         total = time.perf_counter() - start
         cpu = _cpu(resource.RUSAGE_CHILDREN) - cpu
     finally:
@@ -188,7 +193,7 @@ def _work_explore(world_name: str, count: bool) -> dict:
 
 
 def _worker(path: str, name: str, office_seed: int | None, threads: int = 1,
-            search: str = "default") -> int:
+            search: str = "default", cli_args: str = "") -> int:
     if path in ("explore", "explore-nocount"):
         print("result", json.dumps(_work_explore(name, path == "explore")), flush=True)
         return 0
@@ -197,7 +202,7 @@ def _worker(path: str, name: str, office_seed: int | None, threads: int = 1,
         work = {"library": _work_library, "online": _work_online}[path]
         print("result", json.dumps(work(case, threads, search)), flush=True)
         return 0
-    print("result", json.dumps(_work_cli(case)), flush=True)
+    print("result", json.dumps(_work_cli(case, cli_args)), flush=True)
     return 0
 
 
@@ -212,7 +217,8 @@ class Measured(NamedTuple):
 
 
 def measure(path: str, name: str, timeout: float, memory_gb: float,
-            office_seed: int | None = None, threads: int = 1, search: str = "default") -> Measured:
+            office_seed: int | None = None, threads: int = 1, search: str = "default",
+            cli_args: str = "") -> Measured:
     """Run one worker in a child; its wall time and peak RSS (the cli path's
     clingo runs in the worker's own child, which wait4 includes)."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", path, "--cases", name]
@@ -222,6 +228,8 @@ def measure(path: str, name: str, timeout: float, memory_gb: float,
         cmd += ["--threads", str(threads)]
     if search != "default":
         cmd += ["--search", search]
+    if cli_args:
+        cmd.append(f"--cli-args={cli_args}")
 
     def limit() -> None:
         cap = int(memory_gb * 2**30)
@@ -285,11 +293,15 @@ def main(argv: list[str] | None = None) -> int:
                         help="the library and online paths with N clasp threads (a portfolio, make_control)")
     parser.add_argument("--search", choices=("default", *SEARCHES), default="default",
                         help="clasp's search on the library and online paths (SEARCHES)")
+    parser.add_argument("--cli-args", default="", metavar="ARGS",
+                        help="more clingo options for the cli path, one string: "
+                             "'-c display_paths=0 --opt-strategy=usc --opt-usc-shrink=min'")
     parser.add_argument("--worker", choices=(*PATHS, "explore", "explore-nocount"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
-        return _worker(args.worker, args.cases[0], args.office_seed, args.threads, args.search)
+        return _worker(args.worker, args.cases[0], args.office_seed, args.threads, args.search,
+                       args.cli_args)
     if ALIASED in args.cases and not args.worker:
         parser.error(f"{ALIASED} is measured with --aliased")
     if args.aliased:
@@ -310,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"# {name}: {visits} visits", flush=True)
         for path in args.paths:
             m = measure(path, name, args.timeout, args.memory_gb, args.office_seed, args.threads,
-                        args.search)
+                        args.search, args.cli_args)
             print(_row(name, path, m), flush=True)
     return 0
 
