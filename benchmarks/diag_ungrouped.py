@@ -103,19 +103,26 @@ def star_class(stars, along, consts, u: int, t: int) -> str:
     return "angles differ"
 
 
-def pair_class(stars, along, where, consts, u: int, t: int) -> str:
-    """The class of a pair of visits of one true place the map keeps apart."""
-    c = star_class(stars, along, consts, u, t)
-    if c != "agree":
-        return c
+def pair_class(stars, along, where, consts, u: int, t: int, coincide=frozenset()) -> str:
+    """The class of a pair of visits of one true place the map keeps apart: P1 apart
+    (``positions``); stood close (P2 within pos_near less the drift allowance, or P4's
+    coincident scans, ``coincide`` pairs (u, t), u < t), where P3 may realign any two
+    stars, so the map chose to keep them apart (``close: kept apart``); else the
+    stars' class, ``abducer preferred apart`` when they agree as read."""
     u, t = min(u, t), max(u, t)
     path = along[t][2] - along[u][2]
-    if math.dist(where[u], where[t]) > consts["pos_far"] + consts["pos_drift"] * path / 1000:
+    dist = math.dist(where[u], where[t])
+    drift = consts["pos_drift"] * path / 1000
+    if dist > consts["pos_far"] + drift:
         return "positions"
-    return "abducer preferred apart"
+    if dist + drift <= consts["pos_near"] or ((u, t) in coincide and dist <= consts["pos_near"]):
+        return "close: kept apart"
+    c = star_class(stars, along, consts, u, t)
+    return "abducer preferred apart" if c == "agree" else c
 
 
-ORDER = ("no map place", "arms differ", "laws differ", "angles differ", "positions", "abducer preferred apart")
+ORDER = ("no map place", "positions", "arms differ", "laws differ", "angles differ", "abducer preferred apart",
+         "close: kept apart")
 
 
 def star_text(stars, v: int) -> str:
@@ -126,6 +133,7 @@ def recall_table(truth_of, place_of, obs, consts) -> Counter:
     """Table 1; returns the missing pairs per class."""
     stars, along = _stars(obs), _along(obs)
     where = {p.visit: (p.x_cm, p.y_cm) for p in obs.positions}
+    coincide = {(c.earlier, c.later) for c in obs.coincides}
     by_truth: dict[int, list[int]] = defaultdict(list)
     for v, t in enumerate(truth_of):
         if t is not None:
@@ -145,7 +153,7 @@ def recall_table(truth_of, place_of, obs, consts) -> Counter:
             if place_of.get(v) is None:
                 cls = "no map place"
             else:
-                got = [pair_class(stars, along, where, consts, u, v) for u in at_anchor]
+                got = [pair_class(stars, along, where, consts, u, v, coincide) for u in at_anchor]
                 cls = min(got, key=lambda c: -ORDER.index(c)) if got else "no anchor"
             print(f"| {t} | {v} | {place_of.get(v)} | {anchor} | {cls} | {star_text(stars, v)} | "
                   + "; ".join(f"{u}: {star_text(stars, u)}" for u in at_anchor) + " |")
@@ -154,7 +162,7 @@ def recall_table(truth_of, place_of, obs, consts) -> Counter:
                 if place_of.get(u) is None or place_of.get(v) is None:
                     pairs["no map place"] += 1
                 elif place_of.get(u) != place_of.get(v):
-                    pairs[pair_class(stars, along, where, consts, u, v)] += 1
+                    pairs[pair_class(stars, along, where, consts, u, v, coincide)] += 1
     return pairs
 
 

@@ -11,7 +11,7 @@ ALONG = {0: (0, 0, 0), 1: (0, 1, 1000)}          # one travel, 10 m apart along 
 
 def classify(a, b, where=None):
     stars = {0: a, 1: b}
-    return pair_class(stars, ALONG, where or {0: (0, 0), 1: (50, 0)}, CONSTS, 0, 1)
+    return pair_class(stars, ALONG, where or {0: (0, 0), 1: (300, 0)}, CONSTS, 0, 1)
 
 
 def test_arms_differ_when_the_stars_have_other_sizes():
@@ -32,4 +32,13 @@ def test_angles_differ_when_a_radial_angle_is_far_off():
 def test_agreeing_stars_kept_apart_by_positions_or_by_the_abducer():
     turned = [("midline", 2, 5), ("deadend", None, 95), ("midline", 0, 185)]
     assert classify(T_JUNCTION, turned, {0: (0, 0), 1: (900, 0)}) == "positions"   # 9 m > 4 m + 1 % of 10 m
-    assert classify(T_JUNCTION, turned) == "abducer preferred apart"
+    assert classify(T_JUNCTION, turned) == "abducer preferred apart"          # 3 m: neither P1 nor P2
+
+
+def test_visits_that_stood_close_are_the_abducers_whatever_their_stars():
+    corridor_turn = [("midline", 1, 0), ("midline", 0, 90)]
+    assert classify(T_JUNCTION, corridor_turn, {0: (0, 0), 1: (100, 0)}) == "close: kept apart"   # P2: 1 m + 10 cm
+    far_along = {0: (0, 0, 0), 1: (0, 9, 50000)}                    # 500 m of path: 5 m of drift allowed
+    stars = {0: T_JUNCTION, 1: corridor_turn}
+    assert pair_class(stars, far_along, {0: (0, 0), 1: (100, 0)}, CONSTS, 0, 1) == "arms differ"
+    assert pair_class(stars, far_along, {0: (0, 0), 1: (100, 0)}, CONSTS, 0, 1, {(0, 1)}) == "close: kept apart"  # P4
