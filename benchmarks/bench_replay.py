@@ -278,6 +278,8 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep-agreeing", choices=["on", "off"], default="on" if replay_module.SWEEP_AGREEING else "off",
                     help="after that sweep, reopen the travels around every kept-apart pair whose stars agree "
                          "as read (bridge.abduce.agreeing; default: as replay)")
+    ap.add_argument("--joint-stars", choices=["on", "off"], default="on" if replay_module.JOINT_STARS else "off",
+                    help="one star for the visits whose scans coincide (perception.jointstar; default: as replay)")
     ap.add_argument("--perception-only", action="store_true",
                     help="perception alone against the truth (no abducer): pass recall, star agreement")
     ap.add_argument("--detector", choices=sorted(DETECTORS), default="lpm",
@@ -308,6 +310,7 @@ def main(argv=None) -> int:
     online.REVISIT_BACK, online.SWEEP, online.SWEEP_PAIRS = (args.revisit_back, args.sweep != "off",
                                                             args.sweep == "pairs")
     replay_module.SWEEP_AGREEING = args.sweep_agreeing == "on"
+    replay_module.JOINT_STARS = args.joint_stars == "on"
     head = PERCEPTION_HEAD if args.perception_only else HEAD
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

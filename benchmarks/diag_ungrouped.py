@@ -49,6 +49,7 @@ from benchmarks import bench_replay  # noqa: E402
 from benchmarks.bench_replay import LOGS_DIR, read_log, refuse_held_out  # noqa: E402
 from bridge.abduce.agreeing import _along, _stars, star_rotations  # noqa: E402
 from bridge.abduce.constants import DEFAULT_CONSTS  # noqa: E402
+from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import replay_consts, replay_records  # noqa: E402
 from bridge.replay.truth import score_replay  # noqa: E402
 from perception.logtruth import map_place_truth, route_passes, route_segments  # noqa: E402
@@ -269,7 +270,9 @@ def main(argv=None) -> int:
     ap.add_argument("--star", action="append", default=[], metavar="NAME=V")
     ap.add_argument("--crossed", choices=["on", "off", "default"], default="default")
     ap.add_argument("--settle", choices=["on", "off"], default="off")
+    ap.add_argument("--joint-stars", choices=["on", "off"], default="on" if replay_module.JOINT_STARS else "off")
     args = ap.parse_args(argv)
+    replay_module.JOINT_STARS = args.joint_stars == "on"
     if refuse_held_out("diag_ungrouped", args.logs):
         return 2
     bench_replay.STAR_SETTINGS.update(bench_replay.star_read_of(args.star))

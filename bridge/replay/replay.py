@@ -25,6 +25,7 @@ from bridge.facts.validate import validate
 from bridge.facts.visit import length_cm, position_fact, star_facts
 from bridge.replay.truth import ReplayTruth, visit_poses, visit_record
 from perception.coincide import coincident_pairs
+from perception.jointstar import with_joint_stars
 from perception.logtruth import LogTruth
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
 from perception.segment import SegmentConfig, segment_run
@@ -48,19 +49,21 @@ class Replay(NamedTuple):
     config: SegmentConfig = SegmentConfig()
 
 
-def segmentation_facts(seg, records=None) -> tuple[Observations, list[str]]:
+def segmentation_facts(seg, records=None, coincide=None) -> tuple[Observations, list[str]]:
     """SPEC facts of a perception Segmentation, and notes on what was dropped.
     With ``records`` (the log), each visit's position in the log's odometry
     frame too (extension P, asp/position.lp: where the robot stood nearest
     the visit's place centre, cm), and the pairs of close visits whose scans
-    coincide there (P4, perception.coincide)."""
+    coincide there (P4, perception.coincide; ``coincide``: those pairs when
+    already computed for these visits)."""
     obs = Observations()
     notes: list[str] = []
     for v, visit in enumerate(seg.visits):
         obs.extend(star_facts(v, visit.star))
     if records is not None:
         obs.positions = [position_fact(v, (x, y)) for v, (x, y, _) in enumerate(visit_poses(seg, records))]
-        obs.coincides = [Coincide(u, t) for u, t in coincident_pairs(records, seg.visits)]
+        pairs = coincident_pairs(records, seg.visits) if coincide is None else coincide
+        obs.coincides = [Coincide(u, t) for u, t in pairs]
     for t in seg.travels:
         a, b = seg.visits[t.from_visit].star.dstates, seg.visits[t.to_visit].star.dstates
         ok = (t.leave_dstate is not None and t.arrive_dstate is not None
@@ -104,16 +107,42 @@ def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
 #: Whether replay settles the past online (bridge.abduce.settle) unless told.
 SETTLE = False
 
+#: Whether replay gives the visits whose scans coincide one star read from all their
+#: scans (perception.jointstar; docs/results/issue11-session13.md).
+JOINT_STARS = False
+
 #: Whether replay's online run ends with the star sweep over pairs whose stars
 #: agree as read (bridge.abduce.agreeing; docs/results/real-logs.md, "Issue 11, session 12").
 SWEEP_AGREEING = True
+
+
+def perceive(records, config: SegmentConfig = SegmentConfig(), joint_stars: bool = False):
+    """(segmentation, facts, notes) of a log's records; with ``joint_stars`` the visits
+    whose scans coincide get one star (perception.jointstar), unless their facts would
+    then break SPEC section 1 (the plain reading is kept, and said). PerceptionError
+    when the facts break SPEC section 1."""
+    seg = segment_run(records, config)
+    if joint_stars:
+        coincide = coincident_pairs(records, seg.visits)
+        joint = with_joint_stars(records, seg, coincide, config)
+        obs, notes = segmentation_facts(joint, records, coincide)
+        if not validate(obs):
+            return joint, obs, notes
+        notes = ["the joint stars break SPEC section 1: each visit's own star kept"]
+        seg = seg._replace(notes=seg.notes + tuple(notes))
+    obs, notes = segmentation_facts(seg, records)
+    errors = validate(obs)
+    if errors:
+        raise PerceptionError(describe_errors(errors))
+    return seg, obs, notes
 
 
 def replay_records(records, *, cap: int, out=None,
                    progress: Callable[[str], None] | None = None,
                    stop: Callable[[], str] | None = None, misperception: bool = True,
                    position: bool = True, config: SegmentConfig = SegmentConfig(),
-                   consts: dict[str, int] | None = None, settle: Settle | None | bool = None) -> Replay:
+                   consts: dict[str, int] | None = None, settle: Settle | None | bool = None,
+                   joint_stars: bool | None = None) -> Replay:
     """Segment a log's records, check the facts (PerceptionError when they break SPEC
     section 1) and abduce the map online, timing each step; ``stop``, asked after
     each visit, returns why to stop early (a signal) or "". ``misperception``: the
@@ -124,14 +153,12 @@ def replay_records(records, *, cap: int, out=None,
     is a revisit not recognised). ``config``: perception's segmentation
     (perception.segment.DETECTORS). ``consts``: more encoding constants (-c).
     ``settle``: the online abducer settles the past (bridge.abduce.settle):
-    a Settle, True (its defaults), False, or None (SETTLE)."""
+    a Settle, True (its defaults), False, or None (SETTLE). ``joint_stars``: the visits
+    whose scans coincide get one star read from all their scans (perception.jointstar;
+    None: JOINT_STARS)."""
     start = time.perf_counter()
-    seg = segment_run(records, config)
+    seg, obs, notes = perceive(records, config, JOINT_STARS if joint_stars is None else joint_stars)
     segment_s = time.perf_counter() - start
-    obs, notes = segmentation_facts(seg, records)
-    errors = validate(obs)
-    if errors:
-        raise PerceptionError(describe_errors(errors))
     if progress:
         progress(f"{len(seg.visits)} visits, {len(obs.travels)} travels ({segment_s:.1f} s); abducing online:")
     steps: list[float] = []
