@@ -108,8 +108,9 @@ def replay_consts(misperception: bool, position: bool) -> dict[str, int]:
 SETTLE = False
 
 #: Whether replay gives the visits whose scans coincide one star read from all their
-#: scans (perception.jointstar; docs/results/issue11-session13.md).
-JOINT_STARS = False
+#: scans (perception.jointstar; chosen on the develop logs, held out scored once:
+#: docs/results/issue11-session13.md).
+JOINT_STARS = True
 
 #: Whether replay's online run ends with the star sweep over pairs whose stars
 #: agree as read (bridge.abduce.agreeing; docs/results/real-logs.md, "Issue 11, session 12").
