@@ -15,7 +15,7 @@ from bridge.cli.common import add_log_arguments, read_log_or_report
 from bridge.cli.interrupt import EXIT_INTERRUPTED, StopRequest
 from bridge.export.underlay import log_underlay
 from bridge.replay.pictures import draw_replay_lpms
-from bridge.replay.replay import PerceptionError, draw_run, replay_consts, replay_records
+from bridge.replay.replay import JOINT_STARS, PerceptionError, draw_run, replay_consts, replay_records
 from bridge.replay.truth import score_line, score_replay, truth_for_matched, visit_poses
 from bridge.report.exports import PageExtras
 from bridge.report.outputs import OutputFolder, write_outputs
@@ -83,7 +83,8 @@ def run_replay(args: argparse.Namespace) -> int:
                                  progress=lambda line: print(line, file=out, flush=True),
                                  misperception=args.misperception == "on",
                                  position=args.position == "on", config=DETECTORS[args.detector],
-                                 settle=None if args.settle is None else args.settle == "on")
+                                 settle=None if args.settle is None else args.settle == "on",
+                                 joint_stars=args.joint_stars == "on")
     except PerceptionError as exc:
         finish(out)
         print(f"perception produced facts that break SPEC section 1:\n{exc}", file=sys.stderr)
@@ -174,6 +175,9 @@ def register(sub) -> None:
                    help="the online abducer holds the choices of visits older than a window that stayed "
                         "the same for a few steps, released when no map explains a visit under them "
                         "(bridge.abduce.settle; default: bridge.replay.replay.SETTLE)")
+    p.add_argument("--joint-stars", choices=["on", "off"], default="on" if JOINT_STARS else "off",
+                   help="visits whose scans coincide get one star read from all their scans "
+                        f"(perception.jointstar; default {'on' if JOINT_STARS else 'off'})")
     p.add_argument("--scan-match", choices=["on", "off"], default=SCAN_MATCH_DEFAULT,
                    help="correct the log's poses first by matching each scan against the latest ones "
                         f"(perception.scanmatch; for drifting wheel odometry; default {SCAN_MATCH_DEFAULT})")
