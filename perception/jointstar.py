@@ -4,7 +4,7 @@ A place's star in the map is the star of its first visit (asp/misperception.lp),
 and on the develop logs the largest class of same-place pairs a replayed map
 keeps apart is pairs that stood within P2's reach or whose scans coincide
 (perception.coincide, P4), whose stars were read differently on the two
-passes (benchmarks/diag_ungrouped.py; docs/results/issue11-session13.md): a
+passes (benchmarks/diag_ungrouped.py; docs/results/real-logs.md, "Issue 11, session 13"): a
 door or side arm seen on one pass and not on the other, so the later visit
 needs realigned items, a passed travel or an A7 turn the map will not pay.
 

@@ -109,7 +109,7 @@ SETTLE = False
 
 #: Whether replay gives the visits whose scans coincide one star read from all their
 #: scans (perception.jointstar; chosen on the develop logs, held out scored once:
-#: docs/results/issue11-session13.md).
+#: docs/results/real-logs.md, "Issue 11, session 13").
 JOINT_STARS = True
 
 #: Whether replay's online run ends with the star sweep over pairs whose stars
