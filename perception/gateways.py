@@ -120,16 +120,16 @@ def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, headin
 
 
 def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, config: GatewayConfig,
-                       resolution: float, end_trim: int = 0) -> int | None:
+                       resolution: float, end_trim: int = 0, end_skip: int = 0) -> int | None:
     """Index of the first point, walking outward, where clearance has dropped and stops falling.
     The last end_trim cells (where an arm runs off the LPM and its clearance falls only because
-    the grid ends) are not looked at."""
+    the grid ends) are not looked at; none of the last end_skip cells is a constriction."""
     running_max = np.maximum.accumulate(np.maximum(clear, 0.0))
     running_max = np.maximum(running_max, start_max)
     window = max(1, int(config.plateau_window_m / resolution))
     n = len(clear)
     usable = max(1, n - end_trim)
-    for i in range(n):
+    for i in range(n - end_skip):
         if arc[i] > config.max_gateway_dist_m:
             return None
         if arc[i] < running_max[i] or clear[i] > config.drop_ratio * running_max[i]:
@@ -236,6 +236,13 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         graph.nodes[far], graph.node_clearance(far))
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+    if config.through_junctions and far != core and graph.degree(far) >= 3:
+        # an edge ending at another junction: its clearance falls short of that node only because
+        # the edge ends there (a wide junction's second branch point), so no constriction lies
+        # inside that node's own maximal disc; the walk goes on through it (_beyond_junction)
+        skip = int(graph.node_clearance(far) / graph.resolution)
+        return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
+                                         trim, skip)
     return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution, trim)
 
 
