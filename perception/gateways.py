@@ -38,6 +38,10 @@ from perception.grid_rays import (
 )
 from perception.skeleton import SkeletonGraph
 
+#: Degrees: two gateways within either's half-width leaving less than this apart are one opening
+#: (:func:`one_per_opening`).
+SAME_OPENING_DEG = 40.0
+
 
 class GatewayConfig(NamedTuple):
     """Parameters of gateway finding (metres unless said otherwise).
@@ -223,10 +227,33 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
                 walks = _beyond_junction(graph, eid, core, path, far)
             for path_w, pieces_w, far_w in walks:
                 gw = _gateway_on(graph, frame, core, path_w, pieces_w, far_w, config)
-                if gw is not None and not (config.through_junctions
-                                           and any(math.dist(gw.point, g.point) < 0.5 for g in out)):
+                if gw is not None:
                     out.append(gw)
-    return out
+    return one_per_opening(out) if config.through_junctions else out
+
+
+def one_per_opening(gateways: list[Gateway]) -> list[Gateway]:
+    """One gateway per opening: walks through a wide junction reach one corridor's mouth by two
+    edges (round the two sides of a loop of medial axis), each with its own constriction a few
+    decimetres apart; two gateways are the same opening when either's point lies within the
+    other's half-width. Kept: one that opens a fragment before one that does not, then the
+    narrower (the constriction proper, Beeson et al. section 4.2)."""
+    kept: list[Gateway] = []
+    for gw in sorted(gateways, key=lambda g: (not g.opens_fragment, g.clearance_m)):
+        if not any(_same_opening(gw, k) for k in kept):
+            kept.append(gw)
+    return kept
+
+
+def _same_opening(a: Gateway, b: Gateway) -> bool:
+    """Two gateways of one corridor's mouth: within 0.5 m, or within either's half-width and
+    leaving less than SAME_OPENING_DEG apart (two corridors of a junction leave at least 40
+    degrees apart, sim.wildoffice.APART_DEG)."""
+    d = math.dist(a.point, b.point)
+    if d < 0.5:
+        return True
+    turn = abs(math.remainder(a.outward_rad - b.outward_rad, 2 * math.pi))
+    return d < max(a.clearance_m, b.clearance_m) and turn < math.radians(SAME_OPENING_DEG)
 
 
 def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,

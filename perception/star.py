@@ -54,7 +54,9 @@ class StarConfig(NamedTuple):
     pair_margin_m: the projected line may pass this far beyond a gateway's end and still meet it.
     wide_band_m: (law_wall_m, law_open_m) of a wider band, asked only where the band above finds
         no wall on either side (``none``): a corridor wider than the band is named by the wide one,
-        every fragment the band above names keeps its law (None: no wider band)."""
+        every fragment the band above names keeps its law (None: no wider band).
+    wide_walls_midline: with ``wide_band_m``, a ``leftwall`` / ``rightwall`` of the band above that
+        the wide band names ``midline`` (the other wall within the wide band) is ``midline``."""
 
     law_wall_m: float = LAW_WALL_M
     law_open_m: float = LAW_OPEN_M
@@ -63,6 +65,7 @@ class StarConfig(NamedTuple):
     pair_angle_deg: float = 45.0
     pair_margin_m: float = 0.3
     wide_band_m: tuple[float, float] | None = None
+    wide_walls_midline: bool = False
 
 
 class StarDstate(NamedTuple):
@@ -146,10 +149,15 @@ def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, headin
     """:func:`band_law` by the config's band, and where that finds no wall (``none``), by its
     ``wide_band_m`` when it has one."""
     law = band_law(occupied, frame, gateway, heading, config)
-    if law != NONE or config.wide_band_m is None:
+    if law in (MIDLINE, DEADEND) or config.wide_band_m is None:
         return law
     wall_m, open_m = config.wide_band_m
-    return band_law(occupied, frame, gateway, heading, config._replace(law_wall_m=wall_m, law_open_m=open_m))
+    wide = band_law(occupied, frame, gateway, heading, config._replace(law_wall_m=wall_m, law_open_m=open_m))
+    if law == NONE or (config.wide_walls_midline and wide == MIDLINE):
+        # a wall-following law by the band above whose other wall stands within the wide band
+        # (a 3-5 m corridor read off its axis): midline, as the wide band (and the truth) names it
+        return wide
+    return law
 
 
 def band_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, heading: float,

@@ -89,9 +89,11 @@ TURNS_WHERE_NONE = True
 #: read through a wide junction's second branch point), ``pairing``
 #: (:data:`PAIR_ANGLE_DEG`), ``clutter`` (:data:`CLUTTER_FILL_M2`), ``narrow``
 #: (:data:`WALLED_GATEWAY_HALFWIDTH_M`: 1.2 m corridors), ``turns`` (the corner rule of
-#: :data:`TURN_DEG` everywhere, not only where :data:`TURNS_WHERE_NONE` asks it). The law
+#: :data:`TURN_DEG` everywhere, not only where :data:`TURNS_WHERE_NONE` asks it), ``walls``
+#: (with ``wider``: a wall-following law of the narrow band is ``midline`` where the wide band
+#: sees the other wall too: a 3-5 m corridor read off its axis, session 13). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns")
+WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns", "walls")
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
@@ -128,7 +130,7 @@ def detector_config() -> DetectorConfig:
     if "band" in on:
         star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
     elif "wider" in on:
-        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M))
+        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M), wide_walls_midline="walls" in on)
     if "pairing" in on:
         star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
     if "junctions" in on:
