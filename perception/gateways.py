@@ -36,11 +36,16 @@ from perception.grid_rays import (
     smooth,
     touches_unknown,
 )
+from perception.lawband import WIDE_LAW_WALL_M
 from perception.skeleton import SkeletonGraph
 
 #: Degrees: two gateways within either's half-width leaving less than this apart are one opening
 #: (:func:`one_per_opening`).
 SAME_OPENING_DEG = 40.0
+#: Metres: a junction node this far from every wall or farther stands in open space (a hall:
+#: the wide law band's reach, ``perception.lawband.WIDE_LAW_WALL_M``), not at a junction of
+#: corridors (:func:`_constriction`).
+JUNCTION_DISC_MAX_M = WIDE_LAW_WALL_M
 
 
 class GatewayConfig(NamedTuple):
@@ -263,10 +268,12 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         graph.nodes[far], graph.node_clearance(far))
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
-    if config.through_junctions and far != core and graph.degree(far) >= 3:
-        # an edge ending at another junction: its clearance falls short of that node only because
-        # the edge ends there (a wide junction's second branch point), so no constriction lies
-        # inside that node's own maximal disc; the walk goes on through it (_beyond_junction)
+    if (config.through_junctions and far != core and graph.degree(far) >= 3
+            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M):
+        # an edge ending at another junction of corridors: its clearance falls short of that node
+        # only because the edge ends there (a wide junction's second branch point), so no
+        # constriction lies inside that node's own maximal disc; the walk goes on through it
+        # (_beyond_junction). Not in a hall, whose medial axis branches in open space.
         skip = int(graph.node_clearance(far) / graph.resolution)
         return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
                                          trim, skip)
