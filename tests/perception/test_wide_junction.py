@@ -37,29 +37,30 @@ def _line(a, b) -> np.ndarray:
     return np.round(np.linspace(a, b, n)).astype(np.int64)
 
 
-def _two_branch_points() -> tuple[SkeletonGraph, int]:
+def _two_branch_points(link_m: float = 2.0, top_m: float = 1.71) -> tuple[SkeletonGraph, int]:
     """A hand-built medial axis: the core (a turn node, clearance 1.55 m) joined by a 2 m
     edge of rising clearance to a second branch point (1.71 m), from which two 3.4 m wide
     corridors leave north and south (clearance falling to 1.2 m within a metre, then flat);
-    and the core's own corridor west (1.2 m). Returns the graph and the core's node id."""
+    and the core's own corridor west (1.2 m); ``link_m`` and ``top_m`` change the link's length
+    and the branch point's clearance. Returns the graph and the core's node id."""
     n = 260
     free = np.ones((n, n), bool)
     occupied = np.zeros((n, n), bool)
     clearance = np.full((n, n), 1.2)
-    core, junction = (130, 60), (130, 100)
+    core, junction = (130, 60), (130, 60 + int(round(link_m / RES)))
     graph = SkeletonGraph(free, occupied, occupied.copy(), clearance, RES)
     rows, cols = np.indices((n, n))
     graph.nearest_obstacle = (rows - 24, cols)
     edges = {"link": _line(core, junction), "west": _line(core, (130, 5)),
-             "north": _line(junction, (250, 100)), "south": _line(junction, (10, 100))}
+             "north": _line(junction, (250, junction[1])), "south": _line(junction, (10, junction[1]))}
     for name, path in edges.items():
         if name == "link":
-            clearance[path[:, 0], path[:, 1]] = np.linspace(1.55, 1.71, len(path))
+            clearance[path[:, 0], path[:, 1]] = np.linspace(1.55, top_m, len(path))
         elif name != "west":
-            fall = np.clip(1.71 - np.arange(len(path)) * RES * 0.6, 1.2, None)
+            fall = np.clip(top_m - np.arange(len(path)) * RES * 0.6, 1.2, None)
             clearance[path[:, 0], path[:, 1]] = fall
     graph.nodes = {0: np.array(core, float), 1: np.array(junction, float), 2: np.array((130, 5), float),
-                   3: np.array((250, 100), float), 4: np.array((10, 100), float)}
+                   3: np.array((250, junction[1]), float), 4: np.array((10, junction[1]), float)}
     graph.add_edge(0, 1, edges["link"])
     graph.add_edge(0, 2, edges["west"])
     graph.add_edge(1, 3, edges["north"])
@@ -137,3 +138,19 @@ def test_a_wide_corridor_read_off_its_axis_is_midline_with_the_rule() -> None:
     assert _law(1.0, 5.0, StarConfig(wide_band_m=WIDE, wide_walls_midline=True)) == LEFTWALL
     # a comfort-band corridor: midline either way
     assert _law(1.0, 1.0, StarConfig(wide_band_m=WIDE, wide_walls_midline=True)) == MIDLINE
+
+
+def test_a_branch_point_in_open_space_keeps_the_old_rule() -> None:
+    # the same medial axis with the second branch point 2.6 m from every wall (a hall's, past
+    # the wide band's 2.5 m): its disc is not skipped (develop random-office:3:3012's 7 m
+    # hall went wrong with the rule there)
+    graph, core = _two_branch_points(link_m=3.0, top_m=2.6)
+    link = graph.path_from(0, core)
+    _, old = _constriction(graph, core, link, 1, GatewayConfig())
+    _, new = _constriction(graph, core, link, 1, GatewayConfig(through_junctions=True))
+    assert old is not None and new == old
+    # and at 2.4 m (a junction of corridors) the disc is skipped
+    graph, core = _two_branch_points(link_m=3.0, top_m=2.4)
+    link = graph.path_from(0, core)
+    assert _constriction(graph, core, link, 1, GatewayConfig())[1] is not None
+    assert _constriction(graph, core, link, 1, GatewayConfig(through_junctions=True))[1] is None
