@@ -46,6 +46,12 @@ SAME_OPENING_DEG = 40.0
 #: the wide law band's reach, ``perception.lawband.WIDE_LAW_WALL_M``), not at a junction of
 #: corridors (:func:`_constriction`).
 JUNCTION_DISC_MAX_M = WIDE_LAW_WALL_M
+#: Metres: two branch points are one wide junction, read through (``through_junctions``), only
+#: when the medial axis between them stays this far from the walls: wider than any comfort-band
+#: corridor (2.4 m, 1.2 m half-width; as ``perception.openspace.OPEN_HALF_WIDTH_M``). Two
+#: junctions joined by a comfort-band corridor keep the old rule (develop random-office:4:3004
+#: went wrong with the walk through them).
+JUNCTION_LINK_MIN_M = 1.35
 
 
 class GatewayConfig(NamedTuple):
@@ -228,7 +234,8 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             if i is None and far != core and graph.degree(far) == 2:
                 # no constriction before a sharp-turn node: look on beyond it
                 walks = [_through_turns(graph, eid, core)]
-            elif i is None and far != core and config.through_junctions and graph.degree(far) >= 3:
+            elif (i is None and far != core and config.through_junctions and graph.degree(far) >= 3
+                  and float(clear.min()) >= JUNCTION_LINK_MIN_M):
                 walks = _beyond_junction(graph, eid, core, path, far)
             for path_w, pieces_w, far_w in walks:
                 gw = _gateway_on(graph, frame, core, path_w, pieces_w, far_w, config)
@@ -269,7 +276,7 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
     if (config.through_junctions and far != core and graph.degree(far) >= 3
-            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M):
+            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and float(clear.min()) >= JUNCTION_LINK_MIN_M):
         # an edge ending at another junction of corridors: its clearance falls short of that node
         # only because the edge ends there (a wide junction's second branch point), so no
         # constriction lies inside that node's own maximal disc; the walk goes on through it
