@@ -36,7 +36,22 @@ from perception.grid_rays import (
     smooth,
     touches_unknown,
 )
+from perception.lawband import WIDE_LAW_WALL_M
 from perception.skeleton import SkeletonGraph
+
+#: Degrees: two gateways within either's half-width leaving less than this apart are one opening
+#: (:func:`one_per_opening`).
+SAME_OPENING_DEG = 40.0
+#: Metres: a junction node this far from every wall or farther stands in open space (a hall:
+#: the wide law band's reach, ``perception.lawband.WIDE_LAW_WALL_M``), not at a junction of
+#: corridors (:func:`_constriction`).
+JUNCTION_DISC_MAX_M = WIDE_LAW_WALL_M
+#: Metres: two branch points are one wide junction, read through (``through_junctions``), only
+#: when the medial axis between them stays this far from the walls: wider than any comfort-band
+#: corridor (2.4 m, 1.2 m half-width; as ``perception.openspace.OPEN_HALF_WIDTH_M``). Two
+#: junctions joined by a comfort-band corridor keep the old rule (develop random-office:4:3004
+#: went wrong with the walk through them).
+JUNCTION_LINK_MIN_M = 1.35
 
 
 class GatewayConfig(NamedTuple):
@@ -120,16 +135,16 @@ def _gateway_line(graph: SkeletonGraph, frame: GridFrame, rc: np.ndarray, headin
 
 
 def first_constriction(clear: np.ndarray, arc: np.ndarray, start_max: float, config: GatewayConfig,
-                       resolution: float, end_trim: int = 0) -> int | None:
+                       resolution: float, end_trim: int = 0, end_skip: int = 0) -> int | None:
     """Index of the first point, walking outward, where clearance has dropped and stops falling.
     The last end_trim cells (where an arm runs off the LPM and its clearance falls only because
-    the grid ends) are not looked at."""
+    the grid ends) are not looked at; none of the last end_skip cells is a constriction."""
     running_max = np.maximum.accumulate(np.maximum(clear, 0.0))
     running_max = np.maximum(running_max, start_max)
     window = max(1, int(config.plateau_window_m / resolution))
     n = len(clear)
     usable = max(1, n - end_trim)
-    for i in range(n):
+    for i in range(n - end_skip):
         if arc[i] > config.max_gateway_dist_m:
             return None
         if arc[i] < running_max[i] or clear[i] > config.drop_ratio * running_max[i]:
@@ -219,14 +234,38 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             if i is None and far != core and graph.degree(far) == 2:
                 # no constriction before a sharp-turn node: look on beyond it
                 walks = [_through_turns(graph, eid, core)]
-            elif i is None and far != core and config.through_junctions and graph.degree(far) >= 3:
+            elif (i is None and far != core and config.through_junctions and graph.degree(far) >= 3
+                  and float(clear.min()) >= JUNCTION_LINK_MIN_M):
                 walks = _beyond_junction(graph, eid, core, path, far)
             for path_w, pieces_w, far_w in walks:
                 gw = _gateway_on(graph, frame, core, path_w, pieces_w, far_w, config)
-                if gw is not None and not (config.through_junctions
-                                           and any(math.dist(gw.point, g.point) < 0.5 for g in out)):
+                if gw is not None:
                     out.append(gw)
-    return out
+    return one_per_opening(out) if config.through_junctions else out
+
+
+def one_per_opening(gateways: list[Gateway]) -> list[Gateway]:
+    """One gateway per opening: walks through a wide junction reach one corridor's mouth by two
+    edges (round the two sides of a loop of medial axis), each with its own constriction a few
+    decimetres apart; two gateways are the same opening when either's point lies within the
+    other's half-width. Kept: one that opens a fragment before one that does not, then the
+    narrower (the constriction proper, Beeson et al. section 4.2)."""
+    kept: list[Gateway] = []
+    for gw in sorted(gateways, key=lambda g: (not g.opens_fragment, g.clearance_m)):
+        if not any(_same_opening(gw, k) for k in kept):
+            kept.append(gw)
+    return kept
+
+
+def _same_opening(a: Gateway, b: Gateway) -> bool:
+    """Two gateways of one corridor's mouth: within 0.5 m, or within either's half-width and
+    leaving less than SAME_OPENING_DEG apart (two corridors of a junction leave at least 40
+    degrees apart, sim.wildoffice.APART_DEG)."""
+    d = math.dist(a.point, b.point)
+    if d < 0.5:
+        return True
+    turn = abs(math.remainder(a.outward_rad - b.outward_rad, 2 * math.pi))
+    return d < max(a.clearance_m, b.clearance_m) and turn < math.radians(SAME_OPENING_DEG)
 
 
 def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
@@ -236,6 +275,15 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         graph.nodes[far], graph.node_clearance(far))
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+    if (config.through_junctions and far != core and graph.degree(far) >= 3
+            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and float(clear.min()) >= JUNCTION_LINK_MIN_M):
+        # an edge ending at another junction of corridors: its clearance falls short of that node
+        # only because the edge ends there (a wide junction's second branch point), so no
+        # constriction lies inside that node's own maximal disc; the walk goes on through it
+        # (_beyond_junction). Not in a hall, whose medial axis branches in open space.
+        skip = int(graph.node_clearance(far) / graph.resolution)
+        return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
+                                         trim, skip)
     return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution, trim)
 
 
