@@ -8,6 +8,7 @@ from typing import Sequence
 import numpy as np
 
 from bridge.agents import seeing
+from bridge.agents.earlyentry import EarlyEntry
 from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
 from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
@@ -138,6 +139,8 @@ class SimRobotAgent:
         self.star = None                                 # the star read on arrival
         self.walled = False                              # the last stop was a wall ahead
         self.detours: list[tuple[int, int]] = []         # odometry-trajectory spans of false stops
+        self.rejected: list[tuple[float, float]] = []    # this travel's false stops' cores
+        self.leg = EarlyEntry(False)                     # the stop test's memory over one leg
 
     def record(self) -> None:
         s, o = self.robot.scan, self.robot.odom
@@ -266,9 +269,10 @@ class SimRobotAgent:
         self.core = None
         self.star = None
         self._detector = PlaceDetector(detector_config())
-        length, axis = 0.0, heading
-        for _ in range(max_stops):
+        length, axis, self.rejected = 0.0, heading, []
+        for leg in range(max_stops):
             self.walled = False
+            self.leg = EarlyEntry(leg > 0, self.rejected, detector_config().keep_core_m)
             result = travel(self.robot, law, self._stop, axis=axis)
             length += result.distance
             axis = self._motion_heading(result.axis)
@@ -299,10 +303,11 @@ class SimRobotAgent:
         pose = Pose(odom.x, odom.y, odom.theta)
         self.buffer.append((pscan, pose))
         state = self._detector.update(pscan, pose)
-        if state.entered:
+        if self.leg.says_stop((odom.x, odom.y), state.entered, state.in_place, state.core_xy):
             # Only the entry counts: in open space the detector can stay
             # "in place" for many metres, and a stop test that keeps
-            # saying yes would never let the travel arm.
+            # saying yes would never let the travel arm; an entry before
+            # the arming of a restarted leg counts once armed (earlyentry).
             self.core = state.core_xy
             return True
         if free_ahead(scan) < WALL_AHEAD_M:
@@ -343,6 +348,7 @@ class SimRobotAgent:
         a place the travel ends at, False (back on the way) when it is not."""
         o = self.robot.odom
         if self.core is None or _off_axis(self.core, (o.x, o.y), axis) > OFF_AXIS_M:
+            self.rejected += [] if self.core is None else [self.core]
             return False
         on_axis, back_from = (o.x, o.y), len(self.robot.odom_trajectory) - 1
         self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
@@ -370,6 +376,7 @@ class SimRobotAgent:
             return True
         if self.walled:
             raise NoPlaceAtWall("the travel ran into a wall where perception sees no place")
+        self.rejected.append(self.core)
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
         return False
