@@ -166,6 +166,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"input error: {args.log}: no FLASER/ROBOTLASER1 lines", file=sys.stderr)
         return 2
     odom = None if args.odom_topic == "tf" else args.odom_topic
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     write_bag(records, args.out, storage=args.storage, odom_topic=odom)
     print(f"wrote {args.out}: {len(records)} scans on /scan, odometry on {args.odom_topic}")
     return 0

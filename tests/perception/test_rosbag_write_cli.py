@@ -1,6 +1,7 @@
 """``python -m perception.rosbag_write LOG OUT``: a CARMEN log as a ROS bag, read
 back as the same records (the way docs/own-data.md turns a shared log into a
-bag a user's tools can open)."""
+bag a user's tools can open); the output's folder is made when missing, as
+docs/own-data.md's first command needs."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,7 +16,8 @@ LOG = Path(__file__).resolve().parents[1] / "data" / "intel-head.log.gz"
 
 
 @pytest.mark.parametrize("name, extra", [("head.bag", []), ("head_ros2", ["--odom-topic", "tf"]),
-                                         ("head_mcap", ["--storage", "mcap"])])
+                                         ("head_mcap", ["--storage", "mcap"]),
+                                         ("new/folder/head.bag", [])])
 def test_a_log_written_as_a_bag_reads_back_as_its_records(tmp_path, name, extra) -> None:
     out = tmp_path / name
     assert main([str(LOG), str(out), *extra]) == 0
