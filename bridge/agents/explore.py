@@ -27,7 +27,7 @@ from typing import Callable, Collection, Sequence, TextIO
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
-from bridge.agents import cycles, deadends, positions, rereadguard, solvelimit, wayin
+from bridge.agents import donechecks, positions, solvelimit
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
     STOP_AMBIGUOUS_BUDGET,
@@ -36,7 +36,7 @@ from bridge.agents.disambiguate import (
 )
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (
-    STOP_DONE,
+    STOP_DONE,  # noqa: F401 (explore.STOP_DONE: benchmarks/dev_reread.py reads it here)
     STOP_UNREACHABLE,
     budget_reason,
     next_departure,
@@ -44,7 +44,6 @@ from bridge.agents.navigation import (
     seen_dstates,
     travel_budget,
 )
-from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.agents.robot import ExploreError, SimRobotAgent, arriving_travel
 from bridge.facts.schema import TRAVEL_LAWS, Observations
 from bridge.facts.visit import position_fact, visit_facts
@@ -152,51 +151,16 @@ def drive_dstate(agent: SimRobotAgent, star, d) -> tuple[float, float]:
                        f"to the place it left, twice")
 
 
-def _travels(*parts: Observations) -> list[tuple[int, int]]:
-    """(from visit, to visit) of every travel in ``parts``."""
-    return [(t.visit, t.to_visit) for part in parts for t in part.travels]
-
-
-def _centres(visits: Sequence[VisitRecord]) -> dict[int, tuple[float, float]]:
-    """Each visit's star centre (odometry frame, m)."""
-    return {r.visit: r.center for r in visits}
-
-
-def _doubt(topo, visits: Sequence[VisitRecord], laws_open: Collection[int]) -> str | None:
-    """Why a map that would be done may not be (None: no doubt): it rests on
-    a control law of the ``laws_open`` visits re-read as misread and not
-    confirmed (:mod:`bridge.agents.rereadguard`), or a visit's star holds no
-    dstate along the way the robot came in (:mod:`bridge.agents.wayin`)."""
-    return rereadguard.reread_reason(topo, visits, laws_open) or wayin.way_in_reason(visits)
-
-
 def stop_reason(result, topo, visits: Sequence[VisitRecord] = (), obs: Observations | None = None,
                 laws_open: Collection[int] = ()) -> str:
     """Why nothing is left to drive: :func:`no_departure_reason`; a map that
-    would be complete but keeps apart ``visits`` that stood at one spot with
-    one star says it may have missed a revisit (:mod:`bridge.agents.revisit`);
-    one with a short cycle its travels (``obs``) do not close says it may
-    have merged two places (:mod:`bridge.agents.cycles`, ``CHECK_CYCLES``);
-    one that rests on a law re-read at a ``laws_open`` visit and not
-    confirmed, or with a star that lost the way in, says it may be wrong or
-    unfinished (:func:`_doubt`); one with a dead end whose scans saw open
-    space it does not cover says it may be wrong (:mod:`bridge.agents.deadends`,
-    ``CHECK_DEAD_ENDS``);
-    and when the preferred map is not unique, that first (a run that ends
-    ambiguous or untrusted says so, never that it is done)."""
-    reason = no_departure_reason(topo)
-    missed = missed_revisits(visits, topo.place_of) if reason == STOP_DONE else []
-    doubt = _doubt(topo, visits, laws_open) if reason == STOP_DONE else None
-    if missed:
-        reason = missed_revisit_reason(missed)
-    elif doubt:
-        reason = doubt
-    elif reason == STOP_DONE and cycles.CHECK_CYCLES and obs is not None:
-        still = cycles.open_cycles(topo.place_of, _travels(obs), _centres(visits))
-        reason = cycles.open_cycle_reason(still) if still else reason
-    if reason == STOP_DONE and deadends.CHECK_DEAD_ENDS:
-        seen_open = deadends.open_dead_ends(visits)
-        reason = deadends.open_dead_end_reason(seen_open) if seen_open else reason
+    would be complete but that one of the checks before done doubts
+    (:func:`bridge.agents.donechecks.doubt`: a missed revisit, a law re-read
+    at a ``laws_open`` visit and not confirmed, a star without its way in, a
+    short cycle its travels ``obs`` do not close, a dead end that saw open
+    space) says why; and when the preferred map is not unique, that first (a
+    run that ends ambiguous or untrusted says so, never that it is done)."""
+    reason = donechecks.checked(no_departure_reason(topo), topo, visits, obs, laws_open)
     return reason if result.unique else not_unique_reason(reason)
 
 
@@ -326,10 +290,7 @@ def explore_world(world, *, seed: int = 0, max_travels: int = 80, count: bool = 
                                       len(agent.robot.trajectory) - 1, list(agent.buffer), arrival_heading))
         result, facts, split = add_visit_online(abducer, facts, count=count, cap=cap, out=out,
                                                 so_far=run.obs, reread=_rereads(reread, misperception))
-        if cycles.REFUTE_MERGES:
-            refute = cycles.close_open_cycles if cycles.REFUTE_MODE == "closing" else cycles.refute_open_merges
-            result = refute(abducer, result, _travels(run.obs, facts), _centres(run.visits),
-                            {r.visit: len(r.star.dstates) for r in run.visits}, out)
+        result = donechecks.refuted(abducer, result, donechecks.travels_of(run.obs, facts), run.visits, out)
         if split:
             run.cuts.append(v)
         run.consts = abducer.consts if abducer.laws_open else run.consts   # mp_laws=1 once re-read (M1o)
