@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 from bridge.abduce import online  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.cli.replay import SCAN_MATCH_DEFAULT  # noqa: E402
+from bridge.facts.rotations import a1_rotations, star_triples  # noqa: E402
 from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import PerceptionError, replay_records  # noqa: E402
 from bridge.replay.truth import score_perception, score_replay, truth_for_matched, visit_record  # noqa: E402
@@ -64,13 +65,8 @@ def same_star(a, b, tol_deg: float = 30.0) -> bool:
     """Two stars agree: same size, and under some rotation the same laws, the same
     reverse pairs and one common heading offset (within tol_deg for every dstate)."""
     k = len(a.dstates)
-    if k != len(b.dstates):
-        return False
-    for r in range(k):
-        pairs = [(a.dstates[i], b.dstates[(i + r) % k]) for i in range(k)]
-        if any(x.law != y.law or (x.reverse_index + r) % k != y.reverse_index for x, y in pairs):
-            continue
-        offs = [wrap_angle(y.heading_rad - x.heading_rad) for x, y in pairs]
+    for r in a1_rotations(star_triples(a), star_triples(b)):
+        offs = [wrap_angle(b.dstates[(i + r) % k].heading_rad - a.dstates[i].heading_rad) for i in range(k)]
         mean = math.atan2(sum(math.sin(o) for o in offs), sum(math.cos(o) for o in offs))
         if all(angle_diff(o, mean) <= math.radians(tol_deg) for o in offs):
             return True

@@ -54,10 +54,10 @@ from benchmarks.bench_replay import (  # noqa: E402
 )
 from benchmarks.star_disagreement import star_settings  # noqa: E402
 from bridge.abduce.abducer import TIEBREAK_PRIORITY, IncrementalAbducer  # noqa: E402
-from bridge.abduce.agreeing import sweep_agreeing  # noqa: E402
-from bridge.abduce.online import _closed, _closed_travels, add_visit_online, sweep_revisits  # noqa: E402
+from bridge.abduce.online import _closed, _closed_travels, abduce_online, add_visit_online  # noqa: E402
 from bridge.abduce.program import load_program, make_control  # noqa: E402
 from bridge.abduce.settle import Settle  # noqa: E402
+from bridge.facts.rotations import a1_rotations, star_triples  # noqa: E402
 from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from bridge.replay.truth import score_replay, visit_record  # noqa: E402
@@ -160,23 +160,16 @@ def a1_turn(a, b, tol_deg: float = 30.0) -> int | None:
     pairs kept, radial angles within tol_deg), the least turn (degrees: the largest
     heading difference of a dstate and its image); None when there is none."""
     k = len(a.dstates)
-    if k != len(b.dstates):
-        return None
-    best = None
-    for r in range(k):
-        pairs = [(b.dstates[i], a.dstates[(i + r) % k]) for i in range(k)]
-        if any((x.law in TRAVELABLE) != (y.law in TRAVELABLE) or (x.reverse_index + r) % k != y.reverse_index
-               for x, y in pairs):
-            continue
-        gaps = [angle_diff(wrap_angle(pairs[i][0].heading_rad - pairs[(i + 1) % k][0].heading_rad),
-                           wrap_angle(pairs[i][1].heading_rad - pairs[(i + 1) % k][1].heading_rad))
-                for i in range(k)]
-        if k > 1 and max(gaps) > math.radians(tol_deg):
-            continue
-        turn = max(angle_diff(x.heading_rad, y.heading_rad) for x, y in pairs)
-        if best is None or turn < best[0]:
-            best = (turn, r)
-    return None if best is None else math.degrees(best[0])
+    turns = [max(angle_diff(b.dstates[i].heading_rad, a.dstates[(i + r) % k].heading_rad) for i in range(k))
+             for r in a1_rotations(star_triples(b), star_triples(a), same_law=_same_class,
+                                   turn=lambda x, y: angle_diff(wrap_angle(x), wrap_angle(y)),
+                                   tol=math.radians(tol_deg))]
+    return math.degrees(min(turns)) if turns else None
+
+
+def _same_class(x: str, y: str) -> bool:
+    """Two laws in one class: both travelable or both not (M1 misreads within one)."""
+    return (x in TRAVELABLE) == (y in TRAVELABLE)
 
 
 def a7_tolerance(travels: int, tol_deg: float = 30.0, drift_deg: float = 10.0) -> float:
@@ -187,18 +180,13 @@ def a7_tolerance(travels: int, tol_deg: float = 30.0, drift_deg: float = 10.0) -
 
 def replayed(records, config, settle: bool, consts: dict[str, int]):
     """Replay's segmentation, facts and online abducer after the last visit and
-    the end sweep (replay's constants and driver, bridge.abduce.online)."""
+    the end sweep (replay's constants and driver, bridge.abduce.online.abduce_online)."""
     seg = segment_run(records, config)
     obs, _ = segmentation_facts(seg, records)
-    abducer = IncrementalAbducer({**replay_consts(True, True), **consts})
-    plan = Settle() if settle else None
-    result = None
-    for v in obs.visits():
-        result, _, _ = add_visit_online(abducer, obs.for_visit(v), count=False, cap=10, out=None, settle=plan)
-    result = sweep_revisits(abducer, result, obs.coincides, None, plan)
-    if REPLAY_SWEEP["on"]:
-        result = sweep_agreeing(abducer, result, obs, None)
-    return seg, obs, abducer, result
+    run = abduce_online([obs.for_visit(v) for v in obs.visits()], count=False, cap=10, out=None,
+                        consts={**replay_consts(True, True), **consts}, settle=Settle() if settle else None,
+                        agreeing=REPLAY_SWEEP["on"])
+    return seg, obs, run.abducer, run.result
 
 
 def optimum(abducer: IncrementalAbducer, guard: clingo.Symbol | None, held: bool):

@@ -56,17 +56,22 @@ def path_heading(path: np.ndarray, i: int, half_cells: int) -> float:
     return math.atan2(float(d[0]), float(d[1]))
 
 
-def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: float) -> tuple[np.ndarray, bool]:
-    """March from a cell along a heading; (last cell reached, True if it is an obstacle)."""
-    t = np.arange(0.0, max_cells, 0.5)
-    rr = start_rc[0] + t * math.sin(heading)
-    cc = start_rc[1] + t * math.cos(heading)
-    ri = np.round(rr).astype(int)
-    ci = np.round(cc).astype(int)
-    inside = (ri >= 0) & (ri < occupied.shape[0]) & (ci >= 0) & (ci < occupied.shape[1])
+def ray_cells(shape: tuple[int, ...], start_rc, heading: float,
+              t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The cells (rows, cols) at ``t`` cells from ``start_rc`` along ``heading``,
+    rounded, up to the first that leaves a grid of ``shape`` (not included)."""
+    ri = np.round(start_rc[0] + t * math.sin(heading)).astype(int)
+    ci = np.round(start_rc[1] + t * math.cos(heading)).astype(int)
+    inside = (ri >= 0) & (ri < shape[0]) & (ci >= 0) & (ci < shape[1])
     if not inside.all():
         stop = int(np.argmin(inside))
         ri, ci = ri[:stop], ci[:stop]
+    return ri, ci
+
+
+def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: float) -> tuple[np.ndarray, bool]:
+    """March from a cell along a heading; (last cell reached, True if it is an obstacle)."""
+    ri, ci = ray_cells(occupied.shape, start_rc, heading, np.arange(0.0, max_cells, 0.5))
     hits = occupied[ri, ci] if len(ri) else np.zeros(0, bool)
     if hits.any():
         k = int(np.argmax(hits))
@@ -74,6 +79,15 @@ def ray_to_obstacle(occupied: np.ndarray, start_rc, heading: float, max_cells: f
     if len(ri):
         return np.array([ri[-1], ci[-1]]), False
     return np.asarray(start_rc, dtype=int), False
+
+
+def first_outside(inside: np.ndarray, start_rc, heading: float, t: np.ndarray) -> int:
+    """The index of the first of the cells at ``t`` (ascending, in cells) from
+    ``start_rc`` along ``heading`` that is off the grid or not in ``inside``
+    (a boolean grid); ``len(t)`` when every one is in it."""
+    ri, ci = ray_cells(inside.shape, start_rc, heading, t)
+    ok = inside[ri, ci]
+    return len(ok) if ok.all() else int(np.argmin(ok))
 
 
 def touches_unknown(graph: SkeletonGraph, rc, clearance: float) -> bool:

@@ -25,7 +25,7 @@ import numpy as np
 from scipy import ndimage
 
 from perception.angles import angle_diff
-from perception.grid_rays import GridFrame
+from perception.grid_rays import GridFrame, first_outside
 
 #: Metres of seen free space either side of the ray, all along it: wider than any
 #: comfort-band corridor (2.4 m: 1.2 m, less a cell of wall dilation), narrower than a
@@ -54,16 +54,11 @@ class OpenDirection(NamedTuple):
 
 def open_reach(wide: np.ndarray, frame: GridFrame, center, heading: float, max_m: float) -> float:
     """Metres from ``center`` along ``heading`` over which every cell is in ``wide``
-    (a boolean grid), up to ``max_m``."""
-    rc = frame.to_cell(center)
+    (a boolean grid), sampled every half cell, up to ``max_m``."""
     step = 0.5 * frame.resolution
-    for k in range(int(max_m / step) + 1):
-        s = k * step
-        r = int(round(rc[0] + s / frame.resolution * math.sin(heading)))
-        c = int(round(rc[1] + s / frame.resolution * math.cos(heading)))
-        if not (0 <= r < wide.shape[0] and 0 <= c < wide.shape[1]) or not wide[r, c]:
-            return s
-    return max_m
+    s = np.arange(int(max_m / step) + 1) * step
+    k = first_outside(wide, frame.to_cell(center), heading, s / frame.resolution)
+    return max_m if k == len(s) else float(s[k])
 
 
 def uncovered_open(free: np.ndarray, frame: GridFrame, center, covered: Sequence[float],

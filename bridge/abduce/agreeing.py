@@ -20,6 +20,7 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.constants import DEFAULT_CONSTS
 from bridge.abduce.reopen import _closed_travels, _reopen
 from bridge.abduce.topomap import Result
+from bridge.facts.rotations import a1_rotations
 from bridge.facts.schema import Observations
 
 #: How the sweep's message names the revisits it finds.
@@ -47,22 +48,11 @@ def star_rotations(t: list, p: list, travels: int, tol: int, drift: int) -> list
     reverse pairs onto reverse pairs, every radial angle within ``tol`` degrees)
     and whose headings A7 allows ``travels`` travels apart in one trace
     (within tol + drift * sqrt(travels))."""
-    k = len(t)
-    if k != len(p) or k == 0:
-        return []
     out = []
-    for r in range(k):
-        q = [p[(i + r) % k] for i in range(k)]
-        if any(x[0] != y[0] or (x[1] is not None and (y[1] is None or (x[1] + r) % k != y[1]))
-               for x, y in zip(t, q)):
-            continue
-        if any(x[2] is None or y[2] is None for x, y in zip(t, q)):
-            out.append(r)
-            continue
-        gaps = [_turn((t[i][2] - t[(i + 1) % k][2]) % 360, (q[i][2] - q[(i + 1) % k][2]) % 360) for i in range(k)]
-        if k > 1 and max(gaps) > tol:
-            continue
-        if all(_turn(x[2], y[2]) <= tol + drift * math.sqrt(travels) for x, y in zip(t, q)):
+    for r in a1_rotations(t, p, turn=lambda a, b: _turn(a % 360, b % 360), tol=tol):
+        q = [p[(i + r) % len(t)] for i in range(len(t))]
+        if any(x[2] is None or y[2] is None for x, y in zip(t, q)) or \
+                all(_turn(x[2], y[2]) <= tol + drift * math.sqrt(travels) for x, y in zip(t, q)):
             out.append(r)
     return out
 

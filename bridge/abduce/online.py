@@ -36,6 +36,7 @@ class OnlineRun:
     cuts: list[int] = field(default_factory=list)
     interrupted: str = ""            # why a signal stopped the run early, or ""
     laws_open: list[int] = field(default_factory=list)  # visits named mp_open (M1o re-read): facts too
+    abducer: IncrementalAbducer | None = None   # the online abducer, after the last visit (and the sweep)
 
 
 def add_visit_online(abducer: IncrementalAbducer, part: Observations, *, count: bool,
@@ -279,7 +280,7 @@ def abduce_online(visits: list[Observations], *, count: bool = True, cap: int = 
     ``search``: clasp's options of the one thread (IncrementalAbducer's).
     ``agreeing``: end with the star sweep too (None: SWEEP_AGREEING)."""
     abducer = IncrementalAbducer(consts, search=search)
-    run = OnlineRun()
+    run = OnlineRun(abducer=abducer)
     for part in visits:
         result, part, split = add_visit_online(abducer, part, count=count, cap=cap, out=out,
                                                so_far=run.obs, settle=settle)

@@ -29,11 +29,12 @@ and the **action** between two steps (SPEC section 3):
   on another path). A travel writes ``act(T, travel)``.
 * **Steering**: the classic map has no stars to say which corridor is still
   unexplored, so the robot steers by the LPM-mode map, built in parallel from
-  the same perception (:func:`bridge.abduce.online.add_visit_online`): it leaves
-  along the nearest unexplored dstate (:func:`bridge.agents.navigation.next_departure`)
-  and stops when that map has no travelable dstate without a segment, or
-  after ``max_travels``. The LPM facts only steer (and give the comparison
-  count); the facts written and scored are the view facts.
+  the same perception and refuted as the one-robot explorer's
+  (:mod:`bridge.agents.donechecks`): it leaves along the nearest unexplored
+  dstate (:func:`bridge.agents.navigation.next_departure`) and stops when that
+  map has no travelable dstate without a segment (done when no check before
+  done doubts it), or after ``max_travels``. The LPM facts only steer (and
+  give the comparison count); the facts written and scored are the view facts.
 * **Re-aiming**: the odometry heading drifts while the robot turns (about a
   full circle per place), so before a travel it re-reads the star from the
   scans it took at the place centre while turning and leaves along the
@@ -68,7 +69,7 @@ from typing import Any, Callable, NamedTuple, TextIO
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.views import solve_views
-from bridge.agents import solvelimit
+from bridge.agents import donechecks, solvelimit
 from bridge.agents.explore import Exploration, VisitRecord
 from bridge.agents.eyes import panorama_signature
 from bridge.agents.navigation import STOP_DONE, next_departure, no_departure_reason
@@ -299,9 +300,11 @@ class _ClassicExplorer:
                          key=lambda i: (angle_diff(star.dstates[i].heading_rad, theta), i))
         pose = agent.robot.pose
         self.steer.visits.append(VisitRecord(v, star, star.center, (pose.x, pose.y),
-                                             len(agent.robot.trajectory) - 1, list(agent.buffer)))
+                                             len(agent.robot.trajectory) - 1, list(agent.buffer), self.arrival_heading))
         result, facts, split = add_visit_online(self.abducer, facts, count=self.count_lpm, cap=self.cap,
                                                 out=None)
+        result = donechecks.refuted(self.abducer, result, donechecks.travels_of(self.steer.obs, facts),
+                                    self.steer.visits)
         if split:
             self.steer.cuts.append(v)
         self.steer.obs.extend(facts)
@@ -319,8 +322,8 @@ class _ClassicExplorer:
             self.run.stopped = why
             return None
         plan = next_departure(topo, topo.place_of[v])
-        if plan is None:
-            reason = no_departure_reason(topo)     # STOP_DONE keeps the message it always had
+        if plan is None:   # STOP_DONE, when no check doubts it, keeps the message it always had
+            reason = donechecks.checked(no_departure_reason(topo), topo, self.steer.visits, self.steer.obs)
             self.run.stopped = STOP_VIEWS_DONE if reason == STOP_DONE else f"the steering map: {reason}"
             return None
         if v == max_travels:
@@ -358,14 +361,9 @@ class _ClassicExplorer:
         """Count the view-mode candidate maps after visit ``v``'s turns (when
         ``count``) and print a progress line to ``out``."""
         run = self.run
-        if count:
-            res = solve_views(run.obs, count=True, cap=self.cap, consts={"v_display": 0})
-            run.counts.append(res.candidates)
-            run.capped.append(res.capped)
-        else:
-            res = None
-            run.counts.append(None)
-            run.capped.append(False)
+        res = solve_views(run.obs, count=True, cap=self.cap, consts={"v_display": 0}) if count else None
+        run.counts.append(None if res is None else res.candidates)
+        run.capped.append(res is not None and res.capped)
         if out:
             print(_progress_line(v, len(run.steps) - 1, res, result), file=out, flush=True)
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import heapq
 import math
 import sys
-from typing import Callable, TextIO
+from typing import Callable, Sequence, TextIO
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.online import add_visit_online, interruption
 from bridge.abduce.progress import step_line
 from bridge.abduce.topomap import Result, TopoMap
-from bridge.agents import solvelimit
+from bridge.agents import donechecks, solvelimit
 from bridge.agents.auction import Target, sequential_auction
 from bridge.agents.disambiguate import (
     MAX_DISAMBIGUATING_TRAVELS,
@@ -56,18 +56,24 @@ from bridge.agents.team.members import (
 )
 from bridge.agents.team.scoring import kidnap_destination, segment_lookup, true_departure
 from bridge.agents.team.verification import Check, eligible_auction, verification_targets
+from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
 from bridge.report.truth import VISIT_RADIUS_M
 from sim.noise import SimNoise
 
 
-def done_reason(result: Result, verified: bool, telling: int) -> str:
+def done_reason(result: Result, verified: bool, telling: int, visits: Sequence = (),
+                obs: Observations | None = None) -> str:
     """Why a team run with nothing left to travel ends: STOP_DONE (and every
     segment travelled by two traces, when ``verified``), or the fragments no
-    control law follows that it leaves (navigation.no_departure_reason); when
-    the preferred map is not unique, that first (the disambiguating travels
-    spent, or none that tells the maps apart), never "done"."""
-    reason = no_departure_reason(result.map)
+    control law follows that it leaves (navigation.no_departure_reason), or
+    why the checks before done doubt the map (:func:`bridge.agents.donechecks.doubt`
+    on the run's ``visits`` and facts ``obs``, odometry compared within each
+    trace: each robot has a frame of its own); when the preferred map is not
+    unique, that first (the disambiguating travels spent, or none that tells
+    the maps apart), never "done"."""
+    frames = obs.trace_starts() if obs is not None else {}
+    reason = donechecks.checked(no_departure_reason(result.map), result.map, visits, obs, frame_of=frames)
     if not result.unique:
         return not_unique_reason(reason, STOP_AMBIGUOUS_BUDGET.format(n=MAX_DISAMBIGUATING_TRAVELS)
                                  if telling >= MAX_DISAMBIGUATING_TRAVELS else STOP_AMBIGUOUS)
@@ -97,9 +103,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
     ``appearance``: "off", or "hard" / "soft": one panoramic camera renders at
     every arrival's true pose and the abducer gets looks_same /
     looks_different facts (A9) between visits of every robot. ``stop``, asked
-    after each visit is abduced, returns why to stop early (a signal) or "".
-    ``noise``: the robots' noise; ``kidnap_same_size``: kidnap to a place with
-    a star as large as the one reached (A1 alone cannot tell them apart)."""
+    after each visit is abduced, returns why to stop early (a signal) or "". ``noise``: the robots'
+    noise; ``kidnap_same_size``: kidnap to a place whose star is as large (A1 cannot tell them apart)."""
     team = Team(world, robots, seed=seed, start=start, kidnap=kidnap, cap=cap,
                 appearance=appearance, out=out, noise=noise, kidnap_same_size=kidnap_same_size)
     run = team.run
@@ -120,7 +125,8 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
         if not todo and not checks:
             if team.start_visit_pending(now) or team.tell_apart(result, now, max_travels):
                 continue
-            run.stopped = done_reason(result, verify and len(run.members) > 1, run.telling)
+            run.stopped = done_reason(result, verify and len(run.members) > 1, run.telling,
+                                      run.visits, run.obs)
             break
         if team.travels >= travel_budget(topo, max_travels):
             run.stopped = budget_reason(team.travels, topo, max_travels)
@@ -218,8 +224,9 @@ class Team:
         self._record_truth(arrival, now)
         result, facts, split = add_visit_online(self.abducer, facts, count=False, cap=self.cap,
                                                 out=None, so_far=run.obs)
-        if split:
+        if split:      # a new trace (a kidnap, maybe): the travel is no way in
             run.cuts.append(v)
+            run.visits[v].arrival_heading = None
         if self.out:
             progress(self.out, v, arrival.robot, now, result, split)
         run.obs.extend(facts)
@@ -235,7 +242,7 @@ class Team:
         """Where the visit truly was, and which true segments are now covered."""
         run, v, truth = self.run, self.visits, self.world.truth
         run.visits.append(VisitRecord(v, arrival.star, arrival.star.center, arrival.true_pose[:2],
-                                      arrival.trajectory_index, arrival.scans))
+                                      arrival.trajectory_index, arrival.scans, arrival.heading))
         run.robot_of.append(arrival.robot)
         run.time_of.append(now)
         run.true_place_of.append(truth.place_at(*arrival.true_pose[:2], radius=VISIT_RADIUS_M))
