@@ -346,10 +346,17 @@ def dispersed_starts(world: WorldLike, robots: int, first: int = 0) -> list[int]
     if robots < 1 or robots > len(world.places):
         raise ValueError(f"robots must be in 1..{len(world.places)}, got {robots}")
     graph = graph_from_edges((c.a, c.b, c.length) for c in world.corridors)
+    return farthest_first(graph, len(world.places), first, robots)
+
+
+def farthest_first(graph: dict, n: int, first: int, count: int) -> list[int]:
+    """``count`` of the places 0..n-1 of ``graph`` (:func:`graph_from_edges`):
+    ``first``, then again and again the place farthest (shortest path) from
+    those chosen, ties to the lowest index (one unreachable counts as farthest)."""
     chosen = [first]
     nearest = dict(shortest_paths(graph, first)[0])
-    while len(chosen) < robots:
-        candidates = [p for p in range(len(world.places)) if p not in chosen]
+    while len(chosen) < count:
+        candidates = [p for p in range(n) if p not in chosen]
         far = max(candidates, key=lambda p: (nearest.get(p, math.inf), -p))
         chosen.append(far)
         for p, d in shortest_paths(graph, far)[0].items():

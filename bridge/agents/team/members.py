@@ -10,7 +10,7 @@ import numpy as np
 
 from bridge.abduce.abducer import IncrementalAbducer
 from bridge.abduce.topomap import Result
-from bridge.agents.auction import graph_from_edges, shortest_paths
+from bridge.agents.auction import farthest_first, graph_from_edges
 from bridge.agents.explore import VisitRecord
 from bridge.agents.robot import SimRobotAgent
 from bridge.facts.schema import Observations
@@ -173,13 +173,4 @@ def start_places(world, robots: int, mode: str, rng: np.random.Generator) -> lis
         return [first] * robots
     if robots > n:
         raise TeamError(f"dispersed start: {robots} robots but the world has only {n} places")
-    graph = _truth_graph(truth)
-    chosen = [first]
-    nearest = dict(shortest_paths(graph, first)[0])
-    while len(chosen) < robots:
-        rest = [p for p in range(n) if p not in chosen]
-        far = max(rest, key=lambda p: (nearest.get(p, math.inf), -p))
-        chosen.append(far)
-        for p, d in shortest_paths(graph, far)[0].items():
-            nearest[p] = min(nearest.get(p, math.inf), d)
-    return chosen
+    return farthest_first(_truth_graph(truth), n, first, robots)
