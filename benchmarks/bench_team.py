@@ -32,6 +32,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 from tqdm import tqdm
 
+from bridge.agents.navigation import STOP_DONE
 from bridge.agents.team.loop import explore_team
 from bridge.agents.team.scoring import score
 from bridge.cli.common import load_world
@@ -69,9 +70,9 @@ def row(r: dict) -> str:
     ctr = "-" if s.cover_travels is None else str(s.cover_travels)
     verdict = ("true" if s.sizes_true and s.partition_true else
                "sizes only" if s.sizes_true else "wrong") + (", unique" if s.unique else "")
-    stop = ("done" if s.stopped.startswith("the preferred map") else
+    stop = ("done" if s.stopped.startswith(STOP_DONE) else
             "travel cap" if s.stopped.startswith("stopped after") else
-            "stuck" if s.stopped.startswith("no robot") else s.stopped[:20])
+            "stuck" if s.stopped.startswith("no robot") else s.stopped.removeprefix("the preferred map ")[:24])
     return (f"| {name} | {robots} | {start} | {seed} | {appearance} | {cover} | {ctr} | {s.end_time:.0f} | "
             f"{s.node_repeat:.0f} | {s.segment_repeat:.0f} | {s.places}/{s.paths}/{s.segments} "
             f"({'/'.join(map(str, s.truth))}) | {verdict} | {r['facts']} | {r['lost']} | {stop} | {r['wall']:.0f} |")

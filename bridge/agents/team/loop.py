@@ -347,6 +347,7 @@ class Team:
             agent.relocate(pose)
         try:
             arrived = agent.perceive(heading)
+            arriving_travel(arrived, (v, i, length), heading)    # a star with no dstate it arrived on
         except ExploreError as exc:
             m.lost, m.claim = f"after visit {v}: {exc}", None
             return None
