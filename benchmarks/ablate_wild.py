@@ -58,10 +58,25 @@ def switch(names: str, follower: bool) -> frozenset[str]:
     return wanted
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def add_wide_arguments(ap: argparse.ArgumentParser) -> None:
+    """``--wide NAMES`` and ``--follower``: the wild settings a wild-office script switches on."""
     ap.add_argument("--wide", default="none", help="comma list of " + ", ".join(seeing.WIDE_SETTINGS))
     ap.add_argument("--follower", action="store_true", help="the law follower's wide fallback")
+
+
+def switched(args: argparse.Namespace) -> bool:
+    """Switch ``args``' wide settings on; False (the error said in one line) if one is unknown."""
+    try:
+        switch(args.wide, args.follower)
+    except ValueError as exc:
+        print(f"input error: {exc}", file=sys.stderr)
+        return False
+    return True
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    add_wide_arguments(ap)
     ap.add_argument("--where-none", choices=("on", "off"), default="on",
                     help="the corner rule where no place is seen at the start or a wall (seeing.TURNS_WHERE_NONE)")
     ap.add_argument("--worlds", default=None)

@@ -19,7 +19,7 @@ import argparse
 import math
 import sys
 
-from benchmarks.ablate_wild import switch
+from benchmarks.ablate_wild import add_wide_arguments, switched
 from bridge.agents import robot as robot_module
 from bridge.agents import seeing
 from bridge.agents.explore import explore_world
@@ -83,15 +83,11 @@ def counted_walls(original):
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--wide", default="none", help="comma list of " + ", ".join(seeing.WIDE_SETTINGS))
-    ap.add_argument("--follower", action="store_true", help="the law follower's wide fallback")
+    add_wide_arguments(ap)
     ap.add_argument("--world", required=True)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
-    try:
-        switch(args.wide, args.follower)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    if not switched(args):
         return 2
     robot_module.SimRobotAgent.perceive = traced_perceive(robot_module.SimRobotAgent.perceive)
     control.LawFollower._walls = counted_walls(control.LawFollower._walls)

@@ -23,7 +23,7 @@ import os
 import pickle
 import sys
 
-from benchmarks.ablate_wild import switch
+from benchmarks.ablate_wild import add_wide_arguments, switched
 from bridge.agents import robot as robot_module
 from bridge.agents import seeing
 from bridge.agents.explore import explore_world
@@ -130,8 +130,7 @@ def reread(path: str, only: set[int] | None, picture: str | None) -> int:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("mode", choices=("capture", "reread"))
-    ap.add_argument("--wide", default="none", help="comma list of " + ", ".join(seeing.WIDE_SETTINGS))
-    ap.add_argument("--follower", action="store_true", help="the law follower's wide fallback")
+    add_wide_arguments(ap)
     ap.add_argument("--world")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="out/visits")
@@ -140,10 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", default="", help="comma list of visit numbers")
     ap.add_argument("--picture", default=None)
     args = ap.parse_args(argv)
-    try:
-        switch(args.wide, args.follower)
-    except ValueError as exc:
-        print(f"input error: {exc}", file=sys.stderr)
+    if not switched(args):
         return 2
     if args.mode == "capture":
         if not args.world:
