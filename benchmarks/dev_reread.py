@@ -27,6 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 from bench_heldout import SETS
 
 from bridge.agents import explore, rereadguard, wayin
+from bridge.agents.navigation import STOP_DONE
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from sim.worlds import load
 
@@ -64,10 +65,10 @@ def run_one(world_name: str, reread: bool) -> dict:
         return row
     topo = result.map
     score = truth_score(topo, truth_counts(world), visit_true_places(world, [v.true_xy for v in run.visits]))
-    done = run.stopped.startswith(explore.STOP_DONE)
+    done = run.stopped.startswith(STOP_DONE)
     guarded = run.stopped.startswith(GUARD_ENDINGS)
     unguarded = _unguarded(result, run) if guarded else run.stopped
-    ungdone = unguarded.startswith(explore.STOP_DONE)
+    ungdone = unguarded.startswith(STOP_DONE)
     gaps = [g for g in (wayin.way_in_gap(r.star, r.arrival_heading) for r in run.visits) if g is not None]
     wrong = not score["correct"]
     return row | {"places": topo.num_places, "true_places": score["num_places"], "correct": score["correct"],

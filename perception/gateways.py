@@ -275,6 +275,7 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         graph.nodes[far], graph.node_clearance(far))
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
+    skip = 0
     if (config.through_junctions and far != core and graph.degree(far) >= 3
             and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and float(clear.min()) >= JUNCTION_LINK_MIN_M):
         # an edge ending at another junction of corridors: its clearance falls short of that node
@@ -282,9 +283,8 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         # constriction lies inside that node's own maximal disc; the walk goes on through it
         # (_beyond_junction). Not in a hall, whose medial axis branches in open space.
         skip = int(graph.node_clearance(far) / graph.resolution)
-        return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
-                                         trim, skip)
-    return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution, trim)
+    return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
+                                     trim, skip)
 
 
 def _beyond_junction(graph: SkeletonGraph, eid: int, core: int, path: np.ndarray, junction: int):

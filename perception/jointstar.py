@@ -1,4 +1,4 @@
-"""One star for the visits whose scans coincide (issue 11, session 13; off by default).
+"""One star for the visits whose scans coincide (issue 11, session 13; on in replay: bridge.replay.replay.JOINT_STARS).
 
 A place's star in the map is the star of its first visit (asp/misperception.lp),
 and on the develop logs the largest class of same-place pairs a replayed map
@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.segment import Segmentation, SegmentConfig, Travel, Visit, motion_heading, stay_indices
+from perception.segment import Segmentation, SegmentConfig, motion_heading, stay_indices, tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -129,15 +129,4 @@ def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = 
         for v in group:
             stars[v] = star
         notes.append(f"visits {group}: one star read from their coincident scans")
-    tol = math.radians(config.tie_tolerance_deg)
-    n = len(seg.visits)
-    visits = []
-    for k, (v, star) in enumerate(zip(seg.visits, stars)):
-        arrive = (dstate_near(star.dstates, motion_heading(xy, v.first, False, config.motion_window_m), tol, True)
-                  if k else None)
-        leave = (dstate_near(star.dstates, motion_heading(xy, v.last, True, config.motion_window_m), tol, False)
-                 if k + 1 < n else None)
-        visits.append(Visit(v.first, v.last, v.core_xy, star, arrive, leave))
-    travels = tuple(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, t.length_m)
-                    for k, (a, b, t) in enumerate(zip(visits, visits[1:], seg.travels)))
-    return Segmentation(tuple(visits), travels, tuple(notes))
+    return tied(xy, [(v.first, v.last, v.core_xy, star) for v, star in zip(seg.visits, stars)], config, notes)

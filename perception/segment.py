@@ -385,6 +385,13 @@ def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Se
         first, last, core, _ = visits[k]
         notes.append(f"scans {first}-{last}: place at ({core[0]:.1f}, {core[1]:.1f}) dropped ({why})")
         visits = _join_same_place(visits[:k] + visits[k + 1:], config.same_place_m)
+    return tied(xy, visits, config, notes)
+
+
+def tied(xy: np.ndarray, visits, config: SegmentConfig, notes) -> Segmentation:
+    """The Segmentation of ``visits`` ((first, last, core, star) in route order) with
+    every travel between consecutive visits tied to the dstate nearest its direction of
+    motion at both ends (None where the star holds none there)."""
     tol = math.radians(config.tie_tolerance_deg)
     out_visits = []
     for k, (first, last, core, star) in enumerate(visits):

@@ -149,8 +149,10 @@ def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, headin
     """:func:`band_law` by the config's band, and where that finds no wall (``none``), by its
     ``wide_band_m`` when it has one."""
     law = band_law(occupied, frame, gateway, heading, config)
-    if law in (MIDLINE, DEADEND) or config.wide_band_m is None:
+    if config.wide_band_m is None or law in (MIDLINE, DEADEND):
         return law
+    if law != NONE and not config.wide_walls_midline:
+        return law       # a wall law the wide band may not change: no need to ask it
     wall_m, open_m = config.wide_band_m
     wide = band_law(occupied, frame, gateway, heading, config._replace(law_wall_m=wall_m, law_open_m=open_m))
     if law == NONE or (config.wide_walls_midline and wide == MIDLINE):

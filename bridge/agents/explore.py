@@ -36,7 +36,6 @@ from bridge.agents.disambiguate import (
 )
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (
-    STOP_DONE,  # noqa: F401 (explore.STOP_DONE: benchmarks/dev_reread.py reads it here)
     STOP_UNREACHABLE,
     budget_reason,
     next_departure,
