@@ -53,7 +53,12 @@ def open_dead_ends(visits: Sequence) -> list[tuple[int, float]]:
     return out
 
 
+def naming_visits(stop: str, found: list[tuple[int, float]]) -> str:
+    """``stop`` followed by the first few of ``found``'s (visit, heading in degrees)."""
+    listed = ", ".join(f"{v} (heading {h:.0f} deg)" for v, h in found[:4]) + (" ..." if len(found) > 4 else "")
+    return f"{stop}: visits {listed}"
+
+
 def open_dead_end_reason(found: list[tuple[int, float]]) -> str:
     """The stop reason naming the first few such visits."""
-    listed = ", ".join(f"{v} (heading {h:.0f} deg)" for v, h in found[:4]) + (" ..." if len(found) > 4 else "")
-    return f"{STOP_OPEN_DEAD_END}: visits {listed}"
+    return naming_visits(STOP_OPEN_DEAD_END, found)

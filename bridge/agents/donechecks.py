@@ -14,7 +14,10 @@ that doubts names why the run is not done:
 3. a short cycle its travels do not close (:mod:`bridge.agents.cycles`,
    ``CHECK_CYCLES``);
 4. a dead end whose own scans saw open space no dstate covers
-   (:mod:`bridge.agents.deadends`, ``CHECK_DEAD_ENDS``).
+   (:mod:`bridge.agents.deadends`, ``CHECK_DEAD_ENDS``);
+5. an opening read as a door whose scans, read with the ``narrow`` rule,
+   open a fragment: a corridor 1.1-1.2 m wide (:mod:`bridge.agents.narrowopenings`,
+   ``CHECK_NARROW_OPENINGS``).
 
 Checks 1 and 3 compare odometry between visits, which means something only
 within one odometry frame. One robot has one frame (``frame_of`` None: every
@@ -22,7 +25,7 @@ visit compared with every other, as the explorer always did); a team's
 robots each start in a frame of their own and a kidnapped robot's frame
 jumps, so there the frame is the visit's trace (``frame_of``: visit -> the
 first visit of its trace), the only frame the team knows: a revisit or a
-cycle is checked only among the visits of one trace. Checks 2 and 4 read one
+cycle is checked only among the visits of one trace. Checks 2, 4 and 5 read one
 visit at a time. :func:`refuted` is the explorer's step after each visit
 that takes, of the maps whose short cycles close, the preferred one
 (``REFUTE_MERGES``); it sums displacements of many travels, so it is for one
@@ -32,7 +35,7 @@ from __future__ import annotations
 
 from typing import Collection, Mapping, Sequence, TextIO
 
-from bridge.agents import cycles, deadends, rereadguard, wayin
+from bridge.agents import cycles, deadends, narrowopenings, rereadguard, wayin
 from bridge.agents.navigation import STOP_DONE
 from bridge.agents.revisit import missed_revisit_reason, missed_revisits
 from bridge.facts.schema import Observations
@@ -114,6 +117,10 @@ def doubt(topo, visits: Sequence, obs: Observations | None = None, laws_open: Co
         seen_open = deadends.open_dead_ends(visits)
         if seen_open:
             return deadends.open_dead_end_reason(seen_open)
+    if narrowopenings.CHECK_NARROW_OPENINGS:
+        narrow = narrowopenings.narrow_openings(visits)
+        if narrow:
+            return narrowopenings.narrow_opening_reason(narrow)
     return None
 
 
