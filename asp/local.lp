@@ -64,6 +64,49 @@ a1_differs(T,P,R) :- step(T), a1_gap(T,P,R,C), mp_bend_on, C > mp_bend.
 % segment from a place to itself; misperception off, where every travel is
 % one.  Part of the pruning before the choice that -c retrace=0 turns off,
 % so tests/test_retrace.py compares maps with and without it.)
-may_be(T,P,R) :- step(T), rotation_candidate(T,P,R),
+may_be(T,P,R) :- step(T), a1_may(T,P,R), not a2_own(T,P,R).
+a1_may(T,P,R) :- step(T), rotation_candidate(T,P,R),
                  not a1_differs(T,P,R), not a7_differs(T,P,R), not a5_self(T,P).
 a5_self(T,V) :- step(T), retrace = 1, a5 = 1, misperception = 0, arr(T,V,_,_).
+
+% -----------------------------------------------------------------------------
+% A2 own travels (a2_own, -c a2_own=1, the default; same maps): A2 and A3
+% against the travels of P's own first visit, before the choice.  Visit T
+% at P under R arrives on P's dstate E = (J+R) mod K (T came on J from V).
+%   (i)  P itself arrived on E (from VP): both implied observations (A3)
+%        leave (P, rev E), so A2 puts V and VP at one place, and (A6) the
+%        two travels are on one segment;
+%   (ii) P was left along rev E (towards U < T): T's implied observation
+%        and U's arrival leave one node, so V and U are at one place, and
+%        (A6) the two travels are on one segment.
+% When V and the other visit share no place they may be at (name_of, A1's
+% candidates, known before any choice) or the two lengths clash, no
+% candidate map has T at P under R: the rotation is no may_be.  Without
+% the rule clasp finds each of these by one conflict after choosing it;
+% on the 14x14 office half of the may_be atoms go.  A1 maps T's reverse
+% pairs onto P's, so T's rev J lands on P's rev E.  Only with A1, A2, A3
+% on and misperception off (travels may then be misread).  Every atom is
+% of step T and uses facts of earlier visits only (U < T), so it runs
+% online as single-shot (tests/test_a2_own.py: the same candidate maps).
+% -----------------------------------------------------------------------------
+#const a2_own = 1.  % [0..1] A2 and A3 against P's own travels before the choice (local.lp): 1 on, 0 off (same maps)
+a2_own_on :- a2_own = 1, a1 = 1, a2 = 1, a3 = 1, misperception = 0.
+a2_onto(T,P,R,E) :- step(T), a2_own_on, rotation_candidate(T,P,R), not a1_differs(T,P,R),
+                    arr(T,_,_,J), k(T,K), E = (J+R)\K.
+% a2_with(T,P,R,W,X,IX): T's source V must be at X's place, T's dstate
+% rev I (V left on I) the node of X's dstate IX; W's travel and T's are on
+% one segment.  (i) W = P, X its source VP, IX = rev IP (VP left on IP);
+% (ii) W = X = U, IX the dstate U arrived on.
+a2_with(T,P,R,P,VP,IX) :- step(T), a2_onto(T,P,R,E), arr(P,VP,IP,E), rev(VP,IP,IX).
+a2_with(T,P,R,U,U,IX)  :- step(T), a2_onto(T,P,R,E), rev(P,E,D), arr(U,P,D,IX), U < T.
+% a2_pos(X,Q,S): X may be at Q under S (a1_may: the rotations A1, A7 and A5
+% leave before this rule; X's own place for a free X).  V and X meet when
+% some place has both, with rev I and IX on one of its dstates.
+a2_pos(X,X,0) :- step(X), visit(X), not retraced(X).
+a2_pos(X,Q,S) :- step(X), a1_may(X,Q,S).
+a2_meets(T,P,R,W) :- step(T), a2_with(T,P,R,W,X,IX), arr(T,V,I,_), rev(V,I,IV), k(V,K),
+                     a2_pos(V,Q,S), a2_pos(X,Q,S2), (IV+S)\K = (IX+S2)\K.
+a2_own(T,P,R) :- step(T), a2_with(T,P,R,W,_,_), not a2_meets(T,P,R,W).
+% (A6's test of metrical.lp on the lengths as given: misperception is off.)
+a2_own(T,P,R) :- step(T), a6 = 1, a2_with(T,P,R,W,_,_), tlen(T,L), tlen(W,M),
+                 |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
