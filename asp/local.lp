@@ -79,14 +79,16 @@ a5_self(T,V) :- step(T), retrace = 1, a5 = 1, misperception = 0, arr(T,V,_,_).
 %   (ii) P was left along rev E (towards U < T): T's implied observation
 %        and U's arrival leave one node, so V and U are at one place, and
 %        (A6) the two travels are on one segment.
-% When V and the other visit share no place they may be at (name_of, A1's
-% candidates, known before any choice) or the two lengths clash, no
-% candidate map has T at P under R: the rotation is no may_be.  Without
-% the rule clasp finds each of these by one conflict after choosing it;
-% on the 14x14 office half of the may_be atoms go.  A1 maps T's reverse
-% pairs onto P's, so T's rev J lands on P's rev E.  Only with A1, A2, A3
-% on and misperception off (travels may then be misread).  Every atom is
-% of step T and uses facts of earlier visits only (U < T), so it runs
+% When no place and rotations known before any choice (a1_may: what A1,
+% A7 and A5 leave) put V's rev I and the other visit's dstate on one node,
+% or the two lengths clash, no candidate map has T at P under R: the
+% rotation is no may_be.  Without the rule clasp finds each of these by a
+% conflict after choosing it; on the 14x14 office 53 % of the may_be atoms
+% go (4,692 to 2,212) and 132 visits instead of 76 are new places as facts.
+% A1 maps T's reverse pairs onto P's, so T's rev J lands on P's rev E.
+% Only with A1, A2, A3 on and misperception off (travels may then be
+% misread).  Every atom is of step T and uses atoms of earlier visits only
+% (U < T; a1_may of the visits before T), so it runs
 % online as single-shot (tests/test_a2_own.py: the same candidate maps).
 % -----------------------------------------------------------------------------
 #const a2_own = 1.  % [0..1] A2 and A3 against P's own travels before the choice (local.lp): 1 on, 0 off (same maps)
