@@ -2,8 +2,9 @@
 
 The explorers' abducer stops each solve after a number of conflicts (clasp's
 solve-limit). Facts: the ACES grid (nine alike 4-way junctions) walked round
-every corridor twice without odometric drift; unbounded, its solves take 0-2
-conflicts each, visit 8's two.
+every corridor twice without odometric drift; unbounded, its solves take 0-3
+conflicts each: visit 8's two, visit 16's three (since session 14's ``a2_own``
+took the search another way; a limit of 3 stops visit 16, 4 none).
 """
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ def _online(limit: int | None, out=None) -> list:
 
 
 def test_a_limit_no_solve_reaches_changes_nothing() -> None:
-    free, bounded = _online(None), _online(3)
+    free, bounded = _online(None), _online(8)     # twice the most any step takes
     assert len(free) == len(bounded) == len(ROUTE)
     for (v, a, _), (w, b, split) in zip(free, bounded):
         assert v == w and not b.limited and not split
