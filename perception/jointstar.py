@@ -29,7 +29,8 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.segment import Segmentation, SegmentConfig, motion_heading, stay_indices, tied
+from perception.crossed import with_crossed_doors
+from perception.segment import Segmentation, SegmentConfig, motion_heading, route_of, stay_indices, tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -95,13 +96,17 @@ def _ends(seg: Segmentation, xy: np.ndarray, v: int, window_m: float) -> list[tu
 def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
                config: SegmentConfig) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
-    member's arrival and departure; None when it is no place or leaves a member untied."""
+    member's arrival and departure (with the door rule, SegmentConfig.crossed, the doors the
+    route crosses open their fragments first, as in the members' own reading); None when it
+    is no place or leaves a member untied."""
     first = seg.visits[group[0]]
     near = sorted({i for v in group for i in stay_indices(xy, seg.visits[v].first, seg.visits[v].last,
                                                               seg.visits[v].core_xy, config.gather_m)})
     arrival = motion_heading(xy, first.first, False, config.motion_window_m) if group[0] > 0 else None
     star = star_from_scans([(records[i].scan, records[i].pose) for i in near], first.core_xy, arrival,
                            config.detector)
+    if star is not None and config.crossed is not None:
+        star = with_crossed_doors(star, route_of(records, config), config.crossed)
     if star is None or not star.is_place():
         return None
     star, _ = tidy_star(star, math.radians(config.min_separation_deg))

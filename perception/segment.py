@@ -31,7 +31,7 @@ from typing import NamedTuple
 import numpy as np
 
 from perception.angles import angle_diff
-from perception.crossed import CrossedConfig, RouteCrossings, with_crossed_doors
+from perception.crossed import CrossedConfig, RouteCrossings, crossed_doors, with_crossed_doors
 from perception.detector import DetectorConfig, PlaceDetector, star_from_scans
 from perception.lpm import LpmConfig
 from perception.passes import PassConfig, detect_places, make_run, visit_star
@@ -80,7 +80,15 @@ class SegmentConfig(NamedTuple):
     min_separation_deg: two fragments of a star pointing closer than this: one is dropped.
     crossed: a door (a gateway that opens no fragment) opens one, ending at the place, on
         every pass when the log's route crosses it somewhere (perception.crossed), both in
-        the place test and in the visit's star; None: the gateway rule alone."""
+        the place test and in the visit's star; None: the gateway rule alone.
+    door_join_m, door_join_path_m: with ``crossed``, consecutive visits whose centres are
+        closer than door_join_m, the route between them at most door_join_path_m, are one
+        visit too: a door's junction and the junction or turn beside it, or two doors on
+        either side of a corridor, are one place (docs/log-truth.md: doors within about
+        1.5 m of each other share one junction; perception's cores of two such doors sit
+        1.7-2.0 m apart on the develop logs, issue 11, session 14). The route bound keeps a
+        loop that comes back near its start two visits. With the door rule a joined visit
+        keeps the centre and star of its longer stay."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -92,6 +100,8 @@ class SegmentConfig(NamedTuple):
     passes: PassConfig | None = None
     crossed: CrossedConfig | None = None
     star_read: StarRead = StarRead()
+    door_join_m: float = 2.0
+    door_join_path_m: float = 3.0
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -113,11 +123,23 @@ class Visit(NamedTuple):
     leave_dstate: int | None  # the dstate left along (None for the last visit)
 
     def nearest_record(self, records) -> int:
-        """The record of this visit where the robot stood nearest its place
-        centre (the visit's pose: its position, its truth place)."""
+        """The record of this pass where the robot stood nearest its place centre (the
+        visit's pose: its position, its truth place): of the visit's records, or of the
+        approach before them or the departure after them while the route still comes
+        closer to the centre (a visit the detector saw from a few metres off, a single
+        record, stood where the pass came closest to the place, not where it first saw it;
+        issue 11, session 14)."""
         cx, cy = self.core_xy
-        return min(range(self.first, self.last + 1),
-                   key=lambda i: (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2)
+
+        def d2(i: int) -> float:
+            return (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2
+        best = min(range(self.first, self.last + 1), key=d2)
+        lo, hi = self.first, self.last
+        while lo > 0 and d2(lo - 1) < d2(lo):
+            lo -= 1
+        while hi + 1 < len(records) and d2(hi + 1) < d2(hi):
+            hi += 1
+        return min((lo, best, hi), key=lambda i: (d2(i), i))
 
 
 class Travel(NamedTuple):
@@ -182,13 +204,33 @@ def runs_in_place(records, det: PlaceDetector) -> list[tuple[int, int, tuple[flo
     return out
 
 
-def merge_turn_backs(raw, same_place_m: float):
-    """Join consecutive raw visits at the same place (a turn-back in a corridor is no travel).
+def one_place(config: SegmentConfig, xy: np.ndarray, a_last: int, a_xy, b_first: int, b_xy) -> bool:
+    """Whether consecutive visits (the first ending at record ``a_last``, centred at ``a_xy``;
+    the next starting at ``b_first``, at ``b_xy``) are one: centres within same_place_m,
+    or, with the door rule, within door_join_m with a short route between (SegmentConfig)."""
+    d = math.dist(a_xy, b_xy)
+    if d < config.same_place_m:
+        return True
+    return (config.crossed is not None and d < config.door_join_m
+            and _path_length(xy, a_last, b_first) <= config.door_join_path_m)
+
+
+def _joined(a, b, config: SegmentConfig):
+    """Visit ``a`` (first, last, centre, star) and the next one ``b`` as one visit: ``a``'s
+    centre and star (with the door rule, those of the longer stay of the two)."""
+    keep = b if config.crossed is not None and b[1] - b[0] > a[1] - a[0] else a
+    return (a[0], b[1], keep[2], keep[3])
+
+
+def merge_turn_backs(raw, same_place_m: float, joined=None):
+    """Join consecutive raw visits at the same place (a turn-back in a corridor is no travel;
+    ``joined(last, core, first, core)``: one_place's test instead of same_place_m).
     The merged visit keeps the core of its longest raw visit (the steadiest reading)."""
     merged: list[list] = []  # [first, last, core, records of the core's raw visit]
     for first, last, core in raw:
         n = last - first + 1
-        if merged and math.dist(merged[-1][2], core) < same_place_m:
+        if merged and (joined(merged[-1][1], merged[-1][2], first, core) if joined is not None
+                       else math.dist(merged[-1][2], core) < same_place_m):
             m = merged[-1]
             m[1] = last
             if n > m[3]:
@@ -229,6 +271,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
                                    config.detector)
         else:
             star = visit_star(run, first, last, core, arrival, config.passes, config.detector.lpm)
+        plain = star
         if star is not None:
             star = with_crossed_doors(star, route, config.crossed or CrossedConfig())
         if star is None or not star.is_place():
@@ -238,12 +281,42 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             continue
         star = _with_route_passes(star, xy, config)
         notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
-        if visits and math.dist(visits[-1][2], star.center) < config.same_place_m:
-            f0, _, c0, s0 = visits[-1]
-            visits[-1] = (f0, last, c0, s0)
+        centre = door_front(plain, route, config) or star.center
+        if visits and one_place(config, xy, visits[-1][1], visits[-1][2], first, centre):
+            visits[-1] = _joined(visits[-1], (first, last, centre, star), config)
             continue
-        visits.append((first, last, star.center, star))
+        visits.append((first, last, centre, star))
     return visits
+
+
+#: door_front: a fragment of the star this close to square with a door is the corridor the
+#: door opens off (a door's outward heading is read up to 25 degrees off square; degrees).
+FRONT_AXIS_DEG = 45.0
+
+
+def door_front(plain: Star, route: RouteCrossings | None, config: SegmentConfig) -> tuple[float, float] | None:
+    """Where a place that only the door rule makes (``plain``, its star without the doors
+    the route crosses, is no place) stands: in the corridor in front of the crossed door
+    nearest its core (docs/log-truth.md), the door's foot on the corridor's axis (the line
+    through the core along the fragment that runs across the door, within FRONT_AXIS_DEG of
+    square to the door's outward heading; else square to it). The medial axis's core that the
+    door is credited to can sit up to CrossedConfig.reach_m along the corridor from the
+    door (issue 11, session 14: 1.4-2.2 m on the develop logs). None: not such a place."""
+    if route is None or plain.is_place():
+        return None
+    doors = crossed_doors(plain, route, config.crossed or CrossedConfig())
+    if not doors:
+        return None
+    door = min(doors, key=lambda g: (math.dist(g.point, plain.center), g.point))
+    axis = door.outward_rad + math.pi / 2
+    along = [d.heading_rad for d in plain.dstates if d.outward
+             and angle_diff(2 * d.heading_rad, 2 * axis) <= math.radians(2 * FRONT_AXIS_DEG)]
+    if along:   # the corridor's own heading, when a fragment runs across the door's
+        axis = min(along, key=lambda h: (angle_diff(2 * h, 2 * axis), h))
+    ux, uy = math.cos(axis), math.sin(axis)
+    cx, cy = plain.center
+    t = (door.point[0] - cx) * ux + (door.point[1] - cy) * uy
+    return (cx + t * ux, cy + t * uy)
 
 
 def pass_ends(xy: np.ndarray, centre, radius_m: float) -> list[tuple[int, int]]:
@@ -337,12 +410,12 @@ def _untied_visit(visits, xy: np.ndarray, config: SegmentConfig) -> tuple[int, s
     return None
 
 
-def _join_same_place(visits, same_place_m: float):
+def _join_same_place(visits, xy: np.ndarray, config: SegmentConfig):
     """Consecutive visits at one place (a visit between them was dropped) are one visit."""
     out: list[tuple[int, int, tuple[float, float], Star]] = []
     for v in visits:
-        if out and math.dist(out[-1][2], v[2]) < same_place_m:
-            out[-1] = (out[-1][0], v[1], out[-1][2], out[-1][3])
+        if out and one_place(config, xy, out[-1][1], out[-1][2], v[0], v[2]):
+            out[-1] = _joined(out[-1], v, config)
         else:
             out.append(v)
     return out
@@ -378,13 +451,13 @@ def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Se
     of each, as raw_visits gives them): what a diagnosis that traces the detector calls."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     notes: list[str] = []
-    spans = merge_turn_backs(found, config.same_place_m)
+    spans = merge_turn_backs(found, config.same_place_m, lambda *ends: one_place(config, xy, *ends))
     visits = _repair_ties(_read_visits(records, xy, spans, config, notes), xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
         k, why = bad
         first, last, core, _ = visits[k]
         notes.append(f"scans {first}-{last}: place at ({core[0]:.1f}, {core[1]:.1f}) dropped ({why})")
-        visits = _join_same_place(visits[:k] + visits[k + 1:], config.same_place_m)
+        visits = _join_same_place(visits[:k] + visits[k + 1:], xy, config)
     return tied(xy, visits, config, notes)
 
 

@@ -1,0 +1,69 @@
+"""Where the door rule's visits stand and which are one (issue 11, session 14): the
+pose of a visit is where its pass came closest to the place, a place only the door
+rule makes stands in front of the door, and two door junctions beside each other are
+one visit."""
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from perception.crossed import CrossedConfig, RouteCrossings
+from perception.detector import star_from_scans
+from perception.lpm import Pose
+from perception.segment import SegmentConfig, Visit, door_front, merge_turn_backs, one_place
+from tests.perception import synthetic as syn
+
+FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre
+
+
+class _Rec(NamedTuple):
+    pose: Pose
+
+
+def _records(xs):
+    return [_Rec(Pose(float(x), 0.0, 0.0)) for x in xs]
+
+
+def test_a_visit_stands_where_its_pass_came_closest_to_the_place():
+    # a scan a metre apart; the detector saw the place (centre x = 2.2) only at x = 4
+    records = _records([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    one = Visit(4, 4, (2.2, 0.0), None, None, None)
+    assert one.nearest_record(records) == 2
+    # the pass's own records hold the nearest: unchanged
+    assert Visit(1, 3, (2.2, 0.0), None, None, None).nearest_record(records) == 2
+    # the pass comes closer after the visit: its closest record; farther on both sides: the visit's
+    assert Visit(3, 3, (6.5, 0.0), None, None, None).nearest_record(records) == 6
+    assert Visit(3, 3, (3.0, 1.0), None, None, None).nearest_record(records) == 3
+
+
+def test_two_door_junctions_beside_each_other_are_one_visit_only_with_the_door_rule():
+    xy = np.array([[x, 0.0] for x in np.arange(0.0, 20.01, 0.5)])
+    door = SegmentConfig(crossed=CrossedConfig())
+    # cores 1.8 m apart, 2 m of route between: one visit with the door rule, two without
+    assert one_place(door, xy, 2, (1.0, 0.0), 6, (2.8, 0.0))
+    assert not one_place(SegmentConfig(), xy, 2, (1.0, 0.0), 6, (2.8, 0.0))
+    # the same cores with a 10 m loop between them: two visits
+    assert not one_place(door, xy, 2, (1.0, 0.0), 22, (2.8, 0.0))
+    # 2.5 m apart: two visits
+    assert not one_place(door, xy, 2, (1.0, 0.0), 6, (3.5, 0.0))
+    # merge_turn_backs with the door rule's test keeps the longer part's core
+    raw = [(0, 2, (1.0, 0.0)), (6, 12, (2.8, 0.0)), (30, 31, (15.0, 0.0))]
+    joined = merge_turn_backs(raw, 1.5, lambda *ends: one_place(door, xy, *ends))
+    assert joined == [(0, 12, (2.8, 0.0)), (30, 31, (15.0, 0.0))]
+    assert merge_turn_backs(raw, 1.5) == raw
+
+
+def test_a_place_only_the_door_makes_stands_in_front_of_the_door():
+    """The drive-by star of a door at x = 0 (a plain corridor without the door rule), as if
+    its core sat 0.9 m along the corridor: the visit stands in front of the door."""
+    world = syn.corridor_with_door()
+    by = syn.drive(world, [(-6.0, 0.0), (6.0, 0.0)], **FRONT)
+    star = star_from_scans([(r.scan, r.pose) for r in by if abs(r.pose.x) <= 4.0], (0.0, 0.0), 0.0)
+    assert star is not None and not star.is_place()
+    into_room = RouteCrossings([(-6.0, 0.0), (0.0, 0.0), (0.0, 3.0), (0.0, 0.0), (6.0, 0.0)])
+    config = SegmentConfig(crossed=CrossedConfig())
+    off = star._replace(center=(0.9, star.center[1]))
+    x, y = door_front(off, into_room, config)
+    assert abs(x) < 0.25 and abs(y - star.center[1]) < 0.25   # the door's foot on the corridor's axis
+    assert door_front(off, RouteCrossings([(-6.0, 0.0), (6.0, 0.0)]), config) is None  # door never crossed
+    assert door_front(off, None, config) is None                                       # the rule off
