@@ -122,18 +122,22 @@ class Visit(NamedTuple):
     arrive_dstate: int | None  # the dstate arrived on (None for the run's first visit)
     leave_dstate: int | None  # the dstate left along (None for the last visit)
 
+    approach: bool = False  # nearest_record looks along the approach and departure too (the door rule)
+
     def nearest_record(self, records) -> int:
-        """The record of this pass where the robot stood nearest its place centre (the
-        visit's pose: its position, its truth place): of the visit's records, or of the
-        approach before them or the departure after them while the route still comes
-        closer to the centre (a visit the detector saw from a few metres off, a single
-        record, stood where the pass came closest to the place, not where it first saw it;
-        issue 11, session 14)."""
+        """The record of this visit where the robot stood nearest its place centre (the
+        visit's pose: its position, its truth place). With ``approach`` (set with the door
+        rule, SegmentConfig.crossed) also of the approach before the visit's records and
+        the departure after them while the route still comes closer to the centre: a
+        visit the detector saw from a few metres off, a single record, stands where the
+        pass came closest to the place, not where it first saw it (issue 11, session 14)."""
         cx, cy = self.core_xy
 
         def d2(i: int) -> float:
             return (records[i].pose.x - cx) ** 2 + (records[i].pose.y - cy) ** 2
         best = min(range(self.first, self.last + 1), key=d2)
+        if not self.approach:
+            return best
         lo, hi = self.first, self.last
         while lo > 0 and d2(lo - 1) < d2(lo):
             lo -= 1
@@ -472,7 +476,7 @@ def tied(xy: np.ndarray, visits, config: SegmentConfig, notes) -> Segmentation:
                   if k else None)
         leave = (dstate_near(star.dstates, motion_heading(xy, last, True, config.motion_window_m), tol, False)
                  if k + 1 < len(visits) else None)
-        out_visits.append(Visit(first, last, core, star, arrive, leave))
+        out_visits.append(Visit(first, last, core, star, arrive, leave, config.crossed is not None))
     travels = tuple(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, _path_length(xy, a.last, b.first))
                     for k, (a, b) in enumerate(zip(out_visits, out_visits[1:])))
     return Segmentation(tuple(out_visits), travels, tuple(notes))

@@ -1,7 +1,7 @@
 """Where the door rule's visits stand and which are one (issue 11, session 14): the
 pose of a visit is where its pass came closest to the place, a place only the door
 rule makes stands in front of the door, and two door junctions beside each other are
-one visit."""
+one visit: all with the door rule (SegmentConfig.crossed); without it visits are as before."""
 import math
 from typing import NamedTuple
 
@@ -27,13 +27,14 @@ def _records(xs):
 def test_a_visit_stands_where_its_pass_came_closest_to_the_place():
     # a scan a metre apart; the detector saw the place (centre x = 2.2) only at x = 4
     records = _records([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    one = Visit(4, 4, (2.2, 0.0), None, None, None)
+    one = Visit(4, 4, (2.2, 0.0), None, None, None, True)
     assert one.nearest_record(records) == 2
+    assert one._replace(approach=False).nearest_record(records) == 4   # without the door rule: its own records
     # the pass's own records hold the nearest: unchanged
-    assert Visit(1, 3, (2.2, 0.0), None, None, None).nearest_record(records) == 2
+    assert Visit(1, 3, (2.2, 0.0), None, None, None, True).nearest_record(records) == 2
     # the pass comes closer after the visit: its closest record; farther on both sides: the visit's
-    assert Visit(3, 3, (6.5, 0.0), None, None, None).nearest_record(records) == 6
-    assert Visit(3, 3, (3.0, 1.0), None, None, None).nearest_record(records) == 3
+    assert Visit(3, 3, (6.5, 0.0), None, None, None, True).nearest_record(records) == 6
+    assert Visit(3, 3, (3.0, 1.0), None, None, None, True).nearest_record(records) == 3
 
 
 def test_two_door_junctions_beside_each_other_are_one_visit_only_with_the_door_rule():
