@@ -121,12 +121,28 @@ def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
     return star
 
 
+def one_core(a, b) -> bool:
+    """Whether visits ``a`` and ``b`` (perception.segment.Visit) read one place core: each
+    star's core (Star.center) lies within the other's maximal free disc (core_clearance_m,
+    the place's size as read; unknown, 0: yes). Two neighbouring places' visits can stand
+    within P4's reach and their scans coincide (Intel's T0 and T29, T33 and T34; a room's
+    visit and the hall beside it), while their cores are metres apart."""
+    ra, rb = a.star.core_clearance_m, b.star.core_clearance_m
+    if ra <= 0 or rb <= 0:
+        return True
+    return math.dist(a.star.center, b.star.center) <= min(ra, rb)
+
+
 def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = SegmentConfig()) -> Segmentation:
     """``seg`` with every group of coincident visits (``pairs``, perception.coincide)
-    given its joint star, and the travels tied again; said in the notes."""
+    given its joint star, and the travels tied again; said in the notes. With the door
+    rule (SegmentConfig.crossed) a pair is a group's only when the two read one place
+    core (one_core): the door rule's places stand closer together."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     stars = [v.star for v in seg.visits]
     notes = list(seg.notes)
+    if config.crossed is not None:
+        pairs = [(u, t) for u, t in pairs if one_core(seg.visits[u], seg.visits[t])]
     for group in groups_of(pairs, len(seg.visits)):
         star = joint_star(records, seg, group, xy, config)
         if star is None:

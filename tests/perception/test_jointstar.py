@@ -1,8 +1,9 @@
 """perception.jointstar: one star for the visits whose scans coincide (issue 11, session 13)."""
 import math
 
-from perception.jointstar import groups_of, with_joint_stars
-from perception.segment import SegmentConfig, segment_run
+from perception.jointstar import groups_of, one_core, with_joint_stars
+from perception.segment import SegmentConfig, Visit, segment_run
+from perception.star import Star
 from tests.perception import synthetic as syn
 
 FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre
@@ -50,3 +51,13 @@ def test_no_pairs_leave_the_segmentation_as_it_was():
     same = with_joint_stars(records, seg, [])
     assert [v.star for v in same.visits] == [v.star for v in seg.visits]
     assert same.travels == seg.travels
+
+
+def test_two_visits_share_a_reading_only_when_they_read_one_place_core():
+    """Intel's case in small: a visit at a room's door core and one at the hall core
+    2.2 m away stood within P4's reach; their cores lie outside each other's free disc."""
+    def visit(x, clear):
+        return Visit(0, 0, (x, 0.0), Star((), (x, 0.0), (), clear), None, None)
+    assert one_core(visit(0.0, 0.85), visit(0.3, 0.9))
+    assert not one_core(visit(0.0, 0.85), visit(2.2, 1.5))
+    assert one_core(visit(0.0, 0.0), visit(2.2, 1.5))      # a core of unknown size: as before
