@@ -29,7 +29,8 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.segment import Segmentation, SegmentConfig, motion_heading, stay_indices, tied
+from perception.crossed import with_crossed_doors
+from perception.segment import Segmentation, SegmentConfig, motion_heading, route_of, stay_indices, tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -95,13 +96,17 @@ def _ends(seg: Segmentation, xy: np.ndarray, v: int, window_m: float) -> list[tu
 def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
                config: SegmentConfig) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
-    member's arrival and departure; None when it is no place or leaves a member untied."""
+    member's arrival and departure (with the door rule, SegmentConfig.crossed, the doors the
+    route crosses open their fragments first, as in the members' own reading); None when it
+    is no place or leaves a member untied."""
     first = seg.visits[group[0]]
     near = sorted({i for v in group for i in stay_indices(xy, seg.visits[v].first, seg.visits[v].last,
                                                               seg.visits[v].core_xy, config.gather_m)})
     arrival = motion_heading(xy, first.first, False, config.motion_window_m) if group[0] > 0 else None
     star = star_from_scans([(records[i].scan, records[i].pose) for i in near], first.core_xy, arrival,
                            config.detector)
+    if star is not None and config.crossed is not None:
+        star = with_crossed_doors(star, route_of(records, config), config.crossed)
     if star is None or not star.is_place():
         return None
     star, _ = tidy_star(star, math.radians(config.min_separation_deg))
@@ -116,12 +121,28 @@ def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
     return star
 
 
+def one_core(a, b) -> bool:
+    """Whether visits ``a`` and ``b`` (perception.segment.Visit) read one place core: each
+    star's core (Star.center) lies within the other's maximal free disc (core_clearance_m,
+    the place's size as read; unknown, 0: yes). Two neighbouring places' visits can stand
+    within P4's reach and their scans coincide (Intel's T0 and T29, T33 and T34; a room's
+    visit and the hall beside it), while their cores are metres apart."""
+    ra, rb = a.star.core_clearance_m, b.star.core_clearance_m
+    if ra <= 0 or rb <= 0:
+        return True
+    return math.dist(a.star.center, b.star.center) <= min(ra, rb)
+
+
 def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = SegmentConfig()) -> Segmentation:
     """``seg`` with every group of coincident visits (``pairs``, perception.coincide)
-    given its joint star, and the travels tied again; said in the notes."""
+    given its joint star, and the travels tied again; said in the notes. With the door
+    rule (SegmentConfig.crossed) a pair is a group's only when the two read one place
+    core (one_core): the door rule's places stand closer together."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     stars = [v.star for v in seg.visits]
     notes = list(seg.notes)
+    if config.crossed is not None:
+        pairs = [(u, t) for u, t in pairs if one_core(seg.visits[u], seg.visits[t])]
     for group in groups_of(pairs, len(seg.visits)):
         star = joint_star(records, seg, group, xy, config)
         if star is None:
