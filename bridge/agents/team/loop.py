@@ -33,12 +33,10 @@ from bridge.agents.explore import VisitRecord
 from bridge.agents.eyes import Eyes, appearance_consts
 from bridge.agents.navigation import (
     STOP_DONE,
-    budget_reason,
     first_step,
     known_segment,
     map_graph,
     no_departure_reason,
-    travel_budget,
     unexplored,
 )
 from bridge.agents.robot import ExploreError, arriving_travel
@@ -55,7 +53,13 @@ from bridge.agents.team.members import (
     start_places,
 )
 from bridge.agents.team.scoring import kidnap_destination, segment_lookup, true_departure
-from bridge.agents.team.verification import Check, eligible_auction, verification_targets
+from bridge.agents.team.verification import (
+    Check,
+    eligible_auction,
+    team_budget,
+    team_budget_reason,
+    verification_targets,
+)
 from bridge.facts.schema import Observations
 from bridge.facts.visit import visit_facts
 from bridge.report.truth import VISIT_RADIUS_M
@@ -128,8 +132,9 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
             run.stopped = done_reason(result, verify and len(run.members) > 1, run.telling,
                                       run.visits, run.obs)
             break
-        if team.travels >= travel_budget(topo, max_travels):
-            run.stopped = budget_reason(team.travels, topo, max_travels)
+        verifying = verify and len(run.members) > 1
+        if team.travels >= team_budget(topo, max_travels, verifying):
+            run.stopped = team_budget_reason(team.travels, topo, max_travels, verifying)
             break
         team.hold_auction(topo, todo, checks, now, max_travels)
         if not team.queue:
