@@ -8,7 +8,9 @@ allocation, verification travels across traces). Printed as a markdown table:
 
 - cover s / cover tr: simulated seconds (and team travels) until every true
   segment had been travelled by some robot ("-": never);
-- end s: simulated time the run stopped; stop: why;
+- end s: simulated time the run stopped; stop: why ("travel cap (N)": the
+  hard cap ``--max-travels``; "travel budget (N)": the budget of the map,
+  :func:`bridge.agents.team.verification.team_budget`; N the team's travels);
 - repeat % (places): the paper's 100 (N_visit - N_total) / N_total over
   places; repeat % (segs): the same over segments (travels);
 - map: places/paths/segments of the final preferred map, "true" when it has
@@ -58,6 +60,7 @@ def one(job: tuple[str, int, str, int, int, str]) -> dict:
         f"{acc['same_wrong']}/{acc['same_right'] + acc['same_wrong']} s, "
         f"{acc['different_wrong']}/{acc['different_right'] + acc['different_wrong']} d")
     return {"job": job, "score": s, "lost": sum(1 for m in run.members if m.lost),
+            "travels": sum(m.travels for m in run.members),
             "facts": facts, "wall": time.perf_counter() - began}
 
 
@@ -71,7 +74,8 @@ def row(r: dict) -> str:
     verdict = ("true" if s.sizes_true and s.partition_true else
                "sizes only" if s.sizes_true else "wrong") + (", unique" if s.unique else "")
     stop = ("done" if s.stopped.startswith(STOP_DONE) else
-            "travel cap" if s.stopped.startswith("stopped after") else
+            f"travel cap ({r['travels']})" if "hard cap" in s.stopped else
+            f"travel budget ({r['travels']})" if s.stopped.startswith("stopped after") else
             "stuck" if s.stopped.startswith("no robot") else s.stopped.removeprefix("the preferred map ")[:24])
     return (f"| {name} | {robots} | {start} | {seed} | {appearance} | {cover} | {ctr} | {s.end_time:.0f} | "
             f"{s.node_repeat:.0f} | {s.segment_repeat:.0f} | {s.places}/{s.paths}/{s.segments} "
