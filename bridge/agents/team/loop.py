@@ -132,8 +132,7 @@ def explore_team(world, robots: int = 2, *, seed: int = 0, start: str = "dispers
             run.stopped = done_reason(result, verify and len(run.members) > 1, run.telling,
                                       run.visits, run.obs)
             break
-        verifying = verify and len(run.members) > 1
-        if team.travels >= team_budget(topo, max_travels, verifying):
+        if team.travels >= team_budget(topo, max_travels, verifying := verify and len(run.members) > 1):
             run.stopped = team_budget_reason(team.travels, topo, max_travels, verifying)
             break
         team.hold_auction(topo, todo, checks, now, max_travels)
