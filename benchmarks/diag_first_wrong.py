@@ -88,6 +88,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--refute", choices=("off", "latest", "closing"), default=None,
                     help="refute merges that leave a short cycle open (bridge.agents.cycles.REFUTE_MERGES, "
                          "REFUTE_MODE; default: the defaults)")
+    ap.add_argument("--reread", choices=("on", "off"), default=None,
+                    help="re-read one law before a trace split (bridge.agents.explore.REREAD, M1o; "
+                         "default: the default)")
     args = ap.parse_args(argv)
     if args.stored:
         with open(args.stored) as f:
@@ -103,7 +106,9 @@ def main(argv: list[str] | None = None) -> int:
     os.makedirs(args.out, exist_ok=True)
     world = load(args.world)
     with open(os.path.join(args.out, "explore.log"), "w") as log:
-        run = explore_world(world, seed=0, max_travels=args.max_travels, count=False, cap=1000, out=log)
+        reread = None if args.reread is None else args.reread == "on"
+        run = explore_world(world, seed=0, max_travels=args.max_travels, count=False, cap=1000, out=log,
+                            reread=reread)
     true_of = visit_true_places(world, [r.true_xy for r in run.visits])
     rows = per_visit(run, true_of)
     summary = {"world": args.world, "visits": len(run.visits), "stopped": run.stopped, "splits": run.cuts,

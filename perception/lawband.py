@@ -17,6 +17,17 @@ LAW_WALL_M = 1.5
 #: A side is open, for ``leftwall`` / ``rightwall`` on the other side, only with no wall this close (metres).
 LAW_OPEN_M = 2.0
 
+#: The simulated robot's open side (metres) for the band above: a wall-following law of its star
+#: needs no wall within this on the other side, the open range of the simulator's truth and its
+#: law follower (``WIDE_LAW_OPEN_M``, :mod:`sim.laws`) instead of :data:`LAW_OPEN_M`. With 2.0 m a
+#: corridor whose far wall stands 1.9-2.1 m off the axis (a 2.8 m arm read from a junction, the
+#: wall beyond a notch) read ``leftwall`` at one visit and ``midline`` at the next (the wall at the
+#: band's edge, seen or not by scans smeared by the heading drift of a look around), and the truth
+#: names it ``midline`` (develop ``random-office:6:9001``, session 14). Raising the open range can
+#: only turn a wall-following law into ``midline``. ``None``: :data:`LAW_OPEN_M` (session 13's star).
+#: Log replay keeps :data:`LAW_OPEN_M`.
+ROBOT_LAW_OPEN_M: float | None = 3.0
+
 #: The wide band (metres): control laws that reach walls up to this far beside the axis
 #: travel corridors up to 5 m wide (a 4 m corridor's walls stand 2 m from its axis; an
 #: open hall, 6 m or more across, keeps its walls beyond 3 m). The simulated robot's

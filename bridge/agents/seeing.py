@@ -6,6 +6,7 @@ with why."""
 from __future__ import annotations
 
 from perception.detector import DetectorConfig
+from perception import lawband
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.places import PlaceCoreConfig
 
@@ -127,6 +128,8 @@ def detector_config() -> DetectorConfig:
                                                           frontier_wall_m=FRONTIER_WALL_M))
     on = WIDE
     star, skeleton, gateway = robot.star, robot.skeleton, robot.gateway
+    if lawband.ROBOT_LAW_OPEN_M is not None:   # the truth's open side (perception.lawband)
+        star = star._replace(law_open_m=lawband.ROBOT_LAW_OPEN_M)
     if "band" in on:
         star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
     elif "wider" in on:
