@@ -232,7 +232,14 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
 #: unconfirmed re-read (:mod:`bridge.agents.rereadguard`). Still off: on the
 #: develop worlds it gained no true map (docs/results/heldout-and-noise.md,
 #: "Issue 13, session 12: why the re-read said done").
-REREAD = False
+#: Session 14: **on**. With session 13's refuting of merges on by default,
+#: develop ``random-office:5:3003`` splits its trace at visit 39 (visit 37
+#: read true place 19's south corridor ``none`` from scans smeared by the
+#: heading drift of a look around a hall); the re-read judges
+#: ``misperceived(37,branch(1))`` there and the run ends with the true map.
+#: It fires only where a split would be made (elsewhere the run is the run
+#: with it off); docs/results/issue13-session14-random.md.
+REREAD = True
 
 
 def explorer_consts(appearance: str = "off", misperception: bool = False,
