@@ -136,7 +136,7 @@ def register(sub) -> None:
                         "one robot, laser mode")
     p.add_argument("--reread", choices=["on", "off"], default=None,
                    help="one robot: before splitting the trace, let the abducer judge one control law of "
-                        "the latest visits misread (kind M1o; default: bridge.agents.explore.REREAD, off)")
+                        "the latest visits misread (kind M1o; default: bridge.agents.explore.REREAD, on)")
     p.add_argument("--count-cap", type=int, default=100_000)
     p.set_defaults(run=run_explore)
 
