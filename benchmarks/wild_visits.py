@@ -26,9 +26,10 @@ import sys
 from benchmarks.ablate_wild import add_wide_arguments, switched
 from bridge.agents import robot as robot_module
 from bridge.agents import seeing
+from sim.control import LawFollower
 from bridge.agents.explore import explore_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
-from perception.detector import star_from_scans
+from perception.detector import PlaceDetector, star_from_scans
 from perception.draw import draw_lpm
 from perception.lpm import build_lpm
 from perception.skeleton import build_skeleton_graph
@@ -66,10 +67,41 @@ def _dump(out: str, data: dict) -> None:
         pickle.dump(data, fh)
 
 
-def capture(world_name: str, seed: int, out: str, max_travels: int = 150) -> list[dict]:
+def shadowed(shadow: frozenset[str], visits: list) -> tuple:
+    """A stop test that also feeds every scan to a detector with the wide settings ``shadow``
+    and prints each step whose (in place, entered, core) differs from the one the run uses:
+    where those settings would have stopped a travel elsewhere. Returns (new, old) _stop."""
+    original = robot_module.SimRobotAgent._stop
+    twins: dict[int, PlaceDetector] = {}
+
+    def stop(self, scan, odom):
+        said = original(self, scan, odom)
+        if id(self._detector) not in twins:
+            twins.clear()
+            used = seeing.WIDE
+            seeing.WIDE = shadow
+            twins[id(self._detector)] = PlaceDetector(seeing.detector_config())
+            seeing.WIDE = used
+        twin, pscan = twins[id(self._detector)], self.buffer[-1][0]
+        used_state = self._detector._state
+        state = twin.update(pscan, self.buffer[-1][1])
+        a = (used_state.in_place, used_state.entered, used_state.core_xy)
+        b = (state.in_place, state.entered, state.core_xy)
+        if a[:2] != b[:2] or (a[2] is None) != (b[2] is None) or (a[2] and math.dist(a[2], b[2]) > 0.05):
+            p = self.robot.pose
+            print(f"shadow: after visit {len(visits) - 1} at true ({p.x:.2f}, {p.y:.2f}) used {a} shadow {b}")
+        return said
+
+    return stop, original
+
+
+def capture(world_name: str, seed: int, out: str, max_travels: int = 150,
+            shadow: frozenset[str] | None = None) -> list[dict]:
     """Explore ``world_name`` and keep every visit (see the module text)."""
     world = load(world_name)
     visits: list[dict] = []
+    if shadow is not None:
+        robot_module.SimRobotAgent._stop, stop_before = shadowed(shadow, visits)
     original = robot_module.SimRobotAgent.perceive
 
     def perceive(self, arrival_heading):
@@ -84,14 +116,53 @@ def capture(world_name: str, seed: int, out: str, max_travels: int = 150) -> lis
             _dump(out, {"world": world_name, "visits": visits, "cuts": [], "stopped": "(running)"})
         return star
 
+    fires: dict[int, int] = {}
+    narrow_walls = LawFollower._walls
+
+    def walls(self, scan):
+        # the wide follower's walls beside the ones used: where would it fire (a travel
+        # leaves visit len(visits) - 1)?
+        got = narrow_walls(self, scan)
+        if not self.wide:
+            self.wide = True
+            wide = narrow_walls(self, scan)
+            self.wide = False
+            if wide[2] != got[2]:
+                fires[len(visits) - 1] = fires.get(len(visits) - 1, 0) + 1
+        return got
+
+    original_leave, original_travel = robot_module.SimRobotAgent.leave, robot_module.travel
+
+    def leave(self, heading, law, *args, **kwargs):
+        # each leave (after visit len(visits) - 1): heading, law, and every travel leg's ending
+        legs.append({"after": len(visits) - 1, "heading": heading, "law": law, "legs": []})
+        return original_leave(self, heading, law, *args, **kwargs)
+
+    def leg(robot, law, stop=None, **kwargs):
+        result = original_travel(robot, law, stop, **kwargs)
+        p = robot.pose
+        legs[-1]["legs"].append((result.reason, round(result.distance, 2), round(p.x, 2), round(p.y, 2)))
+        return result
+
+    legs: list[dict] = []
     robot_module.SimRobotAgent.perceive = perceive
+    robot_module.SimRobotAgent.leave, robot_module.travel = leave, leg
+    LawFollower._walls = walls
     try:
         run = explore_world(world, seed=seed, max_travels=max_travels, count=False, cap=1000, out=sys.stdout)
     finally:
         robot_module.SimRobotAgent.perceive = original
+        LawFollower._walls = narrow_walls
+        robot_module.SimRobotAgent.leave, robot_module.travel = original_leave, original_travel
+        if shadow is not None:
+            robot_module.SimRobotAgent._stop = stop_before
+    for item in legs:
+        print(f"leave after visit {item['after']}: heading {math.degrees(item['heading']):.0f} deg by "
+              f"{item['law']}, legs (reason, m, true x, y) {item['legs']}")
+    print(f"wide follower would fire (steps) on the travel after visits: {dict(sorted(fires.items()))}")
     result = run.results[-1]
     score = truth_score(result.map, truth_counts(world), visit_true_places(world, [v.true_xy for v in run.visits]))
-    _dump(out, {"world": world_name, "visits": visits, "cuts": run.cuts, "stopped": run.stopped})
+    _dump(out, {"world": world_name, "visits": visits, "cuts": run.cuts, "stopped": run.stopped, "leaves": legs})
     print(f"{world_name}: {result.map.num_places} places of {score['num_places']}, true map {score['correct']}, "
           f"unique {result.unique}, trace splits at visits {run.cuts}; {run.stopped}")
     return visits
@@ -138,6 +209,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--visits", help="a capture's visits.pkl")
     ap.add_argument("--only", default="", help="comma list of visit numbers")
     ap.add_argument("--picture", default=None)
+    ap.add_argument("--shadow", default=None, help="capture: wide settings of a second stop detector")
     args = ap.parse_args(argv)
     if not switched(args):
         return 2
@@ -145,7 +217,8 @@ def main(argv: list[str] | None = None) -> int:
         if not args.world:
             print("input error: capture needs --world", file=sys.stderr)
             return 2
-        capture(args.world, args.seed, args.out, args.max_travels)
+        shadow = None if args.shadow is None else frozenset(n for n in args.shadow.split(",") if n and n != "none")
+        capture(args.world, args.seed, args.out, args.max_travels, shadow)
         return 0
     only = {int(x) for x in args.only.split(",") if x.strip()} or None
     return reread(args.visits, only, args.picture)

@@ -234,8 +234,7 @@ def place_gateways(graph: SkeletonGraph, core: int, frame: GridFrame,
             if i is None and far != core and graph.degree(far) == 2:
                 # no constriction before a sharp-turn node: look on beyond it
                 walks = [_through_turns(graph, eid, core)]
-            elif (i is None and far != core and config.through_junctions and graph.degree(far) >= 3
-                  and float(clear.min()) >= JUNCTION_LINK_MIN_M):
+            elif i is None and _wide_junction(graph, core, far, clear, config):
                 walks = _beyond_junction(graph, eid, core, path, far)
             for path_w, pieces_w, far_w in walks:
                 gw = _gateway_on(graph, frame, core, path_w, pieces_w, far_w, config)
@@ -276,8 +275,7 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
     clear, arc = clearance_profile(graph, path)
     trim = int(max(float(clear[-1]), 0.5) / graph.resolution) if open_arm else 0
     skip = 0
-    if (config.through_junctions and far != core and graph.degree(far) >= 3
-            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and float(clear.min()) >= JUNCTION_LINK_MIN_M):
+    if _wide_junction(graph, core, far, clear, config):
         # an edge ending at another junction of corridors: its clearance falls short of that node
         # only because the edge ends there (a wide junction's second branch point), so no
         # constriction lies inside that node's own maximal disc; the walk goes on through it
@@ -285,6 +283,17 @@ def _constriction(graph: SkeletonGraph, core: int, path: np.ndarray, far: int,
         skip = int(graph.node_clearance(far) / graph.resolution)
     return clear, first_constriction(clear, arc, graph.node_clearance(core), config, graph.resolution,
                                      trim, skip)
+
+
+def _wide_junction(graph: SkeletonGraph, core: int, far: int, clear: np.ndarray, config: GatewayConfig) -> bool:
+    """With ``through_junctions``: the edge from ``core`` to ``far`` (clearance ``clear``) joins two
+    branch points of one wide junction of corridors: a link wider than any comfort-band corridor
+    (JUNCTION_LINK_MIN_M) between two nodes nearer the walls than JUNCTION_DISC_MAX_M (neither in
+    open space: a hall's medial axis branches there too, and a comfort-band office's halls keep
+    the old rule)."""
+    return (config.through_junctions and far != core and graph.degree(far) >= 3
+            and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and graph.node_clearance(core) < JUNCTION_DISC_MAX_M
+            and float(clear.min()) >= JUNCTION_LINK_MIN_M)
 
 
 def _beyond_junction(graph: SkeletonGraph, eid: int, core: int, path: np.ndarray, junction: int):

@@ -56,7 +56,10 @@ class StarConfig(NamedTuple):
         no wall on either side (``none``): a corridor wider than the band is named by the wide one,
         every fragment the band above names keeps its law (None: no wider band).
     wide_walls_midline: with ``wide_band_m``, a ``leftwall`` / ``rightwall`` of the band above that
-        the wide band names ``midline`` (the other wall within the wide band) is ``midline``."""
+        the wide band names ``midline`` (the other wall within the wide band) is ``midline``.
+    wide_min_halfwidth_m: the wide band is asked (laws and inward projections) only for a gateway at
+        least this wide (half-width, metres): a wide corridor's mouth, not a comfort-band corridor's
+        nor a door (0: every gateway)."""
 
     law_wall_m: float = LAW_WALL_M
     law_open_m: float = LAW_OPEN_M
@@ -66,6 +69,7 @@ class StarConfig(NamedTuple):
     pair_margin_m: float = 0.3
     wide_band_m: tuple[float, float] | None = None
     wide_walls_midline: bool = False
+    wide_min_halfwidth_m: float = 0.0
 
 
 class StarDstate(NamedTuple):
@@ -149,7 +153,7 @@ def control_law(occupied: np.ndarray, frame: GridFrame, gateway: Gateway, headin
     """:func:`band_law` by the config's band, and where that finds no wall (``none``), by its
     ``wide_band_m`` when it has one."""
     law = band_law(occupied, frame, gateway, heading, config)
-    if config.wide_band_m is None or law in (MIDLINE, DEADEND):
+    if config.wide_band_m is None or law in (MIDLINE, DEADEND) or gateway.clearance_m < config.wide_min_halfwidth_m:
         return law
     if law != NONE and not config.wide_walls_midline:
         return law       # a wall law the wide band may not change: no need to ask it
@@ -248,7 +252,7 @@ def project_inward(graph: SkeletonGraph, frame: GridFrame, gw: Gateway, others: 
     if best is not None:
         return best[1], ""
     law = _terminal_law(graph, frame, gw.point, d, wall_dist, config.law_wall_m)
-    if law == NONE and config.wide_band_m is not None:
+    if law == NONE and config.wide_band_m is not None and gw.clearance_m >= config.wide_min_halfwidth_m:
         # a wide corridor's dead end: its end wall more than law_wall_m from the axis' sides
         law = _terminal_law(graph, frame, gw.point, d, wall_dist, config.wide_band_m[0])
     if law == NONE or not blocked:

@@ -6,6 +6,7 @@ with why."""
 from __future__ import annotations
 
 from perception.detector import DetectorConfig
+from perception.gateways import JUNCTION_LINK_MIN_M
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.places import PlaceCoreConfig
 
@@ -93,7 +94,13 @@ TURNS_WHERE_NONE = True
 #: (with ``wider``: a wall-following law of the narrow band is ``midline`` where the wide band
 #: sees the other wall too: a 3-5 m corridor read off its axis, session 13). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns", "walls")
+WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns", "walls", "gated")
+#: Metres (half-width): with ``gated`` (and ``wider``), the wide band is asked only beyond a gateway
+#: this wide, a wide corridor's mouth (``perception.gateways.JUNCTION_LINK_MIN_M``: wider than any
+#: comfort-band corridor, 2.4 m): a comfort-band corridor entering a hall keeps the narrow band's
+#: laws and inward ``none`` (session 14: ``wider`` read a hall's inward projection ``deadend`` on the
+#: approach, so the stop test saw the hall a metre early, develop random-office:5:3004).
+WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
 #: Session 9's ablation on development worlds
@@ -130,7 +137,8 @@ def detector_config() -> DetectorConfig:
     if "band" in on:
         star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
     elif "wider" in on:
-        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M), wide_walls_midline="walls" in on)
+        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M), wide_walls_midline="walls" in on,
+                             wide_min_halfwidth_m=WIDE_GATEWAY_HALFWIDTH_M if "gated" in on else 0.0)
     if "pairing" in on:
         star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
     if "junctions" in on:

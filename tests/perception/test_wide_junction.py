@@ -154,3 +154,38 @@ def test_a_branch_point_in_open_space_keeps_the_old_rule() -> None:
     link = graph.path_from(0, core)
     assert _constriction(graph, core, link, 1, GatewayConfig())[1] is not None
     assert _constriction(graph, core, link, 1, GatewayConfig(through_junctions=True))[1] is None
+
+
+def _gateway_law(half_m: float, config: StarConfig) -> str:
+    """The law leaving along +x from a gateway ``half_m`` wide (half-width) at (0, 0) into open
+    space with one wall 2.2 m to its left (within the wide band, beyond the narrow one)."""
+    frame = GridFrame((-2.0, -5.0), RES)
+    occ = np.zeros((200, 200), bool)
+    occ[int(round((2.2 - frame.origin[1]) / RES - 0.5)), :] = True
+    gw = Gateway((0.0, 0.0), ((0.0, half_m), (0.0, -half_m)), 0.0, half_m, True, 0, 0)
+    return control_law(occ, frame, gw, 0.0, config)
+
+
+def test_the_wide_band_is_asked_only_beyond_a_wide_corridors_mouth() -> None:
+    # session 14: ungated, the wide band names a comfort-band corridor's way into a hall by the
+    # hall's wall 2.2 m off (and its inward projection deadend), and the stop test saw the hall
+    # early (develop random-office:5:3004); gated at 1.35 m, a 2 m corridor's mouth keeps the
+    # narrow band's none, a 3 m one is named by the wide band
+    ungated = StarConfig(wide_band_m=WIDE)
+    gated = StarConfig(wide_band_m=WIDE, wide_min_halfwidth_m=1.35)
+    assert _gateway_law(1.0, StarConfig()) == "none"
+    assert _gateway_law(1.0, ungated) == LEFTWALL
+    assert _gateway_law(1.0, gated) == "none"
+    assert _gateway_law(1.5, gated) == LEFTWALL
+
+
+def test_a_core_in_open_space_keeps_the_old_gateways() -> None:
+    # the wide junction of the tests above, its core moved into open space (2.6 m from every
+    # wall: a hall's core, past JUNCTION_DISC_MAX_M): through_junctions changes nothing there
+    graph, core = _two_branch_points()
+    r, c = graph.nodes[core].astype(int)
+    graph.clearance_m[r, c] = 2.6
+    frame = GridFrame((0.0, 0.0), RES)
+    old = place_gateways(graph, core, frame, GatewayConfig())
+    new = place_gateways(graph, core, frame, GatewayConfig(through_junctions=True))
+    assert [(g.point, g.edge) for g in new] == [(g.point, g.edge) for g in old]
