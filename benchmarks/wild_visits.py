@@ -5,7 +5,12 @@ why a wide junction's star is not the same on every visit.
 --world WORLD --out DIR``: explore ``WORLD`` as :mod:`benchmarks.trace_wild` does and
 pickle, per visit, the scans the star was read from (the robot's buffer), its centre,
 arrival heading, the star used, the robot's true pose and its odometry pose, and the
-true place (``DIR/visits.pkl``).
+true place (``DIR/visits.pkl``); it also prints each leave's travel legs (reason, length, true
+end point), how many travel steps the law follower's wide fallback would have changed after
+each visit (``sim.control.WIDE_LAWS``, when it is off), and with ``--shadow SETTINGS`` every
+travel step where a second stop detector, with those wide settings, would see another place
+state than the run's (session 14: how a comfort-band office's run under a wide setting first
+departs from its run with the defaults, without a second exploration).
 
 ``... wild_visits.py reread --visits DIR/visits.pkl [--wide ...] [--picture DIR] [--only 3,11]``:
 read every visit's star again from its own scans with the settings named (the capture's
@@ -89,7 +94,8 @@ def shadowed(shadow: frozenset[str], visits: list) -> tuple:
         b = (state.in_place, state.entered, state.core_xy)
         if a[:2] != b[:2] or (a[2] is None) != (b[2] is None) or (a[2] and math.dist(a[2], b[2]) > 0.05):
             p = self.robot.pose
-            print(f"shadow: after visit {len(visits) - 1} at true ({p.x:.2f}, {p.y:.2f}) used {a} shadow {b}")
+            print(f"shadow: after visit {len(visits) - 1} at true ({p.x:.2f}, {p.y:.2f}) used {a} shadow {b}"
+                  f" [{short(state.star)}]")
         return said
 
     return stop, original

@@ -110,3 +110,17 @@ def test_clutter_is_filled_only_when_box_shaped_on_a_develop_office(monkeypatch)
     monkeypatch.setattr(seeing, "CLUTTER_MIN_SIDE_M", 0.0)
     monkeypatch.setattr(seeing, "CLUTTER_MAX_SIDE_M", math.inf)
     assert not correct()
+
+
+def test_gated_keeps_the_wide_band_out_of_the_stop_test(monkeypatch) -> None:
+    # session 14: with ``gated`` the travel's stop test reads laws by the narrow band (the wide
+    # band read a half-seen hall's inward projection deadend a metre early: develop
+    # random-office:5:3004 stopped elsewhere); a visit's star still asks the wide band
+    monkeypatch.setattr(seeing, "WIDE", frozenset({"wider", "walls", "gated"}))
+    assert detector_config().star.wide_band_m is None
+    assert seeing.star_config().star.wide_band_m is not None
+    assert seeing.star_config().star.wide_walls_midline
+    assert seeing.star_config().star.wide_min_halfwidth_m == 0.0
+    monkeypatch.setattr(seeing, "WIDE", frozenset({"wider", "mouths"}))
+    assert detector_config().star.wide_band_m == seeing.star_config().star.wide_band_m
+    assert seeing.star_config().star.wide_min_halfwidth_m == seeing.WIDE_GATEWAY_HALFWIDTH_M

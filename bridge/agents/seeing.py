@@ -9,6 +9,7 @@ from perception.detector import DetectorConfig
 from perception.gateways import JUNCTION_LINK_MIN_M
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.places import PlaceCoreConfig
+from perception.star import StarConfig
 
 #: Side of the LPM a place's star is read from (metres): large enough that the
 #: corridors leaving a wide place (an 8 m atrium) are seen beyond their gateways.
@@ -94,12 +95,17 @@ TURNS_WHERE_NONE = True
 #: (with ``wider``: a wall-following law of the narrow band is ``midline`` where the wide band
 #: sees the other wall too: a 3-5 m corridor read off its axis, session 13). The law
 #: follower's wide fallback is ``sim.control.WIDE_LAWS``.
-WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns", "walls", "gated")
-#: Metres (half-width): with ``gated`` (and ``wider``), the wide band is asked only beyond a gateway
+WIDE_SETTINGS = ("band", "wider", "junctions", "pairing", "clutter", "narrow", "turns", "walls", "gated",
+                 "mouths")
+#: Metres (half-width): with ``mouths`` (and ``wider``), the wide band is asked only beyond a gateway
 #: this wide, a wide corridor's mouth (``perception.gateways.JUNCTION_LINK_MIN_M``: wider than any
-#: comfort-band corridor, 2.4 m): a comfort-band corridor entering a hall keeps the narrow band's
-#: laws and inward ``none`` (session 14: ``wider`` read a hall's inward projection ``deadend`` on the
-#: approach, so the stop test saw the hall a metre early, develop random-office:5:3004).
+#: comfort-band corridor, 2.4 m). With ``gated`` (and ``wider``) the travel's stop test
+#: (:func:`detector_config`) reads laws by the narrow band alone and only a visit's star
+#: (:func:`star_config`) asks the wide one: in the stop test a law decides only whether a lone
+#: fragment whose inward projection crosses open space is a place, and the wide band read a
+#: half-seen hall's inward projection ``deadend`` a metre before the hall, so the robot stopped
+#: elsewhere (session 14, develop random-office:5:3004, which then ended in a trace split); a
+#: wide corridor's dead end is still found where its end wall stops the travel.
 WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: The wild-office settings switched on: NONE by default. Session 8 scored them
 #: all on once (held-out random offices 12/12 -> 8/12, wild 1/8 -> 0/8).
@@ -136,9 +142,8 @@ def detector_config() -> DetectorConfig:
     star, skeleton, gateway = robot.star, robot.skeleton, robot.gateway
     if "band" in on:
         star = star._replace(law_wall_m=WIDE_LAW_WALL_M, law_open_m=WIDE_LAW_OPEN_M)
-    elif "wider" in on:
-        star = star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M), wide_walls_midline="walls" in on,
-                             wide_min_halfwidth_m=WIDE_GATEWAY_HALFWIDTH_M if "gated" in on else 0.0)
+    elif "wider" in on and "gated" not in on:
+        star = wider_star(star, on)
     if "pairing" in on:
         star = star._replace(pair_angle_deg=PAIR_ANGLE_DEG)
     if "junctions" in on:
@@ -176,4 +181,12 @@ def turn_star_config() -> DetectorConfig:
 def star_config() -> DetectorConfig:
     """:func:`detector_config` with the LPM size for reading stars."""
     base = detector_config()
-    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M))
+    star = wider_star(base.star, WIDE) if "wider" in WIDE and "band" not in WIDE else base.star
+    return base._replace(lpm=base.lpm._replace(size_m=STAR_LPM_M), star=star)
+
+
+def wider_star(star: StarConfig, on: frozenset[str]) -> StarConfig:
+    """``star`` with the wide band asked where the narrow one names no wall (``wider``), its
+    ``walls`` rule, and with ``mouths`` only beyond a wide corridor's mouth."""
+    return star._replace(wide_band_m=(WIDE_LAW_WALL_M, WIDE_LAW_OPEN_M), wide_walls_midline="walls" in on,
+                         wide_min_halfwidth_m=WIDE_GATEWAY_HALFWIDTH_M if "mouths" in on else 0.0)
