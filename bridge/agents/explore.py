@@ -238,7 +238,7 @@ def _solve_stopped(run: Exploration, abducer: IncrementalAbducer, result, v: int
 #: heading drift of a look around a hall); the re-read judges
 #: ``misperceived(37,branch(1))`` there and the run ends with the true map.
 #: It fires only where a split would be made (elsewhere the run is the run
-#: with it off); docs/results/issue13-session14-random.md.
+#: with it off); docs/results/heldout-and-noise.md, "Issue 13 (random offices 5-6), session 14".
 REREAD = True
 
 
