@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 
 import clingo
 
-from bridge.abduce.abducer import solve
+from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.constants import DEFAULT_CONSTS
 from bridge.abduce.program import ASP_DIR, load_program
 from bridge.facts.schema import parse_text
@@ -85,6 +85,42 @@ def preferred_places(facts: str, **consts: int) -> int | None:
     """Number of places of the preferred map (None when no map exists)."""
     result = solve(parse_text(facts), consts=consts)
     return None if result.map is None else result.map.num_places
+
+
+#: The single-shot encoding, and the online one (pairs, the A5 walk) ground at once.
+ENCODINGS = ({}, {"a2_pairs": 1, "a5_walk": 1})
+
+
+def same_maps_either_way(facts: str, switch: str, **consts: int) -> int:
+    """With ``switch`` 0 and 1: the same candidate maps and preferred cost, in
+    both :data:`ENCODINGS`; the number of candidate maps (the same in both)."""
+    counts = set()
+    for encoding in ENCODINGS:
+        maps = [{tuple(sorted(m.items())) for m in candidate_maps(facts, **{switch: w}, **encoding, **consts)}
+                for w in (0, 1)]
+        assert maps[0] == maps[1]
+        obs = parse_text(facts)
+        costs = {tuple(solve(obs, consts={switch: w, **encoding, **consts}).cost) for w in (0, 1)}
+        assert len(costs) == 1
+        counts.add(len(maps[0]))
+    assert len(counts) == 1
+    return counts.pop()
+
+
+def online_steps(obs, **consts: int) -> list[tuple]:
+    """Every online step: cost, uniqueness, candidate count, and the
+    preferred map's places when it is the only optimal one."""
+    abducer = IncrementalAbducer(consts)
+    steps = []
+    for v in obs.visits():
+        result = abducer.add_visit(obs.for_visit(v))
+        if result.map is None:
+            steps.append((v, None))
+            break
+        count = abducer.count(1000)
+        place_of = tuple(sorted(result.map.place_of.items())) if result.unique else None
+        steps.append((v, tuple(result.cost), result.unique, count, place_of))
+    return steps
 
 
 def run_clingo(*args: str) -> str:

@@ -15,19 +15,16 @@ small office, on both paths.
 from __future__ import annotations
 
 import pytest
-from asp_cases import CONSISTENT_LPM_EXAMPLES, candidate_maps, run_clingo
+from asp_cases import CONSISTENT_LPM_EXAMPLES, online_steps, run_clingo, same_maps_either_way
 
-from bridge.abduce.abducer import IncrementalAbducer, solve
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control
-from bridge.facts.schema import Observations, parse_text
+from bridge.facts.schema import Observations
 from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
 
 EXAMPLES = (*CONSISTENT_LPM_EXAMPLES, "inconsistent")
 #: The switches the rule depends on (A1 off: no rule; A6: its length test).
 SWITCHES = ({}, {"a5": 0}, {"a6": 0}, {"a7": 0})
-#: The single-shot encoding, and the online one (pairs, the A5 walk) ground at once.
-ENCODINGS = ({}, {"a2_pairs": 1, "a5_walk": 1})
 
 
 def _example(name: str) -> str:
@@ -40,20 +37,9 @@ def _office(size: int, seed: int) -> Observations:
 
 
 def _same_single_shot(facts: str, **consts: int) -> int:
-    """With and without the rule: the same candidate maps and preferred
-    cost, in both encodings; the number of candidate maps."""
-    counts = set()
-    for encoding in ENCODINGS:
-        maps = [{tuple(sorted(m.items())) for m in candidate_maps(facts, a2_own=w, **encoding,
-                                                                   **consts)} for w in (0, 1)]
-        assert maps[0] == maps[1]
-        obs = parse_text(facts)
-        costs = {tuple(solve(obs, consts={"a2_own": w, **encoding, **consts}).cost)
-                 for w in (0, 1)}
-        assert len(costs) == 1
-        counts.add(len(maps[0]))
-    assert len(counts) == 1
-    return counts.pop()
+    """With and without the rule (``a2_own``): the same candidate maps and
+    preferred cost, in both encodings; the number of candidate maps."""
+    return same_maps_either_way(facts, "a2_own", **consts)
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
@@ -103,19 +89,8 @@ def test_the_rule_bites_on_the_command_line(tmp_path) -> None:
 
 
 def _online(obs: Observations, **consts: int) -> list[tuple]:
-    """Every online step: cost, uniqueness, candidate count, and the
-    preferred map's places when it is the only optimal one."""
-    abducer = IncrementalAbducer(consts)
-    steps = []
-    for v in obs.visits():
-        result = abducer.add_visit(obs.for_visit(v))
-        if result.map is None:
-            steps.append((v, None))
-            break
-        count = abducer.count(1000)
-        place_of = tuple(sorted(result.map.place_of.items())) if result.unique else None
-        steps.append((v, tuple(result.cost), result.unique, count, place_of))
-    return steps
+    """Every online step (:func:`asp_cases.online_steps`)."""
+    return online_steps(obs, **consts)
 
 
 def test_online_steps_of_an_office_are_unchanged_by_the_rule() -> None:

@@ -13,10 +13,10 @@ from __future__ import annotations
 import math
 
 import pytest
+from explore_cases import explore_scored
 
 from bridge.agents import explore, narrowopenings
 from bridge.agents.navigation import STOP_DONE
-from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from sim.corridors import network_world
 from sim.geometry import Pose
 from sim.worlds import load
@@ -31,10 +31,7 @@ def narrow_leg_world(leg_width_m: float):
 
 
 def _run(world):
-    run = explore.explore_world(world, seed=0, max_travels=20, count=False, cap=1000)
-    score = truth_score(run.results[-1].map, truth_counts(world),
-                        visit_true_places(world, [v.true_xy for v in run.visits]))
-    return run, score
+    return explore_scored(world, max_travels=20)
 
 
 @pytest.fixture(scope="module")

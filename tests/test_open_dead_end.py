@@ -10,19 +10,15 @@ where no dstate leaves. A comfort-band world's dead ends see none.
 from __future__ import annotations
 
 import pytest
+from explore_cases import explore_scored
 
 from bridge.agents import deadends, explore
 from bridge.agents.navigation import STOP_DONE
-from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from sim.worlds import load
 
 
 def _run(name: str):
-    world = load(name)
-    run = explore.explore_world(world, seed=0, max_travels=150, count=False, cap=1000)
-    score = truth_score(run.results[-1].map, truth_counts(world),
-                        visit_true_places(world, [v.true_xy for v in run.visits]))
-    return run, score
+    return explore_scored(load(name))
 
 
 @pytest.fixture(scope="module")

@@ -18,9 +18,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from asp_cases import candidate_maps
+from asp_cases import candidate_maps, online_steps, same_maps_either_way
 
-from bridge.abduce.abducer import IncrementalAbducer, solve
+from bridge.abduce.abducer import IncrementalAbducer
 from bridge.facts.schema import Observations, parse_text
 from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.graphworld import GraphWorld, Place, corridor
@@ -29,8 +29,6 @@ from bridge.synthetic.gridoffice import office
 EXAMPLES = Path(__file__).resolve().parent.parent / "asp" / "examples"
 LPM_EXAMPLES = ("tmaze", "around_block", "two_robots", "aces_route", "inconsistent")
 SWITCHES = ({}, {"a1": 0}, {"a5": 0}, {"a6": 0})
-#: The single-shot encoding, and the online one (pairs, the A5 walk) ground at once.
-ENCODINGS = ({}, {"a2_pairs": 1, "a5_walk": 1})
 
 
 def _example(name: str) -> str:
@@ -44,20 +42,9 @@ def _corridor(travels: int) -> Observations:
 
 
 def _same_single_shot(facts: str, **consts: int) -> int:
-    """With and without witnesses: the same candidate maps and preferred
-    cost, in both encodings; the number of candidate maps."""
-    counts = set()
-    for encoding in ENCODINGS:
-        maps = [{tuple(sorted(m.items())) for m in candidate_maps(facts, a2_witness=w, **encoding,
-                                                                   **consts)} for w in (0, 1)]
-        assert maps[0] == maps[1]
-        obs = parse_text(facts)
-        costs = {tuple(solve(obs, consts={"a2_witness": w, **encoding, **consts}).cost)
-                 for w in (0, 1)}
-        assert len(costs) == 1
-        counts.add(len(maps[0]))
-    assert len(counts) == 1
-    return counts.pop()
+    """With and without the rule (``a2_witness``): the same candidate maps and
+    preferred cost, in both encodings; the number of candidate maps."""
+    return same_maps_either_way(facts, "a2_witness", **consts)
 
 
 @pytest.mark.parametrize("name", LPM_EXAMPLES)
@@ -74,19 +61,8 @@ def test_witnesses_admit_the_same_maps_of_small_offices(seed: int) -> None:
 
 
 def _online(obs: Observations, **consts: int) -> list[tuple]:
-    """Every online step: cost, uniqueness, candidate count, and the
-    preferred map's places when it is the only optimal one."""
-    abducer = IncrementalAbducer(consts)
-    steps = []
-    for v in obs.visits():
-        result = abducer.add_visit(obs.for_visit(v))
-        if result.map is None:
-            steps.append((v, None))
-            break
-        count = abducer.count(1000)
-        place_of = tuple(sorted(result.map.place_of.items())) if result.unique else None
-        steps.append((v, tuple(result.cost), result.unique, count, place_of))
-    return steps
+    """Every online step (:func:`asp_cases.online_steps`)."""
+    return online_steps(obs, **consts)
 
 
 @pytest.mark.parametrize("name", LPM_EXAMPLES)
