@@ -41,23 +41,29 @@ def untravelable(topo: TopoMap) -> list[tuple[int, int]]:
             if law == "none" and topo.stars[p][topo.reverses.get((p, d), d)] not in TRAVEL_LAWS]
 
 
-def travel_budget(topo: TopoMap, cap: int) -> int:
+def travel_budget(topo: TopoMap, cap: int, segment_passes: int = 1) -> int:
     """The travels an exploration may take, from what the robot knows now:
     TRAVELS_PER_EDGE for each segment and each unexplored dstate of the
     preferred map, and never more than ``cap`` (the hard budget, the caller's
     ``max_travels``, for a map that keeps growing). Why: a fixed cap is a
     budget, not a measure of the world; a size-6 office has about 40 segments
-    and its exploration needs 60-80 travels, a 60-travel cap ended it early."""
-    work = len(topo.undirected_segments()) + len(unexplored(topo))
+    and its exploration needs 60-80 travels, a 60-travel cap ended it early.
+    ``segment_passes``: how many times each segment counts (2 for a team that
+    verifies every segment by a second trace, :func:`bridge.agents.team.verification.team_budget`)."""
+    work = segment_passes * len(topo.undirected_segments()) + len(unexplored(topo))
     return min(cap, TRAVELS_PER_EDGE * work)
 
 
-def budget_reason(travels: int, topo: TopoMap, cap: int) -> str:
-    """Why the travel budget ended a run (never "done": the map may be incomplete)."""
+def budget_reason(travels: int, topo: TopoMap, cap: int, segment_passes: int = 1) -> str:
+    """Why the travel budget (:func:`travel_budget` with ``segment_passes``)
+    ended a run (never "done": the map may be incomplete)."""
     if travels >= cap:
         return f"stopped after {travels} travels: the travel budget (the hard cap, max_travels {cap})"
-    return (f"stopped after {travels} travels: the travel budget ({TRAVELS_PER_EDGE} per segment and "
-            f"unexplored dstate of the preferred map)")
+    if segment_passes == 1:
+        return (f"stopped after {travels} travels: the travel budget ({TRAVELS_PER_EDGE} per segment and "
+                f"unexplored dstate of the preferred map)")
+    return (f"stopped after {travels} travels: the team's travel budget ({TRAVELS_PER_EDGE} per segment and "
+            f"unexplored dstate of the preferred map, {TRAVELS_PER_EDGE} more per segment to verify)")
 
 
 def _listed(nodes: list[tuple[int, int]]) -> str:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from bridge.abduce.topomap import TopoMap
 from bridge.agents.auction import shortest_paths
-from bridge.agents.navigation import TRAVELS_PER_EDGE, budget_reason, travel_budget, unexplored
+from bridge.agents.navigation import budget_reason, travel_budget
 from bridge.agents.team.members import TeamMember
 from bridge.facts.schema import Observations
 
@@ -18,23 +18,17 @@ def team_budget(topo: TopoMap, cap: int, verifying: bool) -> int:
     budget (:func:`bridge.agents.navigation.travel_budget`: TRAVELS_PER_EDGE
     per segment and unexplored dstate, never more than ``cap``), and when
     the team verifies (``verifying``: more than one robot, ``verify`` on)
-    TRAVELS_PER_EDGE more per segment. Why: a verifying team must travel
-    every segment again by a robot of a second trace before it may say done,
-    work the one-robot budget does not count; with it, a 3-robot team on
-    ACES (12 segments) was stopped at 36 travels, under the 60 it was given,
-    while verifying a wrong merge its next travels would have refuted."""
-    if not verifying:
-        return travel_budget(topo, cap)
-    work = 2 * len(topo.undirected_segments()) + len(unexplored(topo))
-    return min(cap, TRAVELS_PER_EDGE * work)
+    every segment counted twice. Why: a verifying team must travel every
+    segment again by a robot of a second trace before it may say done, work
+    the one-robot budget does not count; with it, a 3-robot team on ACES (12
+    segments) was stopped at 36 travels, under the 60 it was given, while
+    verifying a wrong merge its next travels would have refuted."""
+    return travel_budget(topo, cap, segment_passes=2 if verifying else 1)
 
 
 def team_budget_reason(travels: int, topo: TopoMap, cap: int, verifying: bool) -> str:
     """Why :func:`team_budget` ended a run (never "done")."""
-    if not verifying or travels >= cap:
-        return budget_reason(travels, topo, cap)
-    return (f"stopped after {travels} travels: the team's travel budget ({TRAVELS_PER_EDGE} per segment and "
-            f"unexplored dstate of the preferred map, {TRAVELS_PER_EDGE} more per segment to verify)")
+    return budget_reason(travels, topo, cap, segment_passes=2 if verifying else 1)
 
 
 def verification_targets(topo: TopoMap, obs: Observations, members: list[TeamMember]) -> list[Check]:
