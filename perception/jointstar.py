@@ -29,8 +29,7 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.crossed import with_crossed_doors
-from perception.segment import Segmentation, SegmentConfig, motion_heading, route_of, stay_indices, tied
+from perception.segment import Segmentation, SegmentConfig, door_refiner, motion_heading, stay_indices, tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -94,19 +93,19 @@ def _ends(seg: Segmentation, xy: np.ndarray, v: int, window_m: float) -> list[tu
 
 
 def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
-               config: SegmentConfig) -> Star | None:
+               config: SegmentConfig, refine=None) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
-    member's arrival and departure (with the door rule, SegmentConfig.crossed, the doors the
-    route crosses open their fragments first, as in the members' own reading); None when it
-    is no place or leaves a member untied."""
+    member's arrival and departure (with the door rule, SegmentConfig.crossed, ``refine``,
+    perception.segment.door_refiner, opens the doors the route crosses first, as in the
+    members' own reading); None when it is no place or leaves a member untied."""
     first = seg.visits[group[0]]
     near = sorted({i for v in group for i in stay_indices(xy, seg.visits[v].first, seg.visits[v].last,
                                                               seg.visits[v].core_xy, config.gather_m)})
     arrival = motion_heading(xy, first.first, False, config.motion_window_m) if group[0] > 0 else None
     star = star_from_scans([(records[i].scan, records[i].pose) for i in near], first.core_xy, arrival,
                            config.detector)
-    if star is not None and config.crossed is not None:
-        star = with_crossed_doors(star, route_of(records, config), config.crossed)
+    if star is not None and refine is not None:
+        star = refine(star)
     if star is None or not star.is_place():
         return None
     star, _ = tidy_star(star, math.radians(config.min_separation_deg))
@@ -143,8 +142,9 @@ def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = 
     notes = list(seg.notes)
     if config.crossed is not None:
         pairs = [(u, t) for u, t in pairs if one_core(seg.visits[u], seg.visits[t])]
+    refine = door_refiner(records, config)      # the route's crossings, built once for every group
     for group in groups_of(pairs, len(seg.visits)):
-        star = joint_star(records, seg, group, xy, config)
+        star = joint_star(records, seg, group, xy, config, refine)
         if star is None:
             continue
         for v in group:
