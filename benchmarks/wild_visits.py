@@ -31,13 +31,13 @@ import sys
 from benchmarks.ablate_wild import add_wide_arguments, switched
 from bridge.agents import robot as robot_module
 from bridge.agents import seeing
-from sim.control import LawFollower
 from bridge.agents.explore import explore_world
 from bridge.report.truth import truth_counts, truth_score, visit_true_places
 from perception.detector import PlaceDetector, star_from_scans
 from perception.draw import draw_lpm
 from perception.lpm import build_lpm
 from perception.skeleton import build_skeleton_graph
+from sim.control import LawFollower
 from sim.worlds import load
 
 

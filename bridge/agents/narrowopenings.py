@@ -28,10 +28,14 @@ from typing import Sequence
 
 from bridge.agents.deadends import naming_visits
 from bridge.agents.seeing import WALLED_GATEWAY_HALFWIDTH_M, star_config
+from perception.angles import angle_diff
 from perception.detector import star_from_scans
 
 #: Check the openings of a finished map's visits (see the module docstring).
 CHECK_NARROW_OPENINGS = True
+#: Radians: an outward dstate of the ``narrow`` reading this far from every one of the usual
+#: reading's is the fragment only the ``narrow`` rule opens (the one the reason names).
+NEW_HEADING_RAD = 0.5
 #: Why the run ends when the map would be complete but an opening may be a corridor.
 STOP_NARROW_OPENING = ("the preferred map may be wrong: an opening read as a door is walled for 3 m "
                        "beyond, as a corridor 1.1-1.2 m wide would be")
@@ -65,7 +69,7 @@ def narrow_openings(visits: Sequence) -> list[tuple[int, float]]:
         usual = _outward(star_from_scans(scans, star.center, arrival, config))
         wider = _outward(star_from_scans(scans, star.center, arrival, narrow))
         if len(wider) > len(usual):
-            new = [h for h in wider if all(abs(math.remainder(h - u, 2 * math.pi)) > 0.5 for u in usual)]
+            new = [h for h in wider if all(angle_diff(h, u) > NEW_HEADING_RAD for u in usual)]
             out.append((rec.visit, math.degrees((new or wider)[0])))
     return out
 

@@ -5,8 +5,8 @@ replay is unchanged); every field the robot sets differently is named here,
 with why."""
 from __future__ import annotations
 
-from perception.detector import DetectorConfig
 from perception import lawband
+from perception.detector import DetectorConfig
 from perception.gateways import JUNCTION_LINK_MIN_M
 from perception.lawband import WIDE_LAW_OPEN_M, WIDE_LAW_WALL_M
 from perception.places import PlaceCoreConfig
