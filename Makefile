@@ -15,13 +15,15 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(PY) -m bridge demo --out out/demo
 
+# Test files run on every core (pytest-xdist), each file on one worker, so
+# its module fixtures are built once.
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 # The long cases make test leaves out (@pytest.mark.slow): the full switch
 # matrix of the agreement test, long explorations, large offices.
 test-slow: $(STAMP)
-	$(PY) -m pytest -q -m slow
+	$(PY) -m pytest -q -m slow -n auto --dist loadfile
 
 bench: $(STAMP)
 	PYTHONPATH=. $(PY) benchmarks/bench_abducer.py --timeout 150
