@@ -2,7 +2,7 @@
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] [--count-cap N] [--misperception on|off]
         [--position on|off] [-c NAME=V ...] [--scan-match on|off] [--drift SEED [--drift-kind default|strong]]
-        [--sweep-agreeing on|off]
+        [--sweep-agreeing on|off] [--segment NAME=V ...] [--truth-dir DIR]
     PYTHONPATH=. .venv/bin/python benchmarks/bench_replay.py [LOG ...] --perception-only [--detector lpm|passes]
         [--scan-match on|off] [--match NAME=V ...] [--drift SEED [--drift-kind default|strong]]
 
@@ -49,7 +49,7 @@ from perception.drift import STRONG, Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
 from perception.scanmatch import MatchConfig, scan_matched  # noqa: E402
-from perception.segment import DETECTORS, StarRead, segment_run  # noqa: E402
+from perception.segment import DETECTORS, SegmentConfig, StarRead, segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -103,9 +103,8 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
           misperception: bool = True, detector: str = "lpm", position: bool = True,
           consts: dict[str, int] | None = None, crossed: str = "default", drift: int | None = None,
           scan_match: bool = False, drift_kind: str = "default",
-          match_config: MatchConfig = MatchConfig(), settle: Settle | None | bool = None) -> list[str]:
+          match_config: MatchConfig = MatchConfig(), settle: Settle | None | bool = None) -> list[list[str]]:
     start = time.perf_counter()
-    path = LOGS_DIR / log
     records, truth, match_s = read_matched(log, drift, drift_kind, match_config if scan_match else None)
     if isinstance(settle, Settle):      # a fresh one per log: it records the run
         settle = Settle(settle.window, settle.stable, settle.opt_strategy, settle.sweep_window, settle.sweep_held)
@@ -114,8 +113,27 @@ def bench(log: str, cap: int, details: bool = False, pictures: str | None = None
                              progress=lambda line: print(f"  {log}: {line}", file=sys.stderr, flush=True),
                              config=with_crossed(DETECTORS[detector], crossed), consts=consts, settle=settle)
     except PerceptionError as exc:
-        return [log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]
+        return [[log.split(".")[0], role(log), str(len(records)), "exit 2: " + str(exc).splitlines()[0]]]
     elapsed = time.perf_counter() - start
+    rows = [replay_row(log, records, truth, rep, elapsed, match_s, details, pictures)]
+    for folder in EXTRA_TRUTHS:     # the same replay against another version of the truth
+        other = truth_for_matched(load_truth(Path(folder) / truth_name(log)), log) if scan_match \
+            else load_truth(Path(folder) / truth_name(log))
+        if drift is not None:
+            other = other._replace(reference_log=log)
+        rows.append(replay_row(log, records, other, rep, elapsed, match_s, False, None))
+        rows[-1][0] += f" (truth {folder})"
+    return rows
+
+
+#: Truth folders (--truth-dir) whose version of each log's truth scores the same replay too.
+EXTRA_TRUTHS: list[str] = []
+
+
+def replay_row(log: str, records, truth, rep, elapsed: float, match_s: str, details: bool,
+               pictures: str | None) -> list[str]:
+    """bench's row of one replay scored against ``truth``."""
+    path = LOGS_DIR / log
     topo = rep.run.result.map
     scored = score_replay(truth, rep.seg, records, str(path), topo)
     s, seg = scored.score, rep.seg
@@ -192,22 +210,33 @@ def read_matched(log: str, drift: int | None = None, kind: str = "default",
 #: StarRead settings given with --star (perception.segment.StarRead NAME=V), for every log.
 STAR_SETTINGS: dict[str, object] = {}
 
+#: SegmentConfig settings given with --segment (perception.segment.SegmentConfig NAME=V,
+#: plain fields: booleans and numbers), for every log.
+SEGMENT_SETTINGS: dict[str, object] = {}
 
-def star_read_of(settings: list[str]) -> dict[str, object]:
-    """StarRead NAME=V settings (booleans: 1, true or on)."""
+
+def settings_of(settings: list[str], defaults) -> dict[str, object]:
+    """NAME=V settings of the NamedTuple ``defaults`` (booleans: 1, true or on)."""
     out: dict[str, object] = {}
     for item in settings:
         name, value = item.split("=", 1)
-        cur = getattr(StarRead(), name)
+        cur = getattr(defaults, name)
         out[name] = value in ("1", "true", "on") if isinstance(cur, bool) else type(cur)(value)
     return out
 
 
+def star_read_of(settings: list[str]) -> dict[str, object]:
+    """StarRead NAME=V settings (booleans: 1, true or on)."""
+    return settings_of(settings, StarRead())
+
+
 def with_crossed(config, crossed: str):
     """The segmentation ``config`` with perception.crossed's door rule on or off
-    (``default``: as the configuration has it) and the --star settings."""
+    (``default``: as the configuration has it), the --star and the --segment settings."""
     if STAR_SETTINGS:
         config = config._replace(star_read=config.star_read._replace(**STAR_SETTINGS))
+    if SEGMENT_SETTINGS:
+        config = config._replace(**SEGMENT_SETTINGS)
     if crossed == "default":
         return config
     return config._replace(crossed=CrossedConfig() if crossed == "on" else None)
@@ -297,8 +326,15 @@ def main(argv=None) -> int:
                     help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. trust_deg=-1 (never keep the log's poses)")
     ap.add_argument("--star", action="append", default=[], metavar="NAME=V",
                     help="how each visit's star is read (a perception.segment.StarRead field), e.g. crossed_doors=on")
+    ap.add_argument("--truth-dir", action="append", default=[], metavar="DIR",
+                    help="also score each replay against DIR/<log>.truth.json (an earlier version of a fixture): "
+                         "one more row per DIR")
+    ap.add_argument("--segment", action="append", default=[], metavar="NAME=V",
+                    help="a perception.segment.SegmentConfig field (booleans, numbers), e.g. door_places=on")
     args = ap.parse_args(argv)
     STAR_SETTINGS.update(star_read_of(args.star))
+    SEGMENT_SETTINGS.update(settings_of(args.segment, SegmentConfig()))
+    EXTRA_TRUTHS.extend(args.truth_dir)
     match_config = match_settings(args.match)
     settle = (None if args.settle == "default" else False if args.settle == "off"
               else Settle(*[int(x) if x.isdigit() else x for x in args.settle.split(",")]))
@@ -312,16 +348,17 @@ def main(argv=None) -> int:
     print("|" + "---|" * len(head))
     for log in args.logs:
         if args.perception_only:
-            row = bench_perception(os.path.basename(log), args.details, args.detector, args.crossed,
-                                   args.drift, args.drift_kind, match_config if args.scan_match == "on" else None)
+            rows = [bench_perception(os.path.basename(log), args.details, args.detector, args.crossed,
+                                   args.drift, args.drift_kind, match_config if args.scan_match == "on" else None)]
         else:
-            row = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
+            rows = bench(os.path.basename(log), args.count_cap, args.details, args.pictures,
                         args.misperception == "on", args.detector, args.position == "on",
                         {k: int(v) for k, v in (c.split("=", 1) for c in args.const)}, args.crossed,
                         args.drift, args.scan_match == "on", args.drift_kind, match_config, settle)
-        if args.drift is not None:
-            row[0] += f" + {'strong ' if args.drift_kind == 'strong' else ''}drift seed {args.drift}"
-        print("| " + " | ".join(row) + " |", flush=True)
+        for row in rows:
+            if args.drift is not None:
+                row[0] += f" + {'strong ' if args.drift_kind == 'strong' else ''}drift seed {args.drift}"
+            print("| " + " | ".join(row) + " |", flush=True)
     return 0
 
 

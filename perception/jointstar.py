@@ -29,7 +29,14 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.segment import Segmentation, SegmentConfig, door_refiner, motion_heading, stay_indices, tied
+from perception.segment import (
+    Segmentation,
+    SegmentConfig,
+    motion_heading,
+    reading_refiner,
+    stay_indices,
+    tied,
+)
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 
@@ -95,8 +102,8 @@ def _ends(seg: Segmentation, xy: np.ndarray, v: int, window_m: float) -> list[tu
 def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
                config: SegmentConfig, refine=None) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
-    member's arrival and departure (with the door rule, SegmentConfig.crossed, ``refine``,
-    perception.segment.door_refiner, opens the doors the route crosses first, as in the
+    member's arrival and departure (with the door rule, SegmentConfig.crossed or door_places,
+    ``refine``, perception.segment.reading_refiner, opens the doors the route crosses first, as in the
     members' own reading); None when it is no place or leaves a member untied."""
     first = seg.visits[group[0]]
     near = sorted({i for v in group for i in stay_indices(xy, seg.visits[v].first, seg.visits[v].last,
@@ -135,14 +142,15 @@ def one_core(a, b) -> bool:
 def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = SegmentConfig()) -> Segmentation:
     """``seg`` with every group of coincident visits (``pairs``, perception.coincide)
     given its joint star, and the travels tied again; said in the notes. With the door
-    rule (SegmentConfig.crossed) a pair is a group's only when the two read one place
-    core (one_core): the door rule's places stand closer together."""
+    rule (SegmentConfig.crossed, or its reading alone, door_places) a pair is a group's
+    only when the two read one place core (one_core): the door rule's places stand
+    closer together."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     stars = [v.star for v in seg.visits]
     notes = list(seg.notes)
-    if config.crossed is not None:
+    if config.crossed is not None or config.door_places:
         pairs = [(u, t) for u, t in pairs if one_core(seg.visits[u], seg.visits[t])]
-    refine = door_refiner(records, config)      # the route's crossings, built once for every group
+    refine = reading_refiner(records, config)      # the route's crossings, built once for every group
     for group in groups_of(pairs, len(seg.visits)):
         star = joint_star(records, seg, group, xy, config, refine)
         if star is None:

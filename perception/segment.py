@@ -88,7 +88,22 @@ class SegmentConfig(NamedTuple):
         1.5 m of each other share one junction; perception's cores of two such doors sit
         1.7-2.0 m apart on the develop logs, issue 11, session 14). The route bound keeps a
         loop that comes back near its start two visits. With the door rule a joined visit
-        keeps the centre and star of its longer stay."""
+        keeps the centre and star of its longer stay.
+    door_places: the door rule in reading only: the places the detector finds (with the
+        gateway rule alone, so the same stays as without it) are read with the doors the
+        log's route crosses (perception.crossed, CrossedConfig's defaults): a stay in front
+        of a door the robot goes through, somewhere in the log, is a place (docs/log-truth.md:
+        the corridor point in front of the door of a room the robot drives into is a
+        junction) and stands in front of that door (door_front). ``crossed`` (the door rule
+        in the detector too) implies it. Off by default (issue 11, session 15).
+    approach: every visit stands where its pass came closest to its place (Visit.approach),
+        not only with the door rule (which implies it). Off by default (issue 11, session 15).
+    excursion_m: a stay from which the route goes at least this far (m) and comes back to
+        within half of it (a room the robot drives into from the place and turns back in) is
+        three visits: the place, the room at the route's farthest point, the place again
+        (split_excursions; docs/log-truth.md: a room the robot turns back in is a place);
+        a room whose star reads no place is the dead end the robot drove into and out of.
+        0: off (the default; issue 11, session 15)."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -102,6 +117,9 @@ class SegmentConfig(NamedTuple):
     star_read: StarRead = StarRead()
     door_join_m: float = 2.0
     door_join_path_m: float = 3.0
+    door_places: bool = False
+    approach: bool = False
+    excursion_m: float = 0.0
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -257,10 +275,13 @@ def stay_indices(xy, first: int, last: int, centre, gather_m: float) -> list[int
     return [i for i in range(lo, hi + 1) if math.dist(xy[i], centre) <= gather_m]
 
 
-def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: list[str]):
+def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: list[str],
+                 rooms: frozenset[int] = frozenset()):
     """(first, last, centre, star) of each span whose star, read from every scan of the
     stay and of the approach and departure within gather_m, is a place; consecutive
-    ones at one place (centres within same_place_m) are one visit."""
+    ones at one place (centres within same_place_m) are one visit. A span whose first
+    record is in ``rooms`` (a room of split_excursions) whose star reads no place is a
+    dead end along the robot's arrival (it drove in and turned back)."""
     tol = math.radians(config.min_separation_deg)
     run = make_run(records, config.passes) if config.passes is not None else None
     route = route_of(records, config)
@@ -278,6 +299,8 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
         plain = star
         if star is not None:
             star = with_crossed_doors(star, route, config.crossed or CrossedConfig())
+        if star is not None and first in rooms and not star.is_place() and arrival is not None:
+            star = with_travel_dstate(star, arrival, math.radians(config.tie_tolerance_deg), True)[0]
         if star is None or not star.is_place():
             continue
         star, fixes = _tidy_with_doors(star, star_route, tol, config.star_read)
@@ -285,7 +308,7 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             continue
         star = _with_route_passes(star, xy, config)
         notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
-        centre = door_front(plain, route, config) or star.center
+        centre = (None if first in rooms else door_front(plain, route, config)) or star.center
         if visits and one_place(config, xy, visits[-1][1], visits[-1][2], first, centre):
             visits[-1] = _joined(visits[-1], (first, last, centre, star), config)
             continue
@@ -414,6 +437,32 @@ def _untied_visit(visits, xy: np.ndarray, config: SegmentConfig) -> tuple[int, s
     return None
 
 
+#: split_excursions: the route is back at the place within this share of excursion_m of
+#: its core (a stay's first records can stand 1.5 m from the core it is read at).
+EXCURSION_BACK = 0.75
+
+
+def split_excursions(span, xy: np.ndarray, excursion_m: float) -> list:
+    """A stay (first, last, core) as the stays it holds: when the route within it goes at
+    least ``excursion_m`` from the core, having stood within EXCURSION_BACK of that before,
+    and comes back within it after (the robot drove off the place, into a room, and came
+    back), three stays: the place up to the record it last stood that close before, the
+    room (the records between, its core the route's farthest point) and the place again
+    from the record it is back; the two place stays are split again the same way. Else
+    the stay as it is."""
+    first, last, core = span
+    d = np.hypot(xy[first:last + 1, 0] - core[0], xy[first:last + 1, 1] - core[1])
+    far = int(d.argmax())
+    back = EXCURSION_BACK * excursion_m
+    if d[far] < excursion_m or d[:far].min(initial=np.inf) > back or d[far:].min() > back:
+        return [span]
+    a = max(i for i in range(far + 1) if d[i] <= back)
+    b = min(i for i in range(far, len(d)) if d[i] <= back)
+    room = (first + a + 1, first + b - 1, (float(xy[first + far, 0]), float(xy[first + far, 1])))
+    return (split_excursions((first, first + a, core), xy, excursion_m) + [room]
+            + split_excursions((first + b, last, core), xy, excursion_m))
+
+
 def _join_same_place(visits, xy: np.ndarray, config: SegmentConfig):
     """Consecutive visits at one place (a visit between them was dropped) are one visit."""
     out: list[tuple[int, int, tuple[float, float], Star]] = []
@@ -436,17 +485,27 @@ def segment_run(records, config: SegmentConfig = SegmentConfig()) -> Segmentatio
 
 
 def route_of(records, config: SegmentConfig) -> RouteCrossings | None:
-    """The log's route as perception.crossed asks it, when ``config.crossed`` is on."""
-    if config.crossed is None:
+    """The log's route as perception.crossed asks it, when ``config.crossed`` or
+    ``config.door_places`` is on."""
+    if config.crossed is None and not config.door_places:
         return None
     return RouteCrossings([r.pose[:2] for r in records])
 
 
-def door_refiner(records, config: SegmentConfig):
-    """The detector's star refinement: the doors the route crosses (None when off)."""
+def reading_refiner(records, config: SegmentConfig):
+    """How a visit's star is refined when read (a joint star too): the doors the route
+    crosses, with the door rule (``crossed``) or ``door_places``; None when neither."""
     route = route_of(records, config)
     if route is None:
         return None
+    return lambda star: with_crossed_doors(star, route, config.crossed or CrossedConfig())
+
+
+def door_refiner(records, config: SegmentConfig):
+    """The detector's star refinement: the doors the route crosses (None when off)."""
+    if config.crossed is None:
+        return None
+    route = route_of(records, config)
     return lambda star: with_crossed_doors(star, route, config.crossed)
 
 
@@ -456,7 +515,12 @@ def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Se
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     notes: list[str] = []
     spans = merge_turn_backs(found, config.same_place_m, lambda *ends: one_place(config, xy, *ends))
-    visits = _repair_ties(_read_visits(records, xy, spans, config, notes), xy, config, notes)
+    rooms: frozenset[int] = frozenset()
+    if config.excursion_m > 0:
+        split = [split_excursions(span, xy, config.excursion_m) for span in spans]
+        rooms = frozenset(part[0] for parts in split for part in parts[1::2])
+        spans = [part for parts in split for part in parts]
+    visits = _repair_ties(_read_visits(records, xy, spans, config, notes, rooms), xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
         k, why = bad
         first, last, core, _ = visits[k]
@@ -476,7 +540,7 @@ def tied(xy: np.ndarray, visits, config: SegmentConfig, notes) -> Segmentation:
                   if k else None)
         leave = (dstate_near(star.dstates, motion_heading(xy, last, True, config.motion_window_m), tol, False)
                  if k + 1 < len(visits) else None)
-        out_visits.append(Visit(first, last, core, star, arrive, leave, config.crossed is not None))
+        out_visits.append(Visit(first, last, core, star, arrive, leave, config.crossed is not None or config.approach))
     travels = tuple(Travel(k, a.leave_dstate, k + 1, b.arrive_dstate, _path_length(xy, a.last, b.first))
                     for k, (a, b) in enumerate(zip(out_visits, out_visits[1:])))
     return Segmentation(tuple(out_visits), travels, tuple(notes))

@@ -1,16 +1,26 @@
 """Where the door rule's visits stand and which are one (issue 11, session 14): the
 pose of a visit is where its pass came closest to the place, a place only the door
 rule makes stands in front of the door, and two door junctions beside each other are
-one visit: all with the door rule (SegmentConfig.crossed); without it visits are as before."""
+one visit: all with the door rule (SegmentConfig.crossed); without it visits are as before.
+Session 15: the door rule in reading only (SegmentConfig.door_places)."""
 import math
 from typing import NamedTuple
 
 import numpy as np
 
+from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings
 from perception.detector import star_from_scans
 from perception.lpm import Pose
-from perception.segment import SegmentConfig, Visit, door_front, merge_turn_backs, one_place
+from perception.segment import (
+    SegmentConfig,
+    Visit,
+    door_front,
+    door_refiner,
+    merge_turn_backs,
+    one_place,
+    segment_found,
+)
 from tests.perception import synthetic as syn
 
 FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre
@@ -68,3 +78,24 @@ def test_a_place_only_the_door_makes_stands_in_front_of_the_door():
     assert abs(x) < 0.25 and abs(y - star.center[1]) < 0.25   # the door's foot on the corridor's axis
     assert door_front(off, RouteCrossings([(-6.0, 0.0), (6.0, 0.0)]), config) is None  # door never crossed
     assert door_front(off, None, config) is None                                       # the rule off
+
+
+def test_door_places_make_a_place_of_a_stay_in_front_of_a_door_the_route_goes_through():
+    """SegmentConfig.door_places (session 15): the detector's stays are read with the doors
+    the route crosses; a drive-by stay in front of the room's door is a junction standing in
+    front of the door; never when the route does not go through the door, nor with it off."""
+    world = syn.corridor_with_door()
+    into = syn.drive(world, [(-8.0, 0.0), (0.0, 0.0), (0.0, 3.0), (0.0, 0.0), (8.0, 0.0), (-8.0, 0.0)], **FRONT)
+    by = [k for k, r in enumerate(into) if abs(r.pose.theta) > 3.0 and abs(r.pose.x - 0.5) <= 0.3]
+    found = [(by[0], by[-1], (0.6, 0.0))]     # the detector's stay, its core 0.6 m along the corridor
+    on = segment_found(into, found, SegmentConfig(door_places=True))
+    assert len(on.visits) == 1
+    visit = on.visits[0]
+    assert math.dist(visit.core_xy, (0.0, 0.0)) < 0.3                # in front of the door
+    assert sum(d.outward for d in visit.star.dstates) == 3
+    assert any(d.outward and angle_diff(d.heading_rad, math.pi / 2) < 0.5 for d in visit.star.dstates)  # into the room
+    assert segment_found(into, found, SegmentConfig()).visits == ()   # off: a plain corridor, no visit
+    past = syn.drive(world, [(-8.0, 0.0), (8.0, 0.0), (-8.0, 0.0)], **FRONT)
+    by = [k for k, r in enumerate(past) if abs(r.pose.theta) > 3.0 and abs(r.pose.x - 0.5) <= 0.3]
+    assert segment_found(past, [(by[0], by[-1], (0.6, 0.0))], SegmentConfig(door_places=True)).visits == ()
+    assert door_refiner(into, SegmentConfig(door_places=True)) is None   # the detector is the gateway rule's
