@@ -67,6 +67,11 @@ class StarRead(NamedTuple):
     route_free_heading: bool = False
 
 
+#: SegmentConfig.excursion_m's default (m): a room the robot drove at least this far into
+#: from a stay and turned back in (session 15, develop logs; 2.5 m read the same visits).
+EXCURSION_M = 2.0
+
+
 class SegmentConfig(NamedTuple):
     """detector: reads each visit's star (5 cm LPM); detect: finds the place neighbourhoods
     along the run (a 10 cm LPM analysed every half metre: the scan-by-scan search is what
@@ -96,14 +101,15 @@ class SegmentConfig(NamedTuple):
         the corridor point in front of the door of a room the robot drives into is a
         junction) and stands in front of that door (door_front). ``crossed`` (the door rule
         in the detector too) implies it. Off by default (issue 11, session 15).
-    approach: every visit stands where its pass came closest to its place (Visit.approach),
-        not only with the door rule (which implies it). Off by default (issue 11, session 15).
+    approach: every visit stands where its pass came closest to its place (Visit.approach;
+        the door rule implies it). On since issue 11, session 15 (with excursion_m: on both
+        develop logs same-place and segment precision and recall up; docs/results/issue11-session15.md).
     excursion_m: a stay from which the route goes at least this far (m) and comes back to
-        within half of it (a room the robot drives into from the place and turns back in) is
-        three visits: the place, the room at the route's farthest point, the place again
-        (split_excursions; docs/log-truth.md: a room the robot turns back in is a place);
-        a room whose star reads no place is the dead end the robot drove into and out of.
-        0: off (the default; issue 11, session 15)."""
+        within EXCURSION_BACK of it (a room the robot drives into from the place and turns
+        back in) is three visits: the place, the room at the route's farthest point, the
+        place again (split_excursions; docs/log-truth.md: a room the robot turns back in is a
+        place); a room whose star reads no place is the dead end the robot drove into and
+        out of. 0: off. EXCURSION_M since issue 11, session 15 (as ``approach``)."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -118,8 +124,8 @@ class SegmentConfig(NamedTuple):
     door_join_m: float = 2.0
     door_join_path_m: float = 3.0
     door_places: bool = False
-    approach: bool = False
-    excursion_m: float = 0.0
+    approach: bool = True
+    excursion_m: float = EXCURSION_M
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -140,12 +146,12 @@ class Visit(NamedTuple):
     arrive_dstate: int | None  # the dstate arrived on (None for the run's first visit)
     leave_dstate: int | None  # the dstate left along (None for the last visit)
 
-    approach: bool = False  # nearest_record looks along the approach and departure too (the door rule)
+    approach: bool = False  # nearest_record looks along the approach and departure too (SegmentConfig.approach)
 
     def nearest_record(self, records) -> int:
         """The record of this visit where the robot stood nearest its place centre (the
-        visit's pose: its position, its truth place). With ``approach`` (set with the door
-        rule, SegmentConfig.crossed) also of the approach before the visit's records and
+        visit's pose: its position, its truth place). With ``approach`` (SegmentConfig.approach,
+        on in replay since session 15, and with the door rule) also of the approach before the visit's records and
         the departure after them while the route still comes closer to the centre: a
         visit the detector saw from a few metres off, a single record, stands where the
         pass came closest to the place, not where it first saw it (issue 11, session 14)."""

@@ -20,6 +20,7 @@ from perception.segment import (
     merge_turn_backs,
     one_place,
     segment_found,
+    split_excursions,
 )
 from tests.perception import synthetic as syn
 
@@ -99,3 +100,18 @@ def test_door_places_make_a_place_of_a_stay_in_front_of_a_door_the_route_goes_th
     by = [k for k, r in enumerate(past) if abs(r.pose.theta) > 3.0 and abs(r.pose.x - 0.5) <= 0.3]
     assert segment_found(past, [(by[0], by[-1], (0.6, 0.0))], SegmentConfig(door_places=True)).visits == ()
     assert door_refiner(into, SegmentConfig(door_places=True)) is None   # the detector is the gateway rule's
+
+
+def test_a_room_the_route_drives_into_from_a_stay_and_turns_back_in_splits_the_stay():
+    """SegmentConfig.excursion_m (session 15): the place, the room at the route's farthest
+    point, the place again; not a stay the route only drives through, nor a short poke."""
+    out = [(0.0, 0.5 * k) for k in range(7)]                        # into a room to (0, 3) and back
+    xy = np.array([(-1.0, 0.0), (-0.5, 0.0)] + out + out[-2::-1] + [(0.5, 0.0), (1.0, 0.0)])
+    parts = split_excursions((0, len(xy) - 1, (0.0, 0.0)), xy, 2.0)
+    assert [p[2] for p in parts] == [(0.0, 0.0), (0.0, 3.0), (0.0, 0.0)]
+    assert parts[0][0] == 0 and parts[-1][1] == len(xy) - 1
+    assert all(math.dist(xy[i], (0.0, 0.0)) > 1.5 for i in range(parts[1][0], parts[1][1] + 1))
+    assert parts[0][1] + 1 == parts[1][0] and parts[1][1] + 1 == parts[2][0]
+    through = np.array([(x, 0.0) for x in np.arange(-3.0, 3.01, 0.5)])   # drives on: no return
+    assert split_excursions((0, len(through) - 1, (0.0, 0.0)), through, 2.0) == [(0, len(through) - 1, (0.0, 0.0))]
+    assert split_excursions((0, len(xy) - 1, (0.0, 0.0)), xy, 3.5) == [(0, len(xy) - 1, (0.0, 0.0))]
