@@ -1,10 +1,11 @@
 """Why each true segment the route drove is not in the replayed map (issue 11, session 15; develop logs only).
 
     PYTHONPATH=. .venv/bin/python benchmarks/diag_segments.py [LOG ...] [--cache DIR] [--truth FILE]
-        [--crossed on|off|default] [--joint-stars on|off]
+        [--crossed on|off|default] [--joint-stars on|off] [--segment NAME=V ...]
 
 The log is replayed as ``bench_replay.py`` replays it (cached in ``--cache``
-as ``diag_ungrouped.py`` caches it: the same DIR serves both). ``--truth``: score
+as ``diag_ungrouped.py`` caches it: the same DIR serves both, for one setting: a
+cache holds the replay of the settings it was made with). ``--truth``: score
 against that truth file instead of ``tests/data/truth/<log>.truth.json`` (for
 instance an earlier version of the fixture). Segment recall
 (perception.logtruth.score_map) counts only the truth segments the route drove
@@ -126,7 +127,10 @@ def main(argv=None) -> int:
     ap.add_argument("--truth", metavar="FILE", help="score against this truth file (one log only)")
     ap.add_argument("--crossed", choices=["on", "off", "default"], default="default")
     ap.add_argument("--joint-stars", choices=["on", "off"], default="on" if replay_module.JOINT_STARS else "off")
+    ap.add_argument("--segment", action="append", default=[], metavar="NAME=V",
+                    help="a perception.segment.SegmentConfig field, as bench_replay's (e.g. excursion_m=0)")
     args = ap.parse_args(argv)
+    bench_replay.SEGMENT_SETTINGS.update(bench_replay.settings_of(args.segment, SegmentConfig()))
     replay_module.JOINT_STARS = args.joint_stars == "on"
     if refuse_held_out("diag_segments", args.logs):
         return 2
