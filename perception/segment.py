@@ -6,7 +6,9 @@
    instead and consecutive scans in a place neighbourhood form a raw visit.
 2. A raw visit whose place is the one the previous visit was at (cores within
    ``same_place_m``) is the same visit: the robot turned back in the corridor
-   without reaching another place, which is no travel.
+   without reaching another place, which is no travel; with ``excursion_m`` (off by
+   default) a stay from which the route drives that far into a room and comes back is
+   three visits (the place, the room, the place: split_excursions).
 3. Each visit's LPM is built from every scan of the stretch of trajectory
    around the visit that stays within ``passes.window_m`` (``gather_m`` with
    the LPM detector) of its core (a recorded log has a
@@ -67,11 +69,6 @@ class StarRead(NamedTuple):
     route_free_heading: bool = False
 
 
-#: SegmentConfig.excursion_m's default (m): a room the robot drove at least this far into
-#: from a stay and turned back in (session 15, develop logs; 2.5 m read the same visits).
-EXCURSION_M = 2.0
-
-
 class SegmentConfig(NamedTuple):
     """detector: reads each visit's star (5 cm LPM); detect: finds the place neighbourhoods
     along the run (a 10 cm LPM analysed every half metre: the scan-by-scan search is what
@@ -102,14 +99,16 @@ class SegmentConfig(NamedTuple):
         junction) and stands in front of that door (door_front). ``crossed`` (the door rule
         in the detector too) implies it. Off by default (issue 11, session 15).
     approach: every visit stands where its pass came closest to its place (Visit.approach;
-        the door rule implies it). On since issue 11, session 15 (with excursion_m: on both
-        develop logs same-place and segment precision and recall up; docs/results/issue11-session15.md).
+        the door rule implies it). Off by default.
     excursion_m: a stay from which the route goes at least this far (m) and comes back to
         within EXCURSION_BACK of it (a room the robot drives into from the place and turns
         back in) is three visits: the place, the room at the route's farthest point, the
         place again (split_excursions; docs/log-truth.md: a room the robot turns back in is a
         place); a room whose star reads no place is the dead end the robot drove into and
-        out of. 0: off. EXCURSION_M since issue 11, session 15 (as ``approach``)."""
+        out of. 0: off (the default).
+        With approach and excursion_m 2.0 (issue 11, session 15) both develop logs' same-place
+        and segment precision and recall went up, raw Intel's too, CSAIL's (held out) down: so
+        both stay off (docs/results/issue11-session15.md)."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -124,8 +123,8 @@ class SegmentConfig(NamedTuple):
     door_join_m: float = 2.0
     door_join_path_m: float = 3.0
     door_places: bool = False
-    approach: bool = True
-    excursion_m: float = EXCURSION_M
+    approach: bool = False
+    excursion_m: float = 0.0
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it
@@ -151,7 +150,7 @@ class Visit(NamedTuple):
     def nearest_record(self, records) -> int:
         """The record of this visit where the robot stood nearest its place centre (the
         visit's pose: its position, its truth place). With ``approach`` (SegmentConfig.approach,
-        on in replay since session 15, and with the door rule) also of the approach before the visit's records and
+        or the door rule) also of the approach before the visit's records and
         the departure after them while the route still comes closer to the centre: a
         visit the detector saw from a few metres off, a single record, stands where the
         pass came closest to the place, not where it first saw it (issue 11, session 14)."""
