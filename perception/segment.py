@@ -108,7 +108,7 @@ class SegmentConfig(NamedTuple):
         out of. 0: off (the default).
         With approach and excursion_m 2.0 (issue 11, session 15) both develop logs' same-place
         and segment precision and recall went up, raw Intel's too, CSAIL's (held out) down: so
-        both stay off (docs/results/issue11-session15.md)."""
+        both stay off (docs/results/real-logs.md, "Issue 11, session 15")."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
