@@ -51,17 +51,13 @@ from benchmarks.bench_replay import star_agreement  # noqa: E402
 from perception.carmen import read_laser  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
 from perception.detector import PlaceDetector, _cores_near, _graph_of, inside_place_region, is_place  # noqa: E402
+from perception.doorfront import door_refiner  # noqa: E402
 from perception.logtruth import load_truth, place_of_visit, route_passes  # noqa: E402
 from perception.runmap import build_run_map  # noqa: E402
-from perception.segment import (  # noqa: E402
-    SegmentConfig,
-    _read_visits,
-    door_refiner,
-    merge_turn_backs,
-    runs_in_place,
-    segment_found,
-)
+from perception.segconfig import SegmentConfig  # noqa: E402
+from perception.segment import _read_visits, segment_found  # noqa: E402
 from perception.star import star_at  # noqa: E402
+from perception.stays import merge_turn_backs, runs_in_place  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -115,7 +111,7 @@ def overlaps(span, first: int, last: int) -> bool:
 
 
 def traced_raw_visits(records, config: SegmentConfig):
-    """segment.raw_visits with the tracing detector: (first, last, core) of each run of
+    """stays.raw_visits with the tracing detector: (first, last, core) of each run of
     records in a place neighbourhood, and the detector's trace."""
     det = TracingDetector(config.detect, door_refiner(records, config))
     return runs_in_place(records, det), det.trace

@@ -49,7 +49,8 @@ from perception.drift import STRONG, Drift, drifted  # noqa: E402
 from perception.logtruth import load_truth  # noqa: E402
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map  # noqa: E402
 from perception.scanmatch import MatchConfig, scan_matched  # noqa: E402
-from perception.segment import DETECTORS, SegmentConfig, StarRead, segment_run  # noqa: E402
+from perception.segconfig import DETECTORS, SegmentConfig, StarRead  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
 
 LOGS_DIR = ROOT.parent / "shared" / "data" / "logs"
 TRUTH_DIR = ROOT / "tests" / "data" / "truth"
@@ -207,10 +208,10 @@ def read_matched(log: str, drift: int | None = None, kind: str = "default",
     return records, truth_for_matched(truth, log), f"{report.seconds:.0f}"
 
 
-#: StarRead settings given with --star (perception.segment.StarRead NAME=V), for every log.
+#: StarRead settings given with --star (perception.segconfig.StarRead NAME=V), for every log.
 STAR_SETTINGS: dict[str, object] = {}
 
-#: SegmentConfig settings given with --segment (perception.segment.SegmentConfig NAME=V,
+#: SegmentConfig settings given with --segment (perception.segconfig.SegmentConfig NAME=V,
 #: plain fields: booleans and numbers), for every log.
 SEGMENT_SETTINGS: dict[str, object] = {}
 
@@ -325,12 +326,12 @@ def main(argv=None) -> int:
     ap.add_argument("--match", action="append", default=[], metavar="NAME=V",
                     help="a scan matcher setting (perception.scanmatch.MatchConfig field), e.g. trust_deg=-1 (never keep the log's poses)")
     ap.add_argument("--star", action="append", default=[], metavar="NAME=V",
-                    help="how each visit's star is read (a perception.segment.StarRead field), e.g. crossed_doors=on")
+                    help="how each visit's star is read (a perception.segconfig.StarRead field), e.g. crossed_doors=on")
     ap.add_argument("--truth-dir", action="append", default=[], metavar="DIR",
                     help="also score each replay against DIR/<log>.truth.json (an earlier version of a fixture): "
                          "one more row per DIR")
     ap.add_argument("--segment", action="append", default=[], metavar="NAME=V",
-                    help="a perception.segment.SegmentConfig field (booleans, numbers), e.g. door_places=on")
+                    help="a perception.segconfig.SegmentConfig field (booleans, numbers), e.g. door_places=on")
     args = ap.parse_args(argv)
     STAR_SETTINGS.update(star_read_of(args.star))
     SEGMENT_SETTINGS.update(settings_of(args.segment, SegmentConfig()))

@@ -43,7 +43,7 @@ from benchmarks.diag_ungrouped import DEVELOP, _Topo, replayed  # noqa: E402
 from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.truth import score_replay  # noqa: E402
 from perception.logtruth import load_truth, map_place_truth, route_passes, route_segments  # noqa: E402
-from perception.segment import SegmentConfig  # noqa: E402
+from perception.segconfig import SegmentConfig  # noqa: E402
 
 CLASSES = ("an end never a visit", "an end unseen on the drive", "split by a false place",
            "tied to no dstate", "abducer merges / drops")
@@ -128,7 +128,7 @@ def main(argv=None) -> int:
     ap.add_argument("--crossed", choices=["on", "off", "default"], default="default")
     ap.add_argument("--joint-stars", choices=["on", "off"], default="on" if replay_module.JOINT_STARS else "off")
     ap.add_argument("--segment", action="append", default=[], metavar="NAME=V",
-                    help="a perception.segment.SegmentConfig field, as bench_replay's (e.g. excursion_m=0)")
+                    help="a perception.segconfig.SegmentConfig field, as bench_replay's (e.g. excursion_m=0)")
     args = ap.parse_args(argv)
     bench_replay.SEGMENT_SETTINGS.update(bench_replay.settings_of(args.segment, SegmentConfig()))
     replay_module.JOINT_STARS = args.joint_stars == "on"

@@ -53,7 +53,7 @@ from bridge.replay import replay as replay_module  # noqa: E402
 from bridge.replay.replay import replay_consts, replay_records  # noqa: E402
 from bridge.replay.truth import score_replay  # noqa: E402
 from perception.logtruth import map_place_truth, route_passes, route_segments  # noqa: E402
-from perception.segment import SegmentConfig  # noqa: E402
+from perception.segconfig import SegmentConfig  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
 

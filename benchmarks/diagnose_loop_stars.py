@@ -52,7 +52,9 @@ from perception.angles import wrap_angle  # noqa: E402
 from perception.detector import star_from_scans  # noqa: E402
 from perception.lpm import Pose  # noqa: E402
 from perception.poses import compose, relative  # noqa: E402
-from perception.segment import SegmentConfig, motion_heading, segment_run, stay_indices  # noqa: E402
+from perception.segconfig import SegmentConfig  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
+from perception.stays import motion_heading, stay_indices  # noqa: E402
 
 
 def carried(ref, run, anchor: int, i: int) -> Pose:

@@ -34,7 +34,8 @@ from bridge.abduce.settle import Settle  # noqa: E402
 from bridge.facts.schema import parse_file  # noqa: E402
 from bridge.replay.replay import replay_consts, segmentation_facts  # noqa: E402
 from perception.crossed import CrossedConfig  # noqa: E402
-from perception.segment import SegmentConfig, segment_run  # noqa: E402
+from perception.segconfig import SegmentConfig  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
 
 HELD_OUT = ("csail-corrected.log.gz", "intel-raw-odometry.clf.gz")
 

@@ -6,7 +6,7 @@
 LOG: file names in ../shared/data/logs/ (default: the two develop logs; the
 held-out logs are refused: they are scored once by bench_replay.py, never
 diagnosed). Perception runs as replay runs it (perception.segment, replay's
-default configuration, with ``--star`` settings of perception.segment.SegmentConfig's
+default configuration, with ``--star`` settings of perception.segconfig.SegmentConfig's
 ``star_read`` changed); each visit gets its true place (bench_replay's rule,
 through the shared scans on a drifted log). For every pair of visits at one
 true place whose stars disagree (bench_replay.same_star: same dstates, laws
@@ -75,7 +75,9 @@ from perception.gateways import GatewayConfig  # noqa: E402
 from perception.logtruth import place_of_visit  # noqa: E402
 from perception.lpm import UNKNOWN, build_lpm  # noqa: E402
 from perception.poses import compose  # noqa: E402
-from perception.segment import DETECTORS, SegmentConfig, segment_run, stay_indices  # noqa: E402
+from perception.segconfig import DETECTORS, SegmentConfig  # noqa: E402
+from perception.segment import segment_run  # noqa: E402
+from perception.stays import stay_indices  # noqa: E402
 
 DEVELOP = ("intel-corrected.log.gz", "freiburg-079-corrected.log.gz")
 CLASSES = ("elsewhere", "motion", "closed", "unseen", "missed", "pairing", "angle")
@@ -323,7 +325,7 @@ def main(argv=None) -> int:
     ap.add_argument("logs", nargs="*", default=list(DEVELOP))
     ap.add_argument("--drift", type=int, metavar="SEED", help="the log with seeded odometry drift (perception.drift)")
     ap.add_argument("--star", action="append", default=[], metavar="NAME=V",
-                    help="a perception.segment.StarRead setting, e.g. fused=on")
+                    help="a perception.segconfig.StarRead setting, e.g. fused=on")
     ap.add_argument("--picture", metavar="DIR")
     ap.add_argument("--pairs", type=int, default=6, help="disagreeing pairs drawn per log")
     ap.add_argument("--only", action="append", default=[], choices=CLASSES, help="draw pairs of these classes only")

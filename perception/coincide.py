@@ -28,7 +28,7 @@ from typing import NamedTuple
 import cv2
 import numpy as np
 
-from perception.segment import stay_indices
+from perception.stays import stay_indices
 
 
 class CoincideConfig(NamedTuple):
@@ -161,7 +161,7 @@ def visit_position(records, visit) -> tuple[float, float]:
 
 def coincident_pairs(records, visits, config: CoincideConfig = CoincideConfig(),
                      most_points: int = 1500) -> list[tuple[int, int]]:
-    """(u, t), u < t, of the visits (perception.segment.Visit: first, last, core_xy) that
+    """(u, t), u < t, of the visits (perception.segconfig.Visit: first, last, core_xy) that
     stood within ``near_m`` of each other and whose scans coincide in the log's frame."""
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     at = [visit_position(records, v) for v in visits]

@@ -36,7 +36,8 @@ from perception.gateways import GatewayConfig, plan_gateways
 from perception.grid_rays import GridFrame
 from perception.lpm import FREE, OCCUPIED, UNKNOWN, build_lpm
 from perception.runmap import build_run_map, draw_run_map
-from perception.segment import SegmentConfig, segment_run
+from perception.segconfig import SegmentConfig
+from perception.segment import segment_run
 from perception.skeleton import build_skeleton_graph
 
 PLAN_RES = 0.05

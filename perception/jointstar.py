@@ -29,16 +29,12 @@ import math
 import numpy as np
 
 from perception.detector import star_from_scans
-from perception.segment import (
-    Segmentation,
-    SegmentConfig,
-    motion_heading,
-    reading_refiner,
-    stay_indices,
-    tied,
-)
+from perception.doorfront import reading_refiner
+from perception.segconfig import Segmentation, SegmentConfig
+from perception.segment import tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
+from perception.stays import motion_heading, stay_indices
 
 
 def groups_of(pairs, n: int) -> list[list[int]]:
@@ -103,7 +99,7 @@ def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
                config: SegmentConfig, refine=None) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
     member's arrival and departure (with the door rule, SegmentConfig.crossed or door_places,
-    ``refine``, perception.segment.reading_refiner, opens the doors the route crosses first, as in the
+    ``refine``, perception.doorfront.reading_refiner, opens the doors the route crosses first, as in the
     members' own reading); None when it is no place or leaves a member untied."""
     first = seg.visits[group[0]]
     near = sorted({i for v in group for i in stay_indices(xy, seg.visits[v].first, seg.visits[v].last,
@@ -128,7 +124,7 @@ def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
 
 
 def one_core(a, b) -> bool:
-    """Whether visits ``a`` and ``b`` (perception.segment.Visit) read one place core: each
+    """Whether visits ``a`` and ``b`` (perception.segconfig.Visit) read one place core: each
     star's core (Star.center) lies within the other's maximal free disc (core_clearance_m,
     the place's size as read; unknown, 0: yes). Two neighbouring places' visits can stand
     within P4's reach and their scans coincide (Intel's T0 and T29, T33 and T34; a room's

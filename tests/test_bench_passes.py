@@ -4,7 +4,7 @@ import math
 from benchmarks.bench_passes import diagnose
 from perception.crossed import CrossedConfig
 from perception.logtruth import LogTruth, TruthPlace
-from perception.segment import SegmentConfig
+from perception.segconfig import SegmentConfig
 from tests.perception import synthetic as syn
 
 

@@ -22,7 +22,7 @@ from bridge.report.outputs import OutputFolder, write_outputs
 from bridge.report.summary import misperceived_lines, summary_line
 from perception.logtruth import TruthFormatError, load_truth
 from perception.runmap import build_run_map
-from perception.segment import DETECTORS
+from perception.segconfig import DETECTORS
 
 MAX_NOTES_SHOWN = 12
 #: Scan matching before perception (perception.scanmatch). The develop logs chose

@@ -10,14 +10,15 @@ from perception.draw import draw_lpm
 from perception.lpm import build_lpm
 from perception.passes import make_run
 from perception.passes import visit_scans as pass_scans
-from perception.segment import SegmentConfig, stay_indices
+from perception.segconfig import SegmentConfig
 from perception.skeleton import build_skeleton_graph
+from perception.stays import stay_indices
 
 
 def visit_scans(records, xy, visit, gather_m: float):
     """(scan, pose) of the visit's stay and of its approach and departure
     while within ``gather_m`` of its place centre (the segmentation's gather
-    rule, perception.segment.stay_indices; ``xy``: each record's position)."""
+    rule, perception.stays.stay_indices; ``xy``: each record's position)."""
     return [(records[i].scan, records[i].pose)
             for i in stay_indices(xy, visit.first, visit.last, visit.core_xy, gather_m)]
 

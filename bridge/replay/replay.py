@@ -28,7 +28,8 @@ from perception.coincide import coincident_pairs
 from perception.jointstar import with_joint_stars
 from perception.logtruth import LogTruth
 from perception.runmap import TruthOverlay, build_run_map, draw_replay_map
-from perception.segment import SegmentConfig, segment_run
+from perception.segconfig import SegmentConfig
+from perception.segment import segment_run
 
 
 class PerceptionError(ValueError):
@@ -152,7 +153,7 @@ def replay_records(records, *, cap: int, out=None,
     visits' positions are facts and the abducer uses them (asp/position.lp:
     far-apart visits are two places, a new place where an earlier visit stood
     is a revisit not recognised). ``config``: perception's segmentation
-    (perception.segment.DETECTORS). ``consts``: more encoding constants (-c).
+    (perception.segconfig.DETECTORS). ``consts``: more encoding constants (-c).
     ``settle``: the online abducer settles the past (bridge.abduce.settle):
     a Settle, True (its defaults), False, or None (SETTLE). ``joint_stars``: the visits
     whose scans coincide get one star read from all their scans (perception.jointstar;

@@ -4,7 +4,8 @@ import math
 from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings, crossed_doors, with_crossed_doors
 from perception.detector import star_from_scans
-from perception.segment import SegmentConfig, segment_run
+from perception.segconfig import SegmentConfig
+from perception.segment import segment_run
 from tests.perception import synthetic as syn
 
 FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre

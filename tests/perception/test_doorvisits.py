@@ -11,17 +11,11 @@ import numpy as np
 from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings
 from perception.detector import star_from_scans
+from perception.doorfront import door_front, door_refiner
 from perception.lpm import Pose
-from perception.segment import (
-    SegmentConfig,
-    Visit,
-    door_front,
-    door_refiner,
-    merge_turn_backs,
-    one_place,
-    segment_found,
-    split_excursions,
-)
+from perception.segconfig import SegmentConfig, Visit
+from perception.segment import segment_found
+from perception.stays import merge_turn_backs, one_place, split_excursions
 from tests.perception import synthetic as syn
 
 FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre

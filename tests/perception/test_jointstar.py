@@ -2,7 +2,8 @@
 import math
 
 from perception.jointstar import groups_of, one_core, with_joint_stars
-from perception.segment import SegmentConfig, Visit, segment_run
+from perception.segconfig import SegmentConfig, Visit
+from perception.segment import segment_run
 from perception.star import Star
 from tests.perception import synthetic as syn
 

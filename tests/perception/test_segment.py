@@ -2,8 +2,9 @@ import math
 
 from perception.angles import angle_diff
 from perception.detector import PlaceDetector, star_from_scans
-from perception.segment import merge_turn_backs, segment_run
+from perception.segment import segment_run
 from perception.star import TRAVELABLE
+from perception.stays import merge_turn_backs
 from tests.perception import synthetic as syn
 
 

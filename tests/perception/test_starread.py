@@ -1,4 +1,4 @@
-"""perception.segment.StarRead: the same star on every pass through a place (issue 11).
+"""perception.segconfig.StarRead: the same star on every pass through a place (issue 11).
 
 A T junction with a door opposite its stem (a corridor beyond it), driven by
 with a front laser, then driven through the door and back: with the gateway
@@ -12,7 +12,9 @@ import math
 
 import numpy as np
 
-from perception.segment import SegmentConfig, StarRead, pass_ends, segment_run
+from perception.segconfig import SegmentConfig, StarRead
+from perception.segment import segment_run
+from perception.stays import pass_ends
 from tests.perception import synthetic as syn
 
 FRONT = dict(step=0.5, n_beams=181, fov=math.pi)  # a recorded log's front laser, a scan every half metre
