@@ -64,7 +64,7 @@ a1_differs(T,P,R) :- step(T), a1_gap(T,P,R,C), mp_bend_on, C > mp_bend.
 % segment from a place to itself; misperception off, where every travel is
 % one.  Part of the pruning before the choice that -c retrace=0 turns off,
 % so tests/test_retrace.py compares maps with and without it.)
-may_be(T,P,R) :- step(T), a1_may(T,P,R), not a2_own(T,P,R).
+may_be(T,P,R) :- step(T), a1_may(T,P,R), not a2_own(T,P,R), not a2_cut(T,P,R).
 a1_may(T,P,R) :- step(T), rotation_candidate(T,P,R),
                  not a1_differs(T,P,R), not a7_differs(T,P,R), not a5_self(T,P).
 a5_self(T,V) :- step(T), retrace = 1, a5 = 1, misperception = 0, arr(T,V,_,_).
@@ -112,3 +112,47 @@ a2_own(T,P,R) :- step(T), a2_with(T,P,R,W,_,_), not a2_meets(T,P,R,W).
 % (A6's test of metrical.lp on the lengths as given: misperception is off.)
 a2_own(T,P,R) :- step(T), a6 = 1, a2_with(T,P,R,W,_,_), tlen(T,L), tlen(W,M),
                  |L-M| > len_abs, |L-M| * 200 > len_rel * (L + M + |L-M|).
+
+
+% -----------------------------------------------------------------------------
+% A2 next travels (a2_next, -c a2_next=1, the default; same maps): a2_own's
+% test on the travels that come after T.  T left on I2 towards W (W came on
+% JW); T at P under R leaves P's dstate D = (I2+R) mod K.
+%   (iii) a visit X left P along D: both observations leave node (P,D), so
+%         A2 puts W and X at one place with JW and X's arrival dstate on one
+%         node, and (A6) the two travels are on one segment;
+%   (iv)  P arrived on rev D (from VP, left on IP): P's implied observation
+%         (A3) leaves (P,D) and arrives on VP's rev IP, so W is at VP's
+%         place with JW on that node, and (A6) W's travel and P's are on one
+%         segment;
+%   (ii') a2_own's case (ii) with P's successor U after T: T's source V is
+%         at U's place, V's rev I on U's arrival node, and (A6) T's travel
+%         and U's are on one segment.
+% a2_after(S,T,P,R,A,IA,X,IX,L,M): if T is at P under R, A's dstate IA and
+% X's dstate IX are on one node and travels L and M on one segment; S is the
+% step that grounds it (W, or U in (ii')), the latest visit its facts need.
+% As in a2_own the places and rotations are a1_may's (what A1, A7 and A5
+% leave), so no may_be depends on itself.  Single-shot the rotations found
+% are no may_be (a2_cut); online step T grounds before its successors exist,
+% so step S forbids them instead (the constraint below, which clasp applies
+% before any choice).  The rule is implied by A2, A3 and A6, so both change
+% the ground program only.  On the 14x14 office the may_be atoms go from
+% 2,212 to 1,163 (tests/test_a2_next.py: the same candidate maps).
+% -----------------------------------------------------------------------------
+#const a2_next = 1.  % [0..1] A2 and A3 against the travels after T before the choice (local.lp): 1 on, 0 off (same maps)
+a2_next_on :- a2_next = 1, a2_own_on.
+a2_leaves(W,T,P,R,D) :- step(W), a2_next_on, arr(W,T,I2,_), rotation_candidate(T,P,R),
+                        not a1_differs(T,P,R), k(T,K), D = (I2+R)\K.
+a2_after(W,T,P,R,W,JW,X,JX,W,X)  :- step(W), a2_leaves(W,T,P,R,D), arr(W,_,_,JW),
+                                    arr(X,P,D,JX), X != W.                        % (iii)
+a2_after(W,T,P,R,W,JW,VP,IX,W,P) :- step(W), a2_leaves(W,T,P,R,D), arr(W,_,_,JW),
+                                    rev(P,D,E), arr(P,VP,IP,E), rev(VP,IP,IX).    % (iv)
+a2_after(U,T,P,R,V,IV,U,IX,T,U)  :- step(U), a2_next_on, arr(U,P,D,IX), rev(P,E,D),
+                                    a2_onto(T,P,R,E), T < U, arr(T,V,I,_), rev(V,I,IV). % (ii')
+a2_after_meets(S,T,P,R,A,X) :- step(S), a2_after(S,T,P,R,A,IA,X,IX,_,_), k(A,K),
+                               a2_pos(A,Q,S1), a2_pos(X,Q,S2), (IA+S1)\K = (IX+S2)\K.
+a2_next(S,T,P,R) :- step(S), a2_after(S,T,P,R,A,_,X,_,_,_), not a2_after_meets(S,T,P,R,A,X).
+a2_next(S,T,P,R) :- step(S), a6 = 1, a2_after(S,T,P,R,_,_,_,_,L,M), tlen(L,LL), tlen(M,MM),
+                    |LL-MM| > len_abs, |LL-MM| * 200 > len_rel * (LL + MM + |LL-MM|).
+a2_cut(T,P,R) :- a2_next(_,T,P,R).
+:- step(S), a2_next(S,T,P,R), at_place(T,P,R).
