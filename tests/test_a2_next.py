@@ -25,8 +25,15 @@ from bridge.synthetic.graphrun import simulate
 from bridge.synthetic.gridoffice import office
 
 EXAMPLES = (*CONSISTENT_LPM_EXAMPLES, "inconsistent")
-#: The switches the rule depends on (A6: its length test; A5, A7: a1_may).
-SWITCHES = ({}, {"a5": 0}, {"a6": 0}, {"a7": 0}, {"a2_own": 0})
+#: The switches the rule depends on (A6: its length test; A5, A7: a1_may);
+#: A5 and A7 off are ``slow`` (make test's budget). With ``a2_own`` off the
+#: rule grounds nothing (``a2_next_on``), so that switch needs no case.
+SWITCHES = ({}, {"a6": 0}, pytest.param({"a5": 0}, marks=pytest.mark.slow),
+            pytest.param({"a7": 0}, marks=pytest.mark.slow))
+
+
+def _ids(switch) -> str:
+    return ",".join(f"{k}={v}" for k, v in switch.items()) or "default"
 
 
 def _example(name: str) -> str:
@@ -39,7 +46,7 @@ def _office(size: int, seed: int) -> Observations:
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
-@pytest.mark.parametrize("switch", SWITCHES, ids=lambda s: ",".join(f"{k}={v}" for k, v in s.items()) or "default")
+@pytest.mark.parametrize("switch", SWITCHES, ids=_ids)
 def test_the_rule_admits_the_same_maps(name: str, switch: dict[str, int]) -> None:
     count = same_maps_either_way(_example(name), "a2_next", **switch)
     assert (count > 0) == (name != "inconsistent")
@@ -69,7 +76,7 @@ def test_the_rule_bites_in_the_library() -> None:
     obs = _office(5, 2)
     assert _atoms(obs, "may_be") < 0.9 * _atoms(obs, "may_be", a2_next=0)
     assert _atoms(obs, "a2_next", 4, a1=0) == 0 < _atoms(obs, "a2_next", 4)   # A1 off: no rule
-    assert _atoms(obs, "a2_next", 4, a2_next=0) == 0
+    assert _atoms(obs, "a2_next", 4, a2_next=0) == 0 == _atoms(obs, "a2_next", 4, a2_own=0)
 
 
 def _shown_may_be(facts: str, show: str, *args: str) -> tuple[int, str]:
