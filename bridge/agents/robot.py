@@ -53,6 +53,8 @@ WALL_PLACE_M = 5.0
 WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
+#: A false stop's excursion is left out of the arrival heading (_motion_heading).
+EXCURSION_ASIDE = True
 class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
 
@@ -186,12 +188,13 @@ class SimRobotAgent:
     def _motion_heading(self, fallback: float, over_m: float = 1.5) -> float:
         """The direction the robot moved in over its last ``over_m`` metres
         (odometry frame): the arrival heading, whatever the control law's
-        axis estimate says in open space."""
+        axis estimate says in open space; a false stop's excursion (``aside``)
+        left out: a core ahead of a short leg turned it back (session 15)."""
         if len(self.buffer) < 2:
             return fallback
         end = self.buffer[-1][1]
         for _, pose in reversed(self.buffer):
-            if math.hypot(end.x - pose.x, end.y - pose.y) >= over_m:
+            if id(pose) not in self.aside and math.hypot(end.x - pose.x, end.y - pose.y) >= over_m:
                 return math.atan2(end.y - pose.y, end.x - pose.x)
         return fallback
 
@@ -266,6 +269,7 @@ class SimRobotAgent:
         along the same law: it made no visit there."""
         turn_to(self.robot, heading)
         self.buffer = []
+        self.aside: dict[int, Pose] = {}   # the buffer's poses on false stops' excursions, by id
         self.core = None
         self.star = None
         self._detector = PlaceDetector(detector_config())
@@ -351,6 +355,7 @@ class SimRobotAgent:
             self.rejected += [] if self.core is None else [self.core]
             return False
         on_axis, back_from = (o.x, o.y), len(self.robot.odom_trajectory) - 1
+        before = {id(p): p for _, p in self.buffer}    # kept alive: no id is reused
         self.goto(self.core)   # into the neighbourhood: its LPM sees every gateway
         self.record()
         self._trim()
@@ -379,13 +384,14 @@ class SimRobotAgent:
         self.rejected.append(self.core)
         self.goto(on_axis)     # no place here (a door, an alcove): back on the way
         self.detours.append((back_from, len(self.robot.odom_trajectory) - 1))
+        if EXCURSION_ASIDE:   # its poses are no part of the way (_motion_heading)
+            self.aside.update((id(p), p) for _, p in self.buffer if id(p) not in before)
         return False
 
 
 def _check_travel(result, law: str, heading: float, length: float) -> None:
-    """ExploreError unless a travel by ``law`` (started at ``heading``, now
-    ``length`` m long) ended at a stop; BlockedAtStart when it was blocked
-    within START_BLOCKED_M."""
+    """ExploreError unless a travel by ``law`` (from ``heading``, ``length`` m so far)
+    ended at a stop; BlockedAtStart when it was blocked within START_BLOCKED_M."""
     if result.reason == "blocked" and length < START_BLOCKED_M:
         raise BlockedAtStart(f"travel by {law} at heading {math.degrees(heading):.0f} deg "
                              f"blocked after {length:.1f} m")
