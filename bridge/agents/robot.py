@@ -9,7 +9,8 @@ import numpy as np
 
 from bridge.agents import seeing
 from bridge.agents.earlyentry import EarlyEntry
-from bridge.agents.lookaround import arrived_on, into_core, needs_look, second_look
+from bridge.agents.lookaround import arrived_on, into_core, needs_look
+from bridge.agents.lookmatch import look
 from bridge.agents.seeing import detector_config, star_config
 from bridge.facts.schema import TRAVEL_LAWS
 from bridge.facts.visit import ArrivingTravel
@@ -186,10 +187,9 @@ class SimRobotAgent:
         return free_ahead(self.robot.scan, axis - o.theta) > DEAD_END_OPEN_M
 
     def _motion_heading(self, fallback: float, over_m: float = 1.5) -> float:
-        """The direction the robot moved in over its last ``over_m`` metres
-        (odometry frame): the arrival heading, whatever the control law's
-        axis estimate says in open space; a false stop's excursion (``aside``)
-        left out: a core ahead of a short leg turned it back (session 15)."""
+        """The arrival heading: the way the robot moved over its last ``over_m`` m (odometry
+        frame), whatever the law's axis estimate says in open space; a false stop's
+        excursion (``aside``) left out (after a short leg it turned the robot back)."""
         if len(self.buffer) < 2:
             return fallback
         end = self.buffer[-1][1]
@@ -377,7 +377,7 @@ class SimRobotAgent:
             elif math.dist(self.robot.odom[:2], self.star.center) > INTO_CORE_M:
                 self.star = into_core(self, self.star, axis, star_config(), ARRIVAL_TOL)
             if needs_look(self.star):   # a hall: look around before its star is believed
-                self.star = second_look(self, self.star, axis, star_config(), ARRIVAL_TOL)
+                self.star = look(self, self.star, axis, star_config(), ARRIVAL_TOL)
             return True
         if self.walled:
             raise NoPlaceAtWall("the travel ran into a wall where perception sees no place")
