@@ -44,8 +44,8 @@ def look():
     poses = []
     for (ax, ay), (bx, by) in zip(LOOK, LOOK[1:]):
         n = max(1, int(math.hypot(bx - ax, by - ay) / 0.05))
-        poses += [(hall.x + ax + (bx - ax) * k / n, hall.y + ay + (by - ay) * k / n, math.atan2(by - ay, bx - ax))
-                  for k in range(n)]
+        heading = math.atan2(by - ay, bx - ax)
+        poses += [(hall.x + ax + (bx - ax) * k / n, hall.y + ay + (by - ay) * k / n, heading) for k in range(n)]
     robot = Robot(world, pose=SimPose(*poses[0]), seed=0)
     truth, odom = [], []
     ox, oy = poses[0][:2]
@@ -78,7 +78,7 @@ def test_matching_takes_the_heading_error_out_of_a_look(look) -> None:
     before = _heading_errors(odom, truth)
     assert max(map(abs, before)) == pytest.approx(RAMP, abs=1e-6)
     matched = matched_buffer(odom)
-    assert tuple(matched[-1][1]) == pytest.approx(tuple(odom[-1][1]))   # the robot's pose where it stands is kept
+    assert tuple(matched[-1][1]) == pytest.approx(tuple(odom[-1][1]))   # the pose where the robot stands
     assert max(map(abs, _heading_errors(matched, truth))) < math.radians(1.0)
     last = matched[-1][1]
     star = star_from_scans(matched, (last.x, last.y), last.theta + math.pi, star_config())

@@ -43,7 +43,8 @@ def anchored(poses, last) -> list[Pose]:
     x, y, th = (float(v) for v in poses[-1][:3])
     turn = last.theta - th
     c, s = math.cos(turn), math.sin(turn)
-    return [Pose(last.x + c * (px - x) - s * (py - y), last.y + s * (px - x) + c * (py - y), float(wrap_angle(pt + turn)))
+    return [Pose(last.x + c * (px - x) - s * (py - y), last.y + s * (px - x) + c * (py - y),
+                 float(wrap_angle(pt + turn)))
             for px, py, pt in ((float(p[0]), float(p[1]), float(p[2])) for p in poses)]
 
 
