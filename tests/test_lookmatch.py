@@ -45,7 +45,8 @@ def look():
     for (ax, ay), (bx, by) in zip(LOOK, LOOK[1:]):
         n = max(1, int(math.hypot(bx - ax, by - ay) / 0.05))
         heading = math.atan2(by - ay, bx - ax)
-        poses += [(hall.x + ax + (bx - ax) * k / n, hall.y + ay + (by - ay) * k / n, heading) for k in range(n)]
+        poses += [(hall.x + ax + (bx - ax) * k / n, hall.y + ay + (by - ay) * k / n, heading)
+                  for k in range(n)]
     robot = Robot(world, pose=SimPose(*poses[0]), seed=0)
     truth, odom = [], []
     ox, oy = poses[0][:2]
