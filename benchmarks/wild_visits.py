@@ -72,10 +72,12 @@ def _dump(out: str, data: dict) -> None:
         pickle.dump(data, fh)
 
 
-def shadowed(shadow: frozenset[str], visits: list) -> tuple:
+def shadowed(shadow: frozenset[str], visits: list, steps: list | None = None) -> tuple:
     """A stop test that also feeds every scan to a detector with the wide settings ``shadow``
     and prints each step whose (in place, entered, core) differs from the one the run uses:
-    where those settings would have stopped a travel elsewhere. Returns (new, old) _stop."""
+    where those settings would have stopped a travel elsewhere; each such step's LPM (the
+    run's detector's, an occupancy grid with its origin) is appended to ``steps`` when given,
+    to read it again offline with either setting. Returns (new, old) _stop."""
     original = robot_module.SimRobotAgent._stop
     twins: dict[int, PlaceDetector] = {}
 
@@ -96,6 +98,11 @@ def shadowed(shadow: frozenset[str], visits: list) -> tuple:
             p = self.robot.pose
             print(f"shadow: after visit {len(visits) - 1} at true ({p.x:.2f}, {p.y:.2f}) used {a} shadow {b}"
                   f" [{short(state.star)}]")
+            if steps is not None:
+                lpm = self._detector.lpm
+                steps.append({"after": len(visits) - 1, "true_xy": (p.x, p.y), "odom": self.buffer[-1][1],
+                              "used": a, "shadow": b, "occupancy": lpm.occupancy(), "origin": lpm.origin,
+                              "resolution": lpm.resolution})
         return said
 
     return stop, original
@@ -106,8 +113,9 @@ def capture(world_name: str, seed: int, out: str, max_travels: int = 150,
     """Explore ``world_name`` and keep every visit (see the module text)."""
     world = load(world_name)
     visits: list[dict] = []
+    steps: list[dict] = []
     if shadow is not None:
-        robot_module.SimRobotAgent._stop, stop_before = shadowed(shadow, visits)
+        robot_module.SimRobotAgent._stop, stop_before = shadowed(shadow, visits, steps)
     original = robot_module.SimRobotAgent.perceive
 
     def perceive(self, arrival_heading):
@@ -168,7 +176,8 @@ def capture(world_name: str, seed: int, out: str, max_travels: int = 150,
     print(f"wide follower would fire (steps) on the travel after visits: {dict(sorted(fires.items()))}")
     result = run.results[-1]
     score = truth_score(result.map, truth_counts(world), visit_true_places(world, [v.true_xy for v in run.visits]))
-    _dump(out, {"world": world_name, "visits": visits, "cuts": run.cuts, "stopped": run.stopped, "leaves": legs})
+    _dump(out, {"world": world_name, "visits": visits, "cuts": run.cuts, "stopped": run.stopped, "leaves": legs,
+                "shadow_steps": steps})
     print(f"{world_name}: {result.map.num_places} places of {score['num_places']}, true map {score['correct']}, "
           f"unique {result.unique}, trace splits at visits {run.cuts}; {run.stopped}")
     return visits

@@ -290,10 +290,25 @@ def _wide_junction(graph: SkeletonGraph, core: int, far: int, clear: np.ndarray,
     branch points of one wide junction of corridors: a link wider than any comfort-band corridor
     (JUNCTION_LINK_MIN_M) between two nodes nearer the walls than JUNCTION_DISC_MAX_M (neither in
     open space: a hall's medial axis branches there too, and a comfort-band office's halls keep
-    the old rule)."""
+    the old rule), each with its maximal disc bounded by seen walls (:func:`_disc_seen`)."""
     return (config.through_junctions and far != core and graph.degree(far) >= 3
             and graph.node_clearance(far) < JUNCTION_DISC_MAX_M and graph.node_clearance(core) < JUNCTION_DISC_MAX_M
-            and float(clear.min()) >= JUNCTION_LINK_MIN_M)
+            and float(clear.min()) >= JUNCTION_LINK_MIN_M and _disc_seen(graph, core) and _disc_seen(graph, far))
+
+
+def _disc_seen(graph: SkeletonGraph, node: int) -> bool:
+    """Whether ``node``'s maximal disc (its clearance and a cell more) holds no frontier cell: its
+    clearance is measured to seen walls. Unexplored space counts as wall (perception.skeleton), so
+    a half-seen hall's clearance, bounded by what is not yet seen, reads below JUNCTION_DISC_MAX_M
+    as a corridor junction's does: a lower bound, not a width (session 15: on develop
+    random-office:6:3001 a 7 m hall seen from its corridor's mouth, 2.4 m of clearance to the
+    unseen, was read through as a wide junction, and the robot stopped in it 3.8 m early)."""
+    r, c = (int(round(float(v))) for v in graph.nodes[node])
+    k = int(math.ceil(graph.node_clearance(node) / graph.resolution)) + 1
+    rows, cols = graph.frontier.shape
+    r0, r1, c0, c1 = max(0, r - k), min(rows, r + k + 1), max(0, c - k), min(cols, c + k + 1)
+    yy, xx = np.ogrid[r0 - r:r1 - r, c0 - c:c1 - c]
+    return not bool((graph.frontier[r0:r1, c0:c1] & (yy * yy + xx * xx <= k * k)).any())
 
 
 def _beyond_junction(graph: SkeletonGraph, eid: int, core: int, path: np.ndarray, junction: int):
