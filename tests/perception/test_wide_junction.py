@@ -37,14 +37,18 @@ def _line(a, b) -> np.ndarray:
     return np.round(np.linspace(a, b, n)).astype(np.int64)
 
 
-def _two_branch_points(link_m: float = 2.0, top_m: float = 1.71) -> tuple[SkeletonGraph, int]:
+def _two_branch_points(link_m: float = 2.0, top_m: float = 1.71,
+                       unseen_rc: tuple[int, int] | None = None) -> tuple[SkeletonGraph, int]:
     """A hand-built medial axis: the core (a turn node, clearance 1.55 m) joined by a 2 m
     edge of rising clearance to a second branch point (1.71 m), from which two 3.4 m wide
     corridors leave north and south (clearance falling to 1.2 m within a metre, then flat);
     and the core's own corridor west (1.2 m); ``link_m`` and ``top_m`` change the link's length
-    and the branch point's clearance. Returns the graph and the core's node id."""
+    and the branch point's clearance; ``unseen_rc``: a 0.5 m square of unexplored space
+    centred on that cell. Returns the graph and the core's node id."""
     n = 260
     free = np.ones((n, n), bool)
+    if unseen_rc is not None:
+        free[unseen_rc[0] - 5:unseen_rc[0] + 5, unseen_rc[1] - 5:unseen_rc[1] + 5] = False
     occupied = np.zeros((n, n), bool)
     clearance = np.full((n, n), 1.2)
     core, junction = (130, 60), (130, 60 + int(round(link_m / RES)))
@@ -189,3 +193,20 @@ def test_a_core_in_open_space_keeps_the_old_gateways() -> None:
     old = place_gateways(graph, core, frame, GatewayConfig())
     new = place_gateways(graph, core, frame, GatewayConfig(through_junctions=True))
     assert [(g.point, g.edge) for g in new] == [(g.point, g.edge) for g in old]
+
+
+def test_a_junction_bounded_by_unexplored_space_keeps_the_old_gateways() -> None:
+    # session 15: unexplored space counts as wall, so a half-seen 7 m hall's clearance reads
+    # below JUNCTION_DISC_MAX_M as a junction of corridors' does (develop random-office:6:3001,
+    # 2.4 m to the unseen, seen from its corridor's mouth: read through, the robot stopped 3.8 m
+    # early). The same medial axis with unexplored space 1.3 m from the core (inside its 1.55 m
+    # disc) or from the second branch point keeps the old gateways; 2.5 m off, the walk stands.
+    frame = GridFrame((0.0, 0.0), RES)
+    for unseen in ((130 + 26, 60), (130 - 26, 100)):
+        graph, core = _two_branch_points(unseen_rc=unseen)
+        old = place_gateways(graph, core, frame, GatewayConfig())
+        new = place_gateways(graph, core, frame, GatewayConfig(through_junctions=True))
+        assert sorted((g.point, g.edge) for g in new) == sorted((g.point, g.edge) for g in old), unseen
+    graph, core = _two_branch_points(unseen_rc=(130 + 50, 60))
+    new = place_gateways(graph, core, frame, GatewayConfig(through_junctions=True))
+    assert sum(1 for g in new if g.edge in (2, 3)) == 2
