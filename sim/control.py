@@ -47,10 +47,11 @@ from .robot import Robot
 from .scanview import Wall, fit_walls, fit_walls_wide, free_ahead, scan_law
 from .worlds import load
 
-#: Travels follow walls up to the robot band (:meth:`LawFollower._walls`): OFF by
-#: default, with the wild-office perception settings ``bridge.agents.seeing.WIDE``
-#: (scored on held-out in sessions 8 and 9, each time lowering the random offices).
-WIDE_LAWS = False
+#: Travels follow walls up to the robot band (:meth:`LawFollower._walls`): with the
+#: wild-office perception settings ``bridge.agents.seeing.WIDE`` (scored on held-out in
+#: sessions 8 and 9, each time lowering the random offices, so off until session 15, which
+#: turned it on with ``WIDE``'s setting F).
+WIDE_LAWS = True
 #: Radians: two walls bound one corridor only when this close to parallel (the
 #: heading filter of :meth:`LawFollower.command`, and :func:`wide_pair` for walls
 #: the robot band found).

@@ -27,7 +27,7 @@ from sim.worlds import load
 
 @pytest.fixture(autouse=True)
 def wide(monkeypatch):
-    """The wild-office settings, off by default (bridge.agents.seeing.WIDE)."""
+    """Every wild-office setting (bridge.agents.seeing.WIDE holds only setting F by default)."""
     monkeypatch.setattr(seeing, "WIDE", frozenset(seeing.WIDE_SETTINGS))
     monkeypatch.setattr(control, "WIDE_LAWS", True)
 

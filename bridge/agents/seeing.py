@@ -118,8 +118,12 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: 0 -> 3 of 11, develop random offices 14 of 14 kept), scored once on the
 #: held-out lists: random offices 10 -> 8 of the 10 scored
 #: (``random-office:4:2002``, ``6:2001`` lost), so by the held-out rule they
-#: do not land and stay off.
-WIDE: frozenset[str] = frozenset()
+#: do not land and stay off. Session 15: ON as ``wider,clutter,junctions,walls,gated`` (F, session
+#: 14's candidate) with the law follower's wide fallback, after ``junctions`` no longer reads a
+#: half-seen hall through as a wide junction (``perception.gateways._disc_seen``): develop
+#: random-office:6:3001 true again, every comfort-band develop map true, develop wild offices gain
+#: (docs/results/issue13-session15-wild.md).
+WIDE: frozenset[str] = frozenset({"wider", "clutter", "junctions", "walls", "gated"})
 
 
 def detector_config() -> DetectorConfig:
@@ -129,7 +133,7 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``); and
-    with the settings named in :data:`WIDE` (none by default), fragments are named by the wide law
+    with the settings named in :data:`WIDE` (setting F by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
