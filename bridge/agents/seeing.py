@@ -121,8 +121,9 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: do not land and stay off. Session 15: ON as ``wider,clutter,junctions,walls,gated`` (F, session
 #: 14's candidate) with the law follower's wide fallback, after ``junctions`` no longer reads a
 #: half-seen hall through as a wide junction (``perception.gateways._disc_seen``): develop
-#: random-office:6:3001 true again, every comfort-band develop map true, develop wild offices gain
-#: (docs/results/issue13-session15-wild.md).
+#: random-office:6:3001 true again, every comfort-band develop map true, develop wild-office:3:3001
+#: true; held-out random offices 12 of 12 (docs/results/heldout-and-noise.md, "Issue 13 (wild
+#: offices), session 15").
 WIDE: frozenset[str] = frozenset({"wider", "clutter", "junctions", "walls", "gated"})
 
 
