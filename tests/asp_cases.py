@@ -130,6 +130,15 @@ def run_clingo(*args: str) -> str:
     return proc.stdout
 
 
+def shown_may_be(facts: str, show: str, *args: str) -> tuple[int, str]:
+    """The command line's preferred map with may_be/3 shown: the number of
+    may_be atoms (facts, the same in every model) and its cost line."""
+    out = run_clingo(facts, show, "--opt-mode=opt", "--warn=none", *args)
+    models = [line for line in out.splitlines() if line.startswith("at_place") or "may_be(" in line]
+    optimum = [line for line in out.splitlines() if line.startswith("Optimization:")]
+    return (models[-1].count("may_be(") if models else 0), (optimum[-1] if optimum else "")
+
+
 @functools.lru_cache(maxsize=None)
 def entry_without(kind_file: str) -> str:
     """The path of an entry file like asp/ssh.lp without the ``#include`` of

@@ -15,7 +15,7 @@ small office, on both paths.
 from __future__ import annotations
 
 import pytest
-from asp_cases import CONSISTENT_LPM_EXAMPLES, online_steps, run_clingo, same_maps_either_way
+from asp_cases import CONSISTENT_LPM_EXAMPLES, online_steps, same_maps_either_way, shown_may_be
 
 from bridge.abduce.program import ASP_DIR, SHOW, load_program, make_control
 from bridge.facts.schema import Observations
@@ -69,21 +69,12 @@ def test_the_rule_bites_in_the_library() -> None:
     assert _atoms(obs, "a2_own", a1=0) == 0 < _atoms(obs, "a2_own")   # A1 off: no rule
 
 
-def _shown_may_be(facts: str, show: str, *args: str) -> tuple[int, str]:
-    """The command line's preferred map with may_be/3 shown: the number of
-    may_be atoms (facts, the same in every model) and its cost line."""
-    out = run_clingo(facts, show, "--opt-mode=opt", "--warn=none", *args)
-    models = [line for line in out.splitlines() if line.startswith("at_place") or "may_be(" in line]
-    optimum = [line for line in out.splitlines() if line.startswith("Optimization:")]
-    return (models[-1].count("may_be(") if models else 0), (optimum[-1] if optimum else "")
-
-
 def test_the_rule_bites_on_the_command_line(tmp_path) -> None:
     facts, show = tmp_path / "office.lp", tmp_path / "show.lp"
     facts.write_text(_office(4, 2).to_text())
     show.write_text("#show may_be/3.\n")
-    on, cost_on = _shown_may_be(str(facts), str(show))
-    off, cost_off = _shown_may_be(str(facts), str(show), "-c", "a2_own=0")
+    on, cost_on = shown_may_be(str(facts), str(show))
+    off, cost_off = shown_may_be(str(facts), str(show), "-c", "a2_own=0")
     assert 0 < on < 0.8 * off
     assert cost_on == cost_off != ""
 
