@@ -12,7 +12,8 @@ from __future__ import annotations
 import pytest
 from explore_cases import explore_scored
 
-from bridge.agents import deadends, explore
+import sim.control as control
+from bridge.agents import deadends, explore, seeing
 from bridge.agents.navigation import STOP_DONE
 from sim.worlds import load
 
@@ -23,7 +24,14 @@ def _run(name: str):
 
 @pytest.fixture(scope="module")
 def wide_junction_run():
-    return _run("wild-office:3:3002")
+    # the run this file was written on: without the wild-office settings (on since session 15,
+    # with which this office's run ends otherwise, not said done)
+    wide, laws = seeing.WIDE, control.WIDE_LAWS
+    seeing.WIDE, control.WIDE_LAWS = frozenset(), False
+    try:
+        return _run("wild-office:3:3002")
+    finally:
+        seeing.WIDE, control.WIDE_LAWS = wide, laws
 
 
 def test_the_wrong_map_of_a_wide_junction_read_as_a_dead_end_says_it_may_be_wrong(wide_junction_run) -> None:
