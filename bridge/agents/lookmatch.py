@@ -35,7 +35,7 @@ from perception.lpm import Pose
 from perception.scanmatch import match_poses
 
 #: A hall's star is read again from its look's scans with matched poses (off: the odometry's).
-MATCH_LOOK = True
+MATCH_LOOK = False  # off at session 15's end: see bridge.agents.seeing.WIDE
 
 
 def anchored(poses, last) -> list[Pose]:

@@ -124,7 +124,12 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: random-office:6:3001 true again, every comfort-band develop map true, develop wild-office:3:3001
 #: true; held-out random offices 12 of 12 (docs/results/heldout-and-noise.md, "Issue 13 (wild
 #: offices), session 15").
-WIDE: frozenset[str] = frozenset({"wider", "clutter", "junctions", "walls", "gated"})
+#: Turned OFF again at the session's end: on the merged main (with the hall look's matched poses)
+#: the lead's FRESH15 gave a wrong map called unique and done (wild-office:3:17001, 7 places for 6)
+#: and the fixed held-out list lost random-office:5:2001 (44 places for 22 at the cap); with these
+#: settings, WIDE_LAWS, lookmatch.MATCH_LOOK and robot.EXCURSION_ASIDE off both runs are as before
+#: (5:2001 true, unique, done; 3:17001 not said done). Which of them does it is not yet known.
+WIDE: frozenset[str] = frozenset()
 
 
 def detector_config() -> DetectorConfig:
