@@ -33,7 +33,7 @@ def narrow(monkeypatch):
 
 @pytest.fixture(scope="module")
 def wrong_finished():
-    # the run this file was written on: without the wild-office settings (on since session 15,
+    # the run this file was written on: without the wild-office settings (on during session 15, off again;
     # with which this office's run does not finish)
     world = load("wild-office:3:3002")
     wide, laws = seeing.WIDE, control.WIDE_LAWS

@@ -24,7 +24,7 @@ def _run(name: str):
 
 @pytest.fixture(scope="module")
 def wide_junction_run():
-    # the run this file was written on: without the wild-office settings (on since session 15,
+    # the run this file was written on: without the wild-office settings (on during session 15, off again;
     # with which this office's run ends otherwise, not said done)
     wide, laws = seeing.WIDE, control.WIDE_LAWS
     seeing.WIDE, control.WIDE_LAWS = frozenset(), False

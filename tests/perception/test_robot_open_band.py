@@ -61,7 +61,7 @@ def test_an_open_side_keeps_its_wall_law_and_no_wall_is_none() -> None:
 
 
 def test_the_switch_off_gives_the_narrow_open_side(monkeypatch) -> None:
-    # the open side alone: without the wild-office settings (on since session 15, whose
+    # the open side alone: without the wild-office settings (on during session 15, off again; whose
     # ``walls`` rule names this 2.4 m far wall midline by the wide band)
     monkeypatch.setattr(seeing, "WIDE", frozenset())
     monkeypatch.setattr(lawband, "ROBOT_LAW_OPEN_M", None)
