@@ -54,6 +54,9 @@ score and lowers the held-out one does not land.
 - ``FRESH15``: random offices of sizes 3 to 6 with seeds 17001-17002 and wild
   offices of sizes 3 and 4 with seed 17001 (both widths), drawn by the lead
   at the start of session 15 the same way, before any of them was explored.
+- ``FRESH16``: random offices of sizes 3 to 6 with seeds 18001-18002 and wild
+  offices of sizes 3 and 4 with seed 18001 (both widths), drawn by the lead
+  at the start of session 16 the same way, before any of them was explored.
 
 Every exploration is one robot, LPM mode, robot seed 0, the landed noise
 (``SimNoise()`` defaults), the travel budget of ``bridge.agents.navigation``
@@ -98,12 +101,14 @@ def drawn_list(seed: int) -> tuple[str, ...]:
 FRESH6, FRESH7, FRESH8, FRESH9 = (drawn_list(seed) for seed in (7001, 9001, 10001, 11001))
 FRESH10, FRESH11, FRESH12, FRESH13 = (drawn_list(seed) for seed in (12001, 13001, 14001, 15001))
 FRESH14, FRESH15 = drawn_list(16001), drawn_list(17001)
+FRESH16 = drawn_list(18001)
 SETS = {"held-out": HELD_OUT, "in-sample": IN_SAMPLE, "held-out wild": HELD_OUT_WILD,
         "dev": DEV, "fresh held-out": FRESH, "fresh held-out 6": FRESH6, "fresh held-out 7": FRESH7,
         "fresh held-out 8": FRESH8, "fresh held-out 9": FRESH9,
         "fresh held-out 10": FRESH10, "fresh held-out 11": FRESH11,
         "fresh held-out 12": FRESH12, "fresh held-out 13": FRESH13,
-        "fresh held-out 14": FRESH14, "fresh held-out 15": FRESH15}
+        "fresh held-out 14": FRESH14, "fresh held-out 15": FRESH15,
+        "fresh held-out 16": FRESH16}
 
 
 #: How a run ended, in a few words, from the start of its status line.
