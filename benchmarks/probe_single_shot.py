@@ -15,6 +15,7 @@ a test::
     python benchmarks/bench_abducer.py --write-facts out/bf --cases office14
     python benchmarks/probe_single_shot.py out/bf/office14.lp --cap 90
     python benchmarks/probe_single_shot.py out/bf/office14.lp --cap 90 -c a2_next=0
+    python benchmarks/probe_single_shot.py out/bf/office14.lp --cap 90 --clasp=--configuration=crafty
 """
 from __future__ import annotations
 
@@ -54,9 +55,10 @@ def stop_at_cap(ctl, cap_s: float, last: list) -> None:
     ctl.interrupt()
 
 
-def probe(facts: Path, cap_s: float, consts: dict[str, int]) -> None:
-    """Ground ``facts`` with the library's program and print each model as it comes."""
-    ctl = make_control(consts, list(SEARCH))
+def probe(facts: Path, cap_s: float, consts: dict[str, int], clasp: list[str] | None = None) -> None:
+    """Ground ``facts`` with the library's program and print each model as it
+    comes; ``clasp``: more clasp options after the library's search (they win)."""
+    ctl = make_control(consts, [*SEARCH, *(clasp or [])])
     load_program(ctl, online=False, extra=SHOW)
     ctl.load(str(facts))
     ctl.ground([("base", [])])
@@ -85,11 +87,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cap", type=float, default=90.0, help="stop after this many CPU seconds (default 90)")
     ap.add_argument("-c", "--const", type=parse_const, action="append", default=[],
                     help="an encoding constant NAME=V, e.g. a2_next=0")
+    ap.add_argument("--clasp", action="append", default=[], metavar="OPTION",
+                    help="a clasp option after the library's search, e.g. --clasp=--configuration=crafty")
     args = ap.parse_args(argv)
     if not args.facts.is_file():
         print(f"{args.facts}: no such facts file", file=sys.stderr)
         return 2
-    probe(args.facts, args.cap, dict(args.const))
+    probe(args.facts, args.cap, dict(args.const), args.clasp)
     return 0
 
 

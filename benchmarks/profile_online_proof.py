@@ -24,6 +24,11 @@ benchmark, not a test::
     python benchmarks/profile_online_proof.py office14 --cpu 150
     python benchmarks/profile_online_proof.py office10 --cpu 60 --bound
     python benchmarks/profile_online_proof.py office14 --cpu 400 --split-at 214
+    python benchmarks/profile_online_proof.py office14 --cpu 150 --preferred [--no-step-bound]
+
+``--preferred``: each step solved by the abducer itself (``IncrementalAbducer.preferred``,
+with its step bound, bridge.abduce.stepbound, unless ``--no-step-bound``); the line
+then says whether the bound answered the step.
 """
 from __future__ import annotations
 
@@ -120,6 +125,28 @@ def split_step(ctl: clingo.Control, v: int) -> None:
               flush=True)
 
 
+def run_preferred(obs, cpu: float, step_bound: bool) -> None:
+    """Every step as the abducer solves it (``preferred``): CPU s, cost, unique,
+    whether the step bound answered, and a digest of the map's grouping."""
+    abducer = IncrementalAbducer(step_bound=step_bound)
+    began, steps = time.process_time(), []
+    for v in obs.visits():
+        abducer.add_visit(obs.for_visit(v), solve=False)
+        used, start = abducer._bound.used + abducer._bound.stopped, time.process_time()
+        result = abducer.preferred()
+        total = time.process_time() - start
+        steps.append(total)
+        places = sorted(result.map.place_of.items()) if result.map else []
+        digest = hashlib.md5(str(places).encode()).hexdigest()[:8]
+        print(f"step {v} cpu {total:.3f} cost {list(result.cost)} unique {result.unique} "
+              f"bound {abducer._bound.used + abducer._bound.stopped > used} map {digest}", flush=True)
+        if time.process_time() - began > cpu:
+            break
+    print(f"steps {len(steps)} median {statistics.median(steps):.3f} max {max(steps):.2f} "
+          f"total {sum(steps):.1f} (CPU s); answered at the bound {abducer._bound.used}, "
+          f"stopped at it {abducer._bound.stopped}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("case", choices=[c for c in CASES if c.startswith("office")])
@@ -133,8 +160,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--opt-strategy", metavar="S", help="clasp's --opt-strategy for every step (usc,oll ...)")
     parser.add_argument("--clasp", nargs="*", default=[], metavar="OPT=VALUE",
                         help="clasp options for every step, as configuration.solver keys (opt_usc_shrink=bin)")
+    parser.add_argument("--preferred", action="store_true", help="each step as the abducer solves it")
+    parser.add_argument("--no-step-bound", action="store_true", help="with --preferred: the step bound off")
     args = parser.parse_args(argv)
     obs = make_case(args.case, args.office_seed).run.obs
+    if args.preferred:
+        run_preferred(obs, args.cpu, not args.no_step_bound)
+        return 0
     abducer = IncrementalAbducer()
     ctl = abducer.control
     if args.opt_strategy:

@@ -28,6 +28,7 @@ import clingo
 
 from bridge.abduce.program import DEFAULT_CAP, SHOW, load_program, make_control
 from bridge.abduce.search import search_for
+from bridge.abduce.stepbound import StepBound, solve_bounded
 from bridge.abduce.topomap import Decoder, Result, TopoMap
 from bridge.facts.schema import Observations
 
@@ -171,6 +172,8 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 #: default): a cleanup walks every atom, so one per step made each step
 #: grow with the whole run (a corridor driven back and forth, issue 12).
 CLEANUP_GROWTH = 0.1
+#: Online steps first asked at the previous optimum as a bound (bridge.abduce.stepbound).
+STEP_BOUND = True
 
 
 class IncrementalAbducer:
@@ -187,7 +190,8 @@ class IncrementalAbducer:
     """
 
     def __init__(self, consts: dict[str, int] | None = None, threads: int = 1,
-                 search: tuple[str, ...] | None = None, conflicts: int | None = None) -> None:
+                 search: tuple[str, ...] | None = None, conflicts: int | None = None,
+                 step_bound: bool | None = None) -> None:
         search = search_for(consts) if search is None else search
         self._consts = consts
         self._threads = threads   # > 1: clasp's portfolio (make_control), opt-in
@@ -205,6 +209,9 @@ class IncrementalAbducer:
                 raise ValueError(f"conflicts: a solve limit from 0 to 2**32 - 1, got {conflicts}")
             self._ctl.configuration.solve.solve_limit = str(conflicts)
         self._cleaned_at = 0   # ground atoms at the last cleanup
+        self._bound = StepBound(on=STEP_BOUND if step_bound is None else step_bound)
+        if self._bound.on:   # it reads each step's minimize weights
+            self._ctl.register_observer(self._bound)
         load_program(self._ctl, online=True, extra=SHOW)
         self._decoder = Decoder()
         self.ground_log: list[list[tuple[str, tuple[int, ...]]]] = []
@@ -230,6 +237,7 @@ class IncrementalAbducer:
         ``mp_closed/1``) for every later solve; an atom not ground is ignored."""
         self.externals[atom] = value
         self._ctl.assign_external(atom, value)
+        self._bound.invalidate()
 
     def _ground(self, parts: list[tuple[str, list[clingo.Symbol]]]) -> None:
         self.ground_log.append([(name, tuple(a.number for a in args)) for name, args in parts])
@@ -309,7 +317,8 @@ class IncrementalAbducer:
 
     def _rebuild(self, why: str, visit: int) -> Result:
         history = [self._kept(o) for o in self._history]
-        fresh = IncrementalAbducer(self._consts, self._threads, self._search, self._conflicts)
+        fresh = IncrementalAbducer(self._consts, self._threads, self._search, self._conflicts,
+                                   self._bound.on)
         fresh.cuts = set(self.cuts)
         fresh.dropped = set(self.dropped)
         fresh.laws_open = set(self.laws_open)
@@ -358,7 +367,10 @@ class IncrementalAbducer:
         return self._conflicts
 
     def preferred(self) -> Result:
-        self.last = solve_preferred(self._ctl, self._decoder, self.assumptions)
+        quick = (solve_bounded(self._bound, self._ctl, self._decoder, self.assumptions, CHOICE_NAMES)
+                 if self._conflicts is None else None)
+        self.last = quick or solve_preferred(self._ctl, self._decoder, self.assumptions)
+        self._bound.note(self.last, self.assumptions, TIEBREAK_PRIORITY)
         if self._conflicts is not None:
             self.most_conflicts = max(self.most_conflicts,
                                       int(self._ctl.statistics["solving"]["solvers"]["conflicts"]))
