@@ -173,7 +173,7 @@ def solve(obs: Observations, *, count: bool = False, cap: int = DEFAULT_CAP,
 #: grow with the whole run (a corridor driven back and forth, issue 12).
 CLEANUP_GROWTH = 0.1
 #: Online steps first asked at the previous optimum as a bound (bridge.abduce.stepbound).
-STEP_BOUND = True
+STEP_BOUND = False
 
 
 class IncrementalAbducer:
