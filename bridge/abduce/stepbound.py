@@ -12,18 +12,22 @@ low, so ``prev + low`` is a lower bound on every model of step t. More
 assumptions (a settled past that grew) only remove models, so the bound
 stays sound when the assumptions of step t-1 are among those of step t.
 
-How it is used. clasp is asked for models whose cost is at most the bound
-(opt-mode ``enum,<bound>``, two models, a conflict budget). A model found
-has cost at most the bound and at least the bound, so it is optimal, and
-"exhausted with one model" proves it the only optimal one: the step needs
-no proof of optimality, which is what the core-guided search spends its
-time on (docs/results/scale.md). When the search is exhausted with no model
-the bound is one too low: the next cost (the lowest level plus one) is
-asked once more. Anything else (the budget spent, a model whose cost or
-levels are not the bound's) gives None, and the abducer solves the step as
-before (``solve_preferred``). So the cost, the uniqueness and the candidate
-count are those of the full solve; among equally good maps the one reported
-may be another.
+How it is used. clasp is first asked for models whose cost is at most the
+bound (opt-mode ``enum,<bound>``, two models, :data:`BOUND_CONFLICTS`). A
+model found has cost at most the bound and at least the bound, so it is
+optimal, and "exhausted with one model" proves it the only optimal one: the
+step needs no proof of optimality, which is what the core-guided search
+spends its time on (docs/results/scale.md). Otherwise the step is optimised
+as before, but stopped at the first model whose cost is the bound (the next
+cost, the lowest level plus one, when the question was exhausted with no
+model), and asked at that cost once more for the two optimal models. A
+model whose cost or levels are not the bound's is never taken; with no
+model the abducer's own solve (``solve_preferred``) answers. So the cost,
+the uniqueness and the candidate count are those of the full solve; among
+equally good maps the one reported may be another. Measured slower than
+the full solve (clasp's search under a cost bound is slower than its
+core-guided search here), so the abducer has it off
+(docs/results/issue12-session16.md).
 
 Not used (the full solve instead) when the previous step was not solved to
 a proven optimum, when an external was set since, when the step brings a
@@ -125,12 +129,13 @@ def optimise_to(state: StepBound, ctl: clingo.Control, decoder: Decoder, levels:
     conf.opt_mode, conf.models = "optN", 0
     optimal: list[list[clingo.Symbol]] = []
     cost: tuple[int, ...] = ()
+    priority: tuple[int, ...] = ()
     stopped = False
     with ctl.solve(yield_=True, assumptions=list(assumptions)) as handle:
         for model in handle:
             if model.optimality_proven:
                 optimal.append(model.symbols(shown=True))
-                cost = tuple(model.cost)
+                cost, priority = tuple(model.cost), tuple(model.priority)
                 if len(optimal) >= 2:
                     break
             elif tuple(model.cost) == bound and tuple(model.priority) == levels:
@@ -140,10 +145,10 @@ def optimise_to(state: StepBound, ctl: clingo.Control, decoder: Decoder, levels:
         state.stopped += 1
         found = ask(ctl, decoder, levels, bound, assumptions, choice, conflicts=None)
         return found if isinstance(found, Result) else None
-    if not optimal:
-        return Result(map=None)
+    if not optimal:    # no map: the full solve says so
+        return None
     maps = [decoder.decode(shown) for shown in optimal]
-    return Result(map=maps[0], unique=len(maps) == 1, optimal=maps, cost=cost, priority=levels,
+    return Result(map=maps[0], unique=len(maps) == 1, optimal=maps, cost=cost, priority=priority,
                   chosen=frozenset(s for s in optimal[0] if s.name in choice))
 
 
