@@ -3,7 +3,7 @@ previous step's optimum plus the new step's least cost is a lower bound on
 the step's cost, and the strategy that asks at it gives the same costs,
 uniqueness and candidate counts as the full solve, on every example and on
 small offices. It is off by default (slower on the offices measured,
-docs/results/issue12-session16.md); the switch is
+docs/results/scale.md, "Issue 12, session 16"); the switch is
 ``IncrementalAbducer(step_bound=True)``.
 """
 from __future__ import annotations

@@ -27,7 +27,7 @@ the uniqueness and the candidate count are those of the full solve; among
 equally good maps the one reported may be another. Measured slower than
 the full solve (clasp's search under a cost bound is slower than its
 core-guided search here), so the abducer has it off
-(docs/results/issue12-session16.md).
+(docs/results/scale.md, "Issue 12, session 16").
 
 Not used (the full solve instead) when the previous step was not solved to
 a proven optimum, when an external was set since, when the step brings a
