@@ -44,8 +44,8 @@ def door_front(plain: Star, route: RouteCrossings | None, config: SegmentConfig)
 
 def route_of(records, config: SegmentConfig) -> RouteCrossings | None:
     """The log's route as perception.crossed asks it, when ``config.crossed`` or
-    ``config.door_places`` is on."""
-    if config.crossed is None and not config.door_places:
+    ``config.door_places`` (or ``door_sites``, which implies it) is on."""
+    if config.crossed is None and not (config.door_places or config.door_sites):
         return None
     return RouteCrossings([r.pose[:2] for r in records])
 

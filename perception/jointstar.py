@@ -144,7 +144,7 @@ def with_joint_stars(records, seg: Segmentation, pairs, config: SegmentConfig = 
     xy = np.array([r.pose[:2] for r in records], dtype=float)
     stars = [v.star for v in seg.visits]
     notes = list(seg.notes)
-    if config.crossed is not None or config.door_places:
+    if config.crossed is not None or config.door_places or config.door_sites:
         pairs = [(u, t) for u, t in pairs if one_core(seg.visits[u], seg.visits[t])]
     refine = reading_refiner(records, config)      # the route's crossings, built once for every group
     for group in groups_of(pairs, len(seg.visits)):

@@ -80,7 +80,12 @@ class SegmentConfig(NamedTuple):
         out of. 0: off (the default).
         With approach and excursion_m 2.0 (issue 11, session 15) both develop logs' same-place
         and segment precision and recall went up, raw Intel's too, CSAIL's (held out) down: so
-        both stay off (docs/results/real-logs.md, "Issue 11, session 15")."""
+        both stay off (docs/results/real-logs.md, "Issue 11, session 15").
+    door_sites: one reading of a door junction on every pass (perception.doorsites): the
+        door_places reading (implied), and then every pass that drives by a door junction
+        the door_places reading made a place of is a visit there too, and every visit of
+        that junction has one star read from all their scans. Off by default (issue 11,
+        session 16)."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
@@ -97,6 +102,7 @@ class SegmentConfig(NamedTuple):
     door_places: bool = False
     approach: bool = False
     excursion_m: float = 0.0
+    door_sites: bool = False
 
 
 # The pass-by-pass place detector (perception.passes) as a whole configuration: it

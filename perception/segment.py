@@ -39,6 +39,7 @@ from perception.angles import angle_diff
 from perception.crossed import CrossedConfig, RouteCrossings, with_crossed_doors
 from perception.detector import star_from_scans
 from perception.doorfront import door_front, door_refiner, route_of
+from perception.doorsites import with_door_sites
 from perception.passes import detect_places, make_run, visit_star
 from perception.segconfig import Segmentation, SegmentConfig, StarRead, Travel, Visit
 from perception.star import Star
@@ -57,12 +58,14 @@ from perception.stays import (
 
 
 def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: list[str],
-                 rooms: frozenset[int] = frozenset()):
+                 rooms: frozenset[int] = frozenset(), fronts: list | None = None):
     """(first, last, centre, star) of each span whose star, read from every scan of the
     stay and of the approach and departure within gather_m, is a place; consecutive
     ones at one place (centres within same_place_m) are one visit. A span whose first
     record is in ``rooms`` (a room of split_excursions) whose star reads no place is a
-    dead end along the robot's arrival (it drove in and turned back)."""
+    dead end along the robot's arrival (it drove in and turned back). ``fronts``: where
+    given, the centres that door_front gave (places only the crossed doors make) are
+    appended to it (SegmentConfig.door_sites)."""
     tol = math.radians(config.min_separation_deg)
     run = make_run(records, config.passes) if config.passes is not None else None
     route = route_of(records, config)
@@ -89,7 +92,10 @@ def _read_visits(records, xy: np.ndarray, spans, config: SegmentConfig, notes: l
             continue
         star = _with_route_passes(star, xy, config)
         notes.extend(f"scans {first}-{last}: {fix}" for fix in fixes)
-        centre = (None if first in rooms else door_front(plain, route, config)) or star.center
+        front = None if first in rooms else door_front(plain, route, config)
+        if front is not None and fronts is not None:
+            fronts.append(front)
+        centre = front or star.center
         if visits and one_place(config, xy, visits[-1][1], visits[-1][2], first, centre):
             visits[-1] = joined_visit(visits[-1], (first, last, centre, star), config)
             continue
@@ -213,7 +219,12 @@ def segment_found(records, found, config: SegmentConfig = SegmentConfig()) -> Se
         split = [split_excursions(span, xy, config.excursion_m) for span in spans]
         rooms = frozenset(part[0] for parts in split for part in parts[1::2])
         spans = [part for parts in split for part in parts]
-    visits = _repair_ties(_read_visits(records, xy, spans, config, notes, rooms), xy, config, notes)
+    fronts: list = []
+    visits = _read_visits(records, xy, spans, config, notes, rooms, fronts)
+    if config.door_sites:
+        visits = _join_same_place(with_door_sites(records, xy, visits, fronts, route_of(records, config),
+                                                  config, notes), xy, config)
+    visits = _repair_ties(visits, xy, config, notes)
     while (bad := _untied_visit(visits, xy, config)) is not None:
         k, why = bad
         first, last, core, _ = visits[k]
