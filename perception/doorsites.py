@@ -23,9 +23,9 @@ A replay has the whole log, so the junction can be read once for every pass:
    the site, the crossed doors opened, tidied, repaired by every member's arrival
    and departure (as perception.jointstar reads coincident visits), and given to
    every member (a drive-by stands at the site; a visit keeps its centre). A drive-by
-   pass the joint star leaves untied is no visit (SPEC section 1: every travel tied to a dstate at both
-   ends); an existing member left untied keeps its own star; a site whose joint star
-   is no place adds no visit and changes none.
+   pass the joint star leaves untied is no visit (SPEC section 1: every travel tied
+   to a dstate at both ends); an existing member left untied keeps its own star; a
+   site whose joint star is no place adds no visit and changes none.
 
 Positions in metres in the log's frame. Imports nothing from bridge or sim.
 """
