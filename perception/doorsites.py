@@ -17,12 +17,12 @@ A replay has the whole log, so the junction can be read once for every pass:
    site (their mean).
 2. Every pass of the route within DOOR_SITE_M of a site that no visit's records
    overlap (it drove by without a stay) is a visit of the site too, its records the
-   pass's within DOOR_SITE_M; every visit whose centre is within same_place_m of the
+   pass's within DOOR_SITE_M; every visit whose centre is within DOOR_SITE_M of the
    site is one of its members too.
 3. One star per site: every scan of every member's stay (gather rule), one LPM at
    the site, the crossed doors opened, tidied, repaired by every member's arrival
    and departure (as perception.jointstar reads coincident visits), and given to
-   every member (a drive-by stands at the site; a visit keeps its centre). A drive-by
+   every member, the site as each member's centre. A drive-by
    pass the joint star leaves untied is no visit (SPEC section 1: every travel tied
    to a dstate at both ends); an existing member left untied keeps its own star; a
    site whose joint star is no place adds no visit and changes none.
@@ -42,10 +42,10 @@ from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
 from perception.stays import motion_heading, pass_ends, stay_indices
 
-#: A pass of the route this close to a door site (m) drives by it (a door front stands on the
-#: corridor's axis: a pass along a 2 m corridor is within 1 m of it). A visit whose centre is
-#: within SegmentConfig.same_place_m of a site is the site's (as two consecutive visits that
-#: close are one).
+#: A pass of the route this close to a door site (m) drives by it; and a visit whose centre is
+#: this close is the site's (a door front stands on the corridor's axis: a pass along a 2 m
+#: corridor is within 1 m of it). Members within same_place_m, keeping their own centres, were
+#: measured worse on Intel (same-place recall 0.50 -> 0.47; issue 11, session 16).
 DOOR_SITE_M = 1.0
 
 
@@ -121,7 +121,7 @@ def with_door_sites(records, xy: np.ndarray, visits, fronts, route: RouteCrossin
     for site in sites_of(fronts, config.door_join_m):
         added = [(a, b, site, None) for a, b in drive_bys(xy, site, out)]
         trial = sorted(out + added, key=lambda v: v[0])
-        members = [k for k, v in enumerate(trial) if v[3] is None or math.dist(v[2], site) < config.same_place_m]
+        members = [k for k, v in enumerate(trial) if v[3] is None or math.dist(v[2], site) < DOOR_SITE_M]
         star = site_star(records, xy, trial, members, site, route, config) if members else None
         if star is None:
             continue
@@ -130,7 +130,7 @@ def with_door_sites(records, xy: np.ndarray, visits, fronts, route: RouteCrossin
             if k not in members:
                 kept.append(v)
             elif _tied_to(star, xy, trial, k, config):
-                kept.append((v[0], v[1], site if v[3] is None else v[2], star))
+                kept.append((v[0], v[1], site, star))
             elif v[3] is not None:
                 kept.append(v)
         n_added = sum(1 for v in kept if v[0] in {a for a, _, _, _ in added})
