@@ -84,8 +84,10 @@ class SegmentConfig(NamedTuple):
     door_sites: one reading of a door junction on every pass (perception.doorsites): the
         door_places reading (implied), and then every pass that drives by a door junction
         the door_places reading made a place of is a visit there too, and every visit of
-        that junction has one star read from all their scans. Off by default (issue 11,
-        session 16)."""
+        that junction has one star read from all their scans. Off by default: perception's
+        pass recall and star agreement rose on both develop logs, the replayed maps' same-place
+        and segment precision fell, and the abduction did not finish unsettled
+        (docs/results/issue11-session16.md)."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
