@@ -87,7 +87,7 @@ class SegmentConfig(NamedTuple):
         that junction has one star read from all their scans. Off by default: perception's
         pass recall and star agreement rose on both develop logs, the replayed maps' same-place
         and segment precision fell, and the abduction did not finish unsettled
-        (docs/results/issue11-session16.md)."""
+        (docs/results/real-logs.md, "Issue 11, session 16")."""
 
     detector: DetectorConfig = DetectorConfig()
     detect: DetectorConfig = DetectorConfig(lpm=LpmConfig(resolution_m=0.1), analyse_every_m=0.5)
