@@ -35,7 +35,9 @@ class DetectorConfig(NamedTuple):
     keep_core_m: while in a place, a core this close to the place's core is the same place.
     hall_ratio: a path running straight through a core this many times as far from the walls as
         its gateways is a place too (Star.is_open_place: a hall the corridor crosses); 0: not
-        (the old rule)."""
+        (the old rule).
+    hall_min_clearance_m: and only when its core is at least this far from the walls (metres;
+        0: any): a hall is metres across, a corridor widened by an alcove is not (session 16)."""
 
     lpm: LpmConfig = LpmConfig()
     skeleton: SkeletonConfig = SkeletonConfig()
@@ -47,12 +49,15 @@ class DetectorConfig(NamedTuple):
     core_reach_m: float = 3.0
     keep_core_m: float = 1.2
     hall_ratio: float = 0.0
+    hall_min_clearance_m: float = 0.0
 
 
 def is_place(star: Star | None, config: DetectorConfig = DetectorConfig()) -> bool:
     """Whether ``star`` is a place: :meth:`Star.is_place`, or a hall the path runs straight
-    through (:meth:`Star.is_open_place` with the configuration's ``hall_ratio``)."""
-    return star is not None and (star.is_place() or star.is_open_place(config.hall_ratio))
+    through (:meth:`Star.is_open_place` with the configuration's ``hall_ratio``, its core at
+    least ``hall_min_clearance_m`` from the walls)."""
+    return star is not None and (star.is_place() or (star.is_open_place(config.hall_ratio)
+                                                     and star.core_clearance_m >= config.hall_min_clearance_m))
 
 
 class DetectorState(NamedTuple):

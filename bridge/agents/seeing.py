@@ -25,6 +25,12 @@ FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
+#: Metres: and only when that core is this far from the walls. A hall is 6-8 m across
+#: (sim.wildoffice.HALLS; random offices' 7 m), its core 3 m or more from them; a 1.3 m corridor
+#: widened to 2.7 m by an alcove beside a door is not a hall, though its core is twice as far
+#: from the walls as its gateways (session 16, develop wild-office:3:17001: a place in the middle
+#: of a corridor, visited twice, a map of 7 places for 6 called unique and done). 0: any.
+HALL_MIN_CLEARANCE_M = 2.0
 #: Square metres: an obstacle standing alone in free space, with the shadow the
 #: scans leave behind it, up to this size is clutter (a box, a bin: at most
 #: 0.8 m a side), filled in before the skeleton, so it makes no loop of
@@ -138,7 +144,7 @@ def detector_config() -> DetectorConfig:
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
-    a hall the path runs straight through is a place (``hall_ratio``); and
+    a hall the path runs straight through is a place (``hall_ratio``, ``hall_min_clearance_m``); and
     with the settings named in :data:`WIDE` (setting F by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
@@ -146,7 +152,8 @@ def detector_config() -> DetectorConfig:
     round clutter, is read through (``through_junctions``,
     ``obstacle_fill_m2``)."""
     base = DetectorConfig()
-    robot = base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+    robot = base._replace(hall_ratio=HALL_RATIO, hall_min_clearance_m=HALL_MIN_CLEARANCE_M,
+                          cores=base.cores._replace(deadend_ahead=True),
                           skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
                                                           frontier_wall_m=FRONTIER_WALL_M))
     on = WIDE
