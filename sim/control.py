@@ -51,7 +51,7 @@ from .worlds import load
 #: wild-office perception settings ``bridge.agents.seeing.WIDE`` (scored on held-out in
 #: sessions 8 and 9, each time lowering the random offices, so off until session 15, which
 #: turned it on with ``WIDE``'s setting F).
-WIDE_LAWS = False  # off again at session 15's end with bridge.agents.seeing.WIDE (see there)
+WIDE_LAWS = False  # off again since session 15's end with bridge.agents.seeing.WIDE (see there)
 #: Radians: two walls bound one corridor only when this close to parallel (the
 #: heading filter of :meth:`LawFollower.command`, and :func:`wide_pair` for walls
 #: the robot band found).

@@ -35,7 +35,7 @@ from perception.lpm import Pose
 from perception.scanmatch import match_poses
 
 #: A hall's star is read again from its look's scans with matched poses (off: the odometry's).
-MATCH_LOOK = False  # off at session 15's end: see bridge.agents.seeing.WIDE
+MATCH_LOOK = False  # off since session 15's end: with seeing.WIDE on it loses held-out 5:2001 (see there)
 
 
 def anchored(poses, last) -> list[Pose]:

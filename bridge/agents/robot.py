@@ -55,7 +55,7 @@ WALL_BACK_M = 3.0
 #: Radians: a star's dstate within this of the travel's axis can be the one arrived on.
 ARRIVAL_TOL = math.radians(60.0)
 #: A false stop's excursion is left out of the arrival heading (_motion_heading).
-EXCURSION_ASIDE = False  # off at session 15's end with lookmatch.MATCH_LOOK
+EXCURSION_ASIDE = False  # off since session 15 (not the culprit, session 16: never scored held out alone)
 class ExploreError(RuntimeError):
     """The robot could not go on (perception found no place, a travel failed)."""
 
