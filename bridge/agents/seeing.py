@@ -27,7 +27,7 @@ FRONTIER_WALL_M = 0.4
 HALL_RATIO = 1.5
 #: Metres: and only when that core is this far from the walls. A hall is 6-8 m across
 #: (sim.wildoffice.HALLS; random offices' 7 m), its core 3 m or more from them; a 1.3 m corridor
-#: widened to 2.7 m by an alcove beside a door is not a hall, though its core is twice as far
+#: widened to 2.7 m by an alcove (a recess) is not a hall, though its core is twice as far
 #: from the walls as its gateways (session 16, develop wild-office:3:17001: a place in the middle
 #: of a corridor, visited twice, a map of 7 places for 6 called unique and done). 0: any.
 HALL_MIN_CLEARANCE_M = 2.0
