@@ -25,6 +25,12 @@ FRONTIER_WALL_M = 0.4
 #: A corridor running straight through a core this many times as far from the
 #: walls as its gateways crosses a hall: a place (gateways bound it).
 HALL_RATIO = 1.5
+#: Metres: and only when that core is this far from the walls. A hall is 6-8 m across
+#: (sim.wildoffice.HALLS; random offices' 7 m), its core 3 m or more from them; a 1.3 m corridor
+#: widened to 2.7 m by an alcove (a recess) is not a hall, though its core is twice as far
+#: from the walls as its gateways (session 16, develop wild-office:3:17001: a place in the middle
+#: of a corridor, visited twice, a map of 7 places for 6 called unique and done). 0: any.
+HALL_MIN_CLEARANCE_M = 2.0
 #: Square metres: an obstacle standing alone in free space, with the shadow the
 #: scans leave behind it, up to this size is clutter (a box, a bin: at most
 #: 0.8 m a side), filled in before the skeleton, so it makes no loop of
@@ -128,7 +134,13 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: the lead's FRESH15 gave a wrong map called unique and done (wild-office:3:17001, 7 places for 6)
 #: and the fixed held-out list lost random-office:5:2001 (44 places for 22 at the cap); with these
 #: settings, WIDE_LAWS, lookmatch.MATCH_LOOK and robot.EXCURSION_ASIDE off both runs are as before
-#: (5:2001 true, unique, done; 3:17001 not said done). Which of them does it is not yet known.
+#: (5:2001 true, unique, done; 3:17001 not said done). Session 16 ran them apart
+#: (docs/results/issue13-session16.md): it is these settings (with WIDE_LAWS) TOGETHER with
+#: lookmatch.MATCH_LOOK. Each alone keeps 5:2001 true and says 3:17001 is not done; the pair
+#: gives exactly the all-on runs (3:17001 7 for 6 said done, 5:2001 38 for 22, not unique), and
+#: EXCURSION_ASIDE changes neither. 3:17001's extra place was a corridor widened by an alcove read
+#: as a hall (HALL_MIN_CLEARANCE_M mends it: all three on, the true map), 5:2001 (held out, its
+#: visits not inspected) stays lost with that mend, so the pair stays off.
 WIDE: frozenset[str] = frozenset()
 
 
@@ -138,7 +150,7 @@ def detector_config() -> DetectorConfig:
     (``PlaceCoreConfig.deadend_ahead``), whatever unexplored space lies beside
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
-    a hall the path runs straight through is a place (``hall_ratio``); and
+    a hall the path runs straight through is a place (``hall_ratio``, ``hall_min_clearance_m``); and
     with the settings named in :data:`WIDE` (setting F by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
@@ -146,7 +158,8 @@ def detector_config() -> DetectorConfig:
     round clutter, is read through (``through_junctions``,
     ``obstacle_fill_m2``)."""
     base = DetectorConfig()
-    robot = base._replace(hall_ratio=HALL_RATIO, cores=base.cores._replace(deadend_ahead=True),
+    robot = base._replace(hall_ratio=HALL_RATIO, hall_min_clearance_m=HALL_MIN_CLEARANCE_M,
+                          cores=base.cores._replace(deadend_ahead=True),
                           skeleton=base.skeleton._replace(min_frontier_m=MIN_FRONTIER_M,
                                                           frontier_wall_m=FRONTIER_WALL_M))
     on = WIDE
