@@ -135,8 +135,8 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: and the fixed held-out list lost random-office:5:2001 (44 places for 22 at the cap); with these
 #: settings, WIDE_LAWS, lookmatch.MATCH_LOOK and robot.EXCURSION_ASIDE off both runs are as before
 #: (5:2001 true, unique, done; 3:17001 not said done). Session 16 ran them apart
-#: (docs/results/issue13-session16.md): it is these settings (with WIDE_LAWS) TOGETHER with
-#: lookmatch.MATCH_LOOK. Each alone keeps 5:2001 true and says 3:17001 is not done; the pair
+#: (docs/results/heldout-and-noise.md, "Issue 13, session 16"): it is these settings
+#: (with WIDE_LAWS) TOGETHER with lookmatch.MATCH_LOOK. Each alone keeps 5:2001 true and says 3:17001 is not done; the pair
 #: gives exactly the all-on runs (3:17001 7 for 6 said done, 5:2001 38 for 22, not unique), and
 #: EXCURSION_ASIDE changes neither. 3:17001's extra place was a corridor widened by an alcove read
 #: as a hall (HALL_MIN_CLEARANCE_M mends it: all three on, the true map), 5:2001 (held out, its
