@@ -40,7 +40,7 @@ from perception.detector import star_from_scans
 from perception.segconfig import SegmentConfig
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
-from perception.stays import motion_heading, pass_ends, stay_indices
+from perception.stays import end_headings, motion_heading, pass_ends, stay_indices
 
 #: A pass of the route this close to a door site (m) drives by it; and a visit whose centre is
 #: this close is the site's (a door front stands on the corridor's axis: a pass along a 2 m
@@ -72,13 +72,7 @@ def drive_bys(xy: np.ndarray, site, visits) -> list[tuple[int, int]]:
 
 def _ends(xy: np.ndarray, visits, k: int, window_m: float) -> list[tuple[float, bool]]:
     """(heading, arriving) of visit k's arrival (not the first visit) and departure (not the last)."""
-    first, last = visits[k][0], visits[k][1]
-    out = []
-    if k > 0:
-        out.append((motion_heading(xy, first, False, window_m), True))
-    if k + 1 < len(visits):
-        out.append((motion_heading(xy, last, True, window_m), False))
-    return [(h, a) for h, a in out if h is not None]
+    return end_headings(xy, visits[k][0], visits[k][1], k > 0, k + 1 < len(visits), window_m)
 
 
 def site_star(records, xy: np.ndarray, visits, members: list[int], site, route: RouteCrossings,

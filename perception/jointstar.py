@@ -34,7 +34,7 @@ from perception.segconfig import Segmentation, SegmentConfig
 from perception.segment import tied
 from perception.star import Star
 from perception.startidy import dstate_near, tidy_star, with_travel_dstate
-from perception.stays import motion_heading, stay_indices
+from perception.stays import end_headings, motion_heading, stay_indices
 
 
 def groups_of(pairs, n: int) -> list[list[int]]:
@@ -84,17 +84,6 @@ def _largest_clique(vs: list[int], edges: set[tuple[int, int]]) -> list[int]:
     return best
 
 
-def _ends(seg: Segmentation, xy: np.ndarray, v: int, window_m: float) -> list[tuple[float | None, bool]]:
-    """(heading, arriving) of visit v's arrival (not the first visit) and departure (not the last)."""
-    visit = seg.visits[v]
-    out = []
-    if v > 0:
-        out.append((motion_heading(xy, visit.first, False, window_m), True))
-    if v + 1 < len(seg.visits):
-        out.append((motion_heading(xy, visit.last, True, window_m), False))
-    return out
-
-
 def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
                config: SegmentConfig, refine=None) -> Star | None:
     """The star read from every scan of the group's stays, tidied and repaired by every
@@ -115,7 +104,8 @@ def joint_star(records, seg: Segmentation, group: list[int], xy: np.ndarray,
     if not star.is_place():
         return None
     tol = math.radians(config.tie_tolerance_deg)
-    ends = [e for v in group for e in _ends(seg, xy, v, config.motion_window_m) if e[0] is not None]
+    ends = [e for v in group for e in end_headings(xy, seg.visits[v].first, seg.visits[v].last, v > 0,
+                                                   v + 1 < len(seg.visits), config.motion_window_m)]
     for heading, arriving in ends:
         star, _ = with_travel_dstate(star, heading, tol, arriving)
     if not star.is_place() or any(dstate_near(star.dstates, h, tol, a) is None for h, a in ends):

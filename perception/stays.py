@@ -36,6 +36,19 @@ def motion_heading(xy: np.ndarray, i: int, forward: bool, window_m: float) -> fl
     return math.atan2(float(d[1]), float(d[0]))
 
 
+def end_headings(xy: np.ndarray, first: int, last: int, arrives: bool, leaves: bool,
+                 window_m: float) -> list[tuple[float, bool]]:
+    """(heading, arriving) of a visit's arrival at record ``first`` (when ``arrives``: not the
+    run's first visit) and its departure from record ``last`` (when ``leaves``: not the last);
+    an end whose motion_heading is unknown is left out."""
+    out = []
+    if arrives:
+        out.append((motion_heading(xy, first, False, window_m), True))
+    if leaves:
+        out.append((motion_heading(xy, last, True, window_m), False))
+    return [(h, a) for h, a in out if h is not None]
+
+
 def raw_visits(records, config: DetectorConfig = DetectorConfig(),
                refine=None) -> list[tuple[int, int, tuple[float, float]]]:
     """(first, last, core) of each run of records the detector finds in a place neighbourhood

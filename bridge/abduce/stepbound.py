@@ -87,6 +87,14 @@ class StepBound:
         return levels, tuple(self.prev[p] + self.low.get(p, 0) for p in levels)
 
 
+def _optimal(decoder: Decoder, found: list[list[clingo.Symbol]], cost: tuple[int, ...],
+             priority: tuple[int, ...], choice: frozenset[str]) -> Result:
+    """The Result of the optimal models ``found`` (their shown atoms; one or two) at ``cost``."""
+    maps = [decoder.decode(shown) for shown in found]
+    return Result(map=maps[0], unique=len(maps) == 1, optimal=maps, cost=cost, priority=priority,
+                  chosen=frozenset(s for s in found[0] if s.name in choice))
+
+
 def ask(ctl: clingo.Control, decoder: Decoder, levels: tuple[int, ...], bound: tuple[int, ...],
         assumptions: Sequence[tuple[clingo.Symbol, bool]], choice: frozenset[str],
         conflicts: int | None = BOUND_CONFLICTS) -> Result | bool | None:
@@ -112,9 +120,7 @@ def ask(ctl: clingo.Control, decoder: Decoder, levels: tuple[int, ...], bound: t
         conf.solve_limit = limit
     if not found:
         return False
-    optimal = [decoder.decode(shown) for shown in found]
-    return Result(map=optimal[0], unique=len(optimal) == 1, optimal=optimal, cost=bound,
-                  priority=levels, chosen=frozenset(s for s in found[0] if s.name in choice))
+    return _optimal(decoder, found, bound, levels, choice)
 
 
 def optimise_to(state: StepBound, ctl: clingo.Control, decoder: Decoder, levels: tuple[int, ...],
@@ -147,9 +153,7 @@ def optimise_to(state: StepBound, ctl: clingo.Control, decoder: Decoder, levels:
         return found if isinstance(found, Result) else None
     if not optimal:    # no map: the full solve says so
         return None
-    maps = [decoder.decode(shown) for shown in optimal]
-    return Result(map=maps[0], unique=len(maps) == 1, optimal=maps, cost=cost, priority=priority,
-                  chosen=frozenset(s for s in optimal[0] if s.name in choice))
+    return _optimal(decoder, optimal, cost, priority, choice)
 
 
 def solve_bounded(state: StepBound, ctl: clingo.Control, decoder: Decoder,

@@ -136,9 +136,9 @@ WIDE_GATEWAY_HALFWIDTH_M = JUNCTION_LINK_MIN_M
 #: settings, WIDE_LAWS, lookmatch.MATCH_LOOK and robot.EXCURSION_ASIDE off both runs are as before
 #: (5:2001 true, unique, done; 3:17001 not said done). Session 16 ran them apart
 #: (docs/results/heldout-and-noise.md, "Issue 13, session 16"): it is these settings
-#: (with WIDE_LAWS) TOGETHER with lookmatch.MATCH_LOOK. Each alone keeps 5:2001 true and says 3:17001 is not done; the pair
-#: gives exactly the all-on runs (3:17001 7 for 6 said done, 5:2001 38 for 22, not unique), and
-#: EXCURSION_ASIDE changes neither. 3:17001's extra place was a corridor widened by an alcove read
+#: (with WIDE_LAWS) TOGETHER with lookmatch.MATCH_LOOK. Each alone keeps 5:2001 true and says
+#: 3:17001 is not done; the pair gives exactly the all-on runs (3:17001 7 for 6 said done, 5:2001
+#: 38 for 22, not unique), and EXCURSION_ASIDE changes neither. 3:17001's extra place was a corridor widened by an alcove read
 #: as a hall (HALL_MIN_CLEARANCE_M mends it: all three on, the true map), 5:2001 (held out, its
 #: visits not inspected) stays lost with that mend, so the pair stays off.
 WIDE: frozenset[str] = frozenset()
@@ -151,7 +151,7 @@ def detector_config() -> DetectorConfig:
     it; a few unseen cells in a wall, or a wall seen in bits, are no frontier
     (``min_frontier_m``, ``frontier_wall_m``); and
     a hall the path runs straight through is a place (``hall_ratio``, ``hall_min_clearance_m``); and
-    with the settings named in :data:`WIDE` (setting F by default), fragments are named by the wide law
+    with the settings named in :data:`WIDE` (none by default), fragments are named by the wide law
     band its control laws reach (:mod:`perception.lawband`: corridors up to
     5 m wide are travelled); a
     wide junction's medial axis, which branches more than once and runs
